@@ -1,0 +1,59 @@
+//! `RgbaImage`: the photo as the core sees it (RGBA8, row-major, no padding).
+
+use crate::error::{CoreError, Result};
+
+/// Longest side the core accepts. The app downscales to a working size (1024 by default,
+/// 2048 at most) before the core sees a photo; this is the hard ceiling behind it.
+pub const MAX_SIDE: u32 = 8192;
+/// Largest pixel count the core accepts (64 Mpix = 256 MB of RGBA).
+pub const MAX_PIXELS: u64 = 64 * 1024 * 1024;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RgbaImage {
+    pub width: u32,
+    pub height: u32,
+    pub data: Vec<u8>,
+}
+
+impl RgbaImage {
+    pub fn new(width: u32, height: u32, data: Vec<u8>) -> Result<Self> {
+        check_size(width, height)?;
+        let expected = width as usize * height as usize * 4;
+        if data.len() != expected {
+            return Err(CoreError::BadImage(format!(
+                "a {width}×{height} RGBA image needs {expected} bytes, got {}",
+                data.len()
+            )));
+        }
+        Ok(RgbaImage { width, height, data })
+    }
+
+    pub fn filled(width: u32, height: u32, rgba: [u8; 4]) -> Result<Self> {
+        check_size(width, height)?;
+        let n = width as usize * height as usize;
+        let mut data = Vec::with_capacity(n * 4);
+        for _ in 0..n {
+            data.extend_from_slice(&rgba);
+        }
+        Ok(RgbaImage { width, height, data })
+    }
+
+    #[inline]
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = (y as usize * self.width as usize + x as usize) * 4;
+        [self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]]
+    }
+}
+
+pub fn check_size(width: u32, height: u32) -> Result<()> {
+    if width == 0 || height == 0 {
+        return Err(CoreError::BadImage(format!("image size {width}×{height} has a zero side")));
+    }
+    if width > MAX_SIDE || height > MAX_SIDE || width as u64 * height as u64 > MAX_PIXELS {
+        return Err(CoreError::BadImage(format!(
+            "image size {width}×{height} is larger than the core's limit ({MAX_SIDE} px per side, {} Mpix)",
+            MAX_PIXELS / (1024 * 1024)
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,216 @@
+//! Small dense linear algebra in f64: LU with partial pivoting (the RBF system with
+//! per-anchor sigmas is not symmetric), a condition estimate, and least squares.
+//! Sizes are at most `MAX_RBF_ANCHORS` (1000), so plain O(n³) loops are enough.
+
+/// Row-major square matrix.
+#[derive(Clone, Debug)]
+pub struct Mat {
+    pub n: usize,
+    pub a: Vec<f64>,
+}
+
+impl Mat {
+    pub fn zeros(n: usize) -> Self {
+        Mat { n, a: vec![0.0; n * n] }
+    }
+    #[inline]
+    pub fn at(&self, i: usize, j: usize) -> f64 {
+        self.a[i * self.n + j]
+    }
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        self.a[i * self.n + j] = v;
+    }
+    pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        (0..self.n).map(|i| (0..self.n).map(|j| self.at(i, j) * x[j]).sum()).collect()
+    }
+}
+
+/// LU factorisation with partial pivoting of a square matrix (row-major).
+pub struct Lu {
+    n: usize,
+    lu: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl Lu {
+    /// None if a pivot is (numerically) zero.
+    pub fn factor(m: &Mat) -> Option<Lu> {
+        let n = m.n;
+        let mut a = m.a.clone();
+        let mut perm: Vec<usize> = (0..n).collect();
+        let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs())).max(1e-300);
+        for c in 0..n {
+            let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))?;
+            let piv = a[p * n + c];
+            if !piv.is_finite() || piv.abs() <= 1e-14 * scale {
+                return None;
+            }
+            if p != c {
+                for k in 0..n {
+                    a.swap(p * n + k, c * n + k);
+                }
+                perm.swap(p, c);
+            }
+            let (top, rest) = a.split_at_mut((c + 1) * n);
+            let prow = &top[c * n..c * n + n];
+            for r in 0..n - c - 1 {
+                let row = &mut rest[r * n..r * n + n];
+                let f = row[c] / prow[c];
+                row[c] = f;
+                if f != 0.0 {
+                    for k in c + 1..n {
+                        row[k] -= f * prow[k];
+                    }
+                }
+            }
+        }
+        Some(Lu { n, lu: a, perm })
+    }
+
+    /// Solve A x = b.
+    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let a = &self.lu;
+        let mut x: Vec<f64> = self.perm.iter().map(|&p| b[p]).collect();
+        for i in 0..n {
+            let mut s = x[i];
+            for k in 0..i {
+                s -= a[i * n + k] * x[k];
+            }
+            x[i] = s;
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for k in i + 1..n {
+                s -= a[i * n + k] * x[k];
+            }
+            x[i] = s / a[i * n + i];
+        }
+        x
+    }
+
+    /// Solve Aᵀ x = b.
+    pub fn solve_transposed(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let a = &self.lu;
+        // Aᵀ = Uᵀ Lᵀ P: solve Uᵀ z = b, then Lᵀ y = z, then x = Pᵀ y.
+        let mut z = b.to_vec();
+        for i in 0..n {
+            let mut s = z[i];
+            for k in 0..i {
+                s -= a[k * n + i] * z[k];
+            }
+            z[i] = s / a[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let mut s = z[i];
+            for k in i + 1..n {
+                s -= a[k * n + i] * z[k];
+            }
+            z[i] = s;
+        }
+        let mut x = vec![0.0; n];
+        for (i, &p) in self.perm.iter().enumerate() {
+            x[p] = z[i];
+        }
+        x
+    }
+}
+
+/// 2-norm condition number estimate: power iteration on AᵀA for the largest singular
+/// value, inverse iteration (through the LU factors) for the smallest.
+pub fn condition(m: &Mat, lu: &Lu) -> f64 {
+    let n = m.n;
+    if n == 0 {
+        return 1.0;
+    }
+    let mt = {
+        let mut t = Mat::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                t.set(j, i, m.at(i, j));
+            }
+        }
+        t
+    };
+    let start: Vec<f64> = (0..n).map(|i| 1.0 + 0.01 * (i % 7) as f64).collect();
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut v = start.clone();
+    let mut smax2 = 0.0;
+    for _ in 0..30 {
+        let w = mt.mul_vec(&m.mul_vec(&v));
+        let nw = norm(&w);
+        if nw == 0.0 || !nw.is_finite() {
+            break;
+        }
+        smax2 = nw / norm(&v);
+        v = w.iter().map(|x| x / nw).collect();
+    }
+    let mut v = start;
+    let mut inv_smin2 = 0.0;
+    for _ in 0..30 {
+        let w = lu.solve(&lu.solve_transposed(&v));
+        let nw = norm(&w);
+        if !nw.is_finite() || nw == 0.0 {
+            return f64::INFINITY;
+        }
+        inv_smin2 = nw / norm(&v);
+        v = w.iter().map(|x| x / nw).collect();
+    }
+    (smax2 * inv_smin2).sqrt()
+}
+
+/// Solve A x = b (A row-major n×n). None if singular.
+pub fn lu_solve(a: Vec<f64>, b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
+    let lu = Lu::factor(&Mat { n, a })?;
+    let x = lu.solve(&b);
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Least squares: minimise |X c − y|² for an m×k design matrix (row-major), by the
+/// normal equations (callers normalise coordinates first, so k ≤ 9 stays well-conditioned).
+pub fn least_squares(x: &[f64], y: &[f64], k: usize) -> Option<Vec<f64>> {
+    let m = y.len();
+    let mut ata = vec![0.0; k * k];
+    let mut aty = vec![0.0; k];
+    for r in 0..m {
+        let row = &x[r * k..r * k + k];
+        for i in 0..k {
+            aty[i] += row[i] * y[r];
+            for j in 0..k {
+                ata[i * k + j] += row[i] * row[j];
+            }
+        }
+    }
+    lu_solve(ata, aty, k)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lu_solves_both_ways_and_estimates_condition() {
+        let m = Mat { n: 3, a: vec![4.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 2.0] };
+        let lu = Lu::factor(&m).unwrap();
+        let x = lu.solve(&[1.0, 2.0, 3.0]);
+        for (u, v) in m.mul_vec(&x).iter().zip([1.0, 2.0, 3.0]) {
+            assert!((u - v).abs() < 1e-12);
+        }
+        let n = Mat { n: 2, a: vec![1.0, 2.0, 0.0, 3.0] };
+        let lun = Lu::factor(&n).unwrap();
+        let y = lun.solve_transposed(&[1.0, 8.0]); // Nᵀ = [[1,0],[2,3]]
+        assert!((y[0] - 1.0).abs() < 1e-12 && (y[1] - 2.0).abs() < 1e-12);
+        // Symmetric: eigenvalues 1.2679, 3, 4.7321 → condition 3.732.
+        assert!((condition(&m, &lu) - 3.7320508).abs() < 1e-4);
+        assert!(Lu::factor(&Mat { n: 2, a: vec![1.0, 1.0, 1.0, 1.0] }).is_none());
+    }
+
+    #[test]
+    fn lu_detects_singular() {
+        assert!(lu_solve(vec![1.0, 2.0, 2.0, 4.0], vec![1.0, 2.0], 2).is_none());
+        let x = lu_solve(vec![0.0, 1.0, 1.0, 0.0], vec![2.0, 3.0], 2).unwrap();
+        assert_eq!(x, vec![3.0, 2.0]);
+    }
+}

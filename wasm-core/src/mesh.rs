@@ -1,0 +1,75 @@
+//! Delaunay triangulation of the *source* anchors (spade). The connectivity is built
+//! once per anchor set and reused for every frame, so triangles never pop mid-animation.
+
+use crate::error::{CoreError, Result};
+use glam::DVec2;
+use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
+
+/// A vertex that remembers which anchor it came from (spade reorders vertices).
+struct Vertex {
+    pos: Point2<f64>,
+    anchor: u32,
+}
+
+impl HasPosition for Vertex {
+    type Scalar = f64;
+    fn position(&self) -> Point2<f64> {
+        self.pos
+    }
+}
+
+/// Triangles as triples of anchor indices.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Triangulate `points` (already validated: finite, no two closer than 0.5 px).
+    pub fn delaunay(points: &[DVec2]) -> Result<Mesh> {
+        let vertices: Vec<Vertex> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Vertex { pos: Point2::new(p.x, p.y), anchor: i as u32 })
+            .collect();
+        let tri = DelaunayTriangulation::<Vertex>::bulk_load(vertices)
+            .map_err(|e| CoreError::SingularSystem(format!("triangulation failed: {e:?}")))?;
+        if tri.num_vertices() != points.len() {
+            // Cannot happen after validation; spade merges duplicates silently, so say so loudly.
+            return Err(CoreError::SingularSystem(format!(
+                "triangulation merged {} duplicate anchors",
+                points.len() - tri.num_vertices()
+            )));
+        }
+        let triangles = tri
+            .inner_faces()
+            .map(|f| {
+                let [a, b, c] = f.vertices();
+                [a.data().anchor, b.data().anchor, c.data().anchor]
+            })
+            .collect();
+        Ok(Mesh { triangles })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_gives_two_triangles_with_anchor_ids() {
+        let pts = [DVec2::new(0.0, 0.0), DVec2::new(10.0, 0.0), DVec2::new(10.0, 10.0), DVec2::new(0.0, 10.0)];
+        let m = Mesh::delaunay(&pts).unwrap();
+        assert_eq!(m.triangles.len(), 2);
+        let mut used: Vec<u32> = m.triangles.iter().flatten().copied().collect();
+        used.sort();
+        used.dedup();
+        assert_eq!(used, vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn collinear_points_give_no_triangles() {
+        let pts = [DVec2::new(0.0, 0.0), DVec2::new(1.0, 1.0), DVec2::new(2.0, 2.0)];
+        assert!(Mesh::delaunay(&pts).unwrap().triangles.is_empty());
+    }
+}

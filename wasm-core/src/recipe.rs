@@ -1,0 +1,430 @@
+//! The recipe: a versioned JSON document describing one animation (photo size, anchors,
+//! keyframes, method, timing). The app, the CLI and the widget all read and write it
+//! through this module; its JSON Schema is `public/schema/recipe.v1.json`, and the tests
+//! check that the two agree.
+//!
+//! Validation is all-or-nothing and names the bad field by its JSON path
+//! (`keyframes[2].positions[5]`). Unknown fields are refused, so a typo is not silently
+//! ignored. Coordinates are pixels of `image.width × image.height`.
+
+use crate::anchors::{self, Pinning, MAX_ANCHORS};
+use crate::error::{CoreError, Result};
+use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
+use crate::warp::Method;
+use glam::DVec2;
+use serde_json::{json, Map, Value};
+
+pub const FORMAT: &str = "facewarp-recipe";
+pub const VERSION: u64 = 1;
+/// Recipes larger than this are refused before parsing.
+pub const MAX_RECIPE_BYTES: usize = 10 * 1024 * 1024;
+pub const MAX_KEYFRAMES: usize = 100;
+pub const MAX_FRAMES: u32 = 1000;
+/// GIF delays are in centiseconds and browsers slow anything under 2 cs, hence 50 fps.
+pub const MAX_FPS: f64 = 50.0;
+pub const MAX_SECONDS: f64 = 600.0;
+pub const DEFAULT_FPS: f64 = 25.0;
+pub const DEFAULT_DURATION: f64 = 1.0;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecipeAnchor {
+    pub pos: DVec2,
+    pub sigma: Option<f64>,
+    pub label: Option<String>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recipe {
+    pub name: Option<String>,
+    pub image_src: Option<String>,
+    pub width: u32,
+    pub height: u32,
+    pub method: Method,
+    pub pinning: Pinning,
+    pub sigma: Option<f64>,
+    pub smoothing: f64,
+    pub anchors: Vec<RecipeAnchor>,
+    pub keyframe_names: Vec<Option<String>>,
+    pub timeline: Timeline,
+    pub fps: f64,
+    pub frames: Option<u32>,
+    pub loop_mode: LoopMode,
+    pub loop_count: u32,
+}
+
+fn bad(field: impl Into<String>, message: impl Into<String>) -> CoreError {
+    CoreError::BadRecipe { field: field.into(), message: message.into() }
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+fn object<'a>(v: &'a Value, path: &str, allowed: &[&str]) -> Result<&'a Map<String, Value>> {
+    let o = v.as_object().ok_or_else(|| bad(path, format!("must be an object, got {}", kind(v))))?;
+    if let Some(k) = o.keys().find(|k| !allowed.contains(&k.as_str())) {
+        let at = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+        return Err(bad(at, format!("is not a known field (expected one of: {})", allowed.join(", "))));
+    }
+    Ok(o)
+}
+
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+fn number(v: &Value, path: &str, lo: f64, hi: f64) -> Result<f64> {
+    let x = v.as_f64().ok_or_else(|| bad(path, format!("must be a number, got {}", kind(v))))?;
+    if !(lo..=hi).contains(&x) {
+        return Err(bad(path, format!("{x} is outside [{lo}, {hi}]")));
+    }
+    Ok(x)
+}
+
+fn integer(v: &Value, path: &str, lo: u64, hi: u64) -> Result<u64> {
+    let x = v.as_u64().ok_or_else(|| bad(path, format!("must be a non-negative integer, got {v}")))?;
+    if !(lo..=hi).contains(&x) {
+        return Err(bad(path, format!("{x} is outside [{lo}, {hi}]")));
+    }
+    Ok(x)
+}
+
+fn string(v: &Value, path: &str) -> Result<String> {
+    v.as_str().map(str::to_string).ok_or_else(|| bad(path, format!("must be a string, got {}", kind(v))))
+}
+
+fn point(v: &Value, path: &str, w: u32, h: u32) -> Result<DVec2> {
+    let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| bad(path, "must be an [x, y] pair"))?;
+    let m = anchors::margin(w, h);
+    let x = number(&a[0], &format!("{path}[0]"), -m, w as f64 - 1.0 + m)?;
+    let y = number(&a[1], &format!("{path}[1]"), -m, h as f64 - 1.0 + m)?;
+    Ok(DVec2::new(x, y))
+}
+
+fn easing(v: &Value, path: &str) -> Result<Easing> {
+    if let Some(name) = v.as_str() {
+        return Easing::from_name(name).ok_or_else(|| {
+            bad(path, format!("unknown easing \"{name}\" (expected linear, ease-in, ease-out, ease-in-out or {{\"cubicBezier\": [x1, y1, x2, y2]}})"))
+        });
+    }
+    let o = object(v, path, &["cubicBezier"])?;
+    let p = join(path, "cubicBezier");
+    let a = o.get("cubicBezier").and_then(Value::as_array).filter(|a| a.len() == 4).ok_or_else(|| bad(&p, "must be [x1, y1, x2, y2]"))?;
+    let x1 = number(&a[0], &format!("{p}[0]"), 0.0, 1.0)?;
+    let y1 = number(&a[1], &format!("{p}[1]"), -2.0, 3.0)?;
+    let x2 = number(&a[2], &format!("{p}[2]"), 0.0, 1.0)?;
+    let y2 = number(&a[3], &format!("{p}[3]"), -2.0, 3.0)?;
+    Ok(Easing::CubicBezier(x1, y1, x2, y2))
+}
+
+impl Recipe {
+    pub fn parse(text: &str) -> Result<Recipe> {
+        if text.len() > MAX_RECIPE_BYTES {
+            return Err(bad("", format!("the recipe is {} bytes; the limit is {MAX_RECIPE_BYTES}", text.len())));
+        }
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| bad("", format!("not valid JSON (line {}, column {}): {e}", e.line(), e.column())))?;
+        Recipe::from_value(&v)
+    }
+
+    pub fn from_value(v: &Value) -> Result<Recipe> {
+        let top = object(
+            v,
+            "",
+            &["$schema", "format", "version", "name", "image", "method", "pinning", "sigma", "smoothing", "anchors", "keyframes", "animation"],
+        )?;
+        let req = |k: &str| top.get(k).ok_or_else(|| bad(k, "is required"));
+        if req("format")?.as_str() != Some(FORMAT) {
+            return Err(bad("format", format!("must be \"{FORMAT}\"")));
+        }
+        let version = req("version")?;
+        if version.as_u64() != Some(VERSION) {
+            return Err(bad("version", format!("{version} is not supported (this build reads version {VERSION})")));
+        }
+        let name = top.get("name").map(|v| string(v, "name")).transpose()?;
+
+        let img = object(req("image")?, "image", &["src", "width", "height"])?;
+        let image_src = img.get("src").map(|v| string(v, "image.src")).transpose()?;
+        let width = integer(img.get("width").ok_or_else(|| bad("image.width", "is required"))?, "image.width", 1, crate::image::MAX_SIDE as u64)? as u32;
+        let height = integer(img.get("height").ok_or_else(|| bad("image.height", "is required"))?, "image.height", 1, crate::image::MAX_SIDE as u64)? as u32;
+
+        let method = match top.get("method") {
+            None => Method::Piecewise,
+            Some(m) => Method::from_name(&string(m, "method")?).map_err(|e| bad("method", e.to_string()))?,
+        };
+        let mut pinning = Pinning::default();
+        if let Some(p) = top.get("pinning") {
+            let o = object(p, "pinning", &["corners", "border"])?;
+            if let Some(c) = o.get("corners") {
+                pinning.corners = c.as_bool().ok_or_else(|| bad("pinning.corners", "must be true or false"))?;
+            }
+            if let Some(b) = o.get("border") {
+                pinning.border = integer(b, "pinning.border", 0, 64)? as u32;
+            }
+        }
+        let smax = anchors::max_sigma(width, height);
+        let sigma = top.get("sigma").map(|s| number(s, "sigma", anchors::MIN_SIGMA, smax)).transpose()?;
+        let smoothing = top.get("smoothing").map(|s| number(s, "smoothing", 0.0, 1000.0)).transpose()?.unwrap_or(0.0);
+
+        let list = req("anchors")?.as_array().ok_or_else(|| bad("anchors", "must be an array"))?;
+        if list.len() > MAX_ANCHORS {
+            return Err(bad("anchors", format!("has {} anchors; the limit is {MAX_ANCHORS}", list.len())));
+        }
+        let m = anchors::margin(width, height);
+        let mut anchor_list = Vec::with_capacity(list.len());
+        for (i, a) in list.iter().enumerate() {
+            let p = format!("anchors[{i}]");
+            let o = object(a, &p, &["x", "y", "sigma", "label"])?;
+            let x = number(o.get("x").ok_or_else(|| bad(join(&p, "x"), "is required"))?, &join(&p, "x"), -m, width as f64 - 1.0 + m)?;
+            let y = number(o.get("y").ok_or_else(|| bad(join(&p, "y"), "is required"))?, &join(&p, "y"), -m, height as f64 - 1.0 + m)?;
+            let sigma = o.get("sigma").map(|s| number(s, &join(&p, "sigma"), anchors::MIN_SIGMA, smax)).transpose()?;
+            let label = o.get("label").map(|s| string(s, &join(&p, "label"))).transpose()?;
+            anchor_list.push(RecipeAnchor { pos: DVec2::new(x, y), sigma, label });
+        }
+        let src: Vec<DVec2> = anchor_list.iter().map(|a| a.pos).collect();
+        if let Some((a, b, d)) = anchors::closest_pair_below(&src, anchors::MIN_ANCHOR_SPACING) {
+            return Err(bad(format!("anchors[{b}]"), format!("is {d:.3} px from anchors[{a}]; anchors must be at least 0.5 px apart")));
+        }
+
+        let kl = req("keyframes")?.as_array().ok_or_else(|| bad("keyframes", "must be an array"))?;
+        if kl.is_empty() || kl.len() > MAX_KEYFRAMES {
+            return Err(bad("keyframes", format!("must have 1 to {MAX_KEYFRAMES} keyframes, has {}", kl.len())));
+        }
+        let mut keyframes = Vec::with_capacity(kl.len());
+        let mut keyframe_names = Vec::with_capacity(kl.len());
+        for (k, kv) in kl.iter().enumerate() {
+            let p = format!("keyframes[{k}]");
+            let o = object(kv, &p, &["name", "positions", "duration", "easing", "hold"])?;
+            keyframe_names.push(o.get("name").map(|s| string(s, &join(&p, "name"))).transpose()?);
+            let positions = match o.get("positions") {
+                None => src.clone(),
+                Some(pv) => {
+                    let pp = join(&p, "positions");
+                    let arr = pv.as_array().ok_or_else(|| bad(&pp, "must be an array of [x, y] pairs"))?;
+                    if arr.len() != src.len() {
+                        return Err(bad(&pp, format!("has {} positions, expected {} (one per anchor)", arr.len(), src.len())));
+                    }
+                    arr.iter().enumerate().map(|(i, q)| point(q, &format!("{pp}[{i}]"), width, height)).collect::<Result<Vec<_>>>()?
+                }
+            };
+            let duration = o.get("duration").map(|d| number(d, &join(&p, "duration"), 0.0, MAX_SECONDS)).transpose()?.unwrap_or(DEFAULT_DURATION);
+            let hold = o.get("hold").map(|d| number(d, &join(&p, "hold"), 0.0, MAX_SECONDS)).transpose()?.unwrap_or(0.0);
+            let easing = o.get("easing").map(|e| easing(e, &join(&p, "easing"))).transpose()?.unwrap_or(Easing::Linear);
+            keyframes.push(Keyframe { positions, duration, easing, hold });
+        }
+        let timeline = Timeline::new(keyframes)?;
+        if timeline.duration() > MAX_SECONDS {
+            return Err(bad("keyframes", format!("the animation lasts {:.1} s; the limit is {MAX_SECONDS} s", timeline.duration())));
+        }
+
+        let (mut fps, mut frames, mut loop_mode, mut loop_count) = (DEFAULT_FPS, None, LoopMode::Loop, 0);
+        if let Some(a) = top.get("animation") {
+            let o = object(a, "animation", &["fps", "frames", "loop", "loopCount"])?;
+            if let Some(f) = o.get("fps") {
+                fps = number(f, "animation.fps", 0.1, MAX_FPS)?;
+            }
+            if let Some(f) = o.get("frames") {
+                frames = Some(integer(f, "animation.frames", 1, MAX_FRAMES as u64)? as u32);
+            }
+            if let Some(l) = o.get("loop") {
+                let name = string(l, "animation.loop")?;
+                loop_mode = LoopMode::from_name(&name)
+                    .ok_or_else(|| bad("animation.loop", format!("unknown loop mode \"{name}\" (expected once, loop or ping-pong)")))?;
+            }
+            if let Some(c) = o.get("loopCount") {
+                loop_count = integer(c, "animation.loopCount", 0, 65535)? as u32;
+            }
+        }
+        let r = Recipe {
+            name,
+            image_src,
+            width,
+            height,
+            method,
+            pinning,
+            sigma,
+            smoothing,
+            anchors: anchor_list,
+            keyframe_names,
+            timeline,
+            fps,
+            frames,
+            loop_mode,
+            loop_count,
+        };
+        if frames.is_none() && r.frame_count() > MAX_FRAMES {
+            return Err(bad("animation.fps", format!("{fps} fps over {:.1} s gives more than {MAX_FRAMES} frames", r.timeline.duration())));
+        }
+        Ok(r)
+    }
+
+    pub fn sources(&self) -> Vec<DVec2> {
+        self.anchors.iter().map(|a| a.pos).collect()
+    }
+
+    pub fn sigmas(&self) -> Vec<Option<f64>> {
+        self.anchors.iter().map(|a| a.sigma).collect()
+    }
+
+    /// Frames spanning t = 0…1: `animation.frames` if given, else duration × fps + 1.
+    pub fn frame_count(&self) -> u32 {
+        self.frames.unwrap_or_else(|| {
+            let d = self.timeline.duration();
+            if d <= 0.0 {
+                1
+            } else {
+                ((d * self.fps).round() as u32 + 1).max(2)
+            }
+        })
+    }
+
+    pub fn frame_times(&self) -> Vec<f64> {
+        frame_times(self.frame_count())
+    }
+
+    /// The same recipe in pixels of a `width`×`height` version of the photo.
+    pub fn scaled_to(&self, width: u32, height: u32) -> Recipe {
+        let (sx, sy) = (width as f64 / self.width as f64, height as f64 / self.height as f64);
+        let s = (sx * sy).sqrt();
+        let scale = |p: DVec2| DVec2::new((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
+        let mut r = self.clone();
+        r.width = width;
+        r.height = height;
+        r.sigma = self.sigma.map(|v| v * s);
+        for a in &mut r.anchors {
+            a.pos = scale(a.pos);
+            a.sigma = a.sigma.map(|v| v * s);
+        }
+        for k in &mut r.timeline.keyframes {
+            for p in &mut k.positions {
+                *p = scale(*p);
+            }
+        }
+        r
+    }
+
+    pub fn to_value(&self) -> Value {
+        let round = |v: f64| (v * 1000.0).round() / 1000.0;
+        let anchors: Vec<Value> = self
+            .anchors
+            .iter()
+            .map(|a| {
+                let mut o = json!({ "x": round(a.pos.x), "y": round(a.pos.y) });
+                if let Some(s) = a.sigma {
+                    o["sigma"] = json!(round(s));
+                }
+                if let Some(l) = &a.label {
+                    o["label"] = json!(l);
+                }
+                o
+            })
+            .collect();
+        let keyframes: Vec<Value> = self
+            .timeline
+            .keyframes
+            .iter()
+            .zip(&self.keyframe_names)
+            .map(|(k, name)| {
+                let mut o = json!({
+                    "positions": k.positions.iter().map(|p| json!([round(p.x), round(p.y)])).collect::<Vec<_>>(),
+                    "duration": k.duration,
+                    "hold": k.hold,
+                });
+                o["easing"] = match k.easing {
+                    e if e.name().is_some() => json!(e.name()),
+                    Easing::CubicBezier(a, b, c, d) => json!({ "cubicBezier": [a, b, c, d] }),
+                    Easing::Linear => json!("linear"),
+                };
+                if let Some(n) = name {
+                    o["name"] = json!(n);
+                }
+                o
+            })
+            .collect();
+        let mut image = json!({ "width": self.width, "height": self.height });
+        if let Some(src) = &self.image_src {
+            image["src"] = json!(src);
+        }
+        let mut v = json!({
+            "format": FORMAT,
+            "version": VERSION,
+            "image": image,
+            "method": self.method.name(),
+            "pinning": { "corners": self.pinning.corners, "border": self.pinning.border },
+            "smoothing": self.smoothing,
+            "anchors": anchors,
+            "keyframes": keyframes,
+            "animation": { "fps": self.fps, "loop": self.loop_mode.name(), "loopCount": self.loop_count },
+        });
+        if let Some(n) = &self.name {
+            v["name"] = json!(n);
+        }
+        if let Some(s) = self.sigma {
+            v["sigma"] = json!(s);
+        }
+        if let Some(f) = self.frames {
+            v["animation"]["frames"] = json!(f);
+        }
+        v
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(&self.to_value()).expect("a JSON value always serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"{"format":"facewarp-recipe","version":1,"image":{"width":100,"height":80},
+        "anchors":[{"x":10,"y":10},{"x":50,"y":40}],
+        "keyframes":[{},{"positions":[[12,10],[50,45]],"duration":2,"easing":"ease-in-out"}]}"#;
+
+    #[test]
+    fn parses_and_round_trips() {
+        let r = Recipe::parse(MINIMAL).unwrap();
+        assert_eq!(r.timeline.keyframes[0].positions, r.sources());
+        assert_eq!(r.frame_count(), 51);
+        let again = Recipe::parse(&r.to_json()).unwrap();
+        assert_eq!(again, r);
+    }
+
+    #[test]
+    fn names_the_bad_field() {
+        let cases = [
+            (MINIMAL.replace("\"version\":1", "\"version\":2"), "version"),
+            (MINIMAL.replace("[[12,10],[50,45]]", "[[12,10]]"), "keyframes[1].positions"),
+            (MINIMAL.replace("[50,45]", "[50,1e308]"), "keyframes[1].positions[1][1]"),
+            (MINIMAL.replace("\"ease-in-out\"", "\"bouncy\""), "keyframes[1].easing"),
+            (MINIMAL.replace("\"duration\":2", "\"duration\":-1"), "keyframes[1].duration"),
+            (MINIMAL.replace("{\"x\":50,\"y\":40}", "{\"x\":10.1,\"y\":10.1}"), "anchors[1]"),
+            (MINIMAL.replace("\"version\":1,", "\"version\":1,\"colour\":3,"), "colour"),
+            (MINIMAL.replace("\"image\":{\"width\":100,", "\"image\":{"), "image.width"),
+            ("[1,2".to_string(), ""),
+        ];
+        for (text, field) in cases {
+            let e = Recipe::parse(&text).unwrap_err();
+            assert_eq!(e.code(), "BAD_RECIPE");
+            assert_eq!(e.field(), Some(field), "{e}");
+        }
+    }
+
+    #[test]
+    fn scaling_keeps_relative_positions() {
+        let r = Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160);
+        assert!((r.anchors[1].pos.x - 100.5).abs() < 1e-9);
+        assert!((r.timeline.keyframes[1].positions[1].y - 90.5).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,336 @@
+//! `Warper`: one photo, one anchor set, any method. Holds the derived state (pins,
+//! sigmas, mesh) and the output buffer, so rendering a frame allocates nothing new
+//! once the buffers exist.
+
+use crate::anchors::{self, Pinning, MAX_ANCHORS, MAX_RBF_ANCHORS};
+use crate::error::{CoreError, Result};
+use crate::global::{GlobalKind, GlobalMap};
+use crate::image::RgbaImage;
+use crate::mesh::Mesh;
+use crate::piecewise::Piecewise;
+use crate::resample::resample_map;
+use crate::rbf::{Form, RbfField};
+use glam::DVec2;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Piecewise,
+    Rbf,
+    RbfPaper,
+    Perspective,
+    Bilinear,
+    Polynomial,
+}
+
+impl Method {
+    pub const ALL: [Method; 6] =
+        [Method::Piecewise, Method::Rbf, Method::RbfPaper, Method::Perspective, Method::Bilinear, Method::Polynomial];
+
+    pub fn from_name(name: &str) -> Result<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| CoreError::UnknownMethod(name.into()))
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Piecewise => "piecewise",
+            Method::Rbf => "rbf",
+            Method::RbfPaper => "rbf-paper",
+            Method::Perspective => "perspective",
+            Method::Bilinear => "bilinear",
+            Method::Polynomial => "polynomial",
+        }
+    }
+
+    pub fn is_local(self) -> bool {
+        matches!(self, Method::Piecewise | Method::Rbf | Method::RbfPaper)
+    }
+
+    fn global(self) -> Option<GlobalKind> {
+        match self {
+            Method::Perspective => Some(GlobalKind::Perspective),
+            Method::Bilinear => Some(GlobalKind::Bilinear),
+            Method::Polynomial => Some(GlobalKind::Polynomial),
+            _ => None,
+        }
+    }
+}
+
+/// What a render found besides the pixels.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Report {
+    /// Piecewise: indices (into `Warper::triangles`) of destination triangles that fold over.
+    pub folded_triangles: Vec<u32>,
+    /// RBF and global: pixels where the backward map's Jacobian determinant is ≤ 0.
+    pub fold_pixels: u32,
+    /// RBF: estimated condition number of the solved system (1 otherwise).
+    pub condition: f64,
+    /// True when the destination equalled the source and the photo was copied unchanged.
+    pub identity: bool,
+}
+
+pub struct Warper {
+    image: RgbaImage,
+    method: Method,
+    pinning: Pinning,
+    smoothing: f64,
+    sigma_all: Option<f64>,
+    user_src: Vec<DVec2>,
+    user_sigma: Vec<Option<f64>>,
+    // Derived from the above by `prepare`.
+    src: Vec<DVec2>,
+    sigma: Vec<f64>,
+    mesh: Option<Mesh>,
+    out: Vec<u8>,
+    map: Vec<f64>,
+    fold_mask: Vec<u8>,
+}
+
+impl Warper {
+    pub fn new(image: RgbaImage) -> Warper {
+        let n = image.data.len();
+        let mut w = Warper {
+            out: image.data.clone(),
+            fold_mask: vec![0; n / 4],
+            image,
+            method: Method::Piecewise,
+            pinning: Pinning::default(),
+            smoothing: 0.0,
+            sigma_all: None,
+            user_src: vec![],
+            user_sigma: vec![],
+            src: vec![],
+            sigma: vec![],
+            mesh: None,
+            map: vec![],
+        };
+        w.prepare();
+        w
+    }
+
+    pub fn image(&self) -> &RgbaImage {
+        &self.image
+    }
+    pub fn method(&self) -> Method {
+        self.method
+    }
+    pub fn output(&self) -> &[u8] {
+        &self.out
+    }
+    /// 1 where the last render folded over (RBF/global: per pixel), else 0.
+    pub fn fold_mask(&self) -> &[u8] {
+        &self.fold_mask
+    }
+    /// Source positions used for the warp: user anchors first, then pins.
+    pub fn all_sources(&self) -> &[DVec2] {
+        &self.src
+    }
+    pub fn user_count(&self) -> usize {
+        self.user_src.len()
+    }
+    /// Effective sigma per anchor (user anchors, then pins).
+    pub fn sigmas(&self) -> &[f64] {
+        &self.sigma
+    }
+    /// The Delaunay triangles of the source anchors (indices into `all_sources`).
+    pub fn triangles(&mut self) -> Result<&[[u32; 3]]> {
+        self.ensure_mesh()?;
+        Ok(self.mesh.as_ref().map(|m| m.triangles.as_slice()).unwrap_or(&[]))
+    }
+
+    pub fn set_method(&mut self, method: Method) {
+        self.method = method;
+    }
+
+    pub fn set_pinning(&mut self, pinning: Pinning) {
+        self.pinning = pinning;
+        self.prepare();
+    }
+
+    /// Ridge term λ added to the RBF system's diagonal: 0 interpolates exactly.
+    pub fn set_smoothing(&mut self, lambda: f64) -> Result<()> {
+        if !lambda.is_finite() || !(0.0..=1e3).contains(&lambda) {
+            return Err(CoreError::BadParameter(format!("smoothing {lambda} is outside [0, 1000]")));
+        }
+        self.smoothing = lambda;
+        Ok(())
+    }
+
+    /// One sigma for every anchor without its own (None: the spacing-based default).
+    pub fn set_sigma_all(&mut self, sigma: Option<f64>) -> Result<()> {
+        if let Some(s) = sigma {
+            anchors::check_sigma(0, s, self.image.width, self.image.height)
+                .map_err(|_| CoreError::BadParameter(format!("sigma {s} is outside [{}, {}] px", anchors::MIN_SIGMA, anchors::max_sigma(self.image.width, self.image.height))))?;
+        }
+        self.sigma_all = sigma;
+        self.prepare();
+        Ok(())
+    }
+
+    /// Replace the anchors (source positions and optional per-anchor sigma). Validated as a
+    /// whole: on error nothing changes.
+    pub fn set_anchors(&mut self, src: &[DVec2], sigma: &[Option<f64>]) -> Result<()> {
+        let (w, h) = (self.image.width, self.image.height);
+        if src.len() > MAX_ANCHORS {
+            return Err(CoreError::TooManyAnchors { count: src.len(), max: MAX_ANCHORS, method: "facewarp" });
+        }
+        if !sigma.is_empty() && sigma.len() != src.len() {
+            return Err(CoreError::BadParameter(format!(
+                "got {} sigmas for {} anchors (give one per anchor, or none)",
+                sigma.len(),
+                src.len()
+            )));
+        }
+        anchors::check_points(src, w, h, "source")?;
+        anchors::check_spacing(src, "source")?;
+        for (i, s) in sigma.iter().enumerate() {
+            if let Some(s) = s {
+                anchors::check_sigma(i, *s, w, h)?;
+            }
+        }
+        self.user_src = src.to_vec();
+        self.user_sigma = if sigma.is_empty() { vec![None; src.len()] } else { sigma.to_vec() };
+        self.prepare();
+        Ok(())
+    }
+
+    fn prepare(&mut self) {
+        let (w, h) = (self.image.width, self.image.height);
+        let pins = anchors::pins(w, h, self.pinning, &self.user_src);
+        self.src = self.user_src.iter().copied().chain(pins).collect();
+        let defaults = anchors::default_sigmas(&self.src, w, h);
+        self.sigma = (0..self.src.len())
+            .map(|i| self.user_sigma.get(i).copied().flatten().or(self.sigma_all).unwrap_or(defaults[i]))
+            .collect();
+        self.mesh = None;
+    }
+
+    fn ensure_mesh(&mut self) -> Result<()> {
+        if self.mesh.is_none() {
+            self.mesh = Some(Mesh::delaunay(&self.src)?);
+        }
+        Ok(())
+    }
+
+    /// Render one frame with the user anchors at `dst` (pins stay put).
+    pub fn render(&mut self, dst: &[DVec2]) -> Result<Report> {
+        let (w, h) = (self.image.width, self.image.height);
+        let n_user = self.user_src.len();
+        if dst.len() != n_user {
+            return Err(CoreError::AnchorCountMismatch { expected: n_user, got: dst.len() });
+        }
+        anchors::check_points(dst, w, h, "destination")?;
+        let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
+        let n = all_dst.len();
+        let method = self.method;
+        // Method requirements are checked even for the identity, so errors do not depend on the pose.
+        match method {
+            Method::Piecewise if n > 0 && n < 3 => {
+                return Err(CoreError::TooFewAnchors { count: n, min: 3, method: "piecewise" })
+            }
+            Method::Rbf | Method::RbfPaper if n > MAX_RBF_ANCHORS => {
+                return Err(CoreError::TooManyAnchors { count: n, max: MAX_RBF_ANCHORS, method: method.name() })
+            }
+            Method::RbfPaper if n_user < 3 => {
+                return Err(CoreError::TooFewAnchors { count: n_user, min: 3, method: "rbf-paper" })
+            }
+            _ => {}
+        }
+        if let Some(kind) = method.global() {
+            if n < kind.min_anchors() {
+                return Err(CoreError::TooFewAnchors { count: n, min: kind.min_anchors(), method: kind.name() });
+            }
+        }
+        if matches!(method, Method::Rbf | Method::RbfPaper) {
+            // The RBF map is centred on destinations: two anchors there cannot map to two places.
+            anchors::check_spacing(&all_dst, "destination")?;
+        }
+        if method == Method::Piecewise && n > 0 {
+            self.ensure_mesh()?;
+            if self.mesh.as_ref().is_some_and(|m| m.triangles.is_empty()) {
+                return Err(CoreError::SingularSystem("the anchors are collinear: no triangle can be formed".into()));
+            }
+        }
+        self.fold_mask.fill(0);
+        if all_dst == self.src {
+            self.out.copy_from_slice(&self.image.data);
+            return Ok(Report { condition: 1.0, identity: true, ..Default::default() });
+        }
+        let mut report = Report { condition: 1.0, ..Default::default() };
+        match method {
+            Method::Piecewise => {
+                let mesh = self.mesh.as_ref().expect("mesh built above");
+                let pw = Piecewise::new(mesh, &self.src, &all_dst);
+                pw.render(&self.image, &mut self.out);
+                report.folded_triangles = pw.folded;
+            }
+            Method::Rbf | Method::RbfPaper => {
+                let form = if method == Method::Rbf { Form::Displacement } else { Form::Paper };
+                let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
+                field.fill_map(w, h, &mut self.map);
+                report.condition = field.condition;
+                report.fold_pixels = self.finish_map();
+            }
+            _ => {
+                let g = GlobalMap::fit(method.global().expect("global method"), &self.src, &all_dst)?;
+                g.fill_map(w, h, &mut self.map);
+                report.fold_pixels = self.finish_map();
+            }
+        }
+        Ok(report)
+    }
+
+    /// Resample through `self.map` and mark where its Jacobian determinant is ≤ 0.
+    fn finish_map(&mut self) -> u32 {
+        let (w, h) = (self.image.width as usize, self.image.height as usize);
+        if self.map.iter().any(|v| !v.is_finite()) {
+            // A perspective map can pass through infinity; sample nothing rather than garbage.
+            for v in self.map.iter_mut().filter(|v| !v.is_finite()) {
+                *v = -1e9;
+            }
+        }
+        resample_map(&self.image, &self.map, &mut self.out);
+        // Forward differences; the last row and column reuse their neighbour's cell.
+        let m = &self.map;
+        let mut folds = 0;
+        for y in 0..h {
+            let y0 = y.min(h.saturating_sub(2));
+            for x in 0..w {
+                let x0 = x.min(w.saturating_sub(2));
+                if w < 2 || h < 2 {
+                    break;
+                }
+                let i = y0 * w + x0;
+                let (r, d) = (i + 1, i + w);
+                let a = m[2 * r] - m[2 * i];
+                let c = m[2 * r + 1] - m[2 * i + 1];
+                let b = m[2 * d] - m[2 * i];
+                let e = m[2 * d + 1] - m[2 * i + 1];
+                if a * e - b * c <= 0.0 {
+                    self.fold_mask[y * w + x] = 1;
+                    folds += 1;
+                }
+            }
+        }
+        folds
+    }
+
+    /// The backward map at one destination point for the given pose (tests, UI probes).
+    pub fn map_point(&mut self, dst: &[DVec2], p: DVec2) -> Result<Option<DVec2>> {
+        let n_user = self.user_src.len();
+        if dst.len() != n_user {
+            return Err(CoreError::AnchorCountMismatch { expected: n_user, got: dst.len() });
+        }
+        let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
+        Ok(match self.method {
+            Method::Piecewise => {
+                self.ensure_mesh()?;
+                Piecewise::new(self.mesh.as_ref().expect("mesh"), &self.src, &all_dst).map_point(p)
+            }
+            Method::Rbf | Method::RbfPaper => {
+                let form = if self.method == Method::Rbf { Form::Displacement } else { Form::Paper };
+                Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p))
+            }
+            m => Some(GlobalMap::fit(m.global().expect("global"), &self.src, &all_dst)?.map_point(p)),
+        })
+    }
+}
