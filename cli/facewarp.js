@@ -1,0 +1,136 @@
+#!/usr/bin/env node
+// facewarp command line: the same wasm core as the app, run by Node.
+//   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
+//   facewarp render recipe.json --out frame.png --t 0.5
+import { readFileSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
+import { parseArgs } from 'node:util';
+import { loadCoreNode } from '../web/src/core/node.js';
+import { readImage, writePng } from './image-io.js';
+
+const USAGE = `usage:
+  facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
+  facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png
+methods: piecewise (default), rbf, rbf-paper, perspective, bilinear, polynomial
+SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
+
+class UsageError extends Error {}
+
+function fail(message, status = 1) {
+  process.stderr.write(`facewarp: ${message}\n`);
+  process.exit(status);
+}
+
+function readJson(path, what) {
+  let text;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch {
+    throw new UsageError(`cannot read ${what} file ${path}`);
+  }
+  try {
+    return JSON.parse(text);
+  } catch (e) {
+    throw Object.assign(new Error(`${path} is not valid JSON (${e.message})`), { code: 'BAD_JSON' });
+  }
+}
+
+function pointList(value, path) {
+  if (!Array.isArray(value)) throw Object.assign(new Error(`${path} must be an array of [x, y] pairs`), { code: 'BAD_JSON' });
+  const flat = new Float64Array(value.length * 2);
+  value.forEach((p, i) => {
+    if (!Array.isArray(p) || p.length !== 2 || typeof p[0] !== 'number' || typeof p[1] !== 'number') {
+      throw Object.assign(new Error(`${path}: entry ${i} must be an [x, y] pair of numbers`), { code: 'BAD_JSON' });
+    }
+    flat[2 * i] = p[0];
+    flat[2 * i + 1] = p[1];
+  });
+  return flat;
+}
+
+function number(value, name) {
+  const x = Number(value);
+  if (value === undefined || value === '' || !Number.isFinite(x)) throw new UsageError(`--${name} needs a number, got "${value}"`);
+  return x;
+}
+
+async function warpCommand(argv) {
+  const { values } = parseArgs({
+    args: argv,
+    options: {
+      image: { type: 'string' }, from: { type: 'string' }, to: { type: 'string' },
+      method: { type: 'string', default: 'piecewise' }, sigma: { type: 'string' },
+      smoothing: { type: 'string' }, 'no-pin': { type: 'boolean', default: false }, out: { type: 'string' },
+    },
+  });
+  for (const k of ['image', 'from', 'to', 'out']) if (!values[k]) throw new UsageError(`missing --${k}`);
+  const img = readImage(values.image);
+  const src = pointList(readJson(values.from, '--from'), values.from);
+  const dst = pointList(readJson(values.to, '--to'), values.to);
+  if (src.length !== dst.length) {
+    throw Object.assign(new Error(`${values.from} has ${src.length / 2} points but ${values.to} has ${dst.length / 2}`), { code: 'ANCHOR_COUNT_MISMATCH' });
+  }
+  const core = await loadCoreNode();
+  const warper = new core.Warper(img.width, img.height, img.data);
+  warper.setPinning(!values['no-pin'], 0);
+  warper.setMethod(values.method);
+  if (values.sigma !== undefined) warper.setSigma(number(values.sigma, 'sigma'));
+  if (values.smoothing !== undefined) warper.setSmoothing(number(values.smoothing, 'smoothing'));
+  warper.setAnchors(src, new Float64Array(0));
+  const info = warper.render(dst);
+  report(info);
+  writePng(values.out, img.width, img.height, warper.output());
+}
+
+async function renderCommand(argv) {
+  const { values, positionals } = parseArgs({
+    args: argv,
+    allowPositionals: true,
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' } },
+  });
+  if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
+  if (!values.out) throw new UsageError('missing --out');
+  const t = number(values.t, 't');
+  if (t < 0 || t > 1) throw new UsageError(`--t must be within [0, 1], got ${t}`);
+  if (!/\.png$/i.test(values.out)) throw new UsageError('render writes PNG: give --out a .png name (GIF export arrives with the export feature)');
+  const recipePath = positionals[0];
+  let text;
+  try {
+    text = readFileSync(recipePath, 'utf8');
+  } catch {
+    throw new UsageError(`cannot read recipe ${recipePath}`);
+  }
+  const core = await loadCoreNode();
+  let recipe = core.Recipe.parse(text);
+  const imagePath = values.image ?? (recipe.imageSrc ? resolve(dirname(recipePath), recipe.imageSrc) : null);
+  if (!imagePath) throw new UsageError('the recipe names no image.src: give --image');
+  const img = readImage(imagePath);
+  if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
+  const warper = recipe.createWarper(img.data);
+  const info = warper.render(recipe.positionsAt(t));
+  report(info);
+  writePng(values.out, img.width, img.height, warper.output());
+}
+
+function report(info) {
+  const folded = info.foldedTriangles.length;
+  if (folded > 0) process.stderr.write(`facewarp: warning: ${folded} triangle(s) fold over\n`);
+  if (info.foldPixels > 0) process.stderr.write(`facewarp: warning: the map folds over at ${info.foldPixels} pixel(s)\n`);
+  if (info.condition > 1e6) process.stderr.write(`facewarp: warning: the RBF system is ill-conditioned (condition ${info.condition.toExponential(1)})\n`);
+}
+
+const [command, ...rest] = process.argv.slice(2);
+try {
+  if (command === 'warp') await warpCommand(rest);
+  else if (command === 'render') await renderCommand(rest);
+  else if (command === undefined || command === '--help' || command === '-h') {
+    process.stdout.write(`${USAGE}\n`);
+    process.exit(command === undefined ? 2 : 0);
+  } else throw new UsageError(`unknown command "${command}"`);
+} catch (e) {
+  if (e instanceof UsageError || e?.code === 'ERR_PARSE_ARGS_UNKNOWN_OPTION' || e?.code === 'ERR_PARSE_ARGS_INVALID_OPTION_VALUE') {
+    fail(`${e.message.split('\n')[0]}\n${USAGE}`, 2);
+  }
+  const code = e?.code ? ` [${e.code}]` : '';
+  fail(`error: ${String(e?.message ?? e).split('\n')[0]}${code}`);
+}
