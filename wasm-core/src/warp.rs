@@ -222,9 +222,15 @@ impl Warper {
         let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
         let n = all_dst.len();
         let method = self.method;
+        self.fold_mask.fill(0);
+        if n_user == 0 {
+            // No anchors: nothing moves, whatever the method needs otherwise.
+            self.out.copy_from_slice(&self.image.data);
+            return Ok(Report { condition: 1.0, identity: true, ..Default::default() });
+        }
         // Method requirements are checked even for the identity, so errors do not depend on the pose.
         match method {
-            Method::Piecewise if n > 0 && n < 3 => {
+            Method::Piecewise if n < 3 => {
                 return Err(CoreError::TooFewAnchors { count: n, min: 3, method: "piecewise" })
             }
             Method::Rbf | Method::RbfPaper if n > MAX_RBF_ANCHORS => {
@@ -244,13 +250,12 @@ impl Warper {
             // The RBF map is centred on destinations: two anchors there cannot map to two places.
             anchors::check_spacing(&all_dst, "destination")?;
         }
-        if method == Method::Piecewise && n > 0 {
+        if method == Method::Piecewise {
             self.ensure_mesh()?;
             if self.mesh.as_ref().is_some_and(|m| m.triangles.is_empty()) {
                 return Err(CoreError::SingularSystem("the anchors are collinear: no triangle can be formed".into()));
             }
         }
-        self.fold_mask.fill(0);
         if all_dst == self.src {
             self.out.copy_from_slice(&self.image.data);
             return Ok(Report { condition: 1.0, identity: true, ..Default::default() });

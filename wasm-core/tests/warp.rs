@@ -1,0 +1,267 @@
+//! Behaviour of the warps as a user would notice it: anchors land, identity is lossless,
+//! the fast rasteriser matches a brute-force reference, RBF stays local, fits recover
+//! known maps, random input never panics, and every error code can be reached.
+
+mod common;
+
+use common::*;
+use facewarp_core::anchors::Pinning;
+use facewarp_core::mesh::Mesh;
+use facewarp_core::piecewise::{cross, Piecewise};
+use facewarp_core::rbf::{Form, RbfField};
+use facewarp_core::{Method, RgbaImage, Warper};
+use glam::DVec2;
+
+fn warper(img: &RgbaImage, method: Method, src: &[DVec2]) -> Warper {
+    let mut w = Warper::new(img.clone());
+    w.set_method(method);
+    w.set_anchors(src, &[]).unwrap();
+    w
+}
+
+fn moved(rng: &mut Rng, pts: &[DVec2], amount: f64) -> Vec<DVec2> {
+    pts.iter().map(|p| *p + DVec2::new(rng.range(-amount, amount), rng.range(-amount, amount))).collect()
+}
+
+#[test]
+fn every_anchor_lands_on_its_destination() {
+    let img = texture(300, 240, 1);
+    let mut rng = Rng(7);
+    for method in [Method::Piecewise, Method::Rbf, Method::RbfPaper] {
+        for _ in 0..5 {
+            let src = random_anchors(&mut rng, 25, 300, 240, 20.0, 15.0);
+            let dst = moved(&mut rng, &src, 3.0);
+            let mut w = warper(&img, method, &src);
+            for (s, d) in src.iter().zip(&dst) {
+                let q = w.map_point(&dst, *d).unwrap().expect("anchor inside the mesh");
+                assert!(q.distance(*s) < 0.01, "{method:?}: anchor maps to {q:?}, expected {s:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn identity_gives_the_photo_back_bit_for_bit() {
+    let img = fixture("astronaut.png");
+    let mut rng = Rng(3);
+    let src = random_anchors(&mut rng, 40, 512, 512, 10.0, 8.0);
+    for method in Method::ALL {
+        let mut w = warper(&img, method, &src);
+        w.render(&src).unwrap();
+        assert!(w.output() == img.data.as_slice(), "{method:?} changed pixels for src == dst");
+    }
+    // The general paths too, not only the identity shortcut.
+    let all: Vec<DVec2> = src.iter().copied().chain([DVec2::ZERO, DVec2::new(511.0, 0.0), DVec2::new(511.0, 511.0), DVec2::new(0.0, 511.0)]).collect();
+    let mesh = Mesh::delaunay(&all).unwrap();
+    let mut out = vec![0u8; img.data.len()];
+    Piecewise::new(&mesh, &all, &all).render(&img, &mut out);
+    assert!(out == img.data, "piecewise rasteriser is not lossless for the identity");
+    let field = RbfField::fit(Form::Displacement, &all, &all, &vec![6.0; all.len()], 0.0).unwrap();
+    let mut map = Vec::new();
+    field.fill_map(512, 512, &mut map);
+    facewarp_core::resample::resample_map(&img, &map, &mut out);
+    assert!(out == img.data, "RBF resampling is not lossless for the identity");
+}
+
+#[test]
+fn piecewise_matches_a_brute_force_reference() {
+    let img = fixture("astronaut.png");
+    let (w, h) = (512u32, 512u32);
+    let mut rng = Rng(11);
+    for round in 0..3 {
+        let src = random_anchors(&mut rng, 30 + 20 * round, w, h, 30.0, 20.0);
+        let dst = moved(&mut rng, &src, 4.0);
+        let mut warp = warper(&img, Method::Piecewise, &src);
+        let report = warp.render(&dst).unwrap();
+        let all_src = warp.all_sources().to_vec();
+        let all_dst: Vec<DVec2> = dst.iter().copied().chain(all_src[dst.len()..].iter().copied()).collect();
+        let tris = warp.triangles().unwrap().to_vec();
+        let mut worst = 0.0f64;
+        for y in 0..h {
+            for x in 0..w {
+                let p = DVec2::new(x as f64, y as f64);
+                // Per pixel: find a destination triangle by barycentric coordinates.
+                let mut q = None;
+                for (k, t) in tris.iter().enumerate() {
+                    if report.folded_triangles.contains(&(k as u32)) {
+                        continue;
+                    }
+                    let [a, b, c] = t.map(|i| all_dst[i as usize]);
+                    let area = cross(a, b, c);
+                    let (l0, l1, l2) = (cross(b, c, p) / area, cross(c, a, p) / area, cross(a, b, p) / area);
+                    if l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9 {
+                        let [sa, sb, sc] = t.map(|i| all_src[i as usize]);
+                        q = Some(sa * l0 + sb * l1 + sc * l2);
+                        break;
+                    }
+                }
+                let q = q.unwrap_or(p);
+                let want = sample_reference(&img, q.x, q.y);
+                let i = ((y * w + x) * 4) as usize;
+                for c in 0..4 {
+                    worst = worst.max((warp.output()[i + c] as f64 - want[c]).abs());
+                }
+            }
+        }
+        assert!(worst <= 1.0, "round {round}: max difference {worst} levels");
+    }
+}
+
+#[test]
+fn rbf_is_local() {
+    // One anchor on the nose moved 4 px, pins on. Beyond 3 sigma the displacement is under
+    // 1.2 % of the move (< 0.06 px): on average pixels there change by far less than a level
+    // (a sharp edge such as an iris can still shift by a few levels). Beyond 4 sigma it is
+    // below the resampler's 1/256 px step and the photo is untouched, bit for bit.
+    let img = fixture("astronaut.png");
+    let src = vec![DVec2::new(224.0, 129.0)];
+    let dst = vec![DVec2::new(228.0, 126.0)];
+    let sigma = 10.0;
+    let mut w = Warper::new(img.clone());
+    w.set_method(Method::Rbf);
+    w.set_anchors(&src, &[Some(sigma)]).unwrap();
+    w.render(&dst).unwrap();
+    let mut changed_near = 0;
+    let (mut ring_sum, mut ring_n) = (0.0, 0);
+    for y in 0..512u32 {
+        for x in 0..512u32 {
+            let p = DVec2::new(x as f64, y as f64);
+            let i = ((y * 512 + x) * 4) as usize;
+            let diff = (0..3).map(|c| (w.output()[i + c] as i32 - img.data[i + c] as i32).abs()).max().unwrap();
+            let r = p.distance(dst[0]).min(p.distance(src[0]));
+            if r > 4.0 * sigma {
+                assert_eq!(diff, 0, "pixel ({x}, {y}) at {r:.1} px changed by {diff}");
+            } else if r > 3.0 * sigma {
+                ring_sum += diff as f64;
+                ring_n += 1;
+            } else if diff > 0 {
+                changed_near += 1;
+            }
+        }
+    }
+    assert!(changed_near > 200, "the moved anchor changed only {changed_near} pixels");
+    let ring_mean = ring_sum / ring_n as f64;
+    assert!(ring_mean < 0.1, "between 3 and 4 sigma pixels changed by {ring_mean:.3} levels on average");
+}
+
+#[test]
+fn rbf_field_matches_exact_evaluation() {
+    let mut rng = Rng(5);
+    let src = random_anchors(&mut rng, 60, 256, 256, 20.0, 10.0);
+    let dst = moved(&mut rng, &src, 3.0);
+    let sig: Vec<f64> = (0..60).map(|_| rng.range(4.0, 12.0)).collect();
+    let f = RbfField::fit(Form::Displacement, &src, &dst, &sig, 0.0).unwrap();
+    let mut map = Vec::new();
+    f.fill_map(256, 256, &mut map);
+    let mut worst = 0.0f64;
+    for y in 0..256 {
+        for x in 0..256 {
+            let q = f.map_point(DVec2::new(x as f64, y as f64));
+            let i = 2 * (y * 256 + x);
+            worst = worst.max((map[i] - q.x).abs()).max((map[i + 1] - q.y).abs());
+        }
+    }
+    assert!(worst < 0.01, "field differs from exact evaluation by {worst} px");
+}
+
+#[test]
+fn folds_are_reported() {
+    let img = texture(200, 200, 2);
+    let src = vec![DVec2::new(80.0, 100.0), DVec2::new(120.0, 100.0), DVec2::new(100.0, 70.0), DVec2::new(100.0, 130.0)];
+    // Drag the left anchor far past the right one: triangles flip.
+    let mut dst = src.clone();
+    dst[0] = DVec2::new(150.0, 100.0);
+    let mut w = warper(&img, Method::Piecewise, &src);
+    let r = w.render(&dst).unwrap();
+    assert!(!r.folded_triangles.is_empty());
+    let ok = w.render(&src.iter().map(|p| *p + DVec2::new(1.0, 0.0)).collect::<Vec<_>>()).unwrap();
+    assert!(ok.folded_triangles.is_empty());
+    w.set_method(Method::Rbf);
+    w.set_sigma_all(Some(25.0)).unwrap();
+    let r = w.render(&dst).unwrap();
+    assert!(r.fold_pixels > 0, "RBF fold not reported");
+    assert!(w.fold_mask().iter().any(|&m| m == 1));
+}
+
+#[test]
+fn random_input_never_panics_or_produces_nan() {
+    let mut rng = Rng(99);
+    for case in 0..120 {
+        let (w, h) = (rng.below(120) as u32 + 1, rng.below(120) as u32 + 1);
+        let img = texture(w, h, case);
+        let n = rng.below(30);
+        let m = facewarp_core::anchors::margin(w, h);
+        let src: Vec<DVec2> = (0..n).map(|_| DVec2::new(rng.range(-m, w as f64 + m), rng.range(-m, h as f64 + m))).collect();
+        let dst: Vec<DVec2> = (0..n).map(|_| DVec2::new(rng.range(-m, w as f64 + m), rng.range(-m, h as f64 + m))).collect();
+        let method = Method::ALL[rng.below(6)];
+        let mut warp = Warper::new(img.clone());
+        warp.set_method(method);
+        warp.set_pinning(Pinning { corners: rng.below(4) != 0, border: rng.below(3) as u32 });
+        if rng.below(2) == 0 {
+            let _ = warp.set_smoothing(rng.range(0.0, 0.1));
+        }
+        if warp.set_anchors(&src, &[]).is_err() {
+            continue;
+        }
+        match warp.render(&dst) {
+            Ok(_) => assert_eq!(warp.output().len(), (w * h * 4) as usize),
+            Err(e) => assert!(
+                ["SINGULAR_SYSTEM", "TOO_FEW_ANCHORS", "ANCHORS_TOO_CLOSE", "ANCHOR_OUT_OF_BOUNDS"].contains(&e.code()),
+                "case {case}: unexpected {e}"
+            ),
+        }
+    }
+}
+
+#[test]
+fn every_error_code_is_reachable() {
+    use facewarp_core::recipe::Recipe;
+    let img = texture(64, 64, 1);
+    let code = |r: facewarp_core::Result<_>| r.map(|_: ()| ()).unwrap_err().code();
+    assert_eq!(RgbaImage::new(4, 4, vec![0; 10]).unwrap_err().code(), "BAD_IMAGE");
+    let mut w = Warper::new(img.clone());
+    assert_eq!(code(w.set_anchors(&[DVec2::new(f64::NAN, 1.0)], &[])), "ANCHOR_NOT_FINITE");
+    assert_eq!(code(w.set_anchors(&[DVec2::new(1e308, 1.0)], &[])), "ANCHOR_OUT_OF_BOUNDS");
+    let close = w.set_anchors(&[DVec2::new(10.0, 10.0), DVec2::new(10.0, 10.0 + 1e-9)], &[]).unwrap_err();
+    assert_eq!(close.code(), "ANCHORS_TOO_CLOSE");
+    assert!(close.to_string().contains("anchors 0 and 1"));
+    let many: Vec<DVec2> = (0..10_001).map(|i| DVec2::new((i % 64) as f64, (i / 64 % 64) as f64)).collect();
+    assert_eq!(code(w.set_anchors(&many, &[])), "TOO_MANY_ANCHORS");
+    assert_eq!(code(w.set_anchors(&[DVec2::new(5.0, 5.0)], &[Some(0.0)])), "BAD_PARAMETER");
+    assert_eq!(code(w.set_smoothing(-1.0)), "BAD_PARAMETER");
+    assert_eq!(Method::from_name("swirl").unwrap_err().code(), "UNKNOWN_METHOD");
+
+    w.set_anchors(&[DVec2::new(20.0, 20.0), DVec2::new(40.0, 40.0)], &[]).unwrap();
+    assert_eq!(w.render(&[DVec2::ZERO]).unwrap_err().code(), "ANCHOR_COUNT_MISMATCH");
+    w.set_pinning(Pinning::NONE);
+    assert_eq!(w.render(&[DVec2::new(21.0, 20.0), DVec2::new(40.0, 40.0)]).unwrap_err().code(), "TOO_FEW_ANCHORS");
+    w.set_anchors(&[DVec2::new(10.0, 10.0), DVec2::new(20.0, 20.0), DVec2::new(30.0, 30.0)], &[]).unwrap();
+    assert_eq!(w.render(&[DVec2::new(11.0, 10.0), DVec2::new(20.0, 20.0), DVec2::new(30.0, 30.0)]).unwrap_err().code(), "SINGULAR_SYSTEM");
+    w.set_method(Method::Rbf);
+    let e = w.render(&[DVec2::new(20.0, 20.0), DVec2::new(20.0, 20.2), DVec2::new(30.0, 30.0)]).unwrap_err();
+    assert_eq!(e.code(), "ANCHORS_TOO_CLOSE");
+    assert!(e.to_string().contains("destination"));
+    let too_many_rbf: Vec<DVec2> = (0..1001).map(|i| DVec2::new((i % 40) as f64 * 1.5, (i / 40) as f64 * 2.0)).collect();
+    w.set_anchors(&too_many_rbf, &[]).unwrap();
+    assert_eq!(w.render(&too_many_rbf).unwrap_err().code(), "TOO_MANY_ANCHORS");
+    assert_eq!(Recipe::parse("{").unwrap_err().code(), "BAD_RECIPE");
+}
+
+#[test]
+fn zero_and_one_anchor() {
+    let img = texture(50, 40, 4);
+    for method in Method::ALL {
+        let mut w = warper(&img, method, &[]);
+        w.render(&[]).unwrap();
+        assert!(w.output() == img.data.as_slice(), "{method:?}: zero anchors is not the identity");
+    }
+    // One anchor with RBF and pins off: a local translation, no NaN, the anchor lands.
+    let mut w = Warper::new(img.clone());
+    w.set_method(Method::Rbf);
+    w.set_pinning(Pinning::NONE);
+    w.set_anchors(&[DVec2::new(25.0, 20.0)], &[]).unwrap();
+    w.render(&[DVec2::new(27.0, 21.0)]).unwrap();
+    let q = w.map_point(&[DVec2::new(27.0, 21.0)], DVec2::new(27.0, 21.0)).unwrap().unwrap();
+    assert!(q.distance(DVec2::new(25.0, 20.0)) < 1e-9);
+    assert!(w.output() != img.data.as_slice());
+}
