@@ -5,7 +5,10 @@ import { fileURLToPath } from 'node:url';
 
 const wasmUrl = new URL('./pkg/facewarp_core_bg.wasm', import.meta.url);
 
-/** @returns {Promise<typeof import('./pkg/facewarp_core.js')>} */
+/**
+ * The generated bindings plus `memory`, the module's WebAssembly.Memory.
+ * @returns {Promise<typeof import('./pkg/facewarp_core.js') & { memory: WebAssembly.Memory }>}
+ */
 export async function loadCoreNode() {
   if (!existsSync(fileURLToPath(wasmUrl))) {
     const err = new Error('the wasm core is not built: run `npm run build:wasm` first');
@@ -13,6 +16,6 @@ export async function loadCoreNode() {
     throw err;
   }
   const core = await import('./pkg/facewarp_core.js');
-  core.initSync({ module: readFileSync(wasmUrl) });
-  return core;
+  const exports = core.initSync({ module: readFileSync(wasmUrl) });
+  return { ...core, memory: exports.memory };
 }
