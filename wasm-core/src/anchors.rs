@@ -122,8 +122,27 @@ pub fn pins(width: u32, height: u32, pinning: Pinning, user: &[DVec2]) -> Vec<DV
 }
 
 /// Default sigma for every point: `DEFAULT_SIGMA_FACTOR` × mean distance to the two
-/// nearest other points, clamped to [MIN_SIGMA, max_sigma]. A lone point gets max/4.
+/// nearest other points, at most `SPARSE_SIGMA_CAP` × the median of those values, and
+/// within [MIN_SIGMA, max_sigma]. A lone point gets max/4.
+///
+/// The cap matters when dense face anchors sit beside sparse "hold still" anchors (hair,
+/// neck, border pins): uncapped, a sparse anchor's wide Gaussian overlaps the face, the
+/// solve uses it to carry part of the face's motion, and hair and background drift.
 pub fn default_sigmas(points: &[DVec2], width: u32, height: u32) -> Vec<f64> {
+    let raw = spacing_sigmas(points, width, height);
+    if raw.len() < 3 {
+        return raw;
+    }
+    let mut sorted = raw.clone();
+    sorted.sort_by(f64::total_cmp);
+    let cap = SPARSE_SIGMA_CAP * sorted[sorted.len() / 2];
+    raw.into_iter().map(|s| s.min(cap).max(MIN_SIGMA)).collect()
+}
+
+/// How many times the median default sigma any default sigma may be.
+pub const SPARSE_SIGMA_CAP: f64 = 2.0;
+
+fn spacing_sigmas(points: &[DVec2], width: u32, height: u32) -> Vec<f64> {
     let hi = max_sigma(width, height);
     let lone = hi / 4.0;
     let mut order: Vec<usize> = (0..points.len()).collect();
@@ -214,7 +233,7 @@ mod tests {
             (s % 10_000) as f64 / 10.0
         };
         let pts: Vec<DVec2> = (0..300).map(|_| DVec2::new(rnd(), rnd())).collect();
-        let fast = default_sigmas(&pts, 1000, 1000);
+        let fast = spacing_sigmas(&pts, 1000, 1000);
         for (i, p) in pts.iter().enumerate() {
             let mut d: Vec<f64> =
                 pts.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, q)| p.distance(*q)).collect();

@@ -1,0 +1,145 @@
+// The command line as a person uses it: real files in, PNG out, one-line errors.
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import jpeg from 'jpeg-js';
+import { PNG } from 'pngjs';
+import { describe, expect, it } from 'vitest';
+
+const root = new URL('../../', import.meta.url).pathname;
+const fx = (name: string) => join(root, 'tests', 'fixtures', name);
+const tmp = mkdtempSync(join(tmpdir(), 'facewarp-cli-'));
+const photo = PNG.sync.read(readFileSync(fx('astronaut.png')));
+
+function cli(...args: string[]) {
+  const r = spawnSync(process.execPath, [join(root, 'cli', 'facewarp.js'), ...args], { encoding: 'utf8' });
+  return { status: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+function warpArgs(out: string, ...extra: string[]) {
+  return ['warp', '--image', fx('astronaut.png'), '--from', fx('astronaut-src.json'), '--to', fx('astronaut-dst.json'), '--out', out, ...extra];
+}
+
+/** Pixels that differ from the source photo, overall and inside the face box. */
+function changed(file: string) {
+  const png = PNG.sync.read(readFileSync(file));
+  expect([png.width, png.height]).toEqual([photo.width, photo.height]);
+  let all = 0;
+  let face = 0;
+  for (let y = 0; y < png.height; y++) for (let x = 0; x < png.width; x++) {
+    const i = (y * png.width + x) * 4;
+    if (png.data[i] !== photo.data[i] || png.data[i + 1] !== photo.data[i + 1] || png.data[i + 2] !== photo.data[i + 2]) {
+      all++;
+      if (x >= 170 && x < 280 && y >= 60 && y < 200) face++;
+    }
+  }
+  return { all, face, png };
+}
+
+describe('facewarp warp', () => {
+  it.each(['piecewise', 'rbf', 'rbf-paper'])('%s changes the face and little else', (method) => {
+    const out = join(tmp, `${method}.png`);
+    const r = cli(...warpArgs(out, '--method', method));
+    expect(r.status, r.stderr).toBe(0);
+    const c = changed(out);
+    expect(c.face).toBeGreaterThan(3000);
+    if (method !== 'rbf-paper') expect(c.face / c.all).toBeGreaterThan(0.6);
+  });
+
+  it.each(['perspective', 'bilinear', 'polynomial'])('%s (global) moves far more of the frame', (method) => {
+    const out = join(tmp, `${method}.png`);
+    expect(cli(...warpArgs(out, '--method', method)).status).toBe(0);
+    expect(changed(out).all).toBeGreaterThan(100_000);
+  });
+
+  it('honours --sigma, --smoothing and --no-pin', () => {
+    const base = join(tmp, 'rbf-base.png');
+    const wide = join(tmp, 'rbf-sigma.png');
+    const smooth = join(tmp, 'rbf-smooth.png');
+    const nopin = join(tmp, 'pw-nopin.png');
+    expect(cli(...warpArgs(base, '--method', 'rbf', '--sigma', '6')).status).toBe(0);
+    expect(cli(...warpArgs(wide, '--method', 'rbf', '--sigma', '9')).status).toBe(0);
+    expect(cli(...warpArgs(smooth, '--method', 'rbf', '--sigma', '6', '--smoothing', '0.5')).status).toBe(0);
+    expect(cli(...warpArgs(nopin, '--no-pin')).status).toBe(0);
+    const b = readFileSync(base);
+    expect(b.equals(readFileSync(wide))).toBe(false);
+    expect(b.equals(readFileSync(smooth))).toBe(false);
+    // Without pins only the anchors' hull is warped: the top-left corner stays the photo.
+    const np = PNG.sync.read(readFileSync(nopin));
+    expect(np.data.subarray(0, 4 * 100)).toEqual(photo.data.subarray(0, 4 * 100));
+  });
+
+  it('reads JPEG by its bytes, whatever the name', () => {
+    const jpg = jpeg.encode({ width: photo.width, height: photo.height, data: photo.data }, 92).data;
+    const misnamed = join(tmp, 'photo.png');
+    writeFileSync(misnamed, jpg);
+    const out = join(tmp, 'from-jpeg.png');
+    const r = cli('warp', '--image', misnamed, '--from', fx('astronaut-src.json'), '--to', fx('astronaut-dst.json'), '--out', out);
+    expect(r.status, r.stderr).toBe(0);
+    expect(PNG.sync.read(readFileSync(out)).width).toBe(512);
+  });
+
+  it('fails with one line naming the problem, never a stack trace', () => {
+    const bad = join(tmp, 'noise.jpg');
+    writeFileSync(bad, Buffer.from([1, 2, 3, 4, 5, 6, 7, 8, 9, 10]));
+    const far = join(tmp, 'far.json');
+    const src = JSON.parse(readFileSync(fx('astronaut-src.json'), 'utf8'));
+    writeFileSync(far, JSON.stringify(src.map((p: number[], i: number) => (i === 3 ? [5000, 10] : p))));
+    const short = join(tmp, 'short.json');
+    writeFileSync(short, JSON.stringify(src.slice(1)));
+    const broken = join(tmp, 'broken.json');
+    writeFileSync(broken, '[[1, 2], [3');
+    const cases: [string[], RegExp][] = [
+      [['warp', '--image', join(tmp, 'missing.png'), '--from', fx('astronaut-src.json'), '--to', fx('astronaut-dst.json'), '--out', join(tmp, 'x.png')], /no such file.*FILE_NOT_FOUND/],
+      [['warp', '--image', bad, '--from', fx('astronaut-src.json'), '--to', fx('astronaut-dst.json'), '--out', join(tmp, 'x.png')], /neither PNG nor JPEG.*BAD_IMAGE/],
+      [warpArgs(join(tmp, 'x.png'), '--method', 'swirl'), /unknown method "swirl".*UNKNOWN_METHOD/],
+      [['warp', '--image', fx('astronaut.png'), '--from', fx('astronaut-src.json'), '--to', far, '--out', join(tmp, 'x.png')], /anchor 3.*outside the image.*ANCHOR_OUT_OF_BOUNDS/],
+      [['warp', '--image', fx('astronaut.png'), '--from', fx('astronaut-src.json'), '--to', short, '--out', join(tmp, 'x.png')], /37 points.*36.*ANCHOR_COUNT_MISMATCH/],
+      [['warp', '--image', fx('astronaut.png'), '--from', broken, '--to', fx('astronaut-dst.json'), '--out', join(tmp, 'x.png')], /not valid JSON/],
+      [warpArgs(join(tmp, 'x.png'), '--method', 'rbf', '--sigma=-3'), /sigma -3.*BAD_PARAMETER/],
+    ];
+    for (const [args, pattern] of cases) {
+      const r = cli(...args);
+      expect(r.status, args.join(' ')).toBe(1);
+      expect(r.stderr).toMatch(pattern);
+      expect(r.stderr.trim().split('\n')).toHaveLength(1);
+      expect(r.stderr).not.toMatch(/\n\s+at /);
+    }
+    const usage = cli('warp', '--image', fx('astronaut.png'));
+    expect(usage.status).toBe(2);
+    expect(usage.stderr).toMatch(/missing --from/);
+  });
+});
+
+describe('facewarp render', () => {
+  const recipe = join(root, 'public', 'samples', 'astronaut.recipe.json');
+
+  it('renders t = 0 as the photo itself and t = 1 as the expression', () => {
+    const first = join(tmp, 'r0.png');
+    const last = join(tmp, 'r1.png');
+    const mid = join(tmp, 'r05.png');
+    expect(cli('render', recipe, '--out', first, '--t', '0').status).toBe(0);
+    expect(cli('render', recipe, '--out', last, '--t', '1').status).toBe(0);
+    expect(cli('render', recipe, '--out', mid, '--t', '0.5').status).toBe(0);
+    expect(changed(first).all).toBe(0);
+    const end = changed(last);
+    const half = changed(mid);
+    expect(end.face).toBeGreaterThan(3000);
+    expect(half.face).toBeGreaterThan(1000);
+    expect(Buffer.compare(end.png.data, half.png.data)).not.toBe(0);
+  });
+
+  it('refuses a bad recipe naming the field', () => {
+    const bad = join(tmp, 'bad.recipe.json');
+    const r = JSON.parse(readFileSync(recipe, 'utf8'));
+    r.keyframes[1].easing = 'wobble';
+    r.image.src = join(root, 'public', 'samples', 'astronaut.png');
+    writeFileSync(bad, JSON.stringify(r));
+    const res = cli('render', bad, '--out', join(tmp, 'x.png'));
+    expect(res.status).toBe(1);
+    expect(res.stderr).toMatch(/recipe field `keyframes\[1\]\.easing`.*wobble.*BAD_RECIPE/);
+    const out = cli('render', recipe, '--out', join(tmp, 'x.png'), '--t', '2');
+    expect(out.status).toBe(2);
+  });
+});
