@@ -31,6 +31,8 @@ pub struct RecipeAnchor {
     pub pos: DVec2,
     pub sigma: Option<f64>,
     pub label: Option<String>,
+    /// Index of the mirror partner (symmetric editing), if paired.
+    pub mirror: Option<usize>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -185,12 +187,16 @@ impl Recipe {
         let mut anchor_list = Vec::with_capacity(list.len());
         for (i, a) in list.iter().enumerate() {
             let p = format!("anchors[{i}]");
-            let o = object(a, &p, &["x", "y", "sigma", "label"])?;
+            let o = object(a, &p, &["x", "y", "sigma", "label", "mirror"])?;
             let x = number(o.get("x").ok_or_else(|| bad(join(&p, "x"), "is required"))?, &join(&p, "x"), -m, width as f64 - 1.0 + m)?;
             let y = number(o.get("y").ok_or_else(|| bad(join(&p, "y"), "is required"))?, &join(&p, "y"), -m, height as f64 - 1.0 + m)?;
             let sigma = o.get("sigma").map(|s| number(s, &join(&p, "sigma"), anchors::MIN_SIGMA, smax)).transpose()?;
             let label = o.get("label").map(|s| string(s, &join(&p, "label"))).transpose()?;
-            anchor_list.push(RecipeAnchor { pos: DVec2::new(x, y), sigma, label });
+            let mirror = o.get("mirror").map(|m| integer(m, &join(&p, "mirror"), 0, list.len().saturating_sub(1) as u64)).transpose()?;
+            if mirror == Some(i as u64) {
+                return Err(bad(join(&p, "mirror"), "an anchor cannot be its own mirror partner"));
+            }
+            anchor_list.push(RecipeAnchor { pos: DVec2::new(x, y), sigma, label, mirror: mirror.map(|m| m as usize) });
         }
         let src: Vec<DVec2> = anchor_list.iter().map(|a| a.pos).collect();
         if let Some((a, b, d)) = anchors::closest_pair_below(&src, anchors::MIN_ANCHOR_SPACING) {
@@ -326,6 +332,9 @@ impl Recipe {
                 }
                 if let Some(l) = &a.label {
                     o["label"] = json!(l);
+                }
+                if let Some(m) = a.mirror {
+                    o["mirror"] = json!(m);
                 }
                 o
             })
