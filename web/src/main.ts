@@ -1,108 +1,1036 @@
-// The minimal page: opens on the sample photo and its recipe, plays the animation,
-// switches warp methods. (The full editor is built on the same pieces.)
+// The editor: opens on the sample (or the autosaved project), lets a person bring in a
+// photo, place and drag anchors in two views, and watch the warp live and animated.
+// State: an undo history of immutable projects (recipe document + photo); the render
+// worker turns the current one into pixels.
 import { isCoreError, loadCore, Recipe } from './core/index.ts';
-import { decodeUrl } from './render/decode.ts';
+import {
+  addAnchor, deleteAnchors, editedKeyframe, emptyDoc, guessMirrors, METHODS, moveAnchors, pairMirror,
+  positionsOf, scaleDoc, setSigma, sources, unpairMirror, type Method, type Pair, type RecipeDoc, type Space,
+} from './editor/document.ts';
+import { History } from './editor/history.ts';
+import { hitTest, inBox } from './editor/hit.ts';
+import { clearProject, loadProject, saveProject, setAside } from './editor/storage.ts';
+import { LONG_PRESS_MS, Tool, type Effect } from './editor/tool.ts';
+import { loadPhoto, MAX_WORKING_SIZE, PhotoError } from './render/photo.ts';
 import { Player } from './render/player.ts';
+import { screenPoint, ViewTransform, type ScreenPoint } from './render/view.ts';
+import { RenderClient } from './worker/client.ts';
+import type { FrameResult, MeshInfo, WarpConfig } from './worker/protocol.ts';
 
 const SAMPLE_RECIPE = '/samples/astronaut.recipe.json';
 
-const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
-const alertBox = $<HTMLDivElement>('alert');
-const status = $<HTMLParagraphElement>('status');
-const playBtn = $<HTMLButtonElement>('play');
-const methodSel = $<HTMLSelectElement>('method');
-const frameInput = $<HTMLInputElement>('frame');
-const frameLabel = $<HTMLOutputElement>('frame-label');
-const warning = $<HTMLElement>('warning');
-
-function showError(e: unknown): void {
-  const msg = e instanceof Error ? e.message : String(e);
-  alertBox.textContent = isCoreError(e) ? `${msg} (${e.code})` : msg;
-  alertBox.hidden = false;
+interface Photo {
+  name: string;
+  width: number;
+  height: number;
+  data: Uint8ClampedArray<ArrayBuffer>;
+  png?: Promise<Blob>;
 }
 
-function drawSource(ctx: CanvasRenderingContext2D, image: ImageData, anchors: Float64Array): void {
-  ctx.putImageData(image, 0, 0);
-  const r = Math.max(2, image.width / 200);
-  ctx.lineWidth = Math.max(1, r / 2);
-  for (let i = 0; i < anchors.length; i += 2) {
+interface Project {
+  doc: RecipeDoc;
+  photo: Photo;
+}
+
+const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
+const el = {
+  alert: $('alert'),
+  notice: $('notice'),
+  status: $('status'),
+  warning: $('warning'),
+  upload: $<HTMLInputElement>('upload'),
+  importInput: $<HTMLInputElement>('import'),
+  exportBtn: $<HTMLButtonElement>('export'),
+  newBtn: $<HTMLButtonElement>('new'),
+  undo: $<HTMLButtonElement>('undo'),
+  redo: $<HTMLButtonElement>('redo'),
+  play: $<HTMLButtonElement>('play'),
+  frame: $<HTMLInputElement>('frame'),
+  frameLabel: $<HTMLOutputElement>('frame-label'),
+  method: $<HTMLSelectElement>('method'),
+  sigma: $<HTMLInputElement>('sigma'),
+  addMode: $<HTMLButtonElement>('add-mode'),
+  del: $<HTMLButtonElement>('delete'),
+  pair: $<HTMLButtonElement>('pair'),
+  guess: $<HTMLButtonElement>('guess'),
+  showMesh: $<HTMLInputElement>('show-mesh'),
+  showRings: $<HTMLInputElement>('show-rings'),
+  showDiff: $<HTMLInputElement>('show-diff'),
+  showFolds: $<HTMLInputElement>('show-folds'),
+  zoomIn: $<HTMLButtonElement>('zoom-in'),
+  zoomOut: $<HTMLButtonElement>('zoom-out'),
+  fit: $<HTMLButtonElement>('fit'),
+  workingSize: $<HTMLSelectElement>('working-size'),
+  anchorCount: $('anchor-count'),
+  poseName: $('pose-name'),
+  source: $<HTMLCanvasElement>('source'),
+  preview: $<HTMLCanvasElement>('preview'),
+  diff: $<HTMLCanvasElement>('diff'),
+  confirm: $<HTMLDialogElement>('confirm'),
+  confirmText: $('confirm-text'),
+  confirmOk: $<HTMLButtonElement>('confirm-ok'),
+};
+
+const panes: Record<Space, { vp: HTMLElement; stage: HTMLElement; overlay: HTMLCanvasElement; handles: HTMLElement }> = {
+  source: paneOf('source'),
+  destination: paneOf('destination'),
+};
+
+function paneOf(view: Space) {
+  const vp = document.querySelector<HTMLElement>(`.viewport[data-view="${view}"]`)!;
+  return {
+    vp,
+    stage: vp.querySelector<HTMLElement>('.stage')!,
+    overlay: vp.querySelector<HTMLCanvasElement>('.overlay')!,
+    handles: vp.querySelector<HTMLElement>('.handles')!,
+  };
+}
+
+// ---------------------------------------------------------------- state
+
+let history: History<Project>;
+let live: RecipeDoc | null = null;
+let selection = new Set<number>();
+let placing: number | null = null;
+let addMode = false;
+let mesh: MeshInfo | null = null;
+let lastFrame: FrameResult | null = null;
+let box: { view: Space; from: ScreenPoint; to: ScreenPoint } | null = null;
+let showing: 'pose' | 'frame' = 'frame';
+let dirty = false;
+let savedOnce = false;
+let saveBroken = false;
+let spaceHeld = false;
+let appliedConfig = '';
+let recipe: Recipe | null = null;
+const view = new ViewTransform();
+const client = new RenderClient();
+
+const project = () => history.current;
+const doc = () => live ?? history.current.doc;
+
+const tool = new Tool({
+  positions: (v) => (v === 'source' ? sources(doc()) : positionsOf(doc(), editedKeyframe(doc()))),
+  selection: () => selection,
+  mirrorOf: (id) => doc().anchors[id]?.mirror,
+  addMode: () => addMode,
+});
+
+const player = new Player(
+  (img, k) => {
+    showing = 'frame';
+    putFrame(img);
+    el.frame.value = String(k);
+    el.frameLabel.textContent = `${k + 1} / ${player.frameCount}`;
+  },
+  (playing) => {
+    document.body.classList.toggle('playing', playing);
+    el.play.textContent = playing ? 'Pause' : 'Play';
+    el.play.setAttribute('aria-pressed', String(playing));
+  },
+  (e) => showError(e),
+);
+
+// ---------------------------------------------------------------- messages
+
+function showError(e: unknown, prefix = ''): void {
+  const msg = e instanceof Error ? e.message : String(e);
+  const code = isCoreError(e) || e instanceof PhotoError ? ` (${(e as { code: string }).code})` : (e as { code?: string })?.code ? ` (${(e as { code: string }).code})` : '';
+  el.alert.textContent = `${prefix}${msg.charAt(0).toUpperCase()}${msg.slice(1)}${code}`;
+  el.alert.hidden = false;
+}
+
+function clearError(): void {
+  el.alert.hidden = true;
+  el.alert.textContent = '';
+}
+
+function notice(text: string | null): void {
+  el.notice.hidden = !text;
+  el.notice.textContent = text ?? '';
+}
+
+function confirmDiscard(text: string): Promise<boolean> {
+  el.confirmText.textContent = text;
+  el.confirm.showModal();
+  return new Promise((resolve) => {
+    el.confirm.addEventListener('close', () => resolve(el.confirm.returnValue === 'ok'), { once: true });
+  });
+}
+
+// ---------------------------------------------------------------- rendering
+
+function configOf(d: RecipeDoc): WarpConfig {
+  return {
+    sources: new Float64Array(sources(d).flat()),
+    sigmas: new Float64Array(d.anchors.map((a) => a.sigma ?? NaN)),
+    method: d.method ?? 'piecewise',
+    pinCorners: d.pinning?.corners ?? true,
+    pinBorder: d.pinning?.border ?? 0,
+    sigma: d.sigma,
+    smoothing: d.smoothing ?? 0,
+  };
+}
+
+async function ensureConfig(d: RecipeDoc): Promise<void> {
+  const cfg = configOf(d);
+  const key = JSON.stringify({ ...cfg, sources: Array.from(cfg.sources), sigmas: Array.from(cfg.sigmas, (v) => (Number.isNaN(v) ? null : v)) });
+  if (key === appliedConfig) return;
+  appliedConfig = key;
+  try {
+    mesh = await client.configure(cfg);
+  } catch (e) {
+    appliedConfig = '';
+    throw e;
+  }
+}
+
+const scratch = document.createElement('canvas');
+
+function putFrame(img: ImageData): void {
+  const ctx = el.preview.getContext('2d')!;
+  if (img.width === el.preview.width && img.height === el.preview.height) {
+    ctx.putImageData(img, 0, 0);
+  } else {
+    scratch.width = img.width;
+    scratch.height = img.height;
+    scratch.getContext('2d')!.putImageData(img, 0, 0);
+    ctx.imageSmoothingQuality = 'high';
+    ctx.drawImage(scratch, 0, 0, el.preview.width, el.preview.height);
+  }
+}
+
+function frameImage(f: FrameResult): ImageData {
+  return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
+}
+
+/** Render the pose being edited (latest wins); `preview` = half size, while dragging. */
+async function refreshPose(preview = false): Promise<void> {
+  const d = doc();
+  try {
+    await ensureConfig(d);
+    const f = await client.renderLatest(new Float64Array(positionsOf(d, editedKeyframe(d)).flat()), preview);
+    if (!f) return;
+    showing = 'pose';
+    putFrame(frameImage(f));
+    if (!f.preview) {
+      lastFrame = f;
+      updateDiff(f);
+    }
+    updateWarning(f);
+    clearErrorIfRender();
+    scheduleOverlay();
+    markReady();
+  } catch (e) {
+    showError(e);
+  }
+}
+
+let renderErrorShown = false;
+function clearErrorIfRender(): void {
+  if (renderErrorShown) {
+    clearError();
+    renderErrorShown = false;
+  }
+}
+
+function updateWarning(f: FrameResult): void {
+  const folded = f.foldedTriangles.length;
+  let text = '';
+  if (folded > 0) text = `${folded} triangle${folded > 1 ? 's fold' : ' folds'} over (red): this pose pulls part of the photo through itself. Move the anchors back, or add anchors between them.`;
+  else if (f.foldPixels > 0) text = `The warp folds over at ${f.foldPixels} pixels: lower sigma, add smoothing, or move the anchors apart.`;
+  else if (f.condition > 1e6) text = `The RBF system is ill-conditioned (condition ${f.condition.toExponential(1)}): lower sigma or add smoothing.`;
+  el.warning.hidden = !text || !el.showFolds.checked;
+  el.warning.textContent = text;
+}
+
+function updateDiff(f: FrameResult): void {
+  el.diff.hidden = !el.showDiff.checked;
+  if (!el.showDiff.checked) return;
+  const p = project().photo;
+  if (f.width !== p.width || f.height !== p.height) return;
+  el.diff.width = p.width;
+  el.diff.height = p.height;
+  const out = new ImageData(p.width, p.height);
+  const a = new Uint8Array(f.pixels);
+  const b = p.data;
+  const o = out.data;
+  for (let i = 0; i < a.length; i += 4) {
+    const d = Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]);
+    if (d === 0) continue;
+    // Heat map: dark red (small) → yellow → white (large), like the paper's difference images.
+    const v = Math.min(1, d / 120);
+    o[i] = 255;
+    o[i + 1] = Math.round(255 * Math.min(1, v * 1.6));
+    o[i + 2] = Math.round(255 * Math.max(0, v * 2 - 1));
+    o[i + 3] = Math.round(120 + 135 * v);
+  }
+  el.diff.getContext('2d')!.putImageData(out, 0, 0);
+}
+
+function newPlayerSource(): void {
+  const d = history.current.doc;
+  try {
+    recipe?.free();
+    recipe = Recipe.parse(JSON.stringify(d));
+  } catch (e) {
+    recipe = null;
+    showError(e);
+    return;
+  }
+  const r = recipe;
+  const times = Array.from(r.frameTimes());
+  player.setSource({
+    frameCount: r.frameCount,
+    fps: r.fps,
+    order: Array.from(r.playbackOrder()),
+    once: r.loopMode === 'once',
+    render: async (k) => {
+      await ensureConfig(history.current.doc);
+      return frameImage(await client.render(r.positionsAt(times[k] ?? 0)));
+    },
+  });
+  el.frame.max = String(Math.max(0, r.frameCount - 1));
+  el.frameLabel.textContent = `${Math.min(player.frame, r.frameCount - 1) + 1} / ${r.frameCount}`;
+}
+
+let readyMarked = false;
+function markReady(): void {
+  if (readyMarked) return;
+  readyMarked = true;
+  document.body.dataset.ready = 'true';
+}
+
+// ---------------------------------------------------------------- view, handles, overlays
+
+function screenPositions(v: Space): ScreenPoint[] {
+  const d = doc();
+  const pts = v === 'source' ? sources(d) : positionsOf(d, editedKeyframe(d));
+  return pts.map(([x, y]) => view.toScreen({ x, y }));
+}
+
+function sigmaOf(i: number): number {
+  return doc().anchors[i]?.sigma ?? mesh?.sigmas[i] ?? 0;
+}
+
+function layoutStage(): void {
+  const p = project().photo;
+  for (const v of ['source', 'destination'] as Space[]) {
+    const { stage } = panes[v];
+    stage.style.width = `${p.width}px`;
+    stage.style.height = `${p.height}px`;
+    stage.style.transform = `translate(${view.panX}px, ${view.panY}px) scale(${view.scale})`;
+  }
+  layoutHandles();
+  scheduleOverlay();
+}
+
+function fitView(): void {
+  const p = project().photo;
+  const vp = panes.source.vp;
+  for (const v of ['source', 'destination'] as Space[]) {
+    panes[v].vp.style.height = `${Math.min(window.innerHeight * 0.62, (vp.clientWidth * p.height) / p.width)}px`;
+  }
+  view.fit(p.width, p.height, vp.clientWidth, vp.clientHeight);
+  layoutStage();
+}
+
+function layoutHandles(): void {
+  const d = doc();
+  for (const v of ['source', 'destination'] as Space[]) {
+    const layer = panes[v].handles;
+    while (layer.children.length > d.anchors.length) layer.lastElementChild!.remove();
+    while (layer.children.length < d.anchors.length) {
+      const i = layer.children.length;
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.className = 'handle';
+      b.dataset.anchor = String(i);
+      b.dataset.view = v;
+      b.addEventListener('keydown', onHandleKey);
+      layer.appendChild(b);
+    }
+    const pts = screenPositions(v);
+    [...layer.children].forEach((node, i) => {
+      const b = node as HTMLButtonElement;
+      const a = d.anchors[i];
+      const name = v === 'destination' ? `Anchor ${i + 1}` : `Source point ${i + 1}`;
+      if (b.getAttribute('aria-label') !== name) b.setAttribute('aria-label', name);
+      b.title = `${name}${a.label ? ` (${a.label})` : ''}${a.mirror !== undefined ? `, mirrors ${a.mirror + 1}` : ''}`;
+      b.style.left = `${pts[i].x}px`;
+      b.style.top = `${pts[i].y}px`;
+      b.classList.toggle('selected', selection.has(i));
+      b.classList.toggle('mirrored', a.mirror !== undefined);
+      b.classList.toggle('placing', placing === i);
+      b.setAttribute('aria-pressed', String(selection.has(i)));
+    });
+  }
+}
+
+let overlayQueued = false;
+function scheduleOverlay(): void {
+  if (overlayQueued) return;
+  overlayQueued = true;
+  requestAnimationFrame(() => {
+    overlayQueued = false;
+    drawOverlay('source');
+    drawOverlay('destination');
+  });
+}
+
+function drawOverlay(v: Space): void {
+  const { overlay, vp } = panes[v];
+  const dpr = window.devicePixelRatio || 1;
+  const w = vp.clientWidth;
+  const h = vp.clientHeight;
+  if (overlay.width !== Math.round(w * dpr) || overlay.height !== Math.round(h * dpr)) {
+    overlay.width = Math.round(w * dpr);
+    overlay.height = Math.round(h * dpr);
+  }
+  const ctx = overlay.getContext('2d')!;
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.clearRect(0, 0, w, h);
+  const d = doc();
+  const user = v === 'source' ? sources(d) : positionsOf(d, editedKeyframe(d));
+  const n = user.length;
+  // All vertices of the mesh: user anchors (in this view) then pins (never move).
+  const all: Pair[] = [...user];
+  if (mesh && mesh.allSources.length / 2 >= n) {
+    for (let i = n; i < mesh.allSources.length / 2; i++) all.push([mesh.allSources[2 * i], mesh.allSources[2 * i + 1]]);
+  }
+  const S = all.map(([x, y]) => view.toScreen({ x, y }));
+  const meshOk = mesh && mesh.allSources.length / 2 === all.length;
+  if (meshOk && v === 'destination' && el.showFolds.checked && lastFrame && lastFrame.foldedTriangles.length && showing === 'pose') {
+    ctx.fillStyle = 'rgba(220, 38, 38, 0.45)';
+    for (const t of lastFrame.foldedTriangles) {
+      const [a, b, c] = [mesh!.triangles[3 * t], mesh!.triangles[3 * t + 1], mesh!.triangles[3 * t + 2]];
+      ctx.beginPath();
+      ctx.moveTo(S[a].x, S[a].y);
+      ctx.lineTo(S[b].x, S[b].y);
+      ctx.lineTo(S[c].x, S[c].y);
+      ctx.closePath();
+      ctx.fill();
+    }
+  }
+  if (meshOk && el.showMesh.checked) {
+    ctx.strokeStyle = 'rgba(56, 189, 248, 0.85)';
+    ctx.lineWidth = 1;
     ctx.beginPath();
-    ctx.arc(anchors[i], anchors[i + 1], r, 0, 2 * Math.PI);
-    ctx.fillStyle = 'rgba(250, 204, 21, 0.9)';
-    ctx.strokeStyle = 'rgba(0, 0, 0, 0.8)';
-    ctx.fill();
+    const tr = mesh!.triangles;
+    for (let t = 0; t < tr.length; t += 3) {
+      const [a, b, c] = [S[tr[t]], S[tr[t + 1]], S[tr[t + 2]]];
+      ctx.moveTo(a.x, a.y);
+      ctx.lineTo(b.x, b.y);
+      ctx.lineTo(c.x, c.y);
+      ctx.closePath();
+    }
     ctx.stroke();
+  }
+  // Mirror links.
+  ctx.strokeStyle = 'rgba(56, 189, 248, 0.5)';
+  ctx.setLineDash([3, 4]);
+  ctx.beginPath();
+  d.anchors.forEach((a, i) => {
+    if (a.mirror !== undefined && a.mirror > i && S[a.mirror]) {
+      ctx.moveTo(S[i].x, S[i].y);
+      ctx.lineTo(S[a.mirror].x, S[a.mirror].y);
+    }
+  });
+  ctx.stroke();
+  ctx.setLineDash([]);
+  // Sigma rings: all when the overlay is on, the selected ones always.
+  for (let i = 0; i < n; i++) {
+    if (!el.showRings.checked && !selection.has(i)) continue;
+    const r = sigmaOf(i) * view.scale;
+    if (!(r > 0)) continue;
+    ctx.strokeStyle = selection.has(i) ? 'rgba(249, 115, 22, 0.95)' : 'rgba(250, 204, 21, 0.7)';
+    ctx.lineWidth = selection.has(i) ? 2 : 1;
+    ctx.beginPath();
+    ctx.arc(S[i].x, S[i].y, r, 0, 2 * Math.PI);
+    ctx.stroke();
+  }
+  if (box && box.view === v) {
+    ctx.strokeStyle = '#f97316';
+    ctx.fillStyle = 'rgba(249, 115, 22, 0.12)';
+    const x = Math.min(box.from.x, box.to.x);
+    const y = Math.min(box.from.y, box.to.y);
+    ctx.fillRect(x, y, Math.abs(box.to.x - box.from.x), Math.abs(box.to.y - box.from.y));
+    ctx.strokeRect(x, y, Math.abs(box.to.x - box.from.x), Math.abs(box.to.y - box.from.y));
+  }
+}
+
+// ---------------------------------------------------------------- document changes
+
+function setSelection(ids: Iterable<number>): void {
+  selection = new Set([...ids].filter((i) => i >= 0 && i < doc().anchors.length));
+  updateControls();
+  layoutHandles();
+  scheduleOverlay();
+}
+
+function updateControls(): void {
+  const d = doc();
+  el.undo.disabled = !history.canUndo;
+  el.redo.disabled = !history.canRedo;
+  el.anchorCount.textContent = String(d.anchors.length);
+  el.del.disabled = selection.size === 0;
+  el.pair.disabled = selection.size !== 2;
+  el.pair.textContent = selection.size === 1 && d.anchors[[...selection][0]]?.mirror !== undefined ? 'Unpair mirror' : 'Pair as mirror';
+  if (selection.size === 1 && d.anchors[[...selection][0]]?.mirror !== undefined) el.pair.disabled = false;
+  el.sigma.disabled = selection.size === 0;
+  const sel = [...selection];
+  const own = sel.map((i) => d.anchors[i]?.sigma);
+  el.sigma.value = sel.length && own.every((s) => s !== undefined && s === own[0]) ? String(Math.round(own[0]! * 100) / 100) : '';
+  el.sigma.placeholder = sel.length === 1 && mesh ? `auto (${(mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto';
+  el.method.value = d.method ?? 'piecewise';
+  const k = editedKeyframe(d);
+  el.poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
+}
+
+/** Commit a new project state (one undo step) and bring everything up to date. */
+function commit(next: Project | RecipeDoc): void {
+  const p: Project = 'doc' in next ? next : { doc: next, photo: project().photo };
+  live = null;
+  history.push(p);
+  dirty = true;
+  afterChange();
+}
+
+async function afterChange(photoChanged = false): Promise<void> {
+  live = null;
+  if (photoChanged) await showPhoto();
+  setSelection([...selection]);
+  newPlayerSource();
+  player.pause();
+  await refreshPose();
+  updateControls();
+  scheduleSave();
+}
+
+async function showPhoto(): Promise<void> {
+  const p = project().photo;
+  for (const c of [el.source, el.preview]) {
+    c.width = p.width;
+    c.height = p.height;
+  }
+  el.source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
+  appliedConfig = '';
+  await client.setPhoto(p.width, p.height, p.data);
+  fitView();
+}
+
+function undo(): void {
+  const before = project().photo;
+  if (!history.undo()) return;
+  tool.cancel();
+  placing = null;
+  void afterChange(project().photo !== before);
+}
+
+function redo(): void {
+  const before = project().photo;
+  if (!history.redo()) return;
+  tool.cancel();
+  placing = null;
+  void afterChange(project().photo !== before);
+}
+
+// ---------------------------------------------------------------- effects of the tool
+
+function apply(effects: Effect[]): void {
+  for (const e of effects) {
+    switch (e.type) {
+      case 'select': {
+        const next = e.mode === 'replace' ? new Set(e.ids) : new Set(selection);
+        if (e.mode === 'toggle') for (const i of e.ids) next.has(i) ? next.delete(i) : next.add(i);
+        if (e.mode === 'add') for (const i of e.ids) next.add(i);
+        setSelection(next);
+        break;
+      }
+      case 'move': {
+        player.pause();
+        const next = moveAnchors(history.current.doc, e.view, e.moves);
+        if (e.final) {
+          commit(next);
+        } else {
+          live = next;
+          layoutHandles();
+          scheduleOverlay();
+          void refreshPose(true);
+        }
+        break;
+      }
+      case 'sigma': {
+        const next = setSigma(history.current.doc, [e.id], Math.round(e.sigma * 10) / 10);
+        if (e.final) commit(next);
+        else {
+          live = next;
+          scheduleOverlay();
+          void refreshPose(true);
+        }
+        break;
+      }
+      case 'add': {
+        const d = addAnchor(history.current.doc, e.at.x, e.at.y);
+        commit(d);
+        setSelection([d.anchors.length - 1]);
+        break;
+      }
+      case 'box':
+        box = e.to ? { view: e.view, from: e.from, to: e.to } : null;
+        scheduleOverlay();
+        break;
+      case 'pan':
+        view.pan(e.dx, e.dy);
+        layoutStage();
+        break;
+      case 'placing':
+        placing = e.id;
+        el.status.textContent = e.id === null ? statusText() : `Click where anchor ${e.id + 1} should go (Esc cancels).`;
+        layoutHandles();
+        break;
+    }
+  }
+}
+
+function statusText(): string {
+  const r = recipe;
+  const p = project().photo;
+  return r
+    ? `${p.name}: ${p.width}×${p.height} px, ${doc().anchors.length} anchors, ${r.frameCount} frames at ${r.fps} fps (${r.loopMode}). Everything runs in this tab; the photo never leaves it.`
+    : '';
+}
+
+// ---------------------------------------------------------------- pointer input
+
+const pointers = new Map<number, ScreenPoint>();
+let pinch: { dist: number; mid: ScreenPoint } | null = null;
+let longPressTimer = 0;
+
+function local(e: PointerEvent | WheelEvent | MouseEvent, vp: HTMLElement): ScreenPoint {
+  const r = vp.getBoundingClientRect();
+  return screenPoint(e.clientX - r.left, e.clientY - r.top);
+}
+
+function hitAt(v: Space, sp: ScreenPoint, target: EventTarget | null) {
+  const h = (target as HTMLElement | null)?.closest?.('[data-anchor]') as HTMLElement | null;
+  if (h && h.dataset.view === v) return { kind: 'anchor' as const, id: Number(h.dataset.anchor) };
+  const rings = new Set<number>(el.showRings.checked ? doc().anchors.map((_, i) => i) : selection);
+  const radii = doc().anchors.map((_, i) => sigmaOf(i) * view.scale);
+  return hitTest(sp, screenPositions(v), radii, rings);
+}
+
+function pinchState(): { dist: number; mid: ScreenPoint } {
+  const [a, b] = [...pointers.values()];
+  return { dist: Math.hypot(a.x - b.x, a.y - b.y), mid: screenPoint((a.x + b.x) / 2, (a.y + b.y) / 2) };
+}
+
+for (const v of ['source', 'destination'] as Space[]) {
+  const { vp } = panes[v];
+  vp.addEventListener('pointerdown', (e) => {
+    if (e.button === 2) return;
+    const sp = local(e, vp);
+    pointers.set(e.pointerId, sp);
+    vp.setPointerCapture(e.pointerId);
+    e.preventDefault();
+    if (pointers.size === 2) {
+      apply(tool.cancel());
+      clearTimeout(longPressTimer);
+      pinch = pinchState();
+      return;
+    }
+    if (pointers.size > 2) return;
+    const hit = hitAt(v, sp, e.target);
+    if (hit.kind === 'anchor') (panes[v].handles.children[hit.id] as HTMLElement | undefined)?.focus({ preventScroll: true });
+    apply(tool.down(v, sp, view.toImage(sp), hit, { shift: e.shiftKey, alt: e.altKey, pan: spaceHeld || e.button === 1 }, e.pointerType === 'touch'));
+    if (tool.longPressArmed) longPressTimer = window.setTimeout(() => apply(tool.longPress()), LONG_PRESS_MS);
+  });
+  vp.addEventListener('pointermove', (e) => {
+    if (!pointers.has(e.pointerId)) return;
+    const sp = local(e, vp);
+    pointers.set(e.pointerId, sp);
+    if (pinch && pointers.size === 2) {
+      const now = pinchState();
+      view.zoomAt(now.dist / pinch.dist, now.mid);
+      view.pan(now.mid.x - pinch.mid.x, now.mid.y - pinch.mid.y);
+      pinch = now;
+      layoutStage();
+      return;
+    }
+    apply(tool.move(sp, view.toImage(sp)));
+  });
+  const end = (e: PointerEvent) => {
+    if (!pointers.has(e.pointerId)) return;
+    pointers.delete(e.pointerId);
+    clearTimeout(longPressTimer);
+    if (pinch) {
+      if (pointers.size < 2) pinch = null;
+      return;
+    }
+    const sp = local(e, vp);
+    if (e.type === 'pointercancel') apply(tool.cancel());
+    else apply(tool.up(sp, view.toImage(sp), () => (box ? inBox(box.from, box.to, screenPositions(v)) : [])));
+  };
+  vp.addEventListener('pointerup', end);
+  vp.addEventListener('pointercancel', end);
+  vp.addEventListener('dblclick', (e) => {
+    if (v !== 'source' || (e.target as HTMLElement).closest('[data-anchor]')) return;
+    const ip = view.toImage(local(e, vp));
+    apply([{ type: 'add', at: ip }]);
+  });
+  vp.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    const sp = local(e, vp);
+    const hit = hitAt(v, sp, e.target);
+    if (hit.kind === 'anchor' && selection.has(hit.id)) {
+      wheelSigma(e.deltaY < 0 ? 1.1 : 1 / 1.1);
+      return;
+    }
+    view.zoomAt(Math.exp(-e.deltaY * 0.0015), sp);
+    layoutStage();
+  }, { passive: false });
+}
+
+let wheelTimer = 0;
+function wheelSigma(factor: number): void {
+  const base = live ?? history.current.doc;
+  let d = base;
+  for (const i of selection) d = setSigma(d, [i], Math.max(0.5, Math.round(sigmaOf(i) * factor * 10) / 10));
+  live = d;
+  scheduleOverlay();
+  updateControls();
+  void refreshPose(true);
+  clearTimeout(wheelTimer);
+  wheelTimer = window.setTimeout(() => {
+    if (live) commit(live);
+  }, 350);
+}
+
+// ---------------------------------------------------------------- keyboard
+
+function onHandleKey(e: KeyboardEvent): void {
+  const b = e.currentTarget as HTMLElement;
+  const id = Number(b.dataset.anchor);
+  const v = b.dataset.view as Space;
+  const step = e.shiftKey ? 10 : 1;
+  const delta: Record<string, [number, number]> = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
+  if (delta[e.key]) {
+    e.preventDefault();
+    player.pause();
+    const d = history.current.doc;
+    const pos = v === 'source' ? sources(d) : positionsOf(d, editedKeyframe(d));
+    const [dx, dy] = delta[e.key];
+    const moves = new Map<number, Pair>([[id, [pos[id][0] + dx, pos[id][1] + dy]]]);
+    const m = d.anchors[id].mirror;
+    if (m !== undefined && !e.altKey) moves.set(m, [pos[m][0] - dx, pos[m][1] + dy]);
+    commit(moveAnchors(d, v, moves));
+    (panes[v].handles.children[id] as HTMLElement | undefined)?.focus();
+  } else if (e.key === 'Delete' || e.key === 'Backspace') {
+    e.preventDefault();
+    e.stopPropagation();
+    deleteIds(selection.has(id) ? [...selection] : [id]);
+  } else if (e.key === 'Enter' || e.key === ' ') {
+    e.preventDefault();
+    setSelection([id]);
+  }
+}
+
+function deleteIds(ids: number[]): void {
+  if (!ids.length) return;
+  commit(deleteAnchors(history.current.doc, ids));
+  setSelection([]);
+}
+
+const typing = (t: EventTarget | null) => t instanceof HTMLInputElement || t instanceof HTMLSelectElement || t instanceof HTMLTextAreaElement;
+
+document.addEventListener('keydown', (e) => {
+  const mod = e.ctrlKey || e.metaKey;
+  if (mod && e.key.toLowerCase() === 'z' && !typing(e.target)) {
+    e.preventDefault();
+    if (e.shiftKey) redo();
+    else undo();
+  } else if (mod && e.key.toLowerCase() === 'y' && !typing(e.target)) {
+    e.preventDefault();
+    redo();
+  } else if (e.key === 'Escape') {
+    apply(tool.cancel());
+    placing = null;
+    live = null;
+    el.status.textContent = statusText();
+    layoutHandles();
+    void refreshPose();
+  } else if ((e.key === 'Delete' || e.key === 'Backspace') && !typing(e.target) && selection.size) {
+    e.preventDefault();
+    deleteIds([...selection]);
+  } else if (e.key === ' ' && !typing(e.target) && !(e.target instanceof HTMLButtonElement)) {
+    e.preventDefault();
+    spaceHeld = true;
+  }
+});
+document.addEventListener('keyup', (e) => {
+  if (e.key === ' ') spaceHeld = false;
+});
+
+// ---------------------------------------------------------------- controls
+
+el.undo.addEventListener('click', undo);
+el.redo.addEventListener('click', redo);
+el.play.addEventListener('click', () => {
+  if (player.playing) player.pause();
+  else {
+    if (showing === 'pose') void player.seek(player.frame);
+    player.play();
+  }
+});
+el.frame.addEventListener('input', () => {
+  const k = Number(el.frame.value);
+  el.frameLabel.textContent = `${k + 1} / ${player.frameCount}`;
+  void player.seek(k);
+});
+for (const m of METHODS) el.method.add(new Option(m.label, m.value));
+el.method.addEventListener('change', () => {
+  const method = el.method.value as Method;
+  if (method !== (doc().method ?? 'piecewise')) commit({ ...history.current.doc, method });
+});
+el.sigma.addEventListener('change', () => {
+  const v = el.sigma.value.trim() === '' ? undefined : Number(el.sigma.value);
+  if (v !== undefined && !(v >= 0.5 && v <= Math.max(project().photo.width, project().photo.height))) {
+    showError(new Error(`sigma must be between 0.5 and ${Math.max(project().photo.width, project().photo.height)} px`));
+    updateControls();
+    return;
+  }
+  commit(setSigma(history.current.doc, selection, v));
+});
+el.addMode.addEventListener('click', () => {
+  addMode = !addMode;
+  el.addMode.setAttribute('aria-pressed', String(addMode));
+  el.status.textContent = addMode ? 'Click on the source photo to add anchors.' : statusText();
+});
+el.del.addEventListener('click', () => deleteIds([...selection]));
+el.pair.addEventListener('click', () => {
+  const sel = [...selection];
+  if (sel.length === 2) commit(pairMirror(history.current.doc, sel[0], sel[1]));
+  else if (sel.length === 1) commit(unpairMirror(history.current.doc, sel));
+});
+el.guess.addEventListener('click', () => {
+  const d = guessMirrors(history.current.doc);
+  const pairs = d.anchors.filter((a) => a.mirror !== undefined).length / 2;
+  commit(d);
+  notice(`Paired ${pairs} anchors as mirror partners (blue). Hold Alt while dragging to move one alone.`);
+});
+for (const box of [el.showMesh, el.showRings, el.showFolds]) box.addEventListener('change', () => { scheduleOverlay(); if (lastFrame) updateWarning(lastFrame); });
+el.showDiff.addEventListener('change', () => {
+  el.diff.hidden = !el.showDiff.checked;
+  void refreshPose();
+});
+el.zoomIn.addEventListener('click', () => zoomCentre(1.25));
+el.zoomOut.addEventListener('click', () => zoomCentre(0.8));
+el.fit.addEventListener('click', fitView);
+function zoomCentre(f: number): void {
+  const vp = panes.source.vp;
+  view.zoomAt(f, { x: vp.clientWidth / 2, y: vp.clientHeight / 2 });
+  layoutStage();
+}
+window.addEventListener('resize', () => fitView());
+
+el.newBtn.addEventListener('click', async () => {
+  const d = history.current.doc;
+  if (d.anchors.length && dirty && !(await confirmDiscard(`Discard the ${d.anchors.length} anchors and the poses of this project? (Undo brings them back.)`))) return;
+  const p = project().photo;
+  commit(emptyDoc(p.width, p.height, p.name));
+  setSelection([]);
+  dirty = false;
+  notice('New project: double-click the source photo to add anchors.');
+});
+
+el.exportBtn.addEventListener('click', () => {
+  const d = { ...history.current.doc, image: { ...history.current.doc.image, src: project().photo.name } };
+  const blob = new Blob([`${JSON.stringify(d, null, 2)}\n`], { type: 'application/json' });
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = `${project().photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.recipe.json`;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  dirty = false;
+});
+
+el.importInput.addEventListener('change', async () => {
+  const f = el.importInput.files?.[0];
+  el.importInput.value = '';
+  if (!f) return;
+  try {
+    if (f.size > 10 * 1024 * 1024) throw new Error(`the file is ${(f.size / 1e6).toFixed(1)} MB; recipes are at most 10 MB`);
+    const text = await f.text();
+    const r = Recipe.parse(text);
+    let d = JSON.parse(r.toJson()) as RecipeDoc;
+    r.free();
+    const p = project().photo;
+    if (d.image.width !== p.width || d.image.height !== p.height) d = scaleDoc(d, p.width, p.height);
+    clearError();
+    commit(d);
+    setSelection([]);
+    notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.`);
+  } catch (e) {
+    showError(e, `Could not import "${f.name}": `);
+  }
+});
+
+// ---------------------------------------------------------------- photos in
+
+async function loadFile(file: File | Blob, name: string): Promise<void> {
+  let photo: Photo;
+  try {
+    photo = await loadPhoto(file, name, Number(el.workingSize.value));
+  } catch (e) {
+    showError(e);
+    return;
+  }
+  clearError();
+  const d = history.current.doc;
+  const keep = d.anchors.length > 0;
+  const next = keep ? { ...scaleDoc(d, photo.width, photo.height), name } : emptyDoc(photo.width, photo.height, name);
+  live = null;
+  history.push({ doc: next, photo });
+  dirty = true;
+  setSelection([]);
+  await afterChange(true);
+  notice(keep
+    ? `Loaded "${name}" (${photo.width}×${photo.height}). Your ${d.anchors.length} anchors were kept, scaled to it: drag the source points onto the face, or press New to start empty. Undo brings the previous photo back.`
+    : `Loaded "${name}" (${photo.width}×${photo.height}). Double-click the source photo to add anchors.`);
+}
+
+el.upload.addEventListener('change', () => {
+  const f = el.upload.files?.[0];
+  el.upload.value = '';
+  if (f) void loadFile(f, f.name);
+});
+window.addEventListener('dragover', (e) => {
+  if (![...(e.dataTransfer?.types ?? [])].includes('Files')) return;
+  e.preventDefault();
+  document.body.classList.add('drop-target');
+});
+window.addEventListener('dragleave', (e) => {
+  if (e.relatedTarget === null) document.body.classList.remove('drop-target');
+});
+window.addEventListener('drop', (e) => {
+  e.preventDefault();
+  document.body.classList.remove('drop-target');
+  const f = e.dataTransfer?.files?.[0];
+  if (!f) return;
+  if (/\.json$/i.test(f.name) || f.type === 'application/json') {
+    showError(new Error(`"${f.name}" is a recipe: use Import recipe to load it`));
+    return;
+  }
+  void loadFile(f, f.name);
+});
+window.addEventListener('paste', (e) => {
+  const item = [...(e.clipboardData?.items ?? [])].find((i) => i.kind === 'file');
+  const f = item?.getAsFile();
+  if (f) {
+    e.preventDefault();
+    void loadFile(f, f.name || 'pasted image.png');
+  }
+});
+
+// ---------------------------------------------------------------- autosave
+
+let saveTimer = 0;
+function scheduleSave(): void {
+  clearTimeout(saveTimer);
+  saveTimer = window.setTimeout(save, 300);
+}
+
+function pngOf(p: Photo): Promise<Blob> {
+  p.png ??= (async () => {
+    const c = new OffscreenCanvas(p.width, p.height);
+    c.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
+    return c.convertToBlob({ type: 'image/png' });
+  })();
+  return p.png;
+}
+
+async function save(): Promise<void> {
+  const { doc: d, photo } = project();
+  try {
+    await saveProject({ recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: await pngOf(photo), photoName: photo.name, savedAt: Date.now() });
+    if (saveBroken) notice('Saving works again.');
+    saveBroken = false;
+    savedOnce = true;
+  } catch (e) {
+    if (!saveBroken) notice(`Your work is not being saved in this browser (${e instanceof Error ? e.message : String(e)}). Use Export recipe to keep it.`);
+    saveBroken = true;
+  }
+}
+
+window.addEventListener('beforeunload', (e) => {
+  if (saveBroken && dirty) e.preventDefault();
+});
+
+// ---------------------------------------------------------------- start
+
+async function openSample(): Promise<Project> {
+  const res = await fetch(SAMPLE_RECIPE);
+  if (!res.ok) throw new Error(`could not load the sample recipe (HTTP ${res.status})`);
+  const text = await res.text();
+  Recipe.parse(text).free();
+  let d = JSON.parse(text) as RecipeDoc;
+  const name = d.image.src ?? 'sample.png';
+  const img = await fetch(new URL(name, new URL(SAMPLE_RECIPE, location.href)));
+  if (!img.ok) throw new Error(`could not load the sample photo (HTTP ${img.status})`);
+  const photo = await loadPhoto(await img.blob(), name, MAX_WORKING_SIZE);
+  if (photo.width !== d.image.width || photo.height !== d.image.height) d = scaleDoc(d, photo.width, photo.height);
+  return { doc: d, photo };
+}
+
+async function openSaved(): Promise<Project | null> {
+  let saved;
+  try {
+    saved = await loadProject();
+  } catch (e) {
+    const broken = e instanceof Error && /damaged/.test(e.message);
+    if (broken) {
+      await setAside().catch(() => {});
+      notice('A saved project could not be read; it was kept aside (not overwritten). Opening the sample.');
+    } else {
+      saveBroken = true;
+      notice(`Your work is not being saved in this browser (${e instanceof Error ? e.message : String(e)}). Use Export recipe to keep it.`);
+    }
+    return null;
+  }
+  if (!saved) return null;
+  try {
+    Recipe.parse(saved.recipe).free();
+    const d = JSON.parse(saved.recipe) as RecipeDoc;
+    const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
+    if (photo.width !== d.image.width || photo.height !== d.image.height) throw new Error('photo and recipe sizes differ');
+    return { doc: d, photo: { ...photo, png: Promise.resolve(saved.photo) } };
+  } catch {
+    await setAside().catch(() => {});
+    notice('A saved project could not be read; it was kept aside (not overwritten). Opening the sample.');
+    return null;
   }
 }
 
 async function main(): Promise<void> {
   await loadCore();
-  const res = await fetch(SAMPLE_RECIPE);
-  if (!res.ok) throw new Error(`could not load the sample recipe (HTTP ${res.status})`);
-  let recipe = Recipe.parse(await res.text());
-  const photoUrl = new URL(recipe.imageSrc ?? '', new URL(SAMPLE_RECIPE, location.href)).href;
-  const photo = await decodeUrl(photoUrl);
-  if (photo.width !== recipe.width || photo.height !== recipe.height) recipe = recipe.scaledTo(photo.width, photo.height);
-
-  const source = $<HTMLCanvasElement>('source');
-  const preview = $<HTMLCanvasElement>('preview');
-  for (const c of [source, preview]) {
-    c.width = photo.width;
-    c.height = photo.height;
-  }
-  const sctx = source.getContext('2d')!;
-  const pctx = preview.getContext('2d')!;
-  drawSource(sctx, new ImageData(photo.data, photo.width, photo.height), recipe.sources());
-  $('anchor-count').textContent = String(recipe.anchorCount);
-
-  const warper = recipe.createWarper(new Uint8Array(photo.data.buffer, photo.data.byteOffset, photo.data.length));
-  const player = new Player(pctx, warper, recipe, {
-    onFrame: (k, info) => {
-      frameInput.value = String(k);
-      frameLabel.textContent = `${k + 1} / ${recipe.frameCount}`;
-      const folds = info.foldedTriangles + info.foldPixels;
-      warning.hidden = folds === 0;
-      warning.textContent = folds ? 'Warning: part of the warp folds over itself.' : '';
-    },
-    onError: showError,
-  });
-  frameInput.max = String(recipe.frameCount - 1);
-  methodSel.value = recipe.method;
-
-  const setPlaying = (on: boolean) => {
-    if (on) player.play();
-    else player.pause();
-    playBtn.textContent = on ? 'Pause' : 'Play';
-    playBtn.setAttribute('aria-pressed', String(on));
-  };
-  playBtn.addEventListener('click', () => setPlaying(!player.playing));
-  methodSel.addEventListener('change', () => {
-    const previous = warper.method;
-    try {
-      warper.setMethod(methodSel.value);
-      alertBox.hidden = true;
-      player.invalidate();
-    } catch (e) {
-      showError(e);
-      warper.setMethod(previous);
-      methodSel.value = previous;
-    }
-  });
-  frameInput.addEventListener('input', () => {
-    setPlaying(false);
-    player.seek(Number(frameInput.value));
-    frameLabel.textContent = `${Number(frameInput.value) + 1} / ${recipe.frameCount}`;
-  });
-
-  for (const el of [playBtn, methodSel, frameInput]) el.disabled = false;
-  player.show(0);
-  const prefersReduced = matchMedia('(prefers-reduced-motion: reduce)').matches;
-  setPlaying(!prefersReduced);
-  status.textContent = `${recipe.frameCount} frames at ${recipe.fps} fps, ${recipe.loopMode}. Everything runs in this tab; the photo never leaves it.`;
-  document.body.dataset.ready = 'true';
+  const start = (await openSaved()) ?? (await openSample());
+  history = new History(start);
+  await showPhoto();
+  newPlayerSource();
+  updateControls();
+  for (const c of [el.play, el.frame, el.method]) c.disabled = false;
+  el.status.textContent = statusText();
+  // Open on the animation playing (unless the person prefers less motion).
+  await player.seek(0);
+  markReady();
+  if (!matchMedia('(prefers-reduced-motion: reduce)').matches) player.play();
+  void savedOnce;
+  void clearProject;
 }
 
 main().catch((e) => {
-  status.textContent = 'The animation could not start.';
+  el.status.textContent = 'The editor could not start.';
   showError(e);
 });

@@ -1,16 +1,21 @@
-// Plays a recipe: renders frames on demand through the core, caches them as ImageData,
-// and shows them in real time on a canvas. Re-renders only what a settings change
-// invalidated (here: everything, when the method changes).
-import type { Recipe, Warper } from '../core/index.ts';
+// Plays an animation in real time from frames rendered elsewhere (the worker): caches
+// them, prefetches the next ones, and drops the cache when the document changes.
 
-export interface PlayerEvents {
-  onFrame?: (frame: number, info: { foldedTriangles: number; foldPixels: number }) => void;
-  onError?: (e: unknown) => void;
+export interface PlayerSource {
+  frameCount: number;
+  fps: number;
+  /** Frame indices of one cycle (ping-pong goes back down). */
+  order: number[];
+  once: boolean;
+  /** Render frame k (t = k / (frameCount − 1)). */
+  render(k: number): Promise<ImageData>;
 }
 
 export class Player {
-  private cache: (ImageData | null)[];
-  private order: Uint32Array;
+  private cache = new Map<number, ImageData>();
+  private inflight = new Map<number, Promise<ImageData>>();
+  private source: PlayerSource | null = null;
+  private generation = 0;
   private step = 0;
   private raf = 0;
   private last = 0;
@@ -18,65 +23,84 @@ export class Player {
   frame = 0;
 
   constructor(
-    private readonly ctx: CanvasRenderingContext2D,
-    private readonly warper: Warper,
-    private readonly recipe: Recipe,
-    private readonly events: PlayerEvents = {},
-  ) {
-    this.cache = new Array(recipe.frameCount).fill(null);
-    this.order = recipe.playbackOrder();
+    private readonly draw: (img: ImageData, frame: number) => void,
+    private readonly onState: (playing: boolean) => void,
+    private readonly onError: (e: unknown) => void,
+  ) {}
+
+  /** New frames (after an edit): keep playing if we were. */
+  setSource(src: PlayerSource): void {
+    this.source = src;
+    this.generation++;
+    this.cache.clear();
+    this.inflight.clear();
+    if (this.frame >= src.frameCount) this.frame = 0;
+    this.step = Math.max(0, src.order.indexOf(this.frame));
   }
 
   get frameCount(): number {
-    return this.cache.length;
+    return this.source?.frameCount ?? 0;
   }
 
-  /** Drop cached frames (after a change that affects every frame). */
-  invalidate(): void {
-    this.cache.fill(null);
-    this.show(this.frame);
-  }
-
-  /** Render (or fetch from cache) frame `k` and draw it. Returns false if the core refused. */
-  show(k: number): boolean {
-    this.frame = k;
-    let img = this.cache[k];
-    if (!img) {
-      const t = this.recipe.frameTimes()[k] ?? 0;
-      try {
-        const info = this.warper.render(this.recipe.positionsAt(t));
-        const w = this.warper.width;
-        const h = this.warper.height;
-        // Copy out of wasm memory: the view is only valid until the next call.
-        img = new ImageData(new Uint8ClampedArray(this.warper.outputView()), w, h);
-        this.events.onFrame?.(k, { foldedTriangles: info.foldedTriangles.length, foldPixels: info.foldPixels });
-        info.free();
-      } catch (e) {
-        this.pause();
-        this.events.onError?.(e);
-        return false;
-      }
-      this.cache[k] = img;
+  private get(k: number): Promise<ImageData> {
+    const hit = this.cache.get(k);
+    if (hit) return Promise.resolve(hit);
+    let p = this.inflight.get(k);
+    if (!p && this.source) {
+      const gen = this.generation;
+      p = this.source.render(k).then((img) => {
+        if (gen === this.generation) this.cache.set(k, img);
+        this.inflight.delete(k);
+        return img;
+      });
+      this.inflight.set(k, p);
     }
-    this.ctx.putImageData(img, 0, 0);
-    return true;
+    return p ?? Promise.reject(new Error('nothing to play'));
+  }
+
+  /** Show frame k (pauses). */
+  async seek(k: number): Promise<void> {
+    this.pause();
+    if (!this.source) return;
+    this.frame = k;
+    this.step = Math.max(0, this.source.order.indexOf(k));
+    const gen = this.generation;
+    try {
+      const img = await this.get(k);
+      if (gen === this.generation && this.frame === k) this.draw(img, k);
+    } catch (e) {
+      this.onError(e);
+    }
   }
 
   play(): void {
-    if (this.playing) return;
+    if (this.playing || !this.source) return;
     this.playing = true;
+    this.onState(true);
     this.last = performance.now();
     const tick = (now: number) => {
-      if (!this.playing) return;
-      const period = 1000 / this.recipe.fps;
-      if (now - this.last >= period) {
-        this.last += period * Math.floor((now - this.last) / period);
-        this.step = (this.step + 1) % this.order.length;
-        if (this.recipe.loopMode === 'once' && this.step === 0) {
+      if (!this.playing || !this.source) return;
+      const src = this.source;
+      const period = 1000 / src.fps;
+      const next = src.order[(this.step + 1) % src.order.length];
+      const ready = this.cache.get(next);
+      if (!ready) {
+        this.get(next).catch((e) => {
+          this.pause();
+          this.onError(e);
+        });
+        this.last = now;
+      } else if (now - this.last >= period) {
+        this.last = now - ((now - this.last) % period);
+        this.step = (this.step + 1) % src.order.length;
+        if (src.once && this.step === 0) {
           this.pause();
           return;
         }
-        if (!this.show(this.order[this.step])) return;
+        this.frame = next;
+        this.draw(ready, next);
+        // Prefetch a few ahead so playback stays real-time.
+        for (let i = 1; i <= 3; i++) this.get(src.order[(this.step + i) % src.order.length]).catch(() => {});
       }
       this.raf = requestAnimationFrame(tick);
     };
@@ -84,15 +108,9 @@ export class Player {
   }
 
   pause(): void {
+    if (!this.playing) return;
     this.playing = false;
     cancelAnimationFrame(this.raf);
-  }
-
-  /** Jump to frame `k` (pauses). */
-  seek(k: number): void {
-    this.pause();
-    const i = this.order.indexOf(k);
-    this.step = i >= 0 ? i : 0;
-    this.show(k);
+    this.onState(false);
   }
 }

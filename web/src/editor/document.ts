@@ -1,0 +1,229 @@
+// The editor's document IS a recipe (public/schema/recipe.v1.json) as a plain object:
+// what autosaves, what exports, what the worker renders. Edits return new documents
+// (never mutate), so undo is a stack of references.
+
+export type Easing = 'linear' | 'ease-in' | 'ease-out' | 'ease-in-out' | { cubicBezier: [number, number, number, number] };
+export type Method = 'piecewise' | 'rbf' | 'rbf-paper' | 'perspective' | 'bilinear' | 'polynomial';
+export type Pair = [number, number];
+
+export interface AnchorDoc {
+  x: number;
+  y: number;
+  sigma?: number;
+  label?: string;
+  mirror?: number;
+}
+
+export interface KeyframeDoc {
+  name?: string;
+  positions?: Pair[];
+  duration?: number;
+  hold?: number;
+  easing?: Easing;
+}
+
+export interface RecipeDoc {
+  $schema?: string;
+  format: 'facewarp-recipe';
+  version: 1;
+  name?: string;
+  image: { src?: string; width: number; height: number };
+  method?: Method;
+  pinning?: { corners?: boolean; border?: number };
+  sigma?: number;
+  smoothing?: number;
+  anchors: AnchorDoc[];
+  keyframes: KeyframeDoc[];
+  animation?: { fps?: number; frames?: number; loop?: 'once' | 'loop' | 'ping-pong'; loopCount?: number };
+}
+
+export const METHODS: { value: Method; label: string }[] = [
+  { value: 'piecewise', label: 'Piecewise affine' },
+  { value: 'rbf', label: 'Gaussian RBF' },
+  { value: 'rbf-paper', label: "Gaussian RBF (paper's form)" },
+  { value: 'perspective', label: 'Perspective (global)' },
+  { value: 'bilinear', label: 'Bilinear (global)' },
+  { value: 'polynomial', label: 'Polynomial, 2nd degree (global)' },
+];
+
+/** An empty document for a photo: no anchors, a neutral pose and one expression pose. */
+export function emptyDoc(width: number, height: number, name?: string): RecipeDoc {
+  return {
+    format: 'facewarp-recipe',
+    version: 1,
+    name,
+    image: { width, height },
+    method: 'piecewise',
+    pinning: { corners: true, border: 2 },
+    anchors: [],
+    keyframes: [
+      { name: 'neutral', hold: 0.3 },
+      { name: 'expression', positions: [], duration: 0.8, easing: 'ease-in-out', hold: 0.4 },
+    ],
+    animation: { fps: 25, loop: 'ping-pong', loopCount: 0 },
+  };
+}
+
+/** Destination positions of keyframe `k` (a keyframe without positions is the neutral pose). */
+export function positionsOf(doc: RecipeDoc, k: number): Pair[] {
+  const p = doc.keyframes[k]?.positions;
+  return p ? p : doc.anchors.map((a) => [a.x, a.y] as Pair);
+}
+
+export function sources(doc: RecipeDoc): Pair[] {
+  return doc.anchors.map((a) => [a.x, a.y]);
+}
+
+/** The keyframe the editor edits: the first expression pose, or the neutral one if alone. */
+export function editedKeyframe(doc: RecipeDoc): number {
+  return doc.keyframes.length > 1 ? 1 : 0;
+}
+
+function withKeyframePositions(doc: RecipeDoc, k: number, positions: Pair[]): RecipeDoc {
+  if (k === 0 && doc.keyframes.length > 0 && !doc.keyframes[0].positions) {
+    // Editing the neutral pose edits the sources.
+    return { ...doc, anchors: doc.anchors.map((a, i) => ({ ...a, x: positions[i][0], y: positions[i][1] })) };
+  }
+  return { ...doc, keyframes: doc.keyframes.map((kf, j) => (j === k ? { ...kf, positions } : kf)) };
+}
+
+/** Materialise every keyframe's positions (so moving a source does not move the poses). */
+function explicitPositions(doc: RecipeDoc): RecipeDoc {
+  return { ...doc, keyframes: doc.keyframes.map((kf, k) => (k === 0 || kf.positions ? kf : { ...kf, positions: positionsOf(doc, k) })) };
+}
+
+export function addAnchor(doc: RecipeDoc, x: number, y: number): RecipeDoc {
+  const d = explicitPositions(doc);
+  return {
+    ...d,
+    anchors: [...d.anchors, { x, y }],
+    keyframes: d.keyframes.map((kf) => (kf.positions ? { ...kf, positions: [...kf.positions, [x, y] as Pair] } : kf)),
+  };
+}
+
+export function deleteAnchors(doc: RecipeDoc, ids: Iterable<number>): RecipeDoc {
+  const gone = new Set(ids);
+  if (gone.size === 0) return doc;
+  const remap = new Map<number, number>();
+  let n = 0;
+  doc.anchors.forEach((_, i) => {
+    if (!gone.has(i)) remap.set(i, n++);
+  });
+  const anchors = doc.anchors
+    .filter((_, i) => !gone.has(i))
+    .map((a) => {
+      const { mirror, ...rest } = a;
+      const m = mirror === undefined ? undefined : remap.get(mirror);
+      return m === undefined ? rest : { ...rest, mirror: m };
+    });
+  return {
+    ...doc,
+    anchors,
+    keyframes: doc.keyframes.map((kf) => (kf.positions ? { ...kf, positions: kf.positions.filter((_, i) => !gone.has(i)) } : kf)),
+  };
+}
+
+export type Space = 'source' | 'destination';
+
+/**
+ * Move anchors to new positions in one space. `moves` maps anchor id → new [x, y].
+ * Source moves keep the poses where they were (the anchor slides on the face).
+ */
+export function moveAnchors(doc: RecipeDoc, space: Space, moves: Map<number, Pair>): RecipeDoc {
+  if (space === 'destination') {
+    const k = editedKeyframe(doc);
+    const pos = positionsOf(doc, k).map((p, i) => moves.get(i) ?? p);
+    return withKeyframePositions(doc, k, pos);
+  }
+  const d = explicitPositions(doc);
+  return { ...d, anchors: d.anchors.map((a, i) => { const m = moves.get(i); return m ? { ...a, x: m[0], y: m[1] } : a; }) };
+}
+
+export function setSigma(doc: RecipeDoc, ids: Iterable<number>, sigma: number | undefined): RecipeDoc {
+  const set = new Set(ids);
+  return {
+    ...doc,
+    anchors: doc.anchors.map((a, i) => {
+      if (!set.has(i)) return a;
+      const { sigma: _old, ...rest } = a;
+      return sigma === undefined ? rest : { ...rest, sigma };
+    }),
+  };
+}
+
+/** Pair two anchors as mirror partners (unpairing their previous partners). */
+export function pairMirror(doc: RecipeDoc, a: number, b: number): RecipeDoc {
+  return {
+    ...doc,
+    anchors: doc.anchors.map((an, i) => {
+      const { mirror, ...rest } = an;
+      if (i === a) return { ...rest, mirror: b };
+      if (i === b) return { ...rest, mirror: a };
+      if (mirror === a || mirror === b) return rest;
+      return an;
+    }),
+  };
+}
+
+export function unpairMirror(doc: RecipeDoc, ids: Iterable<number>): RecipeDoc {
+  const set = new Set(ids);
+  return {
+    ...doc,
+    anchors: doc.anchors.map((an, i) => {
+      const { mirror, ...rest } = an;
+      return set.has(i) || (mirror !== undefined && set.has(mirror)) ? rest : an;
+    }),
+  };
+}
+
+/**
+ * Guess mirror pairs about a vertical axis: the axis is the median x of the anchors; two
+ * anchors pair when each is the other's closest match to its mirror image, within
+ * `tolerance` (default 6 % of the anchors' spread). Anchors on the axis stay unpaired.
+ */
+export function guessMirrors(doc: RecipeDoc, tolerance?: number): RecipeDoc {
+  const pts = sources(doc);
+  if (pts.length < 2) return doc;
+  const xs = pts.map((p) => p[0]).sort((a, b) => a - b);
+  const axis = xs[Math.floor(xs.length / 2)];
+  const spread = Math.max(1, xs[xs.length - 1] - xs[0]);
+  const tol = tolerance ?? 0.06 * spread;
+  const best = pts.map((p, i) => {
+    const mx = 2 * axis - p[0];
+    let bi = -1;
+    let bd = Infinity;
+    pts.forEach((q, j) => {
+      if (j === i || Math.sign(q[0] - axis) === Math.sign(p[0] - axis)) return;
+      const d = Math.hypot(q[0] - mx, q[1] - p[1]);
+      if (d < bd) { bd = d; bi = j; }
+    });
+    return { bi, bd, onAxis: Math.abs(p[0] - axis) < tol / 2 };
+  });
+  return {
+    ...doc,
+    anchors: doc.anchors.map((a, i) => {
+      const { mirror: _m, ...rest } = a;
+      const b = best[i];
+      const ok = !b.onAxis && b.bi >= 0 && b.bd <= tol && best[b.bi].bi === i && !best[b.bi].onAxis;
+      return ok ? { ...rest, mirror: b.bi } : rest;
+    }),
+  };
+}
+
+/** Scale a document to another photo size (recipes are in pixels of the stated size). */
+export function scaleDoc(doc: RecipeDoc, width: number, height: number): RecipeDoc {
+  const sx = width / doc.image.width;
+  const sy = height / doc.image.height;
+  const s = Math.sqrt(sx * sy);
+  const p = ([x, y]: Pair): Pair => [(x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5];
+  return {
+    ...doc,
+    image: { ...doc.image, width, height },
+    sigma: doc.sigma === undefined ? undefined : doc.sigma * s,
+    anchors: doc.anchors.map((a) => {
+      const [x, y] = p([a.x, a.y]);
+      return { ...a, x, y, ...(a.sigma === undefined ? {} : { sigma: a.sigma * s }) };
+    }),
+    keyframes: doc.keyframes.map((kf) => (kf.positions ? { ...kf, positions: kf.positions.map(p) } : kf)),
+  };
+}

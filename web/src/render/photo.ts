@@ -1,0 +1,138 @@
+// Getting a photo in: recognise the format by its bytes, read its size from the header
+// (refusing absurd sizes before decoding), decode with the browser's codecs honouring EXIF
+// orientation, and downscale to the working size.
+
+export interface Rgba {
+  width: number;
+  height: number;
+  data: Uint8ClampedArray<ArrayBuffer>;
+}
+
+export type PhotoErrorCode = 'EMPTY_FILE' | 'NOT_AN_IMAGE' | 'UNSUPPORTED_FORMAT' | 'IMAGE_TOO_LARGE' | 'DECODE_FAILED';
+
+export class PhotoError extends Error {
+  constructor(message: string, readonly code: PhotoErrorCode) {
+    super(message);
+  }
+}
+
+export type Format = 'png' | 'jpeg' | 'gif' | 'webp' | 'avif' | 'heic' | 'bmp' | 'svg' | 'unknown';
+
+/** Refused before decoding: more pixels than this, or a side longer than MAX_DECODE_SIDE. */
+export const MAX_DECODE_PIXELS = 100_000_000;
+export const MAX_DECODE_SIDE = 30_000;
+export const DEFAULT_WORKING_SIZE = 1024;
+export const MAX_WORKING_SIZE = 2048;
+
+const ascii = (b: Uint8Array, at: number, n: number) => String.fromCharCode(...b.subarray(at, at + n));
+
+export function sniff(b: Uint8Array): Format {
+  if (b.length >= 8 && b[0] === 0x89 && ascii(b, 1, 3) === 'PNG') return 'png';
+  if (b.length >= 3 && b[0] === 0xff && b[1] === 0xd8 && b[2] === 0xff) return 'jpeg';
+  if (b.length >= 6 && (ascii(b, 0, 6) === 'GIF87a' || ascii(b, 0, 6) === 'GIF89a')) return 'gif';
+  if (b.length >= 12 && ascii(b, 0, 4) === 'RIFF' && ascii(b, 8, 4) === 'WEBP') return 'webp';
+  if (b.length >= 12 && ascii(b, 4, 4) === 'ftyp') {
+    const brand = ascii(b, 8, 4);
+    if (brand === 'avif' || brand === 'avis') return 'avif';
+    if (['heic', 'heix', 'hevc', 'heim', 'heis', 'mif1', 'msf1'].includes(brand)) return 'heic';
+  }
+  if (b.length >= 2 && b[0] === 0x42 && b[1] === 0x4d) return 'bmp';
+  const head = new TextDecoder().decode(b.subarray(0, 512)).trimStart().toLowerCase();
+  if (head.startsWith('<svg') || (head.startsWith('<?xml') && head.includes('<svg'))) return 'svg';
+  return 'unknown';
+}
+
+/** Width and height from the header, where the format makes that cheap; null otherwise. */
+export function headerSize(b: Uint8Array, format: Format): { width: number; height: number } | null {
+  const dv = new DataView(b.buffer, b.byteOffset, b.byteLength);
+  try {
+    switch (format) {
+      case 'png':
+        return { width: dv.getUint32(16), height: dv.getUint32(20) };
+      case 'gif':
+        return { width: dv.getUint16(6, true), height: dv.getUint16(8, true) };
+      case 'bmp':
+        return { width: Math.abs(dv.getInt32(18, true)), height: Math.abs(dv.getInt32(22, true)) };
+      case 'webp': {
+        const chunk = ascii(b, 12, 4);
+        if (chunk === 'VP8X') return { width: 1 + (b[24] | (b[25] << 8) | (b[26] << 16)), height: 1 + (b[27] | (b[28] << 8) | (b[29] << 16)) };
+        if (chunk === 'VP8L') {
+          const v = dv.getUint32(21, true);
+          return { width: 1 + (v & 0x3fff), height: 1 + ((v >> 14) & 0x3fff) };
+        }
+        if (chunk === 'VP8 ') return { width: dv.getUint16(26, true) & 0x3fff, height: dv.getUint16(28, true) & 0x3fff };
+        return null;
+      }
+      case 'jpeg': {
+        let i = 2;
+        while (i + 9 < b.length) {
+          if (b[i] !== 0xff) return null;
+          const marker = b[i + 1];
+          if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { i += 2; continue; }
+          const len = dv.getUint16(i + 2);
+          const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
+          if (sof) return { width: dv.getUint16(i + 7), height: dv.getUint16(i + 5) };
+          i += 2 + len;
+        }
+        return null;
+      }
+      default:
+        return null;
+    }
+  } catch {
+    return null;
+  }
+}
+
+export interface LoadedPhoto extends Rgba {
+  name: string;
+  format: Format;
+  /** Size before downscaling (after EXIF orientation). */
+  originalWidth: number;
+  originalHeight: number;
+}
+
+/** Decode `file` to RGBA with its long side at most `workingSize` px. */
+export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE): Promise<LoadedPhoto> {
+  if (file.size === 0) throw new PhotoError(`"${name}" is empty.`, 'EMPTY_FILE');
+  const head = new Uint8Array(await file.slice(0, 256 * 1024).arrayBuffer());
+  const format = sniff(head);
+  if (format === 'svg') throw new PhotoError(`"${name}" is an SVG drawing; facewarp needs a photo (JPEG, PNG, WebP, AVIF or GIF).`, 'UNSUPPORTED_FORMAT');
+  if (format === 'unknown') throw new PhotoError(`"${name}" is not an image this app can read (JPEG, PNG, WebP, AVIF, GIF or BMP).`, 'NOT_AN_IMAGE');
+  const size = headerSize(head, format);
+  if (size && (size.width * size.height > MAX_DECODE_PIXELS || size.width > MAX_DECODE_SIDE || size.height > MAX_DECODE_SIDE)) {
+    throw new PhotoError(`"${name}" claims ${size.width}×${size.height} pixels; the limit is ${MAX_DECODE_PIXELS / 1e6} megapixels and ${MAX_DECODE_SIDE} px a side.`, 'IMAGE_TOO_LARGE');
+  }
+  const blob = file.type ? file : new Blob([file], { type: `image/${format}` });
+  let bitmap: ImageBitmap;
+  try {
+    bitmap = await createImageBitmap(blob, { imageOrientation: 'from-image' });
+  } catch {
+    const why = format === 'heic' ? 'this browser cannot decode HEIC photos; convert it to JPEG first' : 'the file is damaged or truncated';
+    throw new PhotoError(`"${name}" could not be decoded: ${why}.`, 'DECODE_FAILED');
+  }
+  const ow = bitmap.width;
+  const oh = bitmap.height;
+  const ws = Math.max(16, Math.min(MAX_WORKING_SIZE, workingSize));
+  const k = Math.min(1, ws / Math.max(ow, oh));
+  const width = Math.max(1, Math.round(ow * k));
+  const height = Math.max(1, Math.round(oh * k));
+  try {
+    if (k < 1) {
+      const scaled = await createImageBitmap(bitmap, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' });
+      bitmap.close();
+      bitmap = scaled;
+    }
+    const canvas = new OffscreenCanvas(width, height);
+    const ctx = canvas.getContext('2d', { willReadFrequently: true });
+    if (!ctx) throw new PhotoError('this browser cannot read pixels from a canvas', 'DECODE_FAILED');
+    // Transparent areas become white, as the warp works on what a viewer sees.
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, width, height);
+    ctx.drawImage(bitmap, 0, 0, width, height);
+    const data = ctx.getImageData(0, 0, width, height).data;
+    return { width, height, data, name, format, originalWidth: ow, originalHeight: oh };
+  } finally {
+    bitmap.close();
+  }
+}
