@@ -1,4 +1,5 @@
 import { expect, test, type Page } from '@playwright/test';
+import { openApp, waitShown } from './helpers.ts';
 
 /** Grey levels of the preview canvas, as the person sees them. */
 async function previewPixels(page: Page): Promise<number[]> {
@@ -27,14 +28,14 @@ test('the page opens on the sample photo and animates it', async ({ page }) => {
   page.on('request', (r) => requests.push(r.url()));
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto('/');
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await openApp(page, { fresh: true });
   await expect(page.getByRole('alert')).toBeHidden();
   await expect(page.locator('#anchor-count')).toHaveText('37');
 
   // Frame 0 is the neutral pose: the preview shows the photo itself.
   const frame = page.getByRole('slider', { name: 'Frame' });
   await frame.fill('0');
+  await waitShown(page, 0);
   const first = await previewPixels(page);
   const sourcePixels = await page.evaluate(() => {
     const c = document.getElementById('source') as HTMLCanvasElement;
@@ -54,6 +55,7 @@ test('the page opens on the sample photo and animates it', async ({ page }) => {
   // The expression frame differs from the neutral one, on the face only.
   const max = Number(await frame.getAttribute('max'));
   await frame.fill(String(max));
+  await waitShown(page, max);
   const last = await previewPixels(page);
   const d = meanAbsDiff(first, last);
   expect(d.changed).toBeGreaterThan(2000);
@@ -76,18 +78,20 @@ test('the page opens on the sample photo and animates it', async ({ page }) => {
 });
 
 test('switching the warp method changes the frame', async ({ page }) => {
-  await page.goto('/');
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await openApp(page, { fresh: true });
   const frame = page.getByRole('slider', { name: 'Frame' });
   const max = Number(await frame.getAttribute('max'));
   await frame.fill(String(max));
+  await waitShown(page, max);
   const piecewise = await previewPixels(page);
   await page.getByLabel('Warp method').selectOption('rbf');
   await frame.fill(String(max));
+  await waitShown(page, max);
   const rbf = await previewPixels(page);
   expect(meanAbsDiff(piecewise, rbf).changed).toBeGreaterThan(500);
   await page.getByLabel('Warp method').selectOption('perspective');
   await frame.fill(String(max));
+  await waitShown(page, max);
   const global = await previewPixels(page);
   // A global warp moves the whole frame, far more pixels than a local one.
   expect(meanAbsDiff(rbf, global).changed).toBeGreaterThan(50_000);

@@ -116,10 +116,13 @@ const tool = new Tool({
   addMode: () => addMode,
 });
 
+/** Bumped on every committed change; the preview says which version it shows (data-frame). */
+let version = 0;
+
 const player = new Player(
   (img, k) => {
     showing = 'frame';
-    putFrame(img);
+    putFrame(img, `${k}@${version}`);
     el.frame.value = String(k);
     el.frameLabel.textContent = `${k + 1} / ${player.frameCount}`;
   },
@@ -187,7 +190,8 @@ async function ensureConfig(d: RecipeDoc): Promise<void> {
 
 const scratch = document.createElement('canvas');
 
-function putFrame(img: ImageData): void {
+function putFrame(img: ImageData, label: string): void {
+  el.preview.dataset.frame = label;
   const ctx = el.preview.getContext('2d')!;
   if (img.width === el.preview.width && img.height === el.preview.height) {
     ctx.putImageData(img, 0, 0);
@@ -212,7 +216,7 @@ async function refreshPose(preview = false): Promise<void> {
     const f = await client.renderLatest(new Float64Array(positionsOf(d, editedKeyframe(d)).flat()), preview);
     if (!f) return;
     showing = 'pose';
-    putFrame(frameImage(f));
+    putFrame(frameImage(f), f.preview ? `preview@${version}` : `pose@${version}`);
     if (!f.preview) {
       lastFrame = f;
       updateDiff(f);
@@ -485,6 +489,7 @@ function updateControls(): void {
   el.method.value = d.method ?? 'piecewise';
   const k = editedKeyframe(d);
   el.poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
+  if (placing === null && !addMode && recipe) el.status.textContent = statusText();
 }
 
 /** Commit a new project state (one undo step) and bring everything up to date. */
@@ -498,6 +503,8 @@ function commit(next: Project | RecipeDoc): void {
 
 async function afterChange(photoChanged = false): Promise<void> {
   live = null;
+  version++;
+  document.body.dataset.version = String(version);
   if (photoChanged) await showPhoto();
   setSelection([...selection]);
   newPlayerSource();

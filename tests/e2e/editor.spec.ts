@@ -1,0 +1,184 @@
+// The editor as a person uses it: real files through the file input, real mouse drags
+// and keys, pixels read back from the preview canvas.
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import { canvasSize, changedCount, grey, openApp, waitShown } from './helpers.ts';
+
+const fixture = (name: string) => new URL(`../fixtures/${name}`, import.meta.url).pathname;
+
+/** Screen centre of a handle. */
+async function centre(page: Page, name: string) {
+  const b = (await page.getByRole('button', { name, exact: true }).boundingBox())!;
+  return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
+}
+
+/** Image px per screen px in the views. */
+async function imagePerScreen(page: Page): Promise<number> {
+  const box = (await page.getByRole('img', { name: 'Preview' }).boundingBox())!;
+  const { width } = await canvasSize(page);
+  return width / box.width;
+}
+
+async function drag(page: Page, name: string, dx: number, dy: number) {
+  const c = await centre(page, name);
+  await page.mouse.move(c.x, c.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 8; i++) await page.mouse.move(c.x + (dx * i) / 8, c.y + (dy * i) / 8);
+  await page.mouse.up();
+}
+
+async function showPose(page: Page) {
+  // Any committed edit shows the edited pose; wait for its full-size render.
+  await waitShown(page, 'pose');
+}
+
+test.beforeEach(async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+});
+
+test('dragging an anchor warps near it, not far away (RBF, pins), and undo restores it exactly', async ({ page }) => {
+  await page.getByLabel('Warp method').selectOption('rbf');
+  await showPose(page);
+  const before = await grey(page);
+  const { width } = await canvasSize(page);
+  const k = await imagePerScreen(page);
+  // Anchor 21: lower lip centre at (220, 154) + its pose offset.
+  const start = await centre(page, 'Anchor 21');
+  await drag(page, 'Anchor 21', 0, 12 / k);
+  await showPose(page);
+  const after = await grey(page);
+  const end = await centre(page, 'Anchor 21');
+  expect((end.y - start.y) * k).toBeCloseTo(12, 0);
+  // RBF couples anchors: the chin and neck anchors (larger sigmas) hold still by pushing
+  // back, so sub-pixel shifts ripple out to 150–200 px; beyond that nothing changes.
+  let near = 0;
+  let far = 0;
+  const ax = 220;
+  const ay = 158;
+  for (let y = 0; y < width; y++) for (let x = 0; x < width; x++) {
+    const i = y * width + x;
+    if (before[i] === after[i]) continue;
+    if (Math.hypot(x - ax, y - ay) < 25) near++;
+    if (Math.hypot(x - ax, y - ay) > 200) far++;
+  }
+  expect(near).toBeGreaterThan(300);
+  expect(far).toBe(0);
+
+  await page.getByRole('button', { name: 'Undo' }).click();
+  await showPose(page);
+  expect(changedCount(before, await grey(page))).toBe(0);
+  await page.keyboard.press('Control+Shift+Z');
+  await showPose(page);
+  expect(changedCount(after, await grey(page))).toBe(0);
+});
+
+test('the keyboard moves an anchor, one step per key', async ({ page }) => {
+  await showPoseAfterMethod(page);
+  const before = await grey(page);
+  const handle = page.getByRole('button', { name: 'Anchor 15', exact: true });
+  const k = await imagePerScreen(page);
+  const p0 = await centre(page, 'Anchor 15');
+  await handle.focus();
+  await page.keyboard.press('Shift+ArrowLeft');
+  await page.keyboard.press('ArrowUp');
+  await showPose(page);
+  const p1 = await centre(page, 'Anchor 15');
+  expect((p1.x - p0.x) * k).toBeCloseTo(-10, 0);
+  expect((p1.y - p0.y) * k).toBeCloseTo(-1, 0);
+  expect(changedCount(before, await grey(page))).toBeGreaterThan(100);
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await showPose(page);
+  expect(changedCount(before, await grey(page))).toBe(0);
+});
+
+async function showPoseAfterMethod(page: Page) {
+  await page.getByLabel('Warp method').selectOption('piecewise');
+  // Selecting the current method is not an edit: nudge one with a no-op-free action instead.
+  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowLeft');
+  await showPose(page);
+}
+
+test('an uploaded photo is used at working size, and a corrupt file changes nothing', async ({ page }) => {
+  await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
+  await expect(page.locator('#status')).toContainText('solvay1927.png: 1024×698');
+  expect(await canvasSize(page, 'source')).toEqual({ width: 1024, height: 698 });
+  await showPose(page);
+  await expect(page.getByRole('alert')).toBeHidden();
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  const before = await grey(page);
+
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'broken.png', mimeType: 'image/png', buffer: Buffer.from('definitely not a photo, just text') });
+  await expect(page.getByRole('alert')).toContainText('not an image');
+  const truncated = readFileSync(fixture('astronaut.png')).subarray(0, 3000);
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'cut.png', mimeType: 'image/png', buffer: truncated });
+  await expect(page.getByRole('alert')).toContainText('could not be decoded');
+  expect(await canvasSize(page, 'source')).toEqual({ width: 1024, height: 698 });
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  expect(changedCount(before, await grey(page))).toBe(0);
+});
+
+test('reloading restores the project', async ({ page }) => {
+  await drag(page, 'Anchor 19', 8, -6);
+  await showPose(page);
+  const edited = await grey(page);
+  const pos = await centre(page, 'Anchor 19');
+  await page.waitForTimeout(800); // autosave debounce
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const again = await centre(page, 'Anchor 19');
+  expect(Math.abs(again.x - pos.x)).toBeLessThan(0.5);
+  expect(Math.abs(again.y - pos.y)).toBeLessThan(0.5);
+  // The last frame of the animation is the edited pose.
+  const frame = page.getByRole('slider', { name: 'Frame' });
+  const max = Number(await frame.getAttribute('max'));
+  await frame.fill(String(max));
+  await waitShown(page, max);
+  expect(changedCount(edited, await grey(page))).toBe(0);
+});
+
+test('anchors are added by double-click and removed with Delete; recipes export and import', async ({ page }) => {
+  const src = page.getByRole('img', { name: 'Source photo' });
+  const box = (await src.boundingBox())!;
+  await page.mouse.dblclick(box.x + box.width * 0.1, box.y + box.height * 0.9);
+  await expect(page.locator('#anchor-count')).toHaveText('38');
+  await expect(page.getByRole('button', { name: 'Anchor 38', exact: true })).toBeVisible();
+  await page.keyboard.press('Delete');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+
+  const download = page.waitForEvent('download');
+  await page.getByRole('button', { name: 'Export recipe' }).click();
+  const file = await (await download).path();
+  const recipe = JSON.parse(readFileSync(file!, 'utf8'));
+  expect(recipe.format).toBe('facewarp-recipe');
+  expect(recipe.anchors).toHaveLength(37);
+
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"format":"facewarp-recipe","version":1,"image":{"width":10}}') });
+  await expect(page.getByRole('alert')).toContainText('image.height');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+
+  recipe.anchors = recipe.anchors.slice(0, 5);
+  recipe.keyframes = recipe.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.slice(0, 5) } : k));
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'five.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(recipe)) });
+  await expect(page.locator('#anchor-count')).toHaveText('5');
+  await expect(page.getByRole('alert')).toBeHidden();
+});
+
+test('mirror partners move together, mirrored', async ({ page }) => {
+  await page.getByRole('button', { name: 'Guess mirror pairs' }).click();
+  await expect(page.locator('#notice')).toContainText('Paired');
+  // Anchors 15 and 19 are the mouth corners.
+  const a0 = await centre(page, 'Anchor 15');
+  const b0 = await centre(page, 'Anchor 19');
+  await drag(page, 'Anchor 15', -10, -6);
+  await showPose(page);
+  const a1 = await centre(page, 'Anchor 15');
+  const b1 = await centre(page, 'Anchor 19');
+  expect(a1.x - a0.x).toBeCloseTo(-10, 0);
+  expect(b1.x - b0.x).toBeCloseTo(10, 0);
+  expect(b1.y - b0.y).toBeCloseTo(a1.y - a0.y, 0);
+});
