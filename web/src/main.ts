@@ -188,20 +188,20 @@ async function ensureConfig(d: RecipeDoc): Promise<void> {
   }
 }
 
-const scratch = document.createElement('canvas');
+/** Read by `npm run bench` (first frame time, frames drawn during a scripted drag). */
+const stats = { firstFrameMs: 0, framesDrawn: 0 };
+(window as unknown as { __facewarp: typeof stats }).__facewarp = stats;
 
 function putFrame(img: ImageData, label: string): void {
   el.preview.dataset.frame = label;
-  const ctx = el.preview.getContext('2d')!;
-  if (img.width === el.preview.width && img.height === el.preview.height) {
-    ctx.putImageData(img, 0, 0);
-  } else {
-    scratch.width = img.width;
-    scratch.height = img.height;
-    scratch.getContext('2d')!.putImageData(img, 0, 0);
-    ctx.imageSmoothingQuality = 'high';
-    ctx.drawImage(scratch, 0, 0, el.preview.width, el.preview.height);
+  stats.framesDrawn++;
+  // A half-size drag preview is shown at its own resolution and stretched by CSS: no
+  // rescaling on the main thread. The canvas returns to full size with the next full frame.
+  if (el.preview.width !== img.width || el.preview.height !== img.height) {
+    el.preview.width = img.width;
+    el.preview.height = img.height;
   }
+  el.preview.getContext('2d')!.putImageData(img, 0, 0);
 }
 
 function frameImage(f: FrameResult): ImageData {
@@ -302,6 +302,7 @@ let readyMarked = false;
 function markReady(): void {
   if (readyMarked) return;
   readyMarked = true;
+  stats.firstFrameMs = performance.now();
   document.body.dataset.ready = 'true';
 }
 
@@ -516,9 +517,11 @@ async function afterChange(photoChanged = false): Promise<void> {
 
 async function showPhoto(): Promise<void> {
   const p = project().photo;
-  for (const c of [el.source, el.preview]) {
+  for (const c of [el.source, el.preview, el.diff]) {
     c.width = p.width;
     c.height = p.height;
+    c.style.width = `${p.width}px`;
+    c.style.height = `${p.height}px`;
   }
   el.source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
   appliedConfig = '';
@@ -638,7 +641,11 @@ for (const v of ['source', 'destination'] as Space[]) {
     if (e.button === 2) return;
     const sp = local(e, vp);
     pointers.set(e.pointerId, sp);
-    vp.setPointerCapture(e.pointerId);
+    try {
+      vp.setPointerCapture(e.pointerId);
+    } catch {
+      // A synthetic pointer (scripted drag) cannot be captured; events still arrive here.
+    }
     e.preventDefault();
     if (pointers.size === 2) {
       apply(tool.cancel());

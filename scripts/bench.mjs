@@ -1,0 +1,177 @@
+#!/usr/bin/env node
+// npm run bench [-- --json FILE]: speed and size figures, measured in one run on this
+// machine, printed as tables. Medians of repeated runs after warm-up. Nothing here is a test.
+import { execFileSync, spawn } from 'node:child_process';
+import { readFileSync, readdirSync, statSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { cpus, tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { gzipSync } from 'node:zlib';
+import { PNG } from 'pngjs';
+import { chromium } from '@playwright/test';
+import { loadCoreNode } from '../web/src/core/node.js';
+
+const root = new URL('..', import.meta.url).pathname;
+const jsonOut = process.argv.includes('--json') ? process.argv[process.argv.indexOf('--json') + 1] : null;
+const results = { machine: {}, core: [], browser: {}, sizes: {} };
+
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+function time(fn, { warm = 3, runs = 15 } = {}) {
+  for (let i = 0; i < warm; i++) fn();
+  const ts = [];
+  for (let i = 0; i < runs; i++) {
+    const t = performance.now();
+    fn();
+    ts.push(performance.now() - t);
+  }
+  return median(ts);
+}
+
+/** The sample photo scaled (nearest) to side × side. */
+function photo(side) {
+  const p = PNG.sync.read(readFileSync(join(root, 'tests/fixtures/astronaut.png')));
+  const out = new Uint8Array(side * side * 4);
+  for (let y = 0; y < side; y++) for (let x = 0; x < side; x++) {
+    const sx = Math.floor((x * p.width) / side);
+    const sy = Math.floor((y * p.height) / side);
+    out.set(p.data.subarray((sy * p.width + sx) * 4, (sy * p.width + sx) * 4 + 4), (y * side + x) * 4);
+  }
+  return out;
+}
+
+/** n face-like anchors (a jittered ellipse grid over the face) and an expression-like move. */
+function anchors(n, side) {
+  const s = side / 512;
+  const src = [];
+  const dst = [];
+  let seed = 7;
+  const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+  const cols = Math.ceil(Math.sqrt(n * 1.3));
+  for (let i = 0; src.length < 2 * n; i++) {
+    const gx = (i % cols) / (cols - 1);
+    const gy = Math.floor(i / cols) / (cols - 1);
+    const x = 170 + 110 * gx + (rnd() - 0.5) * 3;
+    const y = 70 + 120 * gy + (rnd() - 0.5) * 3;
+    src.push(x * s, y * s);
+    const lip = Math.exp(-((y - 145) ** 2) / 200);
+    const brow = Math.exp(-((y - 90) ** 2) / 150);
+    dst.push((x + (x - 224) * 0.08 * lip) * s, (y - 3 * lip - 5 * brow + 3 * Math.exp(-((y - 170) ** 2) / 200)) * s);
+  }
+  return { src: new Float64Array(src), dst: new Float64Array(dst) };
+}
+
+async function coreBench() {
+  const core = await loadCoreNode();
+  for (const side of [512, 1024]) {
+    const img = photo(side);
+    for (const n of [20, 68, 150]) {
+      const { src, dst } = anchors(n, side);
+      for (const method of ['piecewise', 'rbf']) {
+        const w = new core.Warper(side, side, img);
+        w.setMethod(method);
+        w.setAnchors(src, new Float64Array(0));
+        const ms = time(() => w.render(dst).free());
+        results.core.push({ where: 'wasm (Node)', method, side, anchors: n, ms, mpixPerS: (side * side) / ms / 1000, wasmMemoryMB: core.memory.buffer.byteLength / 2 ** 20 });
+        w.free();
+      }
+    }
+  }
+  const mem = core.memory.buffer.byteLength / 2 ** 20;
+  results.core.peakWasmMemoryMB = mem;
+}
+
+function nativeBench() {
+  try {
+    const out = execFileSync('cargo', ['run', '--quiet', '--release', '--example', 'timing', '--', '1024'], { cwd: join(root, 'wasm-core'), encoding: 'utf8' });
+    for (const line of out.trim().split('\n')) {
+      const m = /^(\S+)\s+([\d.]+) ms/.exec(line.trim());
+      if (m && m[1] !== 'raw') results.core.push({ where: 'native', method: m[1], side: 1024, anchors: 68, ms: Number(m[2]), mpixPerS: 1024 * 1024 / Number(m[2]) / 1000 });
+    }
+  } catch (e) {
+    console.error('native timing failed:', e.message);
+  }
+}
+
+function sizes() {
+  execFileSync('npx', ['vite', 'build', '--logLevel', 'error'], { cwd: root, stdio: 'inherit' });
+  const dir = join(root, 'dist', 'assets');
+  let js = 0, jsGz = 0, wasm = 0, wasmGz = 0;
+  for (const f of readdirSync(dir)) {
+    const b = readFileSync(join(dir, f));
+    if (f.endsWith('.js')) { js += b.length; jsGz += gzipSync(b, { level: 9 }).length; }
+    if (f.endsWith('.wasm')) { wasm += b.length; wasmGz += gzipSync(b, { level: 9 }).length; }
+  }
+  results.sizes = { appJsBytes: js, appJsGzip: jsGz, wasmBytes: wasm, wasmGzip: wasmGz };
+}
+
+async function browserBench() {
+  const server = spawn('npx', ['vite', 'preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
+  try {
+    await new Promise((r) => setTimeout(r, 2500));
+    const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'] });
+    results.machine.chromium = browser.version();
+    const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    const page = await ctx.newPage();
+    await page.goto('http://127.0.0.1:4173/');
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+    results.browser.firstFrameMs = await page.evaluate(() => window.__facewarp.firstFrameMs);
+    // A 1024×1024 photo at the default working size, then a 3-second scripted drag.
+    const dir = mkdtempSync(join(tmpdir(), 'fw-bench-'));
+    const big = new PNG({ width: 1024, height: 1024 });
+    big.data = Buffer.from(photo(1024));
+    writeFileSync(join(dir, 'face1024.png'), PNG.sync.write(big));
+    await page.getByRole('button', { name: 'Pause' }).click();
+    await page.getByLabel('Upload photo').setInputFiles(join(dir, 'face1024.png'));
+    await page.waitForFunction(() => document.getElementById('source').width === 1024);
+    for (const method of ['piecewise', 'rbf']) {
+      await page.getByLabel('Warp method').selectOption(method);
+      await page.waitForTimeout(500);
+      // The drag is scripted inside the page (one pointermove per animation frame), so the
+      // figure measures the app, not the round trips of the test driver.
+      const { frames, secs, moves } = await page.evaluate(() => new Promise((resolve) => {
+        const handle = [...document.querySelectorAll('[data-view="destination"] [data-anchor]')][20];
+        const vp = handle.closest('.viewport');
+        const r = handle.getBoundingClientRect();
+        const x0 = r.left + r.width / 2, y0 = r.top + r.height / 2;
+        const ev = (type, x, y, target) => target.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 7, pointerType: 'mouse', isPrimary: true, clientX: x, clientY: y, button: 0, buttons: type === 'pointerup' ? 0 : 1 }));
+        ev('pointerdown', x0, y0, handle);
+        const start = window.__facewarp.framesDrawn;
+        const t0 = performance.now();
+        let i = 0;
+        const step = () => {
+          const t = performance.now() - t0;
+          if (t >= 3000) {
+            ev('pointerup', x0, y0, vp);
+            resolve({ frames: window.__facewarp.framesDrawn - start, secs: t / 1000, moves: i });
+            return;
+          }
+          i++;
+          ev('pointermove', x0 + 12 * Math.sin(i / 10), y0 + 8 * Math.cos(i / 13), vp);
+          requestAnimationFrame(step);
+        };
+        requestAnimationFrame(step);
+      }));
+      const i = moves;
+      results.browser[`dragFps_${method}`] = frames / secs;
+      results.browser[`dragPointerEvents_${method}`] = i / secs;
+    }
+    await browser.close();
+  } finally {
+    server.kill();
+  }
+}
+
+results.machine = { cores: cpus().length, cpu: cpus()[0]?.model, node: process.version };
+await coreBench();
+nativeBench();
+sizes();
+await browserBench();
+
+const pad = (s, n) => String(s).padEnd(n);
+console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine.cpu}), Node ${results.machine.node}, Chromium ${results.machine.chromium ?? '?'}; one core per measurement\n`);
+console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}Mpix/s`);
+for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${r.mpixPerS.toFixed(0)}`);
+console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
+console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
+console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
+for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
+if (jsonOut) writeFileSync(jsonOut, JSON.stringify(results, null, 2));
