@@ -211,12 +211,15 @@ function frameImage(f: FrameResult): ImageData {
 /** Render the pose being edited (latest wins); `preview` = half size, while dragging. */
 async function refreshPose(preview = false): Promise<void> {
   const d = doc();
+  const v = version;
   try {
     await ensureConfig(d);
     const f = await client.renderLatest(new Float64Array(positionsOf(d, editedKeyframe(d)).flat()), preview);
     if (!f) return;
     showing = 'pose';
-    putFrame(frameImage(f), f.preview ? `preview@${version}` : `pose@${version}`);
+    // Label with the version this pose was asked for, so a slower, older render never
+    // passes for the current one.
+    putFrame(frameImage(f), f.preview ? `preview@${v}` : `pose@${v}`);
     if (!f.preview) {
       lastFrame = f;
       updateDiff(f);
