@@ -13,6 +13,13 @@ pub struct RgbaImage {
     pub width: u32,
     pub height: u32,
     pub data: Vec<u8>,
+    /// The same pixels as little-endian `u32`s (r | g<<8 | b<<16 | a<<24), for the
+    /// resampler's packed arithmetic: one load per pixel instead of four.
+    pub(crate) packed: Vec<u32>,
+}
+
+fn pack(data: &[u8]) -> Vec<u32> {
+    data.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
 }
 
 impl RgbaImage {
@@ -25,7 +32,8 @@ impl RgbaImage {
                 data.len()
             )));
         }
-        Ok(RgbaImage { width, height, data })
+        let packed = pack(&data);
+        Ok(RgbaImage { width, height, data, packed })
     }
 
     pub fn filled(width: u32, height: u32, rgba: [u8; 4]) -> Result<Self> {
@@ -35,7 +43,8 @@ impl RgbaImage {
         for _ in 0..n {
             data.extend_from_slice(&rgba);
         }
-        Ok(RgbaImage { width, height, data })
+        let packed = pack(&data);
+        Ok(RgbaImage { width, height, data, packed })
     }
 
     #[inline]

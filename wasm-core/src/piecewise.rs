@@ -12,7 +12,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::resample::sample;
+use crate::resample::{sample_fixed, to_fixed};
 use glam::DVec2;
 
 /// `s = (m[0] x + m[1] y + m[2], m[3] x + m[4] y + m[5])`.
@@ -102,11 +102,13 @@ impl Piecewise {
             raster_spans(*d, *outer, w, h, |y, x0, x1| {
                 let yf = y as f64;
                 let row = &mut out[y as usize * stride..(y as usize + 1) * stride];
+                let span = &mut row[x0 as usize * 4..(x1 as usize + 1) * 4];
+                // Incremental steps along the row: no per-pixel matrix work.
                 let mut sx = m[0] * x0 as f64 + m[1] * yf + m[2];
                 let mut sy = m[3] * x0 as f64 + m[4] * yf + m[5];
-                for x in x0..=x1 {
-                    let px = sample(img, sx as f32, sy as f32);
-                    row[x as usize * 4..x as usize * 4 + 4].copy_from_slice(&px);
+                for px in span.chunks_exact_mut(4) {
+                    let v = sample_fixed(img, to_fixed(sx as f32), to_fixed(sy as f32));
+                    px.copy_from_slice(&v.to_le_bytes());
                     sx += m[0];
                     sy += m[3];
                 }
