@@ -496,9 +496,21 @@ function updateControls(): void {
   if (placing === null && !addMode && recipe) el.status.textContent = statusText();
 }
 
-/** Commit a new project state (one undo step) and bring everything up to date. */
+/** Commit a new project state (one undo step) and bring everything up to date. A state
+ * the core's recipe validator refuses (e.g. two anchors dropped on one spot) is not
+ * committed: the message says why and the project stays as it was. */
 function commit(next: Project | RecipeDoc): void {
   const p: Project = 'doc' in next ? next : { doc: next, photo: project().photo };
+  try {
+    Recipe.parse(JSON.stringify(p.doc)).free();
+  } catch (e) {
+    live = null;
+    showError(e, 'That edit was not applied: ');
+    layoutHandles();
+    scheduleOverlay();
+    void refreshPose();
+    return;
+  }
   live = null;
   history.push(p);
   dirty = true;
@@ -562,6 +574,9 @@ function apply(effects: Effect[]): void {
       }
       case 'move': {
         player.pause();
+        // Anchors stay on the photo.
+        const { width: w, height: h } = project().photo;
+        for (const [id, [x, y]] of e.moves) e.moves.set(id, [Math.min(w - 1, Math.max(0, x)), Math.min(h - 1, Math.max(0, y))]);
         const next = moveAnchors(history.current.doc, e.view, e.moves);
         if (e.final) {
           commit(next);

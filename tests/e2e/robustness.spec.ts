@@ -1,0 +1,67 @@
+// Photos from the real world and browsers without storage.
+import { readFileSync } from 'node:fs';
+import { expect, test } from '@playwright/test';
+import jpeg from 'jpeg-js';
+import { canvasSize, openApp } from './helpers.ts';
+
+/** A JPEG of a 300×200 test card with an EXIF APP1 segment saying Orientation = 6 (rotate 90° cw). */
+function rotatedJpeg(): Buffer {
+  const w = 300, h = 200;
+  const data = Buffer.alloc(w * h * 4);
+  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+    const i = (y * w + x) * 4;
+    // Red in the top-left quarter, so the rotation is visible too.
+    data[i] = x < w / 2 && y < h / 2 ? 230 : 40;
+    data[i + 1] = 60;
+    data[i + 2] = x >= w / 2 ? 200 : 50;
+    data[i + 3] = 255;
+  }
+  const jpg = jpeg.encode({ width: w, height: h, data }, 90).data;
+  const tiff = Buffer.from([0x49, 0x49, 0x2a, 0x00, 0x08, 0x00, 0x00, 0x00, 0x01, 0x00, 0x12, 0x01, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x06, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00]);
+  const payload = Buffer.concat([Buffer.from('Exif\0\0', 'binary'), tiff]);
+  const app1 = Buffer.concat([Buffer.from([0xff, 0xe1, (payload.length + 2) >> 8, (payload.length + 2) & 255]), payload]);
+  return Buffer.concat([jpg.subarray(0, 2), app1, jpg.subarray(2)]);
+}
+
+test('an EXIF-rotated JPEG is shown upright', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'phone-photo.jpg', mimeType: 'image/jpeg', buffer: rotatedJpeg() });
+  await expect(page.locator('#status')).toContainText('phone-photo.jpg: 200×300');
+  expect(await canvasSize(page, 'source')).toEqual({ width: 200, height: 300 });
+  // Rotated 90° clockwise, the red top-left quarter ends up top-right.
+  const [tl, tr] = await page.evaluate(() => {
+    const c = document.getElementById('source') as HTMLCanvasElement;
+    const ctx = c.getContext('2d')!;
+    return [Array.from(ctx.getImageData(20, 20, 1, 1).data), Array.from(ctx.getImageData(180, 20, 1, 1).data)];
+  });
+  expect(tr[0]).toBeGreaterThan(180);
+  expect(tl[0]).toBeLessThan(100);
+});
+
+test('a PNG claiming 50000×50000 is refused before decoding; an SVG is refused', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  const png = readFileSync(new URL('../fixtures/astronaut.png', import.meta.url));
+  const huge = Buffer.from(png.subarray(0, 33));
+  huge.writeUInt32BE(50000, 16);
+  huge.writeUInt32BE(50000, 20);
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'huge.png', mimeType: 'image/png', buffer: huge });
+  await expect(page.getByRole('alert')).toContainText('50000×50000');
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'face.jpg', mimeType: 'image/jpeg', buffer: Buffer.from('<svg xmlns="http://www.w3.org/2000/svg"><script>alert(1)</script></svg>') });
+  await expect(page.getByRole('alert')).toContainText('SVG');
+  expect(await canvasSize(page, 'source')).toEqual({ width: 512, height: 512 });
+});
+
+test('without IndexedDB the editor still works and says work is not saved', async ({ page }) => {
+  await page.addInitScript(() => {
+    Object.defineProperty(window, 'indexedDB', { value: undefined, configurable: true });
+  });
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(page.locator('#notice')).toContainText('not being saved');
+  await expect(page.getByRole('alert')).toBeHidden();
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Anchor 3', exact: true }).focus();
+  await page.keyboard.press('ArrowUp');
+  await expect(page.getByRole('button', { name: 'Undo' })).toBeEnabled();
+});
