@@ -230,6 +230,7 @@ async function refreshPose(preview = false): Promise<void> {
     markReady();
   } catch (e) {
     showError(e);
+    renderErrorShown = true;
   }
 }
 
@@ -512,6 +513,7 @@ function commit(next: Project | RecipeDoc): void {
     return;
   }
   live = null;
+  clearError();
   history.push(p);
   dirty = true;
   afterChange();
