@@ -2,15 +2,17 @@
 // facewarp command line: the same wasm core as the app, run by Node.
 //   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
 //   facewarp render recipe.json --out frame.png --t 0.5
-import { readFileSync } from 'node:fs';
-import { dirname, resolve } from 'node:path';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
 import { readImage, writePng } from './image-io.js';
 
 const USAGE = `usage:
   facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
-  facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png
+  facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png       one frame at time T (0…1)
+  facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
+  facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
 methods: piecewise (default), rbf, rbf-paper, perspective, bilinear, polynomial
 SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
 
@@ -86,13 +88,14 @@ async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' } },
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, dither: { type: 'string', default: 'none' } },
   });
   if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
   if (!values.out) throw new UsageError('missing --out');
   const t = number(values.t, 't');
   if (t < 0 || t > 1) throw new UsageError(`--t must be within [0, 1], got ${t}`);
-  if (!/\.png$/i.test(values.out)) throw new UsageError('render writes PNG: give --out a .png name (GIF export arrives with the export feature)');
+  const kind = /\.gif$/i.test(values.out) ? 'gif' : /\.png$/i.test(values.out) ? 'png' : values.out.endsWith('/') ? 'frames' : null;
+  if (!kind) throw new UsageError('--out must end in .png (one frame), .gif (the animation) or / (a folder of PNG frames)');
   const recipePath = positionals[0];
   let text;
   try {
@@ -107,9 +110,40 @@ async function renderCommand(argv) {
   const img = readImage(imagePath);
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
   const warper = recipe.createWarper(img.data);
-  const info = warper.render(recipe.positionsAt(t));
-  report(info);
-  writePng(values.out, img.width, img.height, warper.output());
+  if (kind === 'png') {
+    const info = warper.render(recipe.positionsAt(t));
+    report(info);
+    writePng(values.out, img.width, img.height, warper.output());
+    return;
+  }
+  const times = recipe.frameTimes();
+  if (kind === 'frames') {
+    mkdirSync(values.out, { recursive: true });
+    times.forEach((ft, k) => {
+      warper.render(recipe.positionsAt(ft)).free();
+      writePng(join(values.out, `frame-${String(k).padStart(4, '0')}.png`), img.width, img.height, warper.output());
+    });
+    process.stderr.write(`facewarp: wrote ${times.length} frames to ${values.out}\n`);
+    return;
+  }
+  // GIF: frames in playback order (ping-pong comes back down), one global palette.
+  const order = recipe.playbackOrder();
+  const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
+  const gif = new core.GifEncoder(img.width, img.height, img.data, values.dither, loops);
+  const delay = core.gifDelay(recipe.fps);
+  const cache = new Map();
+  for (const k of order) {
+    let frame = cache.get(k);
+    if (!frame) {
+      warper.render(recipe.positionsAt(times[k])).free();
+      frame = warper.output();
+      cache.set(k, frame);
+    }
+    gif.addFrame(frame, delay);
+  }
+  const bytes = gif.finish();
+  writeFileSync(values.out, bytes);
+  process.stderr.write(`facewarp: wrote ${values.out}: ${order.length} frames, ${img.width}×${img.height}, ${bytes.length} bytes\n`);
 }
 
 function report(info) {

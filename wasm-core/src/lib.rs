@@ -11,6 +11,7 @@
 pub mod anchors;
 pub mod api;
 pub mod error;
+pub mod gif;
 pub mod global;
 pub mod image;
 pub mod linalg;

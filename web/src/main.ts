@@ -66,6 +66,15 @@ const el = {
   source: $<HTMLCanvasElement>('source'),
   preview: $<HTMLCanvasElement>('preview'),
   diff: $<HTMLCanvasElement>('diff'),
+  fps: $<HTMLInputElement>('fps'),
+  loop: $<HTMLSelectElement>('loop'),
+  loopCount: $<HTMLInputElement>('loop-count'),
+  gifSize: $<HTMLSelectElement>('gif-size'),
+  dither: $<HTMLSelectElement>('dither'),
+  gif: $<HTMLButtonElement>('gif'),
+  gifProgress: $<HTMLProgressElement>('gif-progress'),
+  gifCancel: $<HTMLButtonElement>('gif-cancel'),
+  gifEstimate: $('gif-estimate'),
   confirm: $<HTMLDialogElement>('confirm'),
   confirmText: $('confirm-text'),
   confirmOk: $<HTMLButtonElement>('confirm-ok'),
@@ -494,6 +503,11 @@ function updateControls(): void {
   el.method.value = d.method ?? 'piecewise';
   const k = editedKeyframe(d);
   el.poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
+  el.fps.value = String(d.animation?.fps ?? 25);
+  el.loop.value = d.animation?.loop ?? 'loop';
+  el.loopCount.value = d.animation?.loopCount ? String(d.animation.loopCount) : '';
+  el.loopCount.disabled = el.loop.value === 'once';
+  updateEstimate();
   if (placing === null && !addMode && recipe) el.status.textContent = statusText();
 }
 
@@ -911,6 +925,106 @@ el.importInput.addEventListener('change', async () => {
   }
 });
 
+// ---------------------------------------------------------------- animation settings and GIF export
+
+function setAnimation(patch: NonNullable<RecipeDoc['animation']>): void {
+  const d = history.current.doc;
+  commit({ ...d, animation: { ...d.animation, ...patch } });
+}
+
+el.fps.addEventListener('change', () => {
+  const v = Math.round(Number(el.fps.value));
+  if (!(v >= 1 && v <= 50)) {
+    showError(new Error('the frame rate must be between 1 and 50 frames per second (GIF delays below 2 cs are slowed down by browsers)'));
+    updateControls();
+    return;
+  }
+  setAnimation({ fps: v });
+});
+el.loop.addEventListener('change', () => setAnimation({ loop: el.loop.value as 'once' | 'loop' | 'ping-pong' }));
+el.loopCount.addEventListener('change', () => {
+  const v = el.loopCount.value.trim() === '' ? 0 : Math.round(Number(el.loopCount.value));
+  if (!(v >= 0 && v <= 1000)) {
+    showError(new Error('the loop count must be between 0 (forever) and 1000'));
+    updateControls();
+    return;
+  }
+  setAnimation({ loopCount: v });
+});
+el.gifSize.addEventListener('change', updateEstimate);
+el.dither.addEventListener('change', updateEstimate);
+
+function gifLongSide(): number {
+  const p = project().photo;
+  const long = Math.max(p.width, p.height);
+  const want = Number(el.gifSize.value);
+  return want > 0 ? Math.min(want, long) : long;
+}
+
+/** A rough size estimate: a full first frame, then only the area the anchors move. */
+function updateEstimate(): void {
+  if (!recipe) return;
+  const d = history.current.doc;
+  const p = project().photo;
+  const k = gifLongSide() / Math.max(p.width, p.height);
+  const w = Math.round(p.width * k);
+  const h = Math.round(p.height * k);
+  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  d.keyframes.forEach((_, kf) => positionsOf(d, kf).forEach(([x, y], i) => {
+    const a = d.anchors[i];
+    if (Math.abs(x - a.x) + Math.abs(y - a.y) < 0.01) return;
+    for (const [px, py] of [[x, y], [a.x, a.y]]) {
+      x0 = Math.min(x0, px); y0 = Math.min(y0, py); x1 = Math.max(x1, px); y1 = Math.max(y1, py);
+    }
+  }));
+  const moving = Number.isFinite(x0) ? Math.min(1, ((x1 - x0) * 1.4 * (y1 - y0) * 1.4) / (p.width * p.height)) : 0;
+  const frames = recipe.playbackOrder().length;
+  const bytesPerPx = el.dither.value === 'ordered' ? 0.8 : 0.7;
+  const est = w * h * bytesPerPx * (1 + moving * (frames - 1));
+  el.gifEstimate.textContent = `${w}×${h}, ${frames} frames, about ${est > 1e6 ? `${(est / 1e6).toFixed(1)} MB` : `${Math.round(est / 1e3)} KB`}`;
+}
+
+let exporting: { cancel: () => void } | null = null;
+
+el.gif.addEventListener('click', async () => {
+  if (exporting) return;
+  const { doc: d, photo } = project();
+  const job = client.exportGif({ recipe: JSON.stringify(d), size: gifLongSide(), dither: el.dither.value as 'none' | 'ordered' }, (v) => {
+    el.gifProgress.value = v;
+    el.gifProgress.textContent = `${Math.round(v * 100)} %`;
+  });
+  exporting = job;
+  el.gif.disabled = true;
+  el.gifProgress.value = 0;
+  el.gifProgress.hidden = false;
+  el.gifCancel.hidden = false;
+  el.status.textContent = 'Making the GIF…';
+  try {
+    const res = await job.done;
+    if (!res) {
+      el.status.textContent = 'GIF export cancelled.';
+      return;
+    }
+    const name = `${photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.gif`;
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(new Blob([res.bytes], { type: 'image/gif' }));
+    a.download = name;
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(a.href), 5000);
+    el.status.textContent = `Saved ${name}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(res.bytes.byteLength / 1024)} KB.`;
+  } catch (e) {
+    showError(e, 'The GIF could not be made: ');
+  } finally {
+    exporting = null;
+    el.gif.disabled = false;
+    el.gifProgress.hidden = true;
+    el.gifCancel.hidden = true;
+  }
+});
+el.gifCancel.addEventListener('click', () => exporting?.cancel());
+
 // ---------------------------------------------------------------- photos in
 
 async function loadFile(file: File | Blob, name: string): Promise<void> {
@@ -1054,7 +1168,7 @@ async function main(): Promise<void> {
   await showPhoto();
   newPlayerSource();
   updateControls();
-  for (const c of [el.play, el.frame, el.method]) c.disabled = false;
+  for (const c of [el.play, el.frame, el.method, el.gif]) c.disabled = false;
   el.status.textContent = statusText();
   // Open on the animation playing (unless the person prefers less motion).
   await player.seek(0);

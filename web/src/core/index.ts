@@ -1,9 +1,9 @@
 // The browser's door to the wasm core: the only TypeScript module that imports the
 // generated package. Everything else imports from here.
-import init, { Recipe, Warper, methodNames, type RenderInfo } from './pkg/facewarp_core.js';
+import init, { GifEncoder, Recipe, Warper, gifDelay, methodNames, type RenderInfo } from './pkg/facewarp_core.js';
 import wasmUrl from './pkg/facewarp_core_bg.wasm?url';
 
-export { Recipe, Warper, methodNames };
+export { GifEncoder, Recipe, Warper, gifDelay, methodNames };
 export type { RenderInfo };
 
 /** An error thrown by the core: a JS Error with a stable `code` (and `field` for recipes). */

@@ -1,6 +1,6 @@
 // The page's side of the render worker: a promise per request, in order, and
 // latest-wins rendering (while a drag streams poses, stale ones are dropped, never queued).
-import type { FrameResult, MeshInfo, Request, Response, WarpConfig, WireError } from './protocol.ts';
+import type { FrameResult, GifJob, GifResult, MeshInfo, Request, Response, WarpConfig, WireError } from './protocol.ts';
 
 export class RenderError extends Error {
   constructor(readonly wire: WireError) {
@@ -11,7 +11,7 @@ export class RenderError extends Error {
   }
 }
 
-type Pending = { resolve: (r: Response) => void };
+type Pending = { resolve: (r: Response) => void; progress?: (p: number) => void };
 type WithoutId<T> = T extends unknown ? Omit<T, 'id'> : never;
 
 export class RenderClient {
@@ -25,21 +25,35 @@ export class RenderClient {
     this.worker = new Worker(new URL('./render.worker.ts', import.meta.url), { type: 'module' });
     this.worker.onmessage = (ev: MessageEvent<Response>) => {
       const p = this.pending.get(ev.data.id);
+      if ('progress' in ev.data) {
+        p?.progress?.(ev.data.progress);
+        return;
+      }
       this.pending.delete(ev.data.id);
       p?.resolve(ev.data);
     };
   }
 
-  private call(req: WithoutId<Request>, transfer: Transferable[] = []): Promise<Response> {
-    const id = this.nextId++;
+  private call(req: WithoutId<Request>, transfer: Transferable[] = [], progress?: (p: number) => void, id = this.nextId++): Promise<Extract<Response, { ok: true }>> {
     return new Promise((resolve) => {
-      this.pending.set(id, { resolve });
+      this.pending.set(id, { resolve, progress });
       this.worker.postMessage({ ...req, id }, transfer);
     }).then((r) => {
       const res = r as Response;
+      if ('progress' in res) throw new Error('unexpected progress message');
       if (!res.ok) throw new RenderError(res.error);
       return res;
     });
+  }
+
+  /**
+   * Export a GIF in the worker. Resolves to null if cancelled. `cancel()` on the returned
+   * handle stops it between two frames.
+   */
+  exportGif(job: GifJob, progress: (p: number) => void): { done: Promise<GifResult | null>; cancel: () => void } {
+    const id = this.nextId++;
+    const done = this.call({ type: 'gif', job }, [], progress, id).then((r) => (r.cancelled ? null : r.gif!));
+    return { done, cancel: () => void this.call({ type: 'cancel', target: id }) };
   }
 
   async setPhoto(width: number, height: number, rgba: Uint8ClampedArray): Promise<void> {

@@ -11,10 +11,20 @@ export interface WarpConfig {
   smoothing: number;
 }
 
+export interface GifJob {
+  /** The recipe to render, as JSON (in pixels of the working-size photo). */
+  recipe: string;
+  /** Long side of the GIF in px (≤ the working size). */
+  size: number;
+  dither: 'none' | 'ordered';
+}
+
 export type Request =
   | { type: 'photo'; id: number; width: number; height: number; rgba: ArrayBuffer }
   | { type: 'config'; id: number; config: WarpConfig }
-  | { type: 'render'; id: number; positions: Float64Array; preview: boolean };
+  | { type: 'render'; id: number; positions: Float64Array; preview: boolean }
+  | { type: 'gif'; id: number; job: GifJob }
+  | { type: 'cancel'; id: number; target: number };
 
 export interface MeshInfo {
   /** Every anchor's source position, pins last. */
@@ -39,6 +49,14 @@ export interface WireError {
   field?: string;
 }
 
+export interface GifResult {
+  bytes: ArrayBuffer;
+  width: number;
+  height: number;
+  frames: number;
+}
+
 export type Response =
-  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult }
-  | { id: number; ok: false; error: WireError };
+  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; gif?: GifResult; cancelled?: boolean }
+  | { id: number; ok: false; error: WireError }
+  | { id: number; progress: number };

@@ -1,0 +1,82 @@
+// GIF export as a person does it: click, wait, receive the file, and check what is in it.
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import { GifReader } from 'omggif';
+import { PNG } from 'pngjs';
+import { openApp } from './helpers.ts';
+
+const photo = PNG.sync.read(readFileSync(new URL('../fixtures/astronaut.png', import.meta.url)));
+
+async function downloadGif(page: Page): Promise<Buffer> {
+  const download = page.waitForEvent('download', { timeout: 60_000 });
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  const d = await download;
+  expect(d.suggestedFilename()).toBe('astronaut.gif');
+  return readFileSync((await d.path())!);
+}
+
+function frames(bytes: Buffer) {
+  const r = new GifReader(new Uint8Array(bytes));
+  const out: Uint8Array[] = [];
+  const canvas = new Uint8Array(r.width * r.height * 4);
+  for (let i = 0; i < r.numFrames(); i++) {
+    r.decodeAndBlitFrameRGBA(i, canvas);
+    out.push(canvas.slice());
+  }
+  return { r, out };
+}
+
+test('Download GIF gives the animation: size, frames, loop, delays, and only the face moves', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Dithering').selectOption('none');
+  await expect(page.locator('#gif-estimate')).toContainText('512×512, 76 frames');
+  const { r, out } = frames(await downloadGif(page));
+  expect([r.width, r.height]).toEqual([512, 512]);
+  // 39 frames at 25 fps, ping-pong: 0…38 then 37…1.
+  expect(r.numFrames()).toBe(76);
+  expect(r.loopCount()).toBe(0);
+  for (let i = 0; i < r.numFrames(); i++) expect(r.frameInfo(i).delay).toBe(4);
+  await expect(page.locator('#status')).toContainText('Saved astronaut.gif: 76 frames, 512×512');
+
+  // The first frame is the photo (up to the 256-colour palette).
+  let se = 0;
+  for (let i = 0; i < photo.data.length; i += 4) for (let c = 0; c < 3; c++) se += (out[0][i + c] - photo.data[i + c]) ** 2;
+  const psnr = 10 * Math.log10((255 * 255) / (se / ((photo.data.length / 4) * 3)));
+  expect(psnr).toBeGreaterThan(32);
+
+  // The middle (expression) frame differs from the first near the face only; pixels that do
+  // not move are byte-identical in every frame.
+  const mid = out[38];
+  let face = 0;
+  let outside = 0;
+  for (let y = 0; y < 512; y++) for (let x = 0; x < 512; x++) {
+    const i = (y * 512 + x) * 4;
+    if (mid[i] === out[0][i] && mid[i + 1] === out[0][i + 1] && mid[i + 2] === out[0][i + 2]) continue;
+    if (x >= 140 && x < 310 && y >= 15 && y < 245) face++;
+    else outside++;
+  }
+  expect(face).toBeGreaterThan(3000);
+  expect(outside).toBe(0);
+  const corner = (f: Uint8Array) => Array.from(f.subarray(0, 4 * 100));
+  for (const f of out) expect(corner(f)).toEqual(corner(out[0]));
+  // Ping-pong: the way back repeats the way there exactly.
+  expect(Buffer.compare(Buffer.from(out[37]), Buffer.from(out[39]))).toBe(0);
+});
+
+test('an export can be cancelled halfway, and the next one completes', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('GIF size').selectOption('0');
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  const bar = page.getByRole('progressbar');
+  await expect(bar).toBeVisible();
+  await expect.poll(async () => Number(await bar.getAttribute('value') ?? (await bar.evaluate((b) => (b as HTMLProgressElement).value)))).toBeGreaterThan(0.1);
+  await page.getByRole('button', { name: 'Cancel' }).click();
+  await expect(page.locator('#status')).toContainText('cancelled');
+  await expect(bar).toBeHidden();
+  await page.getByLabel('GIF size').selectOption('256');
+  const { r } = frames(await downloadGif(page));
+  expect([r.width, r.height]).toEqual([256, 256]);
+  expect(r.numFrames()).toBe(76);
+});
