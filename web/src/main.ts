@@ -4,7 +4,7 @@
 // worker turns the current one into pixels.
 import { isCoreError, loadCore, Recipe } from './core/index.ts';
 import {
-  addAnchor, deleteAnchors, editedKeyframe, emptyDoc, guessMirrors, METHODS, moveAnchors, pairMirror,
+  addAnchor, addKeyframe, deleteAnchors, duplicateKeyframe, emptyDoc, keyframeTimes, moveKeyframe, removeKeyframe, setKeyframe, guessMirrors, METHODS, moveAnchors, pairMirror,
   positionsOf, scaleDoc, setSigma, sources, unpairMirror, type Method, type Pair, type RecipeDoc, type Space,
 } from './editor/document.ts';
 import { History } from './editor/history.ts';
@@ -66,6 +66,20 @@ const el = {
   source: $<HTMLCanvasElement>('source'),
   preview: $<HTMLCanvasElement>('preview'),
   diff: $<HTMLCanvasElement>('diff'),
+  timeLabel: $<HTMLOutputElement>('time-label'),
+  strip: $('strip'),
+  playhead: $('playhead'),
+  kfName: $<HTMLInputElement>('kf-name'),
+  kfDuration: $<HTMLInputElement>('kf-duration'),
+  kfEasing: $<HTMLSelectElement>('kf-easing'),
+  kfBezier: $('kf-bezier'),
+  kfHold: $<HTMLInputElement>('kf-hold'),
+  kfAdd: $<HTMLButtonElement>('kf-add'),
+  kfDup: $<HTMLButtonElement>('kf-dup'),
+  kfRemove: $<HTMLButtonElement>('kf-remove'),
+  kfEarlier: $<HTMLButtonElement>('kf-earlier'),
+  kfLater: $<HTMLButtonElement>('kf-later'),
+  frames: $<HTMLInputElement>('frames'),
   fps: $<HTMLInputElement>('fps'),
   loop: $<HTMLSelectElement>('loop'),
   loopCount: $<HTMLInputElement>('loop-count'),
@@ -115,11 +129,15 @@ let recipe: Recipe | null = null;
 const view = new ViewTransform();
 const client = new RenderClient();
 
+/** The keyframe whose pose the preview edits (the first expression pose by default). */
+let activeKey = 1;
+const poseKey = (d: RecipeDoc) => Math.max(0, Math.min(d.keyframes.length - 1, activeKey));
+
 const project = () => history.current;
 const doc = () => live ?? history.current.doc;
 
 const tool = new Tool({
-  positions: (v) => (v === 'source' ? sources(doc()) : positionsOf(doc(), editedKeyframe(doc()))),
+  positions: (v) => (v === 'source' ? sources(doc()) : positionsOf(doc(), poseKey(doc()))),
   selection: () => selection,
   mirrorOf: (id) => doc().anchors[id]?.mirror,
   addMode: () => addMode,
@@ -134,6 +152,7 @@ const player = new Player(
     putFrame(img, `${k}@${version}`);
     el.frame.value = String(k);
     el.frameLabel.textContent = `${k + 1} / ${player.frameCount}`;
+    showTime(k);
   },
   (playing) => {
     document.body.classList.toggle('playing', playing);
@@ -223,7 +242,7 @@ async function refreshPose(preview = false): Promise<void> {
   const v = version;
   try {
     await ensureConfig(d);
-    const f = await client.renderLatest(new Float64Array(positionsOf(d, editedKeyframe(d)).flat()), preview);
+    const f = await client.renderLatest(new Float64Array(positionsOf(d, poseKey(d)).flat()), preview);
     if (!f) return;
     showing = 'pose';
     // Label with the version this pose was asked for, so a slower, older render never
@@ -323,7 +342,7 @@ function markReady(): void {
 
 function screenPositions(v: Space): ScreenPoint[] {
   const d = doc();
-  const pts = v === 'source' ? sources(d) : positionsOf(d, editedKeyframe(d));
+  const pts = v === 'source' ? sources(d) : positionsOf(d, poseKey(d));
   return pts.map(([x, y]) => view.toScreen({ x, y }));
 }
 
@@ -409,7 +428,7 @@ function drawOverlay(v: Space): void {
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   ctx.clearRect(0, 0, w, h);
   const d = doc();
-  const user = v === 'source' ? sources(d) : positionsOf(d, editedKeyframe(d));
+  const user = v === 'source' ? sources(d) : positionsOf(d, poseKey(d));
   const n = user.length;
   // All vertices of the mesh: user anchors (in this view) then pins (never move).
   const all: Pair[] = [...user];
@@ -501,9 +520,11 @@ function updateControls(): void {
   el.sigma.value = sel.length && own.every((s) => s !== undefined && s === own[0]) ? String(Math.round(own[0]! * 100) / 100) : '';
   el.sigma.placeholder = sel.length === 1 && mesh ? `auto (${(mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto';
   el.method.value = d.method ?? 'piecewise';
-  const k = editedKeyframe(d);
+  const k = poseKey(d);
   el.poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
+  updateTimeline();
   el.fps.value = String(d.animation?.fps ?? 25);
+  el.frames.value = d.animation?.frames ? String(d.animation.frames) : '';
   el.loop.value = d.animation?.loop ?? 'loop';
   el.loopCount.value = d.animation?.loopCount ? String(d.animation.loopCount) : '';
   el.loopCount.disabled = el.loop.value === 'once';
@@ -593,7 +614,7 @@ function apply(effects: Effect[]): void {
         // Anchors stay on the photo.
         const { width: w, height: h } = project().photo;
         for (const [id, [x, y]] of e.moves) e.moves.set(id, [Math.min(w - 1, Math.max(0, x)), Math.min(h - 1, Math.max(0, y))]);
-        const next = moveAnchors(history.current.doc, e.view, e.moves);
+        const next = moveAnchors(history.current.doc, e.view, e.moves, poseKey(history.current.doc));
         if (e.final) {
           commit(next);
         } else {
@@ -766,12 +787,12 @@ function onHandleKey(e: KeyboardEvent): void {
     e.preventDefault();
     player.pause();
     const d = history.current.doc;
-    const pos = v === 'source' ? sources(d) : positionsOf(d, editedKeyframe(d));
+    const pos = v === 'source' ? sources(d) : positionsOf(d, poseKey(d));
     const [dx, dy] = delta[e.key];
     const moves = new Map<number, Pair>([[id, [pos[id][0] + dx, pos[id][1] + dy]]]);
     const m = d.anchors[id].mirror;
     if (m !== undefined && !e.altKey) moves.set(m, [pos[m][0] - dx, pos[m][1] + dy]);
-    commit(moveAnchors(d, v, moves));
+    commit(moveAnchors(d, v, moves, poseKey(d)));
     (panes[v].handles.children[id] as HTMLElement | undefined)?.focus();
   } else if (e.key === 'Delete' || e.key === 'Backspace') {
     e.preventDefault();
@@ -923,6 +944,139 @@ el.importInput.addEventListener('change', async () => {
   } catch (e) {
     showError(e, `Could not import "${f.name}": `);
   }
+});
+
+// ---------------------------------------------------------------- timeline
+
+function showTime(k: number): void {
+  const d = history.current.doc;
+  const { total } = keyframeTimes(d);
+  const n = player.frameCount;
+  const t = n > 1 ? (k / (n - 1)) * total : 0;
+  el.timeLabel.textContent = `${t.toFixed(2)} s / ${total.toFixed(2)} s`;
+  el.playhead.style.left = `${total > 0 ? (t / total) * 100 : 0}%`;
+}
+
+function updateTimeline(): void {
+  const d = history.current.doc;
+  const { starts, total } = keyframeTimes(d);
+  const k = poseKey(d);
+  // Keyframe markers, positioned by time; holds drawn as bars.
+  for (const old of [...el.strip.querySelectorAll('.kf, .hold')]) old.remove();
+  d.keyframes.forEach((kf, i) => {
+    const left = total > 0 ? (starts[i] / total) * 100 : 0;
+    if ((kf.hold ?? 0) > 0 && total > 0) {
+      const bar = document.createElement('div');
+      bar.className = 'hold';
+      bar.style.left = `${left}%`;
+      bar.style.width = `${((kf.hold ?? 0) / total) * 100}%`;
+      el.strip.appendChild(bar);
+    }
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'kf';
+    b.textContent = `${i + 1}`;
+    b.setAttribute('aria-label', `Keyframe ${i + 1}: ${kf.name ?? (i === 0 ? 'neutral' : `pose ${i}`)}`);
+    b.title = b.getAttribute('aria-label')!;
+    b.setAttribute('aria-pressed', String(i === k));
+    b.style.left = `${left}%`;
+    b.addEventListener('click', () => selectKeyframe(i));
+    el.strip.appendChild(b);
+  });
+  const kf = d.keyframes[k];
+  el.kfName.value = kf?.name ?? '';
+  el.kfDuration.value = String(kf?.duration ?? 1);
+  el.kfDuration.disabled = k === 0;
+  const easing = kf?.easing ?? 'linear';
+  el.kfEasing.value = typeof easing === 'string' ? easing : 'custom';
+  el.kfEasing.disabled = k === 0;
+  el.kfBezier.hidden = typeof easing === 'string';
+  const bez = typeof easing === 'string' ? null : easing.cubicBezier;
+  [...el.kfBezier.querySelectorAll('input')].forEach((inp, i) => (inp.value = bez ? String(bez[i]) : ''));
+  el.kfHold.value = String(kf?.hold ?? 0);
+  el.kfRemove.disabled = d.keyframes.length <= 1;
+  el.kfEarlier.disabled = k === 0;
+  el.kfLater.disabled = k >= d.keyframes.length - 1;
+  showTime(Number(el.frame.value));
+}
+
+function selectKeyframe(k: number): void {
+  activeKey = k;
+  player.pause();
+  updateControls();
+  layoutHandles();
+  scheduleOverlay();
+  void refreshPose();
+}
+
+function numberIn(input: HTMLInputElement, lo: number, hi: number, what: string): number | null {
+  const v = Number(input.value);
+  if (input.value.trim() === '' || !(v >= lo && v <= hi)) {
+    showError(new Error(`${what} must be between ${lo} and ${hi}`));
+    updateControls();
+    return null;
+  }
+  return v;
+}
+
+el.kfName.addEventListener('change', () => commit(setKeyframe(history.current.doc, poseKey(history.current.doc), { name: el.kfName.value.trim() || undefined })));
+el.kfDuration.addEventListener('change', () => {
+  const v = numberIn(el.kfDuration, 0, 600, 'the duration (s)');
+  if (v !== null) commit(setKeyframe(history.current.doc, poseKey(history.current.doc), { duration: v }));
+});
+el.kfHold.addEventListener('change', () => {
+  const v = numberIn(el.kfHold, 0, 600, 'the hold time (s)');
+  if (v !== null) commit(setKeyframe(history.current.doc, poseKey(history.current.doc), { hold: v }));
+});
+el.kfEasing.addEventListener('change', () => {
+  const v = el.kfEasing.value;
+  const easing = v === 'custom' ? { cubicBezier: [0.25, 0.1, 0.25, 1] as [number, number, number, number] } : (v as 'linear');
+  commit(setKeyframe(history.current.doc, poseKey(history.current.doc), { easing }));
+});
+for (const inp of el.kfBezier.querySelectorAll('input')) {
+  inp.addEventListener('change', () => {
+    const vals = [...el.kfBezier.querySelectorAll('input')].map((i) => Number(i.value));
+    if (vals.some((v) => !Number.isFinite(v)) || vals[0] < 0 || vals[0] > 1 || vals[2] < 0 || vals[2] > 1) {
+      showError(new Error('a cubic easing needs x1 and x2 between 0 and 1'));
+      updateControls();
+      return;
+    }
+    commit(setKeyframe(history.current.doc, poseKey(history.current.doc), { easing: { cubicBezier: vals as [number, number, number, number] } }));
+  });
+}
+el.kfAdd.addEventListener('click', () => {
+  const k = poseKey(history.current.doc);
+  activeKey = k + 1;
+  commit(addKeyframe(history.current.doc, k));
+});
+el.kfDup.addEventListener('click', () => {
+  const k = poseKey(history.current.doc);
+  activeKey = k + 1;
+  commit(duplicateKeyframe(history.current.doc, k));
+});
+el.kfRemove.addEventListener('click', () => {
+  const k = poseKey(history.current.doc);
+  activeKey = Math.max(0, k - 1);
+  commit(removeKeyframe(history.current.doc, k));
+});
+el.kfEarlier.addEventListener('click', () => {
+  const k = poseKey(history.current.doc);
+  activeKey = k - 1;
+  commit(moveKeyframe(history.current.doc, k, -1));
+});
+el.kfLater.addEventListener('click', () => {
+  const k = poseKey(history.current.doc);
+  activeKey = k + 1;
+  commit(moveKeyframe(history.current.doc, k, 1));
+});
+el.frames.addEventListener('change', () => {
+  if (el.frames.value.trim() === '') {
+    const { frames: _f, ...rest } = history.current.doc.animation ?? {};
+    commit({ ...history.current.doc, animation: rest });
+    return;
+  }
+  const v = numberIn(el.frames, 1, 1000, 'the frame count');
+  if (v !== null) setAnimation({ frames: Math.round(v) });
 });
 
 // ---------------------------------------------------------------- animation settings and GIF export

@@ -129,9 +129,8 @@ export type Space = 'source' | 'destination';
  * Move anchors to new positions in one space. `moves` maps anchor id → new [x, y].
  * Source moves keep the poses where they were (the anchor slides on the face).
  */
-export function moveAnchors(doc: RecipeDoc, space: Space, moves: Map<number, Pair>): RecipeDoc {
+export function moveAnchors(doc: RecipeDoc, space: Space, moves: Map<number, Pair>, k = editedKeyframe(doc)): RecipeDoc {
   if (space === 'destination') {
-    const k = editedKeyframe(doc);
     const pos = positionsOf(doc, k).map((p, i) => moves.get(i) ?? p);
     return withKeyframePositions(doc, k, pos);
   }
@@ -226,4 +225,61 @@ export function scaleDoc(doc: RecipeDoc, width: number, height: number): RecipeD
     }),
     keyframes: doc.keyframes.map((kf) => (kf.positions ? { ...kf, positions: kf.positions.map(p) } : kf)),
   };
+}
+
+// ---------------------------------------------------------------- keyframes
+
+/** Insert a copy of keyframe `k` after it (the new pose starts where `k` is). */
+export function duplicateKeyframe(doc: RecipeDoc, k: number): RecipeDoc {
+  const src = doc.keyframes[k];
+  const copy: KeyframeDoc = {
+    ...src,
+    name: src.name ? `${src.name} copy` : undefined,
+    positions: positionsOf(doc, k).map((p) => [p[0], p[1]] as Pair),
+    duration: src.duration ?? 1,
+  };
+  const keyframes = [...doc.keyframes];
+  keyframes.splice(k + 1, 0, copy);
+  return { ...doc, keyframes };
+}
+
+/** A new pose after `k`: the neutral pose, ready to be shaped. */
+export function addKeyframe(doc: RecipeDoc, k: number): RecipeDoc {
+  const kf: KeyframeDoc = { name: `pose ${doc.keyframes.length}`, positions: sources(doc), duration: 0.8, easing: 'ease-in-out', hold: 0.3 };
+  const keyframes = [...doc.keyframes];
+  keyframes.splice(k + 1, 0, kf);
+  return { ...doc, keyframes };
+}
+
+/** Remove keyframe `k` (never the last one). */
+export function removeKeyframe(doc: RecipeDoc, k: number): RecipeDoc {
+  if (doc.keyframes.length <= 1) return doc;
+  const d = { ...doc, keyframes: doc.keyframes.map((kf, j) => (j === 0 || kf.positions ? kf : { ...kf, positions: positionsOf(doc, j) })) };
+  return { ...d, keyframes: d.keyframes.filter((_, j) => j !== k) };
+}
+
+/** Move keyframe `k` one place earlier (-1) or later (+1). */
+export function moveKeyframe(doc: RecipeDoc, k: number, dir: -1 | 1): RecipeDoc {
+  const j = k + dir;
+  if (j < 0 || j >= doc.keyframes.length) return doc;
+  // Materialise positions first: an implicit neutral pose must keep its meaning when moved.
+  const keyframes = doc.keyframes.map((kf, i) => (kf.positions ? kf : { ...kf, positions: positionsOf(doc, i) }));
+  [keyframes[k], keyframes[j]] = [keyframes[j], keyframes[k]];
+  return { ...doc, keyframes };
+}
+
+export function setKeyframe(doc: RecipeDoc, k: number, patch: Partial<Omit<KeyframeDoc, 'positions'>>): RecipeDoc {
+  return { ...doc, keyframes: doc.keyframes.map((kf, j) => (j === k ? { ...kf, ...patch } : kf)) };
+}
+
+/** Start time (s) of each keyframe's pose, and the total: hold₀, duration₁, hold₁, … */
+export function keyframeTimes(doc: RecipeDoc): { starts: number[]; total: number } {
+  const starts: number[] = [];
+  let t = 0;
+  doc.keyframes.forEach((kf, k) => {
+    if (k > 0) t += kf.duration ?? 1;
+    starts.push(t);
+    t += kf.hold ?? 0;
+  });
+  return { starts, total: t };
 }
