@@ -8,7 +8,9 @@ const fixture = (name: string) => new URL(`../fixtures/${name}`, import.meta.url
 
 /** Screen centre of a handle. */
 async function centre(page: Page, name: string) {
-  const b = (await page.getByRole('button', { name, exact: true }).boundingBox())!;
+  const handle = page.getByRole('button', { name, exact: true });
+  await handle.scrollIntoViewIfNeeded();
+  const b = (await handle.boundingBox())!;
   return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
 }
 
