@@ -67,7 +67,7 @@ test('Download GIF gives the animation: size, frames, loop, delays, and only the
 test('an export can be cancelled halfway, and the next one completes', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
-  await page.getByLabel('GIF size').selectOption('0');
+  await page.getByLabel('Export size').selectOption('0');
   await page.getByRole('button', { name: 'Download GIF' }).click();
   const bar = page.getByRole('progressbar');
   await expect(bar).toBeVisible();
@@ -75,8 +75,64 @@ test('an export can be cancelled halfway, and the next one completes', async ({ 
   await page.getByRole('button', { name: 'Cancel' }).click();
   await expect(page.locator('#status')).toContainText('cancelled');
   await expect(bar).toBeHidden();
-  await page.getByLabel('GIF size').selectOption('256');
+  await page.getByLabel('Export size').selectOption('256');
   const { r } = frames(await downloadGif(page));
   expect([r.width, r.height]).toEqual([256, 256]);
   expect(r.numFrames()).toBe(76);
+});
+
+test('video, PNG frames and a sprite sheet', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+
+  // WebM (VP9 through WebCodecs): the browser itself plays it back with the right size and length.
+  const video = page.getByRole('button', { name: 'Download video' });
+  await expect(video).toBeVisible();
+  const vd = page.waitForEvent('download', { timeout: 60_000 });
+  await video.click();
+  const webm = readFileSync((await (await vd).path())!);
+  expect((await vd).suggestedFilename()).toBe('astronaut.webm');
+  expect(webm.readUInt32BE(0)).toBe(0x1a45dfa3);
+  const meta = await page.evaluate(async (b64) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const v = document.createElement('video');
+    v.src = URL.createObjectURL(new Blob([bytes], { type: 'video/webm' }));
+    await new Promise((r, j) => { v.onloadedmetadata = r; v.onerror = () => j(new Error('video did not load')); });
+    if (!Number.isFinite(v.duration)) { v.currentTime = 1e6; await new Promise((r) => (v.ontimeupdate = r)); }
+    return { w: v.videoWidth, h: v.videoHeight, duration: v.duration };
+  }, webm.toString('base64'));
+  expect(meta.w).toBe(512);
+  expect(meta.h).toBe(512);
+  expect(meta.duration).toBeGreaterThan(2.8); // 76 frames at 25 fps = 3.04 s
+  expect(meta.duration).toBeLessThan(3.3);
+
+  // PNG frames in a zip: one file per frame; the first is the photo, bit for bit.
+  const zd = page.waitForEvent('download', { timeout: 60_000 });
+  await page.getByRole('button', { name: 'Download PNG frames' }).click();
+  const { unzipSync } = await import('fflate');
+  const files = unzipSync(new Uint8Array(readFileSync((await (await zd).path())!)));
+  const pngs = Object.keys(files).filter((n) => n.endsWith('.png')).sort();
+  expect(pngs).toHaveLength(39);
+  const first = PNG.sync.read(Buffer.from(files['frame-0000.png']));
+  expect(Buffer.compare(first.data, photo.data)).toBe(0);
+  const last = PNG.sync.read(Buffer.from(files['frame-0038.png']));
+  expect(Buffer.compare(last.data, photo.data)).not.toBe(0);
+
+  // Sprite sheet and its layout.
+  const names: string[] = [];
+  const bodies: Record<string, Buffer> = {};
+  page.on('download', async (d) => { names.push(d.suggestedFilename()); bodies[d.suggestedFilename()] = readFileSync((await d.path())!); });
+  await page.getByRole('button', { name: 'Download sprite sheet' }).click();
+  await expect.poll(() => Object.keys(bodies).length, { timeout: 60_000 }).toBe(2);
+  const layout = JSON.parse(bodies['astronaut-sprites.json'].toString());
+  expect(layout.frames).toHaveLength(39);
+  expect(layout.columns * layout.rows).toBeGreaterThanOrEqual(39);
+  const sheet = PNG.sync.read(bodies['astronaut-sprites.png']);
+  expect([sheet.width, sheet.height]).toEqual([layout.columns * 512, layout.rows * 512]);
+  // Frame 0 of the sheet is the photo.
+  for (const [x, y] of [[10, 10], [250, 130], [500, 500]]) {
+    const i = (y * sheet.width + x) * 4;
+    const j = (y * 512 + x) * 4;
+    expect(Array.from(sheet.data.subarray(i, i + 3))).toEqual(Array.from(photo.data.subarray(j, j + 3)));
+  }
 });

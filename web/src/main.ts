@@ -15,7 +15,7 @@ import { loadPhoto, MAX_WORKING_SIZE, PhotoError } from './render/photo.ts';
 import { Player } from './render/player.ts';
 import { screenPoint, ViewTransform, type ScreenPoint } from './render/view.ts';
 import { RenderClient } from './worker/client.ts';
-import type { FrameResult, MeshInfo, WarpConfig } from './worker/protocol.ts';
+import type { ExportKind, FrameResult, MeshInfo, WarpConfig } from './worker/protocol.ts';
 
 const SAMPLE_RECIPE = '/samples/astronaut.recipe.json';
 
@@ -86,6 +86,9 @@ const el = {
   gifSize: $<HTMLSelectElement>('gif-size'),
   dither: $<HTMLSelectElement>('dither'),
   gif: $<HTMLButtonElement>('gif'),
+  webm: $<HTMLButtonElement>('webm'),
+  framesZip: $<HTMLButtonElement>('frames-zip'),
+  sprite: $<HTMLButtonElement>('sprite'),
   gifProgress: $<HTMLProgressElement>('gif-progress'),
   gifCancel: $<HTMLButtonElement>('gif-cancel'),
   gifEstimate: $('gif-estimate'),
@@ -1139,44 +1142,63 @@ function updateEstimate(): void {
 }
 
 let exporting: { cancel: () => void } | null = null;
+const exportButtons = () => [el.gif, el.webm, el.framesZip, el.sprite];
 
-el.gif.addEventListener('click', async () => {
+function download(name: string, type: string, bytes: ArrayBuffer): void {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([bytes], { type }));
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 5000);
+}
+
+const KIND_LABEL: Record<ExportKind, string> = { gif: 'GIF', webm: 'video', frames: 'PNG frames', sprite: 'sprite sheet' };
+
+async function runExport(kind: ExportKind): Promise<void> {
   if (exporting) return;
   const { doc: d, photo } = project();
-  const job = client.exportGif({ recipe: JSON.stringify(d), size: gifLongSide(), dither: el.dither.value as 'none' | 'ordered' }, (v) => {
+  const name = photo.name.replace(/\.[^.]+$/, '') || 'facewarp';
+  const job = client.exportAnimation({ kind, recipe: JSON.stringify(d), size: gifLongSide(), dither: el.dither.value as 'none' | 'ordered', name }, (v) => {
     el.gifProgress.value = v;
     el.gifProgress.textContent = `${Math.round(v * 100)} %`;
   });
   exporting = job;
-  el.gif.disabled = true;
+  for (const b of exportButtons()) b.disabled = true;
   el.gifProgress.value = 0;
   el.gifProgress.hidden = false;
   el.gifCancel.hidden = false;
-  el.status.textContent = 'Making the GIF…';
+  el.status.textContent = `Making the ${KIND_LABEL[kind]}…`;
   try {
     const res = await job.done;
     if (!res) {
-      el.status.textContent = 'GIF export cancelled.';
+      el.status.textContent = 'Export cancelled.';
       return;
     }
-    const name = `${photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.gif`;
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(new Blob([res.bytes], { type: 'image/gif' }));
-    a.download = name;
-    document.body.appendChild(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(a.href), 5000);
-    el.status.textContent = `Saved ${name}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(res.bytes.byteLength / 1024)} KB.`;
+    for (const f of res.files) download(f.name, f.type, f.bytes);
+    const size = res.files.reduce((n, f) => n + f.bytes.byteLength, 0);
+    el.status.textContent = `Saved ${res.files.map((f) => f.name).join(' and ')}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(size / 1024)} KB.`;
   } catch (e) {
-    showError(e, 'The GIF could not be made: ');
+    showError(e, `The ${KIND_LABEL[kind]} could not be made: `);
   } finally {
     exporting = null;
-    el.gif.disabled = false;
+    for (const b of exportButtons()) b.disabled = false;
     el.gifProgress.hidden = true;
     el.gifCancel.hidden = true;
   }
-});
+}
+
+el.gif.addEventListener('click', () => void runExport('gif'));
+el.webm.addEventListener('click', () => void runExport('webm'));
+el.framesZip.addEventListener('click', () => void runExport('frames'));
+el.sprite.addEventListener('click', () => void runExport('sprite'));
+// Video only where WebCodecs can encode it (feature-detected, hidden otherwise).
+if (typeof VideoEncoder !== 'undefined') {
+  VideoEncoder.isConfigSupported({ codec: 'vp09.00.10.08', width: 512, height: 512, bitrate: 4e6, framerate: 25 })
+    .then((r) => { el.webm.hidden = !r.supported; })
+    .catch(() => {});
+}
 el.gifCancel.addEventListener('click', () => exporting?.cancel());
 
 // ---------------------------------------------------------------- photos in
@@ -1322,7 +1344,7 @@ async function main(): Promise<void> {
   await showPhoto();
   newPlayerSource();
   updateControls();
-  for (const c of [el.play, el.frame, el.method, el.gif]) c.disabled = false;
+  for (const c of [el.play, el.frame, el.method, ...exportButtons()]) c.disabled = false;
   el.status.textContent = statusText();
   // Open on the animation playing (unless the person prefers less motion).
   await player.seek(0);

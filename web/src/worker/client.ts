@@ -1,6 +1,6 @@
 // The page's side of the render worker: a promise per request, in order, and
 // latest-wins rendering (while a drag streams poses, stale ones are dropped, never queued).
-import type { FrameResult, GifJob, GifResult, MeshInfo, Request, Response, WarpConfig, WireError } from './protocol.ts';
+import type { ExportJob, ExportResult, FrameResult, MeshInfo, Request, Response, WarpConfig, WireError } from './protocol.ts';
 
 export class RenderError extends Error {
   constructor(readonly wire: WireError) {
@@ -47,12 +47,12 @@ export class RenderClient {
   }
 
   /**
-   * Export a GIF in the worker. Resolves to null if cancelled. `cancel()` on the returned
-   * handle stops it between two frames.
+   * Export the animation in the worker. Resolves to null if cancelled. `cancel()` on the
+   * returned handle stops it between two frames.
    */
-  exportGif(job: GifJob, progress: (p: number) => void): { done: Promise<GifResult | null>; cancel: () => void } {
+  exportAnimation(job: ExportJob, progress: (p: number) => void): { done: Promise<ExportResult | null>; cancel: () => void } {
     const id = this.nextId++;
-    const done = this.call({ type: 'gif', job }, [], progress, id).then((r) => (r.cancelled ? null : r.gif!));
+    const done = this.call({ type: 'export', job }, [], progress, id).then((r) => (r.cancelled ? null : r.exported!));
     return { done, cancel: () => void this.call({ type: 'cancel', target: id }) };
   }
 

@@ -11,19 +11,30 @@ export interface WarpConfig {
   smoothing: number;
 }
 
-export interface GifJob {
+export type ExportKind = 'gif' | 'webm' | 'frames' | 'sprite';
+
+export interface ExportJob {
+  kind: ExportKind;
   /** The recipe to render, as JSON (in pixels of the working-size photo). */
   recipe: string;
-  /** Long side of the GIF in px (≤ the working size). */
+  /** Long side of the output in px (≤ the working size). */
   size: number;
   dither: 'none' | 'ordered';
+  /** Base of the output file names. */
+  name: string;
+}
+
+export interface ExportFile {
+  name: string;
+  type: string;
+  bytes: ArrayBuffer;
 }
 
 export type Request =
   | { type: 'photo'; id: number; width: number; height: number; rgba: ArrayBuffer }
   | { type: 'config'; id: number; config: WarpConfig }
   | { type: 'render'; id: number; positions: Float64Array; preview: boolean }
-  | { type: 'gif'; id: number; job: GifJob }
+  | { type: 'export'; id: number; job: ExportJob }
   | { type: 'cancel'; id: number; target: number };
 
 export interface MeshInfo {
@@ -49,14 +60,14 @@ export interface WireError {
   field?: string;
 }
 
-export interface GifResult {
-  bytes: ArrayBuffer;
+export interface ExportResult {
+  files: ExportFile[];
   width: number;
   height: number;
   frames: number;
 }
 
 export type Response =
-  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; gif?: GifResult; cancelled?: boolean }
+  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; exported?: ExportResult; cancelled?: boolean }
   | { id: number; ok: false; error: WireError }
   | { id: number; progress: number };

@@ -1,7 +1,9 @@
 // The render worker: holds the photo (full size, and half size for previews while
 // dragging) inside wasm and renders frames on request. The main thread never warps.
 import { GifEncoder, gifDelay, loadCore, Recipe, Warper } from '../core/index.ts';
-import type { GifJob, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
+import { strToU8, zipSync } from 'fflate';
+import { ArrayBufferTarget, Muxer } from 'webm-muxer';
+import type { ExportFile, ExportJob, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
 
 let full: Warper | null = null;
 let half: Warper | null = null;
@@ -28,9 +30,118 @@ async function photoAt(size: number): Promise<{ width: number; height: number; r
 
 const yieldToMessages = () => new Promise<void>((r) => setTimeout(r, 0));
 
-/** Render every frame of the recipe at the GIF's size and encode it, reporting progress. */
-async function exportGif(id: number, job: GifJob): Promise<Response> {
-  const img = await photoAt(job.size);
+/** One output format: takes frames in playback order, then produces its files. */
+interface Sink {
+  add(rgba: Uint8Array, index: number, k: number): Promise<void>;
+  finish(): Promise<ExportFile[]>;
+  close(): void;
+}
+
+async function pngOf(rgba: Uint8Array, w: number, h: number): Promise<Uint8Array> {
+  const c = new OffscreenCanvas(w, h);
+  c.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(rgba), w, h), 0, 0);
+  return new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
+}
+
+function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Sink {
+  const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
+  const gif = new GifEncoder(img.width, img.height, img.rgba, job.dither, loops);
+  const delay = gifDelay(recipe.fps);
+  return {
+    add: async (rgba) => gif.addFrame(rgba, delay),
+    finish: async () => [{ name: `${job.name}.gif`, type: 'image/gif', bytes: gif.finish().buffer as ArrayBuffer }],
+    close: () => gif.free(),
+  };
+}
+
+async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number }): Promise<Sink> {
+  if (typeof VideoEncoder === 'undefined') throw Object.assign(new Error('this browser cannot encode video (no WebCodecs)'), { code: 'VIDEO_UNSUPPORTED' });
+  const config: VideoEncoderConfig = { codec: 'vp09.00.10.08', width: img.width, height: img.height, bitrate: 4_000_000, framerate: recipe.fps };
+  if (!(await VideoEncoder.isConfigSupported(config)).supported) throw Object.assign(new Error('this browser cannot encode VP9 video'), { code: 'VIDEO_UNSUPPORTED' });
+  const muxer = new Muxer({ target: new ArrayBufferTarget(), video: { codec: 'V_VP9', width: img.width, height: img.height, frameRate: recipe.fps } });
+  let failure: unknown = null;
+  const encoder = new VideoEncoder({ output: (chunk, meta) => muxer.addVideoChunk(chunk, meta), error: (e) => (failure = e) });
+  encoder.configure(config);
+  const us = 1e6 / recipe.fps;
+  return {
+    add: async (rgba, index) => {
+      if (failure) throw failure;
+      const frame = new VideoFrame(rgba, { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
+      encoder.encode(frame, { keyFrame: index % 50 === 0 });
+      frame.close();
+      // Keep the encoder's queue short so memory stays flat.
+      while (encoder.encodeQueueSize > 4) await new Promise((r) => setTimeout(r, 1));
+    },
+    finish: async () => {
+      await encoder.flush();
+      if (failure) throw failure;
+      muxer.finalize();
+      return [{ name: `${job.name}.webm`, type: 'video/webm', bytes: muxer.target.buffer }];
+    },
+    close: () => {
+      if (encoder.state !== 'closed') encoder.close();
+    },
+  };
+}
+
+function framesSink(job: ExportJob, img: { width: number; height: number }, frameCount: number): Sink {
+  const files: Record<string, Uint8Array> = {};
+  return {
+    add: async (rgba, _index, k) => {
+      const name = `frame-${String(k).padStart(4, '0')}.png`;
+      if (!files[name]) files[name] = await pngOf(rgba, img.width, img.height);
+    },
+    finish: async () => {
+      files['frames.json'] = strToU8(JSON.stringify({ frames: frameCount, width: img.width, height: img.height, pattern: 'frame-NNNN.png' }, null, 2));
+      // PNGs are compressed already: store them.
+      const zip = zipSync(files, { level: 0 });
+      return [{ name: `${job.name}-frames.zip`, type: 'application/zip', bytes: zip.buffer as ArrayBuffer }];
+    },
+    close: () => {},
+  };
+}
+
+function spriteSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number }, frameCount: number): Sink {
+  const columns = Math.ceil(Math.sqrt(frameCount));
+  const rows = Math.ceil(frameCount / columns);
+  const sheet = new OffscreenCanvas(columns * img.width, rows * img.height);
+  const ctx = sheet.getContext('2d')!;
+  const seen = new Set<number>();
+  return {
+    add: async (rgba, _index, k) => {
+      if (seen.has(k)) return;
+      seen.add(k);
+      ctx.putImageData(new ImageData(new Uint8ClampedArray(rgba), img.width, img.height), (k % columns) * img.width, Math.floor(k / columns) * img.height);
+    },
+    finish: async () => {
+      const png = await (await sheet.convertToBlob({ type: 'image/png' })).arrayBuffer();
+      const layout = {
+        image: `${job.name}-sprites.png`,
+        frameWidth: img.width,
+        frameHeight: img.height,
+        columns,
+        rows,
+        frames: Array.from({ length: frameCount }, (_, k) => ({ x: (k % columns) * img.width, y: Math.floor(k / columns) * img.height, w: img.width, h: img.height })),
+        fps: recipe.fps,
+        loop: recipe.loopMode,
+        playbackOrder: Array.from(recipe.playbackOrder()),
+      };
+      return [
+        { name: `${job.name}-sprites.png`, type: 'image/png', bytes: png },
+        { name: `${job.name}-sprites.json`, type: 'application/json', bytes: strToU8(JSON.stringify(layout, null, 2)).buffer as ArrayBuffer },
+      ];
+    },
+    close: () => {},
+  };
+}
+
+/** Render every frame of the recipe at the output size into one format, reporting progress. */
+async function exportAnimation(id: number, job: ExportJob): Promise<Response> {
+  let img = await photoAt(job.size);
+  if (job.kind === 'webm' && (img.width % 2 || img.height % 2)) {
+    // VP9 in WebCodecs wants even sides.
+    img = await photoAt(job.size - 1);
+  }
   let recipe = Recipe.parse(job.recipe);
   if (recipe.width !== img.width || recipe.height !== img.height) {
     const scaled = recipe.scaledTo(img.width, img.height);
@@ -39,10 +150,12 @@ async function exportGif(id: number, job: GifJob): Promise<Response> {
   }
   const warper = recipe.createWarper(img.rgba);
   const times = recipe.frameTimes();
-  const order = recipe.playbackOrder();
-  const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
-  const gif = new GifEncoder(img.width, img.height, img.rgba, job.dither, loops);
-  const delay = gifDelay(recipe.fps);
+  // GIF and video play the cycle (ping-pong comes back down); frames and sheets hold each frame once.
+  const order = job.kind === 'gif' || job.kind === 'webm' ? Array.from(recipe.playbackOrder()) : times.map((_, k) => k);
+  const sink = job.kind === 'gif' ? gifSink(job, recipe, img)
+    : job.kind === 'webm' ? await webmSink(job, recipe, img)
+    : job.kind === 'frames' ? framesSink(job, img, times.length)
+    : spriteSink(job, recipe, img, times.length);
   // Unique frames are rendered once; ping-pong reuses them on the way back.
   const cache = new Map<number, Uint8Array>();
   try {
@@ -54,15 +167,15 @@ async function exportGif(id: number, job: GifJob): Promise<Response> {
       if (!frame) {
         warper.render(recipe.positionsAt(times[k])).free();
         frame = warper.output();
-        cache.set(k, frame);
+        if (job.kind === 'gif' || job.kind === 'webm') cache.set(k, frame);
       }
-      gif.addFrame(frame, delay);
-      (self as unknown as Worker).postMessage({ id, progress: (i + 1) / order.length });
+      await sink.add(frame, i, k);
+      (self as unknown as Worker).postMessage({ id, progress: (i + 1) / (order.length + 1) });
     }
-    const bytes = gif.finish();
-    return { id, ok: true, gif: { bytes: bytes.buffer as ArrayBuffer, width: img.width, height: img.height, frames: order.length } };
+    const files = await sink.finish();
+    return { id, ok: true, exported: { files, width: img.width, height: img.height, frames: order.length } };
   } finally {
-    gif.free();
+    sink.close();
     warper.free();
     recipe.free();
   }
@@ -136,8 +249,8 @@ async function handle(req: Request): Promise<Response> {
       config = req.config;
       return { id: req.id, ok: true, mesh: meshOf(full) };
     }
-    case 'gif':
-      return exportGif(req.id, req.job);
+    case 'export':
+      return exportAnimation(req.id, req.job);
     case 'cancel':
       cancelled.add(req.target);
       return { id: req.id, ok: true };
@@ -170,6 +283,6 @@ self.onmessage = async (ev: MessageEvent<Request>) => {
   } catch (e) {
     res = { id: ev.data.id, ok: false, error: toWire(e) };
   }
-  const transfer = 'ok' in res && res.ok ? [res.frame?.pixels, res.gif?.bytes].filter((b): b is ArrayBuffer => !!b) : [];
+  const transfer = 'ok' in res && res.ok ? [res.frame?.pixels, ...(res.exported?.files.map((f) => f.bytes) ?? [])].filter((b): b is ArrayBuffer => !!b) : [];
   (self as unknown as Worker).postMessage(res, transfer);
 };
