@@ -3,7 +3,7 @@
 //   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
 //   facewarp render recipe.json --out frame.png --t 0.5
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { dirname, join, resolve } from 'node:path';
+import { basename, dirname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
 import { readImage, writePng } from './image-io.js';
@@ -13,6 +13,7 @@ const USAGE = `usage:
   facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png       one frame at time T (0…1)
   facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
   facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
+  facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in one PNG + SHEET.json layout
 methods: piecewise (default), rbf, rbf-paper, perspective, bilinear, polynomial
 SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
 
@@ -88,7 +89,7 @@ async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, dither: { type: 'string', default: 'none' } },
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false } },
   });
   if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
   if (!values.out) throw new UsageError('missing --out');
@@ -110,13 +111,37 @@ async function renderCommand(argv) {
   const img = readImage(imagePath);
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
   const warper = recipe.createWarper(img.data);
+  const times = recipe.frameTimes();
+  if (kind === 'png' && values.sprite) {
+    const n = times.length;
+    const columns = Math.ceil(Math.sqrt(n));
+    const rows = Math.ceil(n / columns);
+    const sheetW = columns * img.width;
+    const sheet = new Uint8Array(sheetW * rows * img.height * 4);
+    times.forEach((ft, k) => {
+      warper.render(recipe.positionsAt(ft)).free();
+      const f = warper.output();
+      const ox = (k % columns) * img.width;
+      const oy = Math.floor(k / columns) * img.height;
+      for (let y = 0; y < img.height; y++) sheet.set(f.subarray(y * img.width * 4, (y + 1) * img.width * 4), ((oy + y) * sheetW + ox) * 4);
+    });
+    writePng(values.out, sheetW, rows * img.height, sheet);
+    const layout = {
+      image: basename(values.out), frameWidth: img.width, frameHeight: img.height, columns, rows,
+      frames: Array.from(times, (_, k) => ({ x: (k % columns) * img.width, y: Math.floor(k / columns) * img.height, w: img.width, h: img.height })),
+      fps: recipe.fps, loop: recipe.loopMode, playbackOrder: Array.from(recipe.playbackOrder()),
+    };
+    const jsonPath = values.out.replace(/\.png$/i, '.json');
+    writeFileSync(jsonPath, `${JSON.stringify(layout, null, 2)}\n`);
+    process.stderr.write(`facewarp: wrote ${values.out} (${n} frames, ${columns}×${rows}) and ${jsonPath}\n`);
+    return;
+  }
   if (kind === 'png') {
     const info = warper.render(recipe.positionsAt(t));
     report(info);
     writePng(values.out, img.width, img.height, warper.output());
     return;
   }
-  const times = recipe.frameTimes();
   if (kind === 'frames') {
     mkdirSync(values.out, { recursive: true });
     times.forEach((ft, k) => {

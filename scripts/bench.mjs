@@ -79,6 +79,30 @@ async function coreBench() {
   results.core.peakWasmMemoryMB = mem;
 }
 
+/** 30 frames of a real warp of the sample photo at 512², encoded as one GIF. */
+async function gifBench() {
+  const core = await loadCoreNode();
+  const img = photo(512);
+  const r = core.Recipe.parse(readFileSync(join(root, 'public/samples/astronaut.recipe.json'), 'utf8'));
+  const w = r.createWarper(img);
+  const frames = [];
+  for (let k = 0; k < 30; k++) {
+    w.render(r.positionsAt(k / 29)).free();
+    frames.push(w.output());
+  }
+  for (const dither of ['none', 'ordered']) {
+    let bytes = 0;
+    const ms = time(() => {
+      const g = new core.GifEncoder(512, 512, img, dither, 0);
+      for (const f of frames) g.addFrame(f, 4);
+      bytes = g.finish().length;
+      g.free();
+    }, { warm: 1, runs: 5 });
+    results.gif = results.gif ?? [];
+    results.gif.push({ frames: 30, side: 512, dither, ms, bytes });
+  }
+}
+
 function nativeBench() {
   try {
     const out = execFileSync('cargo', ['run', '--quiet', '--release', '--example', 'timing', '--', '1024'], { cwd: join(root, 'wasm-core'), encoding: 'utf8' });
@@ -162,6 +186,7 @@ async function browserBench() {
 
 results.machine = { cores: cpus().length, cpu: cpus()[0]?.model, node: process.version };
 await coreBench();
+await gifBench();
 nativeBench();
 sizes();
 await browserBench();
@@ -170,6 +195,7 @@ const pad = (s, n) => String(s).padEnd(n);
 console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine.cpu}), Node ${results.machine.node}, Chromium ${results.machine.chromium ?? '?'}; one core per measurement\n`);
 console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}Mpix/s`);
 for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${r.mpixPerS.toFixed(0)}`);
+for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes`);
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);

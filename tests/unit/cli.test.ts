@@ -4,6 +4,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import jpeg from 'jpeg-js';
+import { GifReader } from 'omggif';
 import { PNG } from 'pngjs';
 import { describe, expect, it } from 'vitest';
 
@@ -128,6 +129,33 @@ describe('facewarp render', () => {
     expect(end.face).toBeGreaterThan(3000);
     expect(half.face).toBeGreaterThan(1000);
     expect(Buffer.compare(end.png.data, half.png.data)).not.toBe(0);
+  });
+
+  it('renders the whole animation as a GIF, as PNG frames and as a sprite sheet', () => {
+    const gif = join(tmp, 'anim.gif');
+    const r = cli('render', recipe, '--out', gif, '--dither', 'none');
+    expect(r.status, r.stderr).toBe(0);
+    const g = new GifReader(new Uint8Array(readFileSync(gif)));
+    expect([g.width, g.height, g.numFrames(), g.loopCount()]).toEqual([512, 512, 76, 0]);
+    expect(g.frameInfo(10).delay).toBe(4);
+    const first = new Uint8Array(512 * 512 * 4);
+    g.decodeAndBlitFrameRGBA(0, first);
+    let se = 0;
+    for (let i = 0; i < first.length; i += 4) for (let c = 0; c < 3; c++) se += (first[i + c] - photo.data[i + c]) ** 2;
+    expect(10 * Math.log10((255 * 255) / (se / (512 * 512 * 3)))).toBeGreaterThan(34);
+
+    const dir = join(tmp, 'frames') + '/';
+    expect(cli('render', recipe, '--out', dir).status).toBe(0);
+    expect(changed(join(dir, 'frame-0000.png')).all).toBe(0);
+    expect(changed(join(dir, 'frame-0038.png')).face).toBeGreaterThan(3000);
+
+    const sheet = join(tmp, 'sheet.png');
+    expect(cli('render', recipe, '--sprite', '--out', sheet).status).toBe(0);
+    const layout = JSON.parse(readFileSync(join(tmp, 'sheet.json'), 'utf8'));
+    const png = PNG.sync.read(readFileSync(sheet));
+    expect(layout.frames).toHaveLength(39);
+    expect([png.width, png.height]).toEqual([layout.columns * 512, layout.rows * 512]);
+    expect(cli('render', recipe, '--out', join(tmp, 'anim.webp')).status).toBe(2);
   });
 
   it('refuses a bad recipe naming the field', () => {

@@ -307,10 +307,13 @@ function updateDiff(f: FrameResult): void {
   el.diff.getContext('2d')!.putImageData(out, 0, 0);
 }
 
+let playerKey = '';
+
 function newPlayerSource(): void {
   const d = history.current.doc;
+  const old = recipe;
+  const oldKey = playerKey;
   try {
-    recipe?.free();
     recipe = Recipe.parse(JSON.stringify(d));
   } catch (e) {
     recipe = null;
@@ -319,16 +322,31 @@ function newPlayerSource(): void {
   }
   const r = recipe;
   const times = Array.from(r.frameTimes());
+  // Frames whose anchor positions did not change, under the same warp settings and photo,
+  // keep their cached pixels: an edit to one pose re-renders only the frames around it.
+  const cfg = configOf(d);
+  playerKey = JSON.stringify([Array.from(cfg.sources), Array.from(cfg.sigmas, (v) => (Number.isNaN(v) ? null : v)), cfg.method, cfg.pinCorners, cfg.pinBorder, cfg.sigma, cfg.smoothing, project().photo.width, project().photo.height]);
+  const sameSettings = old !== null && oldKey === playerKey && photoShown === project().photo;
+  const oldTimes = old ? Array.from(old.frameTimes()) : [];
+  const unchanged = (k: number) => {
+    if (!sameSettings || !old || oldTimes.length !== times.length) return false;
+    const a = old.positionsAt(oldTimes[k]);
+    const b = r.positionsAt(times[k]);
+    return a.length === b.length && a.every((v, i) => v === b[i]);
+  };
   player.setSource({
     frameCount: r.frameCount,
     fps: r.fps,
     order: Array.from(r.playbackOrder()),
     once: r.loopMode === 'once',
     render: async (k) => {
+      // Positions first: `r` is freed when the next edit replaces it.
+      const pos = r.positionsAt(times[k] ?? 0);
       await ensureConfig(history.current.doc);
-      return frameImage(await client.render(r.positionsAt(times[k] ?? 0)));
+      return frameImage(await client.render(pos));
     },
-  });
+  }, unchanged);
+  old?.free();
   el.frame.max = String(Math.max(0, r.frameCount - 1));
   el.frameLabel.textContent = `${Math.min(player.frame, r.frameCount - 1) + 1} / ${r.frameCount}`;
 }
@@ -570,8 +588,12 @@ async function afterChange(photoChanged = false): Promise<void> {
   scheduleSave();
 }
 
+/** The photo the worker holds (cached frames belong to it). */
+let photoShown: Photo | null = null;
+
 async function showPhoto(): Promise<void> {
   const p = project().photo;
+  photoShown = p;
   for (const c of [el.source, el.preview, el.diff]) {
     c.width = p.width;
     c.height = p.height;

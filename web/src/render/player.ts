@@ -28,11 +28,14 @@ export class Player {
     private readonly onError: (e: unknown) => void,
   ) {}
 
-  /** New frames (after an edit): keep playing if we were. */
-  setSource(src: PlayerSource): void {
+  /**
+   * New frames (after an edit). `unchanged(k)` says which cached frames the edit did not
+   * touch: those are kept, the rest re-rendered when needed.
+   */
+  setSource(src: PlayerSource, unchanged: (k: number) => boolean = () => false): void {
     this.source = src;
     this.generation++;
-    this.cache.clear();
+    for (const k of [...this.cache.keys()]) if (k >= src.frameCount || !unchanged(k)) this.cache.delete(k);
     this.inflight.clear();
     if (this.frame >= src.frameCount) this.frame = 0;
     this.step = Math.max(0, src.order.indexOf(this.frame));

@@ -151,7 +151,7 @@ async function exportAnimation(id: number, job: ExportJob): Promise<Response> {
   const warper = recipe.createWarper(img.rgba);
   const times = recipe.frameTimes();
   // GIF and video play the cycle (ping-pong comes back down); frames and sheets hold each frame once.
-  const order = job.kind === 'gif' || job.kind === 'webm' ? Array.from(recipe.playbackOrder()) : times.map((_, k) => k);
+  const order = job.kind === 'gif' || job.kind === 'webm' ? Array.from(recipe.playbackOrder()) : Array.from(times, (_, k) => k);
   const sink = job.kind === 'gif' ? gifSink(job, recipe, img)
     : job.kind === 'webm' ? await webmSink(job, recipe, img)
     : job.kind === 'frames' ? framesSink(job, img, times.length)
