@@ -156,20 +156,15 @@ async function exportAnimation(id: number, job: ExportJob): Promise<Response> {
     : job.kind === 'webm' ? await webmSink(job, recipe, img)
     : job.kind === 'frames' ? framesSink(job, img, times.length)
     : spriteSink(job, recipe, img, times.length);
-  // Unique frames are rendered once; ping-pong reuses them on the way back.
-  const cache = new Map<number, Uint8Array>();
+  // Frames stream into the sink one at a time (nothing is held per frame), so memory stays
+  // flat however long the animation; ping-pong renders the way back again.
   try {
     for (let i = 0; i < order.length; i++) {
       await yieldToMessages();
       if (cancelled.delete(id)) return { id, ok: true, cancelled: true };
       const k = order[i];
-      let frame = cache.get(k);
-      if (!frame) {
-        warper.render(recipe.positionsAt(times[k])).free();
-        frame = warper.output();
-        if (job.kind === 'gif' || job.kind === 'webm') cache.set(k, frame);
-      }
-      await sink.add(frame, i, k);
+      warper.render(recipe.positionsAt(times[k])).free();
+      await sink.add(warper.output(), i, k);
       (self as unknown as Worker).postMessage({ id, progress: (i + 1) / (order.length + 1) });
     }
     const files = await sink.finish();
