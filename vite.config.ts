@@ -8,7 +8,11 @@ export default defineConfig({
     outDir: '../dist',
     emptyOutDir: true,
     target: 'es2022',
+    rollupOptions: {
+      input: { main: 'web/index.html', embed: 'web/embed.html' },
+    },
   },
+  worker: { format: 'es' },
   server: {
     host: '127.0.0.1',
     port: 5173,

@@ -46,7 +46,9 @@ function run(cmd, args, cwd = root) {
 run('cargo', ['build', '--release', '--target', 'wasm32-unknown-unknown', '--lib'], crate);
 mkdirSync(out, { recursive: true });
 run('wasm-bindgen', [
-  '--target', 'web', '--out-dir', out, '--out-name', 'facewarp_core',
+  // No default URL in the glue: every caller says where the .wasm is (the app by its
+  // build's asset URL, the widget beside itself or inline, Node by reading the file).
+  '--target', 'web', '--omit-default-module-path', '--out-dir', out, '--out-name', 'facewarp_core',
   join(crate, 'target', 'wasm32-unknown-unknown', 'release', 'facewarp_core.wasm'),
 ]);
 const wasm = join(out, 'facewarp_core_bg.wasm');
@@ -57,4 +59,6 @@ run(join(root, 'node_modules', '.bin', 'wasm-opt'), [
   wasm, '-o', wasm,
 ]);
 console.log(`[build:wasm] ${wasm}: ${before} → ${statSync(wasm).size} bytes`);
+// The single-file widget carries the module as base64 (decoded without fetching a data: URL).
+writeFileSync(join(out, 'wasm-inline.js'), `export default ${JSON.stringify(readFileSync(wasm).toString('base64'))};\n`);
 writeFileSync(stamp, digest);

@@ -14,7 +14,8 @@ import { LONG_PRESS_MS, Tool, type Effect } from './editor/tool.ts';
 import { loadPhoto, MAX_WORKING_SIZE, PhotoError } from './render/photo.ts';
 import { Player } from './render/player.ts';
 import { screenPoint, ViewTransform, type ScreenPoint } from './render/view.ts';
-import { RenderClient } from './worker/client.ts';
+import { appWorker, RenderClient } from './worker/client.ts';
+import wasmUrl from './core/wasm-url.ts';
 import type { ExportKind, FrameResult, MeshInfo, WarpConfig } from './worker/protocol.ts';
 
 const SAMPLE_RECIPE = '/samples/astronaut.recipe.json';
@@ -130,7 +131,7 @@ let spaceHeld = false;
 let appliedConfig = '';
 let recipe: Recipe | null = null;
 const view = new ViewTransform();
-const client = new RenderClient();
+const client = new RenderClient(appWorker(), wasmUrl);
 
 /** The keyframe whose pose the preview edits (the first expression pose by default). */
 let activeKey = 1;
@@ -1360,7 +1361,7 @@ async function openSaved(): Promise<Project | null> {
 }
 
 async function main(): Promise<void> {
-  await loadCore();
+  await Promise.all([loadCore(wasmUrl), client.whenReady()]);
   const start = (await openSaved()) ?? (await openSample());
   history = new History(start);
   await showPhoto();

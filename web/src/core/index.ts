@@ -1,7 +1,6 @@
 // The browser's door to the wasm core: the only TypeScript module that imports the
 // generated package. Everything else imports from here.
 import init, { GifEncoder, Recipe, Warper, gifDelay, methodNames, type RenderInfo } from './pkg/facewarp_core.js';
-import wasmUrl from './pkg/facewarp_core_bg.wasm?url';
 
 export { GifEncoder, Recipe, Warper, gifDelay, methodNames };
 export type { RenderInfo };
@@ -16,15 +15,19 @@ export function isCoreError(e: unknown): e is CoreError {
   return e instanceof Error && typeof (e as Partial<CoreError>).code === 'string';
 }
 
+/** Where the .wasm comes from: its URL, or its bytes (single-file builds carry them inline). */
+export type WasmSource = string | URL | ArrayBuffer | Uint8Array;
+
 let ready: Promise<void> | null = null;
 
-/** Load and instantiate the wasm module once; `url` overrides where the .wasm file lives. */
-export function loadCore(url: string | URL = wasmUrl): Promise<void> {
-  ready ??= init({ module_or_path: url }).then(
+/** Load and instantiate the wasm module once. */
+export function loadCore(source: WasmSource): Promise<void> {
+  ready ??= init({ module_or_path: source instanceof Uint8Array ? source.slice().buffer : source }).then(
     () => undefined,
     (e: unknown) => {
       ready = null;
-      const err = new Error(`the warp engine (WebAssembly) could not be loaded: ${e instanceof Error ? e.message : String(e)}`) as CoreError;
+      const why = e instanceof Error ? e.message : String(e);
+      const err = new Error(`the warp engine (WebAssembly) could not be loaded: ${why}`) as CoreError;
       err.code = 'WASM_LOAD_FAILED';
       throw err;
     },

@@ -26,6 +26,7 @@ export class Player {
     private readonly draw: (img: ImageData, frame: number) => void,
     private readonly onState: (playing: boolean) => void,
     private readonly onError: (e: unknown) => void,
+    private readonly onEnded: () => void = () => {},
   ) {}
 
   /**
@@ -98,6 +99,7 @@ export class Player {
         this.step = (this.step + 1) % src.order.length;
         if (src.once && this.step === 0) {
           this.pause();
+          this.onEnded();
           return;
         }
         this.frame = next;

@@ -14,15 +14,29 @@ export class RenderError extends Error {
 type Pending = { resolve: (r: Response) => void; progress?: (p: number) => void };
 type WithoutId<T> = T extends unknown ? Omit<T, 'id'> : never;
 
+type Job = { positions: Float64Array; preview: boolean; resolve: (f: FrameResult | null) => void; reject: (e: unknown) => void };
+
+/** The app's worker: bundled beside the app by Vite. */
+export function appWorker(): Worker {
+  return new Worker(new URL('./render.worker.ts', import.meta.url), { type: 'module' });
+}
+
 export class RenderClient {
-  private worker: Worker;
   private nextId = 1;
   private pending = new Map<number, Pending>();
-  private renderBusy = false;
-  private queued: { positions: Float64Array; preview: boolean; resolve: (f: FrameResult | null) => void; reject: (e: unknown) => void } | null = null;
+  private busy = new Set<number>();
+  private queued = new Map<number, Job>();
+  private ready: Promise<unknown>;
 
-  constructor() {
-    this.worker = new Worker(new URL('./render.worker.ts', import.meta.url), { type: 'module' });
+  /** `wasm`: the .wasm URL or bytes, handed to the worker once. */
+  constructor(private readonly worker: Worker, wasm: string | ArrayBuffer) {
+    this.ready = this.call({ type: 'init', wasm });
+    this.worker.onerror = (ev) => {
+      // A worker that fails to start (or dies) fails every pending call with a clear error.
+      const err: WireError = { code: 'WORKER_FAILED', message: `the render worker stopped: ${ev.message || 'it could not be started'}` };
+      for (const p of this.pending.values()) p.resolve({ id: 0, ok: false, error: err });
+      this.pending.clear();
+    };
     this.worker.onmessage = (ev: MessageEvent<Response>) => {
       const p = this.pending.get(ev.data.id);
       if ('progress' in ev.data) {
@@ -50,50 +64,60 @@ export class RenderClient {
    * Export the animation in the worker. Resolves to null if cancelled. `cancel()` on the
    * returned handle stops it between two frames.
    */
-  exportAnimation(job: ExportJob, progress: (p: number) => void): { done: Promise<ExportResult | null>; cancel: () => void } {
+  exportAnimation(job: ExportJob, progress: (p: number) => void, session = 0): { done: Promise<ExportResult | null>; cancel: () => void } {
     const id = this.nextId++;
-    const done = this.call({ type: 'export', job }, [], progress, id).then((r) => (r.cancelled ? null : r.exported!));
+    const done = this.call({ type: 'export', job, session }, [], progress, id).then((r) => (r.cancelled ? null : r.exported!));
     return { done, cancel: () => void this.call({ type: 'cancel', target: id }) };
   }
 
-  async setPhoto(width: number, height: number, rgba: Uint8ClampedArray): Promise<void> {
-    const copy = new Uint8Array(rgba).buffer;
-    await this.call({ type: 'photo', width, height, rgba: copy }, [copy]);
+  /** Resolves once the worker has the wasm module (rejects if it could not load it). */
+  whenReady(): Promise<unknown> {
+    return this.ready;
   }
 
-  async configure(config: WarpConfig): Promise<MeshInfo> {
-    const res = await this.call({ type: 'config', config });
+  async setPhoto(width: number, height: number, rgba: Uint8ClampedArray, session = 0): Promise<void> {
+    const copy = new Uint8Array(rgba).buffer;
+    await this.call({ type: 'photo', width, height, rgba: copy, session }, [copy]);
+  }
+
+  async configure(config: WarpConfig, session = 0): Promise<MeshInfo> {
+    const res = await this.call({ type: 'config', config, session });
     return (res as { mesh: MeshInfo }).mesh;
   }
 
   /** Render now (in order with other calls); for animation frames. */
-  async render(positions: Float64Array, preview = false): Promise<FrameResult> {
-    const res = await this.call({ type: 'render', positions, preview });
+  async render(positions: Float64Array, preview = false, session = 0): Promise<FrameResult> {
+    const res = await this.call({ type: 'render', positions, preview, session });
     return (res as { frame: FrameResult }).frame;
+  }
+
+  /** Forget a session's photo and settings (a widget removed from the page). */
+  async close(session: number): Promise<void> {
+    await this.call({ type: 'close', session });
   }
 
   /**
    * Render the latest pose: if one is in flight, this replaces whatever was waiting
    * behind it (that caller gets null).
    */
-  renderLatest(positions: Float64Array, preview: boolean): Promise<FrameResult | null> {
+  renderLatest(positions: Float64Array, preview: boolean, session = 0): Promise<FrameResult | null> {
     return new Promise((resolve, reject) => {
-      if (this.queued) this.queued.resolve(null);
-      this.queued = { positions, preview, resolve, reject };
-      this.pump();
+      this.queued.get(session)?.resolve(null);
+      this.queued.set(session, { positions, preview, resolve, reject });
+      this.pump(session);
     });
   }
 
-  private pump(): void {
-    if (this.renderBusy || !this.queued) return;
-    const job = this.queued;
-    this.queued = null;
-    this.renderBusy = true;
-    this.render(job.positions, job.preview)
+  private pump(session: number): void {
+    const job = this.queued.get(session);
+    if (this.busy.has(session) || !job) return;
+    this.queued.delete(session);
+    this.busy.add(session);
+    this.render(job.positions, job.preview, session)
       .then(job.resolve, job.reject)
       .finally(() => {
-        this.renderBusy = false;
-        this.pump();
+        this.busy.delete(session);
+        this.pump(session);
       });
   }
 }

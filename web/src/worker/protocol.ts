@@ -30,12 +30,19 @@ export interface ExportFile {
   bytes: ArrayBuffer;
 }
 
-export type Request =
+/**
+ * Every request may name a `session`: each holds its own photo and settings, so several
+ * widgets on one page share one worker (the app uses session 0).
+ */
+export type Request = { session?: number } & (
+  | { type: 'init'; id: number; wasm: string | ArrayBuffer }
   | { type: 'photo'; id: number; width: number; height: number; rgba: ArrayBuffer }
   | { type: 'config'; id: number; config: WarpConfig }
   | { type: 'render'; id: number; positions: Float64Array; preview: boolean }
   | { type: 'export'; id: number; job: ExportJob }
-  | { type: 'cancel'; id: number; target: number };
+  | { type: 'cancel'; id: number; target: number }
+  | { type: 'close'; id: number }
+);
 
 export interface MeshInfo {
   /** Every anchor's source position, pins last. */

@@ -5,14 +5,28 @@ import { strToU8, zipSync } from 'fflate';
 import { ArrayBufferTarget, Muxer } from 'webm-muxer';
 import type { ExportFile, ExportJob, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
 
-let full: Warper | null = null;
-let half: Warper | null = null;
-let config: WarpConfig | null = null;
-let photo: { width: number; height: number; rgba: Uint8Array } | null = null;
+interface Session {
+  full: Warper | null;
+  half: Warper | null;
+  config: WarpConfig | null;
+  photo: { width: number; height: number; rgba: Uint8Array } | null;
+}
+
+const sessions = new Map<number, Session>();
 const cancelled = new Set<number>();
+let core: Promise<void> | null = null;
+
+function sessionOf(n: number): Session {
+  let s = sessions.get(n);
+  if (!s) {
+    s = { full: null, half: null, config: null, photo: null };
+    sessions.set(n, s);
+  }
+  return s;
+}
 
 /** The photo resized (high-quality, by the browser) so its long side is `size`. */
-async function photoAt(size: number): Promise<{ width: number; height: number; rgba: Uint8Array }> {
+async function photoAt(photo: Session['photo'], size: number): Promise<{ width: number; height: number; rgba: Uint8Array }> {
   if (!photo) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
   const k = Math.min(1, size / Math.max(photo.width, photo.height));
   if (k === 1) return photo;
@@ -136,11 +150,11 @@ function spriteSink(job: ExportJob, recipe: Recipe, img: { width: number; height
 }
 
 /** Render every frame of the recipe at the output size into one format, reporting progress. */
-async function exportAnimation(id: number, job: ExportJob): Promise<Response> {
-  let img = await photoAt(job.size);
+async function exportAnimation(id: number, job: ExportJob, session: Session): Promise<Response> {
+  let img = await photoAt(session.photo, job.size);
   if (job.kind === 'webm' && (img.width % 2 || img.height % 2)) {
     // VP9 in WebCodecs wants even sides.
-    img = await photoAt(job.size - 1);
+    img = await photoAt(session.photo, job.size - 1);
   }
   let recipe = Recipe.parse(job.recipe);
   if (recipe.width !== img.width || recipe.height !== img.height) {
@@ -215,44 +229,56 @@ function meshOf(w: Warper): MeshInfo {
 }
 
 async function handle(req: Request): Promise<Response> {
-  await loadCore();
+  if (req.type === 'init') {
+    core ??= loadCore(req.wasm);
+    await core;
+    return { id: req.id, ok: true };
+  }
+  if (!core) throw Object.assign(new Error('the worker was not initialised'), { code: 'NOT_INITIALISED' });
+  await core;
+  const s = sessionOf(req.session ?? 0);
   switch (req.type) {
     case 'photo': {
-      full?.free();
-      half?.free();
+      s.full?.free();
+      s.half?.free();
       const rgba = new Uint8Array(req.rgba);
-      photo = { width: req.width, height: req.height, rgba };
-      full = new Warper(req.width, req.height, rgba);
+      s.photo = { width: req.width, height: req.height, rgba };
+      s.full = new Warper(req.width, req.height, rgba);
       const small = halve(rgba, req.width, req.height);
-      half = new Warper(small.w, small.h, small.data);
-      if (config) {
-        apply(full, config, 1);
-        apply(half, config, small.w / req.width);
+      s.half = new Warper(small.w, small.h, small.data);
+      if (s.config) {
+        apply(s.full, s.config, 1);
+        apply(s.half, s.config, small.w / req.width);
       }
       return { id: req.id, ok: true };
     }
     case 'config': {
-      if (!full || !half) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
+      if (!s.full || !s.half) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
       // Validate on the full-size warper first; on error put the last good config back.
       try {
-        apply(full, req.config, 1);
+        apply(s.full, req.config, 1);
       } catch (e) {
-        if (config) apply(full, config, 1);
+        if (s.config) apply(s.full, s.config, 1);
         throw e;
       }
-      apply(half, req.config, half.width / full.width);
-      config = req.config;
-      return { id: req.id, ok: true, mesh: meshOf(full) };
+      apply(s.half, req.config, s.half.width / s.full.width);
+      s.config = req.config;
+      return { id: req.id, ok: true, mesh: meshOf(s.full) };
     }
     case 'export':
-      return exportAnimation(req.id, req.job);
+      return exportAnimation(req.id, req.job, s);
     case 'cancel':
       cancelled.add(req.target);
       return { id: req.id, ok: true };
+    case 'close':
+      s.full?.free();
+      s.half?.free();
+      sessions.delete(req.session ?? 0);
+      return { id: req.id, ok: true };
     case 'render': {
-      const w = req.preview ? half : full;
-      if (!w || !full) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
-      const k = w.width / full.width;
+      const w = req.preview ? s.half : s.full;
+      if (!w || !s.full) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
+      const k = w.width / s.full.width;
       const pos = k === 1 ? req.positions : req.positions.map((v) => (v + 0.5) * k - 0.5);
       const info = w.render(pos);
       const pixels = w.output().buffer as ArrayBuffer;

@@ -1,0 +1,397 @@
+// <face-warp>: a live facial-expression animation for other people's pages.
+// All widgets on a page share one wasm module (for recipes) and one render worker (a
+// session each). Every attribute is untrusted; failures become `error` events and a
+// visible message, never an uncaught exception or a blank box.
+import { isCoreError, loadCore, Recipe } from '../core/index.ts';
+import { Player } from '../render/player.ts';
+import { RenderClient } from '../worker/client.ts';
+import type { WarpConfig } from '../worker/protocol.ts';
+import { boolAttr, methodAttr, playOnAttr, safeImageUrl, safeRecipeUrl, WidgetError, type PlayOn } from './attributes.ts';
+import { defaultWasm } from './wasm-source.ts';
+import { createWorker } from './worker-factory.ts';
+
+/** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
+const MAX_SIDE = 1024;
+const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
+
+let shared: { client: RenderClient; wasm: string | ArrayBuffer; core: Promise<void> } | null = null;
+let nextSession = 1;
+
+function engine(wasmOverride: string | null): NonNullable<typeof shared> {
+  if (!shared) {
+    const cfg = (globalThis as { FaceWarpConfig?: { wasmUrl?: string } }).FaceWarpConfig;
+    const wasm = wasmOverride ?? cfg?.wasmUrl ?? defaultWasm();
+    const resolved = typeof wasm === 'string' ? new URL(wasm, document.baseURI).href : wasm;
+    shared = { client: new RenderClient(createWorker(), typeof resolved === 'string' ? resolved : resolved.slice(0)), wasm: resolved, core: loadCore(resolved) };
+  }
+  return shared;
+}
+
+const css = `
+:host { display: inline-block; position: relative; max-width: 100%; line-height: 0; contain: content; }
+:host([hidden]) { display: none; }
+[part=frame] { position: relative; width: 100%; }
+canvas { display: block; width: 100%; height: auto; border-radius: inherit; touch-action: none; }
+:host([interactive]) canvas { cursor: grab; }
+[part=message] { line-height: 1.35; font: 13px/1.35 system-ui, sans-serif; color: #7f1d1d; background: #fee2e2; border: 1px solid #fca5a5; padding: 0.6em 0.8em; border-radius: 6px; min-width: 12em; }
+[part=controls] { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; align-items: center; padding: 6px; background: linear-gradient(transparent, rgb(0 0 0 / 0.45)); line-height: 1; }
+[part=play-button] { font: 600 12px system-ui, sans-serif; padding: 4px 10px; border-radius: 999px; border: 0; background: #fff; color: #111; cursor: pointer; }
+[part=scrubber] { flex: 1; min-width: 0; }
+[hidden] { display: none !important; }
+`;
+
+let sheet: CSSStyleSheet | null = null;
+function styles(): CSSStyleSheet {
+  // A constructed stylesheet: no <style> element, so a strict style-src CSP is no obstacle.
+  if (!sheet) {
+    sheet = new CSSStyleSheet();
+    sheet.replaceSync(css);
+  }
+  return sheet;
+}
+
+const BOOLEAN_PROPS = ['autoplay', 'loop', 'controls', 'interactive'] as const;
+
+export class FaceWarpElement extends HTMLElement {
+  static observedAttributes = ['src', 'recipe', 'method', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
+
+  private root: ShadowRoot;
+  private canvas: HTMLCanvasElement;
+  private message: HTMLElement;
+  private controlsEl: HTMLElement;
+  private playBtn: HTMLButtonElement;
+  private scrubber: HTMLInputElement;
+  private session = nextSession++;
+  private recipeObj: Recipe | null = null;
+  private recipeValue: unknown = undefined;
+  private player: Player;
+  private loadToken = 0;
+  private loadQueued = false;
+  private visible = true;
+  private wantPlaying = false;
+  private userPaused = false;
+  private pose: Float64Array | null = null;
+  private dragging: { id: number; startX: number; startY: number; origin: [number, number] } | null = null;
+  private observer: IntersectionObserver | null = null;
+
+  constructor() {
+    super();
+    this.root = this.attachShadow({ mode: 'open' });
+    this.root.adoptedStyleSheets = [styles()];
+    this.root.innerHTML = `<div part="frame"><canvas part="canvas" role="img"></canvas><div part="controls" hidden><button part="play-button" type="button">Play</button><input part="scrubber" type="range" min="0" max="0" value="0" aria-label="Frame"></div></div><div part="message" role="alert" hidden></div>`;
+    this.canvas = this.root.querySelector('canvas')!;
+    this.message = this.root.querySelector('[part=message]')!;
+    this.controlsEl = this.root.querySelector('[part=controls]')!;
+    this.playBtn = this.root.querySelector('[part=play-button]')!;
+    this.scrubber = this.root.querySelector('[part=scrubber]')!;
+    this.player = new Player(
+      (img, k) => {
+        const ctx = this.canvas.getContext('2d')!;
+        ctx.putImageData(img, 0, 0);
+        this.scrubber.value = String(k);
+        this.emit('frame', { frame: k });
+      },
+      (playing) => {
+        this.playBtn.textContent = playing ? 'Pause' : 'Play';
+        this.emit(playing ? 'play' : 'pause', {});
+      },
+      (e) => this.fail(e),
+      () => this.emit('ended', {}),
+    );
+    this.playBtn.addEventListener('click', () => (this.player.playing ? this.pause() : this.play()));
+    this.scrubber.addEventListener('input', () => {
+      this.userPaused = true;
+      void this.player.seek(Number(this.scrubber.value));
+    });
+    this.addEventListener('pointerenter', () => { if (this.playOn === 'hover') this.play(); });
+    this.addEventListener('pointerleave', () => { if (this.playOn === 'hover' && !this.dragging) this.pause(); });
+    this.canvas.addEventListener('click', () => {
+      if (this.playOn === 'click' && !this.interactive) this.player.playing ? this.pause() : this.play();
+    });
+    this.canvas.addEventListener('pointerdown', (e) => this.dragStart(e));
+    this.canvas.addEventListener('pointermove', (e) => this.dragMove(e));
+    this.canvas.addEventListener('pointerup', () => this.dragEnd());
+    this.canvas.addEventListener('pointercancel', () => this.dragEnd());
+  }
+
+  // ------------------------------------------------------------ properties mirror attributes
+
+  get src(): string { return this.getAttribute('src') ?? ''; }
+  set src(v: string) { this.setAttribute('src', v); }
+  get method(): string | null { return this.getAttribute('method'); }
+  set method(v: string | null) { v === null ? this.removeAttribute('method') : this.setAttribute('method', v); }
+  get playOn(): PlayOn | null {
+    const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
+    const p = playOnAttr(this.getAttribute('play-on'), boolAttr(this.getAttribute('autoplay')));
+    // Less motion wanted: nothing starts by itself; the play button is there instead.
+    return reduced && (p === 'load' || p === 'visible') ? null : p;
+  }
+  set playOn(v: PlayOn | null) { v === null ? this.removeAttribute('play-on') : this.setAttribute('play-on', v); }
+  get autoplay(): boolean { return boolAttr(this.getAttribute('autoplay')); }
+  set autoplay(v: boolean) { this.toggleAttribute('autoplay', !!v); }
+  get loop(): boolean { return boolAttr(this.getAttribute('loop')); }
+  set loop(v: boolean) { this.toggleAttribute('loop', !!v); }
+  get controls(): boolean { return boolAttr(this.getAttribute('controls')); }
+  set controls(v: boolean) { this.toggleAttribute('controls', !!v); }
+  get interactive(): boolean { return boolAttr(this.getAttribute('interactive')); }
+  set interactive(v: boolean) { this.toggleAttribute('interactive', !!v); }
+  /** The recipe as an object or JSON text (overrides the attribute and inline script). */
+  get recipe(): unknown { return this.recipeValue ?? this.getAttribute('recipe'); }
+  set recipe(v: unknown) {
+    if (typeof v === 'string' && !v.trim().startsWith('{')) {
+      this.recipeValue = undefined;
+      this.setAttribute('recipe', v);
+      return;
+    }
+    this.recipeValue = v;
+    this.queueLoad();
+  }
+  get playing(): boolean { return this.player.playing; }
+  get frameCount(): number { return this.player.frameCount; }
+
+  play(): void {
+    this.userPaused = false;
+    this.wantPlaying = true;
+    if (this.recipeObj && this.visible) this.player.play();
+  }
+
+  pause(): void {
+    this.wantPlaying = false;
+    this.player.pause();
+  }
+
+  // ------------------------------------------------------------ lifecycle
+
+  connectedCallback(): void {
+    // Properties set before the element was defined shadow the accessors: re-apply them.
+    for (const p of ['src', 'recipe', 'method', 'playOn', ...BOOLEAN_PROPS] as const) {
+      if (Object.prototype.hasOwnProperty.call(this, p)) {
+        const v = (this as unknown as Record<string, unknown>)[p];
+        delete (this as unknown as Record<string, unknown>)[p];
+        (this as unknown as Record<string, unknown>)[p] = v;
+      }
+    }
+    this.observer ??= new IntersectionObserver((entries) => {
+      this.visible = entries.some((e) => e.isIntersecting);
+      if (!this.visible) this.player.pause();
+      else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.recipeObj) this.play();
+    });
+    this.observer.observe(this);
+    this.queueLoad();
+  }
+
+  disconnectedCallback(): void {
+    this.player.pause();
+    this.observer?.disconnect();
+    this.observer = null;
+    if (shared) void shared.client.close(this.session).catch(() => {});
+    this.loadToken++;
+  }
+
+  attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (old === value) return;
+    if (name === 'controls') this.controlsEl.hidden = !this.showControls();
+    else if (name === 'interactive' || name === 'play-on' || name === 'autoplay') this.controlsEl.hidden = !this.showControls();
+    else this.queueLoad();
+  }
+
+  private showControls(): boolean {
+    // Without a way to start (no autoplay, reduced motion), show the play button.
+    return this.controls || (this.playOn === null && !this.interactive);
+  }
+
+  private queueLoad(): void {
+    if (this.loadQueued || !this.isConnected) return;
+    this.loadQueued = true;
+    queueMicrotask(() => {
+      this.loadQueued = false;
+      void this.load();
+    });
+  }
+
+  private emit(type: string, detail: Record<string, unknown>): void {
+    const ev = new CustomEvent(type, { bubbles: true, composed: true, detail });
+    if (type === 'error') Object.assign(ev, detail);
+    this.dispatchEvent(ev);
+  }
+
+  private fail(e: unknown): void {
+    const code = e instanceof WidgetError || isCoreError(e) ? (e as { code: string }).code : (e as { code?: string })?.code ?? 'ERROR';
+    const message = e instanceof Error ? e.message : String(e);
+    this.player.pause();
+    this.message.textContent = `This animation could not be shown: ${message}`;
+    this.message.hidden = false;
+    this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = true;
+    this.emit('error', { code, message });
+  }
+
+  // ------------------------------------------------------------ loading
+
+  private async readRecipe(): Promise<string> {
+    const v = this.recipeValue;
+    if (v !== undefined && v !== null) {
+      const text = typeof v === 'string' ? v : JSON.stringify(v);
+      if (text.length > MAX_RECIPE_BYTES) throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+      return text;
+    }
+    const inline = this.querySelector('script[type="application/json"]');
+    if (inline?.textContent?.trim()) return inline.textContent;
+    const attr = this.getAttribute('recipe');
+    if (!attr) throw new WidgetError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
+    const url = safeRecipeUrl(attr, document.baseURI);
+    let res: Response;
+    try {
+      res = await fetch(url, { credentials: 'same-origin' });
+    } catch {
+      throw new WidgetError('RECIPE_LOAD_FAILED', `the recipe ${url} could not be fetched (offline, blocked, or not allowed by CORS)`);
+    }
+    if (!res.ok) throw new WidgetError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
+    const len = Number(res.headers.get('content-length') ?? 0);
+    if (len > MAX_RECIPE_BYTES) throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+    return res.text();
+  }
+
+  private async readPhoto(url: string): Promise<ImageData> {
+    const load = (cors: boolean) => new Promise<HTMLImageElement>((resolve, reject) => {
+      const img = new Image();
+      if (cors) img.crossOrigin = 'anonymous';
+      img.decoding = 'async';
+      img.onload = () => resolve(img);
+      img.onerror = () => reject(new Error('load failed'));
+      img.src = url;
+    });
+    let img: HTMLImageElement;
+    try {
+      img = await load(true);
+    } catch {
+      // Did it fail because of CORS? Then it loads without crossOrigin (but could not be read).
+      const plain = await load(false).then(() => true, () => false);
+      if (plain) throw new WidgetError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
+      throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be loaded or decoded`);
+    }
+    const k = Math.min(1, MAX_SIDE / Math.max(img.naturalWidth, img.naturalHeight));
+    const w = Math.max(1, Math.round(img.naturalWidth * k));
+    const h = Math.max(1, Math.round(img.naturalHeight * k));
+    const c = new OffscreenCanvas(w, h);
+    const ctx = c.getContext('2d', { willReadFrequently: true })!;
+    ctx.drawImage(img, 0, 0, w, h);
+    try {
+      return ctx.getImageData(0, 0, w, h);
+    } catch {
+      throw new WidgetError('CORS_BLOCKED', `the photo ${url} cannot be read (cross-origin without CORS)`);
+    }
+  }
+
+  private async load(): Promise<void> {
+    const token = ++this.loadToken;
+    this.player.pause();
+    try {
+      const eng = engine(this.getAttribute('wasm-url'));
+      const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
+      const method = methodAttr(this.getAttribute('method'));
+      const [text, photo] = await Promise.all([this.readRecipe(), this.readPhoto(srcUrl), eng.core, eng.client.whenReady()]);
+      if (token !== this.loadToken) return;
+      let r = Recipe.parse(text);
+      if (r.width !== photo.width || r.height !== photo.height) {
+        const scaled = r.scaledTo(photo.width, photo.height);
+        r.free();
+        r = scaled;
+      }
+      const doc = JSON.parse(r.toJson());
+      const cfg: WarpConfig = {
+        sources: r.sources(),
+        sigmas: r.sigmas(),
+        method: method ?? r.method,
+        pinCorners: r.pinCorners,
+        pinBorder: r.pinBorder,
+        sigma: r.sigma,
+        smoothing: r.smoothing,
+      };
+      await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
+      await eng.client.configure(cfg, this.session);
+      if (token !== this.loadToken) return;
+      this.recipeObj?.free();
+      this.recipeObj = r;
+      this.canvas.width = photo.width;
+      this.canvas.height = photo.height;
+      this.canvas.setAttribute('aria-label', doc.name ? `Animation: ${doc.name}` : 'Facial expression animation');
+      this.style.aspectRatio = `${photo.width} / ${photo.height}`;
+      this.message.hidden = true;
+      this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
+      const times = Array.from(r.frameTimes());
+      this.pose = r.positionsAt(1);
+      const session = this.session;
+      const once = this.loop ? false : r.loopMode === 'once';
+      this.player.setSource({
+        frameCount: r.frameCount,
+        fps: r.fps,
+        order: Array.from(r.playbackOrder()),
+        once,
+        render: async (k) => {
+          const pos = r.positionsAt(times[k] ?? 0);
+          const f = await eng.client.render(pos, false, session);
+          return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
+        },
+      });
+      this.scrubber.max = String(r.frameCount - 1);
+      this.controlsEl.hidden = !this.showControls();
+      await this.player.seek(0);
+      this.emit('ready', { frames: r.frameCount, width: photo.width, height: photo.height });
+      if ((this.playOn === 'load' || (this.playOn === 'visible' && this.visible) || this.wantPlaying) && !this.userPaused) this.play();
+    } catch (e) {
+      if (token === this.loadToken) this.fail(e);
+    }
+  }
+
+  // ------------------------------------------------------------ interactive drag
+
+  private dragPose: Float64Array | null = null;
+
+  private toImage(e: PointerEvent): [number, number] {
+    const r = this.canvas.getBoundingClientRect();
+    return [((e.clientX - r.left) / r.width) * this.canvas.width - 0.5, ((e.clientY - r.top) / r.height) * this.canvas.height - 0.5];
+  }
+
+  private dragStart(e: PointerEvent): void {
+    if (!this.interactive || !this.pose) return;
+    const [x, y] = this.toImage(e);
+    const pose = this.dragPose ?? this.pose;
+    let best = -1;
+    let bestD = (24 * this.canvas.width) / Math.max(1, this.canvas.getBoundingClientRect().width);
+    for (let i = 0; i < pose.length / 2; i++) {
+      const d = Math.hypot(pose[2 * i] - x, pose[2 * i + 1] - y);
+      if (d < bestD) {
+        bestD = d;
+        best = i;
+      }
+    }
+    if (best < 0) return;
+    e.preventDefault();
+    try { this.canvas.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
+    this.player.pause();
+    this.dragPose = new Float64Array(pose);
+    this.dragging = { id: best, startX: x, startY: y, origin: [pose[2 * best], pose[2 * best + 1]] };
+  }
+
+  private dragMove(e: PointerEvent): void {
+    if (!this.dragging || !this.dragPose || !shared) return;
+    const [x, y] = this.toImage(e);
+    const { id, startX, startY, origin } = this.dragging;
+    this.dragPose[2 * id] = Math.min(this.canvas.width - 1, Math.max(0, origin[0] + x - startX));
+    this.dragPose[2 * id + 1] = Math.min(this.canvas.height - 1, Math.max(0, origin[1] + y - startY));
+    void shared.client.renderLatest(new Float64Array(this.dragPose), false, this.session).then((f) => {
+      if (!f) return;
+      this.canvas.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height), 0, 0);
+      this.emit('frame', { frame: -1, interactive: true });
+    }, (err) => this.fail(err));
+  }
+
+  private dragEnd(): void {
+    this.dragging = null;
+  }
+}
+
+/** Define <face-warp> once; loading the module twice is harmless. */
+export function defineFaceWarp(): void {
+  if (!customElements.get('face-warp')) customElements.define('face-warp', FaceWarpElement);
+}
