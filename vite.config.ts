@@ -1,5 +1,9 @@
 import { defineConfig } from 'vite';
 
+// The strict policy the widget must work under (and the app does too): `vite preview`
+// serves the build with it, and the end-to-end tests check both pages against it.
+export const STRICT_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self' blob:";
+
 // The app lives in web/; public/ holds the sample photo and its recipe, served as-is.
 export default defineConfig({
   root: 'web',
@@ -22,5 +26,8 @@ export default defineConfig({
     host: '127.0.0.1',
     port: 4173,
     strictPort: true,
+    headers: { 'Content-Security-Policy': STRICT_CSP },
+    // No CORS headers: the tests use this server as "another site" whose photos may not be read.
+    cors: false,
   },
 });

@@ -128,7 +128,7 @@ function sizes() {
 }
 
 async function browserBench() {
-  const server = spawn('npx', ['vite', 'preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
+  const server = spawn(join(root, 'node_modules', '.bin', 'vite'), ['preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
   try {
     await new Promise((r) => setTimeout(r, 2500));
     const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'] });

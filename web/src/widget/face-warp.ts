@@ -2,10 +2,8 @@
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
 // visible message, never an uncaught exception or a blank box.
-import { isCoreError, loadCore, Recipe } from '../core/index.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient } from '../worker/client.ts';
-import type { WarpConfig } from '../worker/protocol.ts';
 import { boolAttr, methodAttr, playOnAttr, safeImageUrl, safeRecipeUrl, WidgetError, type PlayOn } from './attributes.ts';
 import { defaultWasm } from './wasm-source.ts';
 import { createWorker } from './worker-factory.ts';
@@ -14,7 +12,7 @@ import { createWorker } from './worker-factory.ts';
 const MAX_SIDE = 1024;
 const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
 
-let shared: { client: RenderClient; wasm: string | ArrayBuffer; core: Promise<void> } | null = null;
+let shared: { client: RenderClient } | null = null;
 let nextSession = 1;
 
 function engine(wasmOverride: string | null): NonNullable<typeof shared> {
@@ -22,7 +20,8 @@ function engine(wasmOverride: string | null): NonNullable<typeof shared> {
     const cfg = (globalThis as { FaceWarpConfig?: { wasmUrl?: string } }).FaceWarpConfig;
     const wasm = wasmOverride ?? cfg?.wasmUrl ?? defaultWasm();
     const resolved = typeof wasm === 'string' ? new URL(wasm, document.baseURI).href : wasm;
-    shared = { client: new RenderClient(createWorker(), typeof resolved === 'string' ? resolved : resolved.slice(0)), wasm: resolved, core: loadCore(resolved) };
+    // The wasm module is loaded once, in the one worker all widgets share.
+    shared = { client: new RenderClient(createWorker(), resolved) };
   }
   return shared;
 }
@@ -62,7 +61,7 @@ export class FaceWarpElement extends HTMLElement {
   private playBtn: HTMLButtonElement;
   private scrubber: HTMLInputElement;
   private session = nextSession++;
-  private recipeObj: Recipe | null = null;
+  private summary: import('../worker/protocol.ts').RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
   private loadToken = 0;
@@ -152,7 +151,7 @@ export class FaceWarpElement extends HTMLElement {
   play(): void {
     this.userPaused = false;
     this.wantPlaying = true;
-    if (this.recipeObj && this.visible) this.player.play();
+    if (this.summary && this.visible) this.player.play();
   }
 
   pause(): void {
@@ -174,7 +173,7 @@ export class FaceWarpElement extends HTMLElement {
     this.observer ??= new IntersectionObserver((entries) => {
       this.visible = entries.some((e) => e.isIntersecting);
       if (!this.visible) this.player.pause();
-      else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.recipeObj) this.play();
+      else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.summary) this.play();
     });
     this.observer.observe(this);
     this.queueLoad();
@@ -216,7 +215,7 @@ export class FaceWarpElement extends HTMLElement {
   }
 
   private fail(e: unknown): void {
-    const code = e instanceof WidgetError || isCoreError(e) ? (e as { code: string }).code : (e as { code?: string })?.code ?? 'ERROR';
+    const code = (e as { code?: string })?.code ?? 'ERROR';
     const message = e instanceof Error ? e.message : String(e);
     this.player.pause();
     this.message.textContent = `This animation could not be shown: ${message}`;
@@ -264,9 +263,10 @@ export class FaceWarpElement extends HTMLElement {
     try {
       img = await load(true);
     } catch {
-      // Did it fail because of CORS? Then it loads without crossOrigin (but could not be read).
-      const plain = await load(false).then(() => true, () => false);
-      if (plain) throw new WidgetError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
+      // Did it fail because of CORS? Then the server answers a no-cors request (opaquely).
+      const cross = new URL(url, document.baseURI).origin !== location.origin && !/^(data|blob):/.test(url);
+      const reachable = cross && (await fetch(url, { mode: 'no-cors', credentials: 'omit' }).then(() => true, () => false));
+      if (reachable) throw new WidgetError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
       throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be loaded or decoded`);
     }
     const k = Math.min(1, MAX_SIDE / Math.max(img.naturalWidth, img.naturalHeight));
@@ -289,47 +289,28 @@ export class FaceWarpElement extends HTMLElement {
       const eng = engine(this.getAttribute('wasm-url'));
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
-      const [text, photo] = await Promise.all([this.readRecipe(), this.readPhoto(srcUrl), eng.core, eng.client.whenReady()]);
+      const [text, photo] = await Promise.all([this.readRecipe(), this.readPhoto(srcUrl), eng.client.whenReady()]);
       if (token !== this.loadToken) return;
-      let r = Recipe.parse(text);
-      if (r.width !== photo.width || r.height !== photo.height) {
-        const scaled = r.scaledTo(photo.width, photo.height);
-        r.free();
-        r = scaled;
-      }
-      const doc = JSON.parse(r.toJson());
-      const cfg: WarpConfig = {
-        sources: r.sources(),
-        sigmas: r.sigmas(),
-        method: method ?? r.method,
-        pinCorners: r.pinCorners,
-        pinBorder: r.pinBorder,
-        sigma: r.sigma,
-        smoothing: r.smoothing,
-      };
       await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
-      await eng.client.configure(cfg, this.session);
+      const r = await eng.client.loadRecipe(text, method, this.session);
       if (token !== this.loadToken) return;
-      this.recipeObj?.free();
-      this.recipeObj = r;
+      this.summary = r;
       this.canvas.width = photo.width;
       this.canvas.height = photo.height;
-      this.canvas.setAttribute('aria-label', doc.name ? `Animation: ${doc.name}` : 'Facial expression animation');
+      this.canvas.setAttribute('aria-label', r.name ? `Animation: ${r.name}` : 'Facial expression animation');
       this.style.aspectRatio = `${photo.width} / ${photo.height}`;
       this.message.hidden = true;
       this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
-      const times = Array.from(r.frameTimes());
-      this.pose = r.positionsAt(1);
+      this.pose = r.pose;
+      this.dragPose = null;
       const session = this.session;
-      const once = this.loop ? false : r.loopMode === 'once';
       this.player.setSource({
         frameCount: r.frameCount,
         fps: r.fps,
-        order: Array.from(r.playbackOrder()),
-        once,
+        order: r.order,
+        once: this.loop ? false : r.loopMode === 'once',
         render: async (k) => {
-          const pos = r.positionsAt(times[k] ?? 0);
-          const f = await eng.client.render(pos, false, session);
+          const f = await eng.client.renderAt(r.times[k] ?? 0, session);
           return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
         },
       });

@@ -1,6 +1,6 @@
 // The page's side of the render worker: a promise per request, in order, and
 // latest-wins rendering (while a drag streams poses, stale ones are dropped, never queued).
-import type { ExportJob, ExportResult, FrameResult, MeshInfo, Request, Response, WarpConfig, WireError } from './protocol.ts';
+import type { ExportJob, ExportResult, FrameResult, MeshInfo, RecipeSummary, Request, Response, WarpConfig, WireError } from './protocol.ts';
 
 export class RenderError extends Error {
   constructor(readonly wire: WireError) {
@@ -89,6 +89,16 @@ export class RenderClient {
   async render(positions: Float64Array, preview = false, session = 0): Promise<FrameResult> {
     const res = await this.call({ type: 'render', positions, preview, session });
     return (res as { frame: FrameResult }).frame;
+  }
+
+  /** Parse a recipe in the worker and set the session up from it. */
+  async loadRecipe(recipe: string, method: string | null, session: number): Promise<RecipeSummary> {
+    return (await this.call({ type: 'recipe', recipe, method, session })).recipe!;
+  }
+
+  /** Render the session's recipe at time t ∈ [0, 1]. */
+  async renderAt(t: number, session: number): Promise<FrameResult> {
+    return (await this.call({ type: 'render-t', t, session })).frame!;
   }
 
   /** Forget a session's photo and settings (a widget removed from the page). */

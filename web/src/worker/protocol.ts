@@ -42,7 +42,23 @@ export type Request = { session?: number } & (
   | { type: 'export'; id: number; job: ExportJob }
   | { type: 'cancel'; id: number; target: number }
   | { type: 'close'; id: number }
+  | { type: 'recipe'; id: number; recipe: string; method: string | null }
+  | { type: 'render-t'; id: number; t: number }
 );
+
+/** What a widget needs to play a recipe the worker parsed (the page itself loads no wasm). */
+export interface RecipeSummary {
+  width: number;
+  height: number;
+  name: string | null;
+  frameCount: number;
+  fps: number;
+  loopMode: 'once' | 'loop' | 'ping-pong';
+  order: number[];
+  times: number[];
+  /** Destinations of the last keyframe (the pose an interactive visitor starts from). */
+  pose: Float64Array;
+}
 
 export interface MeshInfo {
   /** Every anchor's source position, pins last. */
@@ -75,6 +91,6 @@ export interface ExportResult {
 }
 
 export type Response =
-  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; exported?: ExportResult; cancelled?: boolean }
+  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; exported?: ExportResult; cancelled?: boolean; recipe?: RecipeSummary }
   | { id: number; ok: false; error: WireError }
   | { id: number; progress: number };

@@ -6,6 +6,7 @@ import { ArrayBufferTarget, Muxer } from 'webm-muxer';
 import type { ExportFile, ExportJob, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
 
 interface Session {
+  recipe: Recipe | null;
   full: Warper | null;
   half: Warper | null;
   config: WarpConfig | null;
@@ -19,7 +20,7 @@ let core: Promise<void> | null = null;
 function sessionOf(n: number): Session {
   let s = sessions.get(n);
   if (!s) {
-    s = { full: null, half: null, config: null, photo: null };
+    s = { recipe: null, full: null, half: null, config: null, photo: null };
     sessions.set(n, s);
   }
   return s;
@@ -270,7 +271,51 @@ async function handle(req: Request): Promise<Response> {
     case 'cancel':
       cancelled.add(req.target);
       return { id: req.id, ok: true };
+    case 'recipe': {
+      // Parse in the worker (the widget's page needs no wasm of its own), scale to the photo.
+      if (!s.full || !s.half || !s.photo) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
+      let r = Recipe.parse(req.recipe);
+      if (r.width !== s.photo.width || r.height !== s.photo.height) {
+        const scaled = r.scaledTo(s.photo.width, s.photo.height);
+        r.free();
+        r = scaled;
+      }
+      const cfg: WarpConfig = {
+        sources: r.sources(), sigmas: r.sigmas(), method: req.method ?? r.method,
+        pinCorners: r.pinCorners, pinBorder: r.pinBorder, sigma: r.sigma, smoothing: r.smoothing,
+      };
+      try {
+        apply(s.full, cfg, 1);
+        apply(s.half, cfg, s.half.width / s.full.width);
+      } catch (e) {
+        r.free();
+        throw e;
+      }
+      s.config = cfg;
+      s.recipe?.free();
+      s.recipe = r;
+      const doc = JSON.parse(r.toJson()) as { name?: string };
+      return {
+        id: req.id, ok: true,
+        recipe: {
+          width: r.width, height: r.height, name: doc.name ?? null, frameCount: r.frameCount, fps: r.fps,
+          loopMode: r.loopMode as 'once' | 'loop' | 'ping-pong', order: Array.from(r.playbackOrder()),
+          times: Array.from(r.frameTimes()), pose: r.positionsAt(1),
+        },
+      };
+    }
+    case 'render-t': {
+      if (!s.full || !s.recipe) throw Object.assign(new Error('no recipe loaded'), { code: 'NO_RECIPE' });
+      const info = s.full.render(s.recipe.positionsAt(req.t));
+      const frame = {
+        width: s.full.width, height: s.full.height, pixels: s.full.output().buffer as ArrayBuffer,
+        foldedTriangles: info.foldedTriangles, foldPixels: info.foldPixels, condition: info.condition, preview: false,
+      };
+      info.free();
+      return { id: req.id, ok: true, frame };
+    }
     case 'close':
+      s.recipe?.free();
       s.full?.free();
       s.half?.free();
       sessions.delete(req.session ?? 0);

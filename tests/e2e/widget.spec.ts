@@ -1,0 +1,103 @@
+// <face-warp> on other people's pages: the example page under a strict CSP, hover and
+// click starts, interactive drags, the single-file build, and errors that stay local.
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+
+const BUILD = 'http://127.0.0.1:4174';
+const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self' blob:";
+
+/** Grey pixels of a widget's canvas (inside its shadow root). */
+async function widgetPixels(page: Page, id: string): Promise<number[]> {
+  return page.evaluate((wid) => {
+    const c = document.getElementById(wid)!.shadowRoot!.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    const out: number[] = [];
+    for (let i = 0; i < d.length; i += 16) out.push(d[i] + d[i + 1] + d[i + 2]);
+    return out;
+  }, id);
+}
+
+const differs = (a: number[], b: number[]) => a.some((v, i) => v !== b[i]);
+
+function watchConsole(page: Page): string[] {
+  const problems: string[] = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
+  page.on('pageerror', (e) => problems.push(e.message));
+  return problems;
+}
+
+test('the example page under the strict CSP: both widgets animate, no console errors', async ({ page }) => {
+  const problems = watchConsole(page);
+  const res = await page.goto(`${BUILD}/embed.html`);
+  expect(res!.headers()['content-security-policy']).toBe(CSP);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['auto:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['hover:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  // The autoplaying widget changes over time.
+  const a = await widgetPixels(page, 'auto');
+  await page.waitForTimeout(600);
+  const b = await widgetPixels(page, 'auto');
+  expect(differs(a, b)).toBe(true);
+  // The hover widget is still until hovered, then plays.
+  const h0 = await widgetPixels(page, 'hover');
+  await page.waitForTimeout(400);
+  expect(differs(h0, await widgetPixels(page, 'hover'))).toBe(false);
+  await page.locator('#hover').hover();
+  await expect.poll(async () => differs(h0, await widgetPixels(page, 'hover')), { timeout: 10_000 }).toBe(true);
+  expect(await page.evaluate(() => (document.getElementById('hover') as unknown as { playing: boolean }).playing)).toBe(true);
+  await page.mouse.move(5, 5);
+  await expect.poll(() => page.evaluate(() => (document.getElementById('hover') as unknown as { playing: boolean }).playing)).toBe(false);
+  expect(problems).toEqual([]);
+});
+
+test('an interactive widget follows a drag', async ({ page }) => {
+  await page.goto(`${BUILD}/embed.html`);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['hover:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  const box = (await page.locator('#hover').boundingBox())!;
+  // Anchor 21, the lower lip, sits near (220, 158) of 512 in the expression pose.
+  const x = box.x + ((220 + 0.5) / 512) * box.width;
+  const y = box.y + ((158 + 0.5) / 512) * box.height;
+  await page.mouse.move(x, y);
+  await page.evaluate(() => (document.getElementById('hover') as unknown as { pause(): void }).pause());
+  const before = await widgetPixels(page, 'hover');
+  await page.mouse.down();
+  await page.mouse.move(x, y + 20, { steps: 6 });
+  await page.mouse.up();
+  await expect.poll(async () => differs(before, await widgetPixels(page, 'hover')), { timeout: 10_000 }).toBe(true);
+});
+
+test('the single-file build works on its own under the CSP', async ({ page }) => {
+  const problems = watchConsole(page);
+  const recipe = readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8');
+  await page.route(`${BUILD}/single-test.html`, (route) => route.fulfill({
+    contentType: 'text/html',
+    headers: { 'Content-Security-Policy': CSP },
+    body: `<!doctype html><meta charset="utf-8"><link rel="icon" href="/favicon.svg"><title>single</title>
+      <script type="module" src="/widget/face-warp.single.js"></script>
+      <script type="module" src="/widget/face-warp.single.js"></script>
+      <face-warp id="one" src="/samples/astronaut.png" autoplay loop><script type="application/json">${recipe}</script></face-warp>`,
+  }));
+  await page.goto(`${BUILD}/single-test.html`);
+  await expect.poll(() => page.evaluate(() => (document.getElementById('one') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBe(39);
+  const a = await widgetPixels(page, 'one');
+  await page.waitForTimeout(600);
+  expect(differs(a, await widgetPixels(page, 'one'))).toBe(true);
+  // Loading the module twice was harmless; no request for a separate .wasm or worker file.
+  const resources = await page.evaluate(() => performance.getEntriesByType('resource').map((r) => r.name));
+  expect(resources.filter((r) => r.endsWith('.wasm'))).toEqual([]);
+  expect(problems).toEqual([]);
+});
+
+test('a bad recipe and a CORS-blocked photo each give an error event and a message; the others play on', async ({ page }) => {
+  // A real page from the dev server (a page Playwright made up would count as a public
+  // site, which Chromium forbids from reaching loopback addresses at all).
+  await page.goto(`http://127.0.0.1:5173/@fs${new URL('./pages/widget-errors.html', import.meta.url).pathname}`);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { errors: { id: string; code: string }[] }).errors.map((e) => `${e.id}:${e.code}`).sort()), { timeout: 30_000 })
+    .toEqual(['badrecipe:BAD_RECIPE', 'cors:CORS_BLOCKED', 'evil:BAD_SRC']);
+  for (const id of ['badrecipe', 'cors', 'evil']) {
+    const text = await page.evaluate((wid) => document.getElementById(wid)!.shadowRoot!.querySelector('[part=message]')!.textContent, id);
+    expect(text).toMatch(/could not be shown/);
+  }
+  const a = await widgetPixels(page, 'good');
+  await page.waitForTimeout(600);
+  expect(differs(a, await widgetPixels(page, 'good'))).toBe(true);
+});
