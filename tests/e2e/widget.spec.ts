@@ -101,3 +101,19 @@ test('a bad recipe and a CORS-blocked photo each give an error event and a messa
   await page.waitForTimeout(600);
   expect(differs(a, await widgetPixels(page, 'good'))).toBe(true);
 });
+
+test('the app’s Embed action shows the snippet and exports what it refers to', async ({ page }) => {
+  await page.goto('http://127.0.0.1:5173/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.getByRole('button', { name: 'Embed' }).click();
+  const code = page.getByLabel('Embed snippet');
+  await expect(code).toHaveValue(/<face-warp src="astronaut.png" recipe="astronaut.recipe.json" autoplay loop><\/face-warp>/);
+  const names: string[] = [];
+  const files: Record<string, Buffer> = {};
+  page.on('download', async (d) => { names.push(d.suggestedFilename()); files[d.suggestedFilename()] = readFileSync((await d.path())!); });
+  await page.getByRole('button', { name: 'Download photo and recipe' }).click();
+  await expect.poll(() => Object.keys(files).sort(), { timeout: 20_000 }).toEqual(['astronaut.png', 'astronaut.recipe.json']);
+  const recipe = JSON.parse(files['astronaut.recipe.json'].toString());
+  expect(recipe.image.src).toBe('astronaut.png');
+  expect(files['astronaut.png'].readUInt32BE(0)).toBe(0x89504e47);
+});

@@ -93,6 +93,11 @@ const el = {
   gifProgress: $<HTMLProgressElement>('gif-progress'),
   gifCancel: $<HTMLButtonElement>('gif-cancel'),
   gifEstimate: $('gif-estimate'),
+  embed: $<HTMLButtonElement>('embed'),
+  embedDialog: $<HTMLDialogElement>('embed-dialog'),
+  embedCode: $<HTMLTextAreaElement>('embed-code'),
+  embedCopy: $<HTMLButtonElement>('embed-copy'),
+  embedFiles: $<HTMLButtonElement>('embed-files'),
   confirm: $<HTMLDialogElement>('confirm'),
   confirmText: $('confirm-text'),
   confirmOk: $<HTMLButtonElement>('confirm-ok'),
@@ -1223,6 +1228,44 @@ if (typeof VideoEncoder !== 'undefined') {
     .catch(() => {});
 }
 el.gifCancel.addEventListener('click', () => exporting?.cancel());
+
+// ---------------------------------------------------------------- embed
+
+function embedNames(): { photo: string; recipe: string } {
+  const base = project().photo.name.replace(/\.[^.]+$/, '').replace(/[^\w.-]+/g, '-') || 'facewarp';
+  return { photo: `${base}.png`, recipe: `${base}.recipe.json` };
+}
+
+function embedSnippet(): string {
+  const n = embedNames();
+  const d = history.current.doc;
+  const loop = d.animation?.loop === 'once' ? '' : ' loop';
+  return `<script type="module" src="face-warp.js"></script>\n<face-warp src="${n.photo}" recipe="${n.recipe}" autoplay${loop}></face-warp>`;
+}
+
+el.embed.addEventListener('click', () => {
+  el.embedCode.value = embedSnippet();
+  el.embedDialog.showModal();
+  el.embedCode.select();
+});
+el.embedCopy.addEventListener('click', async () => {
+  try {
+    await navigator.clipboard.writeText(el.embedCode.value);
+    el.embedCopy.textContent = 'Copied';
+  } catch {
+    // Clipboard permission refused: leave the text selected for Ctrl+C.
+    el.embedCode.select();
+    el.embedCopy.textContent = 'Press Ctrl+C to copy';
+  }
+  setTimeout(() => (el.embedCopy.textContent = 'Copy snippet'), 2000);
+});
+el.embedFiles.addEventListener('click', async () => {
+  const n = embedNames();
+  const { doc: d, photo } = project();
+  const recipeText = `${JSON.stringify({ ...d, image: { ...d.image, src: n.photo } }, null, 2)}\n`;
+  download(n.recipe, 'application/json', new TextEncoder().encode(recipeText).buffer as ArrayBuffer);
+  download(n.photo, 'image/png', await (await pngOf(photo)).arrayBuffer());
+});
 
 // ---------------------------------------------------------------- photos in
 
