@@ -116,7 +116,16 @@ function nativeBench() {
 }
 
 function sizes() {
-  execFileSync('npx', ['vite', 'build', '--logLevel', 'error'], { cwd: root, stdio: 'inherit' });
+  execFileSync('npm', ['run', '--silent', 'build:web'], { cwd: root, stdio: 'ignore' });
+  const file = (p) => readFileSync(join(root, p));
+  const widgetJs = file('dist/widget/face-warp.js');
+  const workerFile = readdirSync(join(root, 'dist/widget/assets')).find((f) => f.startsWith('render.worker'));
+  const widgetWorker = file(`dist/widget/assets/${workerFile}`);
+  const single = file('dist/widget/face-warp.single.js');
+  results.widgetSizes = {
+    moduleBytes: widgetJs.length + widgetWorker.length, moduleGzip: gzipSync(widgetJs, { level: 9 }).length + gzipSync(widgetWorker, { level: 9 }).length,
+    singleFileBytes: single.length, singleFileGzip: gzipSync(single, { level: 9 }).length,
+  };
   const dir = join(root, 'dist', 'assets');
   let js = 0, jsGz = 0, wasm = 0, wasmGz = 0;
   for (const f of readdirSync(dir)) {
@@ -198,6 +207,8 @@ for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11
 for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes`);
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
+const ws = results.widgetSizes;
+console.log(`widget: face-warp.js + worker ${ws.moduleBytes} B (${ws.moduleGzip} gzip) + the same wasm; face-warp.single.js ${ws.singleFileBytes} B (${ws.singleFileGzip} gzip)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
 if (jsonOut) writeFileSync(jsonOut, JSON.stringify(results, null, 2));
