@@ -1,4 +1,7 @@
+import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
+
+const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 
 // The strict policy the widget must work under (and the app does too): `vite preview`
 // serves the build with it, and the end-to-end tests check both pages against it.
@@ -13,7 +16,7 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     rollupOptions: {
-      input: { main: 'web/index.html', embed: 'web/embed.html' },
+      input: { main: here('./web/index.html'), embed: here('./web/embed.html') },
     },
   },
   worker: { format: 'es' },

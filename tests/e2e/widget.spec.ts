@@ -117,3 +117,23 @@ test('the app’s Embed action shows the snippet and exports what it refers to',
   expect(recipe.image.src).toBe('astronaut.png');
   expect(files['astronaut.png'].readUInt32BE(0)).toBe(0x89504e47);
 });
+
+const devPage = (name: string) => `http://127.0.0.1:5173/@fs${new URL(`./pages/${name}`, import.meta.url).pathname}`;
+
+test('properties set before the element is defined are honoured', async ({ page }) => {
+  await page.goto(devPage('widget-props.html'));
+  await expect.poll(() => page.evaluate(() => (window as unknown as { events: string[] }).events), { timeout: 30_000 }).toEqual(['ready', 'play']);
+  expect(await page.evaluate(() => (document.getElementById('w') as unknown as { loop: boolean; src: string }).loop)).toBe(true);
+});
+
+test('with reduced motion nothing starts by itself and a play button is offered', async ({ page }) => {
+  await page.emulateMedia({ reducedMotion: 'reduce' });
+  await page.goto('http://127.0.0.1:5173/embed.html');
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['auto:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  await page.waitForTimeout(300);
+  expect(await page.evaluate(() => (document.getElementById('auto') as unknown as { playing: boolean }).playing)).toBe(false);
+  const button = page.locator('#auto').getByRole('button', { name: 'Play' });
+  await expect(button).toBeVisible();
+  await button.click();
+  await expect.poll(() => page.evaluate(() => (document.getElementById('auto') as unknown as { playing: boolean }).playing)).toBe(true);
+});
