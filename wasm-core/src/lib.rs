@@ -18,6 +18,7 @@ pub mod linalg;
 pub mod mesh;
 pub mod piecewise;
 pub mod rbf;
+pub mod rbf_grid;
 pub mod recipe;
 pub mod resample;
 pub mod timeline;

@@ -12,7 +12,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::resample::{sample_fixed, to_fixed};
+use crate::resample::sample_fixed;
 use glam::DVec2;
 
 /// `s = (m[0] x + m[1] y + m[2], m[3] x + m[4] y + m[5])`.
@@ -63,6 +63,8 @@ pub struct Piecewise {
     affines: Vec<Option<Affine>>,
     dst_tris: Vec<[DVec2; 3]>,
     outer: Vec<[bool; 3]>,
+    /// Triangles whose three vertices did not move: the output already holds their pixels.
+    still: Vec<bool>,
     /// Triangles whose destination orientation is flipped (or collapsed) relative to the source.
     pub folded: Vec<u32>,
 }
@@ -73,9 +75,11 @@ impl Piecewise {
         let mut dst_tris = Vec::with_capacity(mesh.triangles.len());
         let mut folded = Vec::new();
         let outer = outer_edges(&mesh.triangles);
+        let mut still = Vec::with_capacity(mesh.triangles.len());
         for (t, tri) in mesh.triangles.iter().enumerate() {
             let s = tri.map(|i| src[i as usize]);
             let d = tri.map(|i| dst[i as usize]);
+            still.push(s == d);
             let area_s = cross(s[0], s[1], s[2]);
             let area_d = cross(d[0], d[1], d[2]);
             if area_s * area_d <= 0.0 {
@@ -84,33 +88,42 @@ impl Piecewise {
             affines.push(Affine::from_triangles(d, s));
             dst_tris.push(d);
         }
-        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer, folded }
+        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer, still, folded }
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
     }
 
-    /// Render into `out` (RGBA, same size as `img`).
+    /// Render into `out` (RGBA, same size as `img`). The photo is copied first, so
+    /// triangles that did not move (background between pins and still anchors) cost nothing.
     pub fn render(&self, img: &RgbaImage, out: &mut [u8]) {
         out.copy_from_slice(&img.data);
         let (w, h) = (img.width, img.height);
         let stride = w as usize * 4;
-        for ((d, aff), outer) in self.dst_tris.iter().zip(&self.affines).zip(&self.outer) {
+        for (((d, aff), outer), &still) in self.dst_tris.iter().zip(&self.affines).zip(&self.outer).zip(&self.still) {
             let Some(aff) = aff else { continue };
+            if still {
+                continue;
+            }
             let m = aff.m;
             raster_spans(*d, *outer, w, h, |y, x0, x1| {
                 let yf = y as f64;
                 let row = &mut out[y as usize * stride..(y as usize + 1) * stride];
                 let span = &mut row[x0 as usize * 4..(x1 as usize + 1) * 4];
-                // Incremental steps along the row: no per-pixel matrix work.
-                let mut sx = m[0] * x0 as f64 + m[1] * yf + m[2];
-                let mut sy = m[3] * x0 as f64 + m[4] * yf + m[5];
+                // Incremental steps along the row in fixed point (1/256 px grid with 16 more
+                // fraction bits): no per-pixel matrix work and no float-to-int conversion.
+                const ONE: f64 = 256.0 * 65536.0;
+                let fix = |v: f64| (v * ONE).round().clamp(-9e15, 9e15) as i64;
+                let mut ax = fix(m[0] * x0 as f64 + m[1] * yf + m[2]);
+                let mut ay = fix(m[3] * x0 as f64 + m[4] * yf + m[5]);
+                let (dx, dy) = (fix(m[0]), fix(m[3]));
                 for px in span.chunks_exact_mut(4) {
-                    let v = sample_fixed(img, to_fixed(sx as f32), to_fixed(sy as f32));
-                    px.copy_from_slice(&v.to_le_bytes());
-                    sx += m[0];
-                    sy += m[3];
+                    let fx = ((ax + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+                    let fy = ((ay + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+                    px.copy_from_slice(&sample_fixed(img, fx, fy).to_le_bytes());
+                    ax += dx;
+                    ay += dy;
                 }
             });
         }

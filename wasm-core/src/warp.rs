@@ -271,9 +271,9 @@ impl Warper {
             Method::Rbf | Method::RbfPaper => {
                 let form = if method == Method::Rbf { Form::Displacement } else { Form::Paper };
                 let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
-                field.fill_map(w, h, &mut self.map);
                 report.condition = field.condition;
-                report.fold_pixels = self.finish_map();
+                let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask);
+                report.fold_pixels = folds;
             }
             _ => {
                 let g = GlobalMap::fit(method.global().expect("global method"), &self.src, &all_dst)?;

@@ -265,3 +265,42 @@ fn zero_and_one_anchor() {
     assert!(q.distance(DVec2::new(25.0, 20.0)) < 1e-9);
     assert!(w.output() != img.data.as_slice());
 }
+
+#[test]
+fn rbf_grid_render_matches_exact_evaluation() {
+    // A strong expression on the real photo: every pixel compared with exact RBF evaluation
+    // and float (unrounded) bilinear sampling. Rounding to whole levels alone gives about
+    // 0.25 levels on average where pixels move; the grid's 0.05 px bound adds at most about
+    // a level at the sharpest edges (measured here: mean 0.14, max 1.19).
+    let img = fixture("astronaut.png");
+    let mut rng = Rng(21);
+    let src = random_anchors(&mut rng, 40, 512, 512, 140.0, 14.0);
+    let dst = moved(&mut rng, &src, 6.0);
+    let mut w = warper(&img, Method::Rbf, &src);
+    w.render(&dst).unwrap();
+    let out = w.output().to_vec();
+    let all_src = w.all_sources().to_vec();
+    let all_dst: Vec<DVec2> = dst.iter().copied().chain(all_src[dst.len()..].iter().copied()).collect();
+    let field = RbfField::fit(Form::Displacement, &all_src, &all_dst, w.sigmas(), 0.0).unwrap();
+    let (mut worst, mut sum) = (0.0f64, 0.0f64);
+    let mut at = (0, 0);
+    for y in 0..512u32 {
+        for x in 0..512u32 {
+            let q = field.map_point(DVec2::new(x as f64, y as f64));
+            let want = sample_reference(&img, q.x, q.y);
+            let i = ((y * 512 + x) * 4) as usize;
+            for c in 0..3 {
+                let d = (out[i + c] as f64 - want[c]).abs();
+                if d > worst {
+                    worst = d;
+                    at = (x, y);
+                }
+                sum += d;
+            }
+        }
+    }
+    let mean = sum / (512.0 * 512.0 * 3.0);
+    eprintln!("grid render vs exact: mean {mean:.4}, max {worst} at {at:?}");
+    assert!(mean < 0.3, "mean difference {mean:.4} levels");
+    assert!(worst <= 2.0, "max difference {worst} levels");
+}

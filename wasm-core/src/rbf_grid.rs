@@ -1,0 +1,226 @@
+//! Fast rendering of an RBF backward map: the Gaussian part is evaluated exactly on a
+//! coarse grid and interpolated per pixel with separable Catmull-Rom (bicubic) splines.
+//! The grid step is chosen per frame by a measured error bound (the largest difference
+//! from exact evaluation at probe points between nodes, ≤ `MAX_ERROR_PX`), and pixels
+//! outside every Gaussian's support are copied, not resampled.
+
+use crate::image::RgbaImage;
+use crate::rbf::RbfField;
+use crate::resample::sample_fixed;
+use glam::DVec2;
+
+/// Largest allowed difference between the interpolated and the exact map, in pixels.
+pub const MAX_ERROR_PX: f64 = 0.05;
+/// Gaussian tails below this displacement (px) are treated as zero.
+const TAIL_PX: f64 = 1.0 / 512.0;
+const STEPS: [usize; 4] = [16, 8, 4, 2];
+
+/// The Gaussian part on grid nodes at x = (i − 1)·step, y = (j − 1)·step (one node of
+/// padding on each side, two on the far side, for the cubic).
+struct Grid {
+    step: usize,
+    nx: usize,
+    ny: usize,
+    dx: Vec<f64>,
+    dy: Vec<f64>,
+}
+
+/// Support box (inclusive pixel bounds) of the Gaussians that displace anything, or None.
+fn support(f: &RbfField, w: usize, h: usize) -> Option<(usize, usize, usize, usize)> {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for i in 0..f.centers.len() {
+        let wmax = f.wx[i].abs().max(f.wy[i].abs());
+        if wmax < TAIL_PX {
+            continue;
+        }
+        let r = f.sigma[i] * (2.0 * (wmax / TAIL_PX).ln()).sqrt();
+        let c = f.centers[i];
+        x0 = x0.min(c.x - r);
+        y0 = y0.min(c.y - r);
+        x1 = x1.max(c.x + r);
+        y1 = y1.max(c.y + r);
+    }
+    if !x0.is_finite() {
+        return None;
+    }
+    let clamp = |v: f64, hi: usize| v.clamp(0.0, hi as f64 - 1.0);
+    let (bx0, by0) = (clamp(x0.floor(), w) as usize, clamp(y0.floor(), h) as usize);
+    let (bx1, by1) = (clamp(x1.ceil(), w) as usize, clamp(y1.ceil(), h) as usize);
+    (bx0 <= bx1 && by0 <= by1 && x1 >= 0.0 && y1 >= 0.0).then_some((bx0, by0, bx1, by1))
+}
+
+fn build_grid(f: &RbfField, w: usize, h: usize, step: usize) -> Grid {
+    let nx = (w - 1) / step + 4;
+    let ny = (h - 1) / step + 4;
+    let (mut dx, mut dy) = (vec![0.0; nx * ny], vec![0.0; nx * ny]);
+    let node = |i: usize| (i as f64 - 1.0) * step as f64;
+    let mut ex = vec![0.0f64; nx];
+    for i in 0..f.centers.len() {
+        let (c, s) = (f.centers[i], f.sigma[i]);
+        let wmax = f.wx[i].abs().max(f.wy[i].abs());
+        if wmax < TAIL_PX * 0.01 {
+            continue;
+        }
+        let r = s * (2.0 * (wmax / (TAIL_PX * 0.01)).ln()).sqrt();
+        let k = 0.5 / (s * s);
+        let ix0 = (((c.x - r) / step as f64 + 1.0).floor().max(0.0)) as usize;
+        let ix1 = (((c.x + r) / step as f64 + 1.0).ceil().min(nx as f64 - 1.0)).max(0.0) as usize;
+        let iy0 = (((c.y - r) / step as f64 + 1.0).floor().max(0.0)) as usize;
+        let iy1 = (((c.y + r) / step as f64 + 1.0).ceil().min(ny as f64 - 1.0)).max(0.0) as usize;
+        if ix0 > ix1 || iy0 > iy1 {
+            continue;
+        }
+        for ix in ix0..=ix1 {
+            let d = node(ix) - c.x;
+            ex[ix] = (-d * d * k).exp();
+        }
+        for iy in iy0..=iy1 {
+            let d = node(iy) - c.y;
+            let ey = (-d * d * k).exp();
+            let (ax, ay) = (f.wx[i] * ey, f.wy[i] * ey);
+            let row = iy * nx;
+            for ix in ix0..=ix1 {
+                dx[row + ix] += ax * ex[ix];
+                dy[row + ix] += ay * ex[ix];
+            }
+        }
+    }
+    Grid { step, nx, ny, dx, dy }
+}
+
+/// Catmull-Rom weights for fraction t ∈ [0, 1).
+#[inline]
+fn cr(t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [(-t3 + 2.0 * t2 - t) * 0.5, (3.0 * t3 - 5.0 * t2 + 2.0) * 0.5, (-3.0 * t3 + 4.0 * t2 + t) * 0.5, (t3 - t2) * 0.5]
+}
+
+impl Grid {
+    /// Interpolated Gaussian part at (x, y).
+    fn at(&self, x: f64, y: f64) -> DVec2 {
+        let (gx, gy) = (x / self.step as f64 + 1.0, y / self.step as f64 + 1.0);
+        let (ix, iy) = ((gx.floor() as usize).min(self.nx - 3).max(1), (gy.floor() as usize).min(self.ny - 3).max(1));
+        let (wx, wy) = (cr(gx - ix as f64), cr(gy - iy as f64));
+        let mut out = DVec2::ZERO;
+        for (j, wyj) in wy.iter().enumerate() {
+            let row = (iy + j - 1) * self.nx;
+            for (i, wxi) in wx.iter().enumerate() {
+                let k = row + ix + i - 1;
+                out.x += wyj * wxi * self.dx[k];
+                out.y += wyj * wxi * self.dy[k];
+            }
+        }
+        out
+    }
+}
+
+/// Render `f` into `out`; returns the grid step used and the pixels of cells where the
+/// map folds (Jacobian determinant ≤ 0 at a node), which are also marked in `fold_mask`.
+pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8]) -> (usize, u32) {
+    let (w, h) = (img.width as usize, img.height as usize);
+    let a = f.affine.m;
+    let identity = a == [1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    // With an identity affine part, nothing outside the Gaussians' support moves.
+    let bbox = if identity { support(f, w, h) } else { Some((0, 0, w - 1, h - 1)) };
+    out.copy_from_slice(&img.data);
+    let Some((bx0, by0, bx1, by1)) = bbox else { return (0, 0) };
+    // Coarsest grid whose interpolation stays within MAX_ERROR_PX of the exact map, measured
+    // at probe points halfway between nodes inside the support (where cubic error peaks).
+    // The finest step (2) is used if no coarser one meets the bound; tiny images use 1.
+    let mut grid: Option<Grid> = None;
+    for &step in STEPS.iter().filter(|&&s| s < w.max(h)) {
+        let g = build_grid(f, w, h, step);
+        let ok = probes(bx0, by0, bx1, by1, step).all(|p| {
+            let exact = f.map_point(p) - f.affine.apply(p);
+            (g.at(p.x, p.y) - exact).abs().max_element() <= MAX_ERROR_PX
+        });
+        grid = Some(g);
+        if ok {
+            break;
+        }
+    }
+    let grid = grid.unwrap_or_else(|| build_grid(f, w, h, 1));
+    let step = grid.step;
+    let stride = w * 4;
+    let span = bx1 - bx0 + 1;
+    let mut col_x = vec![0.0f64; grid.nx];
+    let mut col_y = vec![0.0f64; grid.nx];
+    let wxs: Vec<(usize, [f64; 4])> = (bx0..=bx1)
+        .map(|x| {
+            let gx = x as f64 / step as f64 + 1.0;
+            let ix = (gx.floor() as usize).min(grid.nx - 3).max(1);
+            (ix, cr(gx - ix as f64))
+        })
+        .collect();
+    for y in by0..=by1 {
+        // Vertical pass once per row for every grid column, then 4 taps per pixel.
+        let gy = y as f64 / step as f64 + 1.0;
+        let iy = (gy.floor() as usize).min(grid.ny - 3).max(1);
+        let wy = cr(gy - iy as f64);
+        for ix in 0..grid.nx {
+            let (mut sx, mut sy) = (0.0, 0.0);
+            for (j, wyj) in wy.iter().enumerate() {
+                let k = (iy + j - 1) * grid.nx + ix;
+                sx += wyj * grid.dx[k];
+                sy += wyj * grid.dy[k];
+            }
+            col_x[ix] = sx;
+            col_y[ix] = sy;
+        }
+        let row = &mut out[y * stride + bx0 * 4..y * stride + (bx1 + 1) * 4];
+        for (i, px) in row.chunks_exact_mut(4).enumerate().take(span) {
+            let x = bx0 + i;
+            let (ix, wx) = wxs[i];
+            let mut dx = 0.0;
+            let mut dy = 0.0;
+            for t in 0..4 {
+                dx += wx[t] * col_x[ix + t - 1];
+                dy += wx[t] * col_y[ix + t - 1];
+            }
+            let (xf, yf) = (x as f64, y as f64);
+            let sx = a[0] * xf + a[1] * yf + a[2] + dx;
+            let sy = a[3] * xf + a[4] * yf + a[5] + dy;
+            // Below half a resampling step the pixel maps to itself: keep the copy.
+            let fx = (sx * 256.0 + 0.5).floor() as i32;
+            let fy = (sy * 256.0 + 0.5).floor() as i32;
+            if fx == (x as i32) << 8 && fy == (y as i32) << 8 {
+                continue;
+            }
+            px.copy_from_slice(&sample_fixed(img, fx, fy).to_le_bytes());
+        }
+    }
+    // Folds, per grid cell: det(I + ∇d) ≤ 0 at its top-left node (finite differences).
+    let mut folds = 0u32;
+    for gy in 1..grid.ny - 2 {
+        for gx in 1..grid.nx - 2 {
+            let k = gy * grid.nx + gx;
+            let s = step as f64;
+            let j00 = a[0] + (grid.dx[k + 1] - grid.dx[k]) / s;
+            let j01 = a[1] + (grid.dx[k + grid.nx] - grid.dx[k]) / s;
+            let j10 = a[3] + (grid.dy[k + 1] - grid.dy[k]) / s;
+            let j11 = a[4] + (grid.dy[k + grid.nx] - grid.dy[k]) / s;
+            if j00 * j11 - j01 * j10 <= 0.0 {
+                let (px0, py0) = ((gx - 1) * step, (gy - 1) * step);
+                for y in py0..(py0 + step).min(h) {
+                    for x in px0..(px0 + step).min(w) {
+                        if fold_mask[y * w + x] == 0 {
+                            fold_mask[y * w + x] = 1;
+                            folds += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (step, folds)
+}
+
+/// Points halfway between grid nodes inside the box (at most about 600 of them).
+fn probes(x0: usize, y0: usize, x1: usize, y1: usize, step: usize) -> impl Iterator<Item = DVec2> {
+    let cells = ((x1 - x0) / step + 1) * ((y1 - y0) / step + 1);
+    let stride = ((cells as f64 / 600.0).sqrt().ceil() as usize).max(1) * step;
+    let half = step as f64 / 2.0;
+    (y0..=y1).step_by(stride).flat_map(move |y| {
+        (x0..=x1).step_by(stride).map(move |x| DVec2::new(x as f64 + half, y as f64 + half))
+    })
+}
