@@ -75,6 +75,18 @@ async function coreBench() {
       }
     }
   }
+  // The realistic case: the sample recipe at 1024² (only the face moves; hair, neck and
+  // border anchors hold still, so their triangles and the background cost nothing).
+  const big = photo(1024);
+  const r = core.Recipe.parse(readFileSync(join(root, 'public/samples/astronaut.recipe.json'), 'utf8')).scaledTo(1024, 1024);
+  for (const method of ['piecewise', 'rbf', 'rbf-paper']) {
+    const w = r.createWarper(big);
+    w.setMethod(method);
+    const dst = r.positionsAt(1);
+    const ms = time(() => w.render(dst).free());
+    results.core.push({ where: 'wasm (Node)', method: `${method}*`, side: 1024, anchors: r.anchorCount, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
+    w.free();
+  }
   const mem = core.memory.buffer.byteLength / 2 ** 20;
   results.core.peakWasmMemoryMB = mem;
 }
@@ -205,6 +217,7 @@ console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine
 console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}Mpix/s`);
 for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${r.mpixPerS.toFixed(0)}`);
 for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes`);
+console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); the other rows move every anchor.');
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 const ws = results.widgetSizes;
