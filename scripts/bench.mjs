@@ -2,9 +2,9 @@
 // npm run bench [-- --json FILE]: speed and size figures, measured in one run on this
 // machine, printed as tables. Medians of repeated runs after warm-up. Nothing here is a test.
 import { execFileSync, spawn } from 'node:child_process';
-import { readFileSync, readdirSync, statSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { mkdirSync, readFileSync, readdirSync, statSync, writeFileSync, mkdtempSync } from 'node:fs';
 import { cpus, tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join, resolve as resolvePath } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { PNG } from 'pngjs';
 import { chromium } from '@playwright/test';
@@ -61,6 +61,14 @@ function anchors(n, side) {
 
 async function coreBench() {
   const core = await loadCoreNode();
+  // The floor: copying one 1024² RGBA frame inside wasm (the copy of 4 MiB source bytes is
+  // made once, then copied 20 times).
+  {
+    const bytes = 1024 * 1024 * 4;
+    const one = time(() => core.copyBaseline(bytes, 1), { warm: 2, runs: 7 });
+    const many = time(() => core.copyBaseline(bytes, 21), { warm: 2, runs: 7 });
+    results.memcpyMs = (many - one) / 20;
+  }
   for (const side of [512, 1024]) {
     const img = photo(side);
     for (const n of [20, 68, 150]) {
@@ -89,6 +97,34 @@ async function coreBench() {
   }
   const mem = core.memory.buffer.byteLength / 2 ** 20;
   results.core.peakWasmMemoryMB = mem;
+  // How time grows with the work: image side, anchor count.
+  results.scaling = { side: [], anchors: [] };
+  for (const side of [256, 512, 1024, 2048]) {
+    const img = photo(side);
+    const { src, dst } = anchors(68, side);
+    for (const method of ['piecewise', 'rbf']) {
+      const w = new core.Warper(side, side, img);
+      w.setMethod(method);
+      w.setAnchors(src, new Float64Array(0));
+      results.scaling.side.push({ method, x: side, ms: time(() => w.render(dst).free(), { warm: 1, runs: 5 }) });
+      w.free();
+    }
+  }
+  const img512 = photo(512);
+  for (const n of [10, 50, 100, 200, 500]) {
+    const { src, dst } = anchors(n, 512);
+    for (const method of ['piecewise', 'rbf']) {
+      const w = new core.Warper(512, 512, img512);
+      w.setMethod(method);
+      try {
+        w.setAnchors(src, new Float64Array(0));
+        results.scaling.anchors.push({ method, x: n, ms: time(() => w.render(dst).free(), { warm: 1, runs: 5 }) });
+      } catch (e) {
+        results.scaling.anchors.push({ method, x: n, ms: null, error: e.code });
+      }
+      w.free();
+    }
+  }
 }
 
 /** 30 frames of a real warp of the sample photo at 512², encoded as one GIF. */
@@ -224,4 +260,40 @@ const ws = results.widgetSizes;
 console.log(`widget: face-warp.js + worker ${ws.moduleBytes} B (${ws.moduleGzip} gzip) + the same wasm; face-warp.single.js ${ws.singleFileBytes} B (${ws.singleFileGzip} gzip)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
-if (jsonOut) writeFileSync(jsonOut, JSON.stringify(results, null, 2));
+console.log(`memory copy of a 1024² RGBA frame inside wasm: ${results.memcpyMs.toFixed(2)} ms`);
+for (const [k, label] of [['side', 'image side (68 anchors)'], ['anchors', 'anchors (512²)']]) {
+  for (const m of ['piecewise', 'rbf']) console.log(`scaling with ${label}, ${m}: ${results.scaling[k].filter((r) => r.method === m).map((r) => `${r.x}→${r.ms === null ? r.error : r.ms.toFixed(1) + ' ms'}`).join(', ')}`);
+}
+
+/** A small SVG line chart (log-log axes) of one scaling series. */
+function chart(rows, title, xlabel) {
+  const W = 420, H = 260, L = 50, B = 40, T = 30, R = 90;
+  const pts = rows.filter((r) => r.ms);
+  const lx = (v) => Math.log10(v), xs = pts.map((r) => lx(r.x)), ys = pts.map((r) => lx(r.ms));
+  const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys) - 0.1, Math.max(...ys) + 0.1];
+  const px = (v) => L + ((lx(v) - x0) / (x1 - x0 || 1)) * (W - L - R);
+  const py = (v) => H - B - ((lx(v) - y0) / (y1 - y0 || 1)) * (H - B - T);
+  const colors = { piecewise: '#c2410c', rbf: '#2563eb' };
+  let svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${W}" height="${H}" font-family="sans-serif" font-size="11"><rect width="100%" height="100%" fill="#fff"/><text x="${L}" y="18" font-size="13">${title}</text>`;
+  svg += `<line x1="${L}" y1="${H - B}" x2="${W - R}" y2="${H - B}" stroke="#999"/><line x1="${L}" y1="${T}" x2="${L}" y2="${H - B}" stroke="#999"/>`;
+  svg += `<text x="${(L + W - R) / 2}" y="${H - 8}" text-anchor="middle">${xlabel} (log)</text><text x="${L + 6}" y="${T + 10}">ms (log)</text>`;
+  for (const m of Object.keys(colors)) {
+    const mine = pts.filter((r) => r.method === m);
+    if (!mine.length) continue;
+    svg += `<polyline fill="none" stroke="${colors[m]}" stroke-width="2" points="${mine.map((r) => `${px(r.x).toFixed(1)},${py(r.ms).toFixed(1)}`).join(' ')}"/>`;
+    for (const r of mine) svg += `<circle cx="${px(r.x).toFixed(1)}" cy="${py(r.ms).toFixed(1)}" r="3" fill="${colors[m]}"/><text x="${px(r.x).toFixed(1)}" y="${(py(r.ms) - 6).toFixed(1)}" text-anchor="middle" fill="${colors[m]}">${r.ms.toFixed(1)}</text>`;
+    const last = mine[mine.length - 1];
+    svg += `<text x="${W - R + 8}" y="${py(last.ms).toFixed(1)}" fill="${colors[m]}">${m}</text>`;
+  }
+  for (const r of [...new Set(pts.map((p) => p.x))]) svg += `<text x="${px(r).toFixed(1)}" y="${H - B + 14}" text-anchor="middle">${r}</text>`;
+  return `${svg}</svg>\n`;
+}
+
+if (jsonOut) {
+  mkdirSync(dirname(resolvePath(jsonOut)), { recursive: true });
+  writeFileSync(jsonOut, JSON.stringify(results, null, 2));
+  const base = jsonOut.replace(/\.json$/i, '');
+  writeFileSync(`${base}-side.svg`, chart(results.scaling.side, 'Time per frame vs image side (68 anchors, wasm)', 'image side, px'));
+  writeFileSync(`${base}-anchors.svg`, chart(results.scaling.anchors, 'Time per frame vs anchors (512², wasm)', 'anchors'));
+  console.log(`wrote ${jsonOut}, ${base}-side.svg, ${base}-anchors.svg`);
+}

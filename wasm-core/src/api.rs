@@ -361,3 +361,17 @@ impl GifEncoder {
 pub fn gif_delay(fps: f64) -> u16 {
     crate::gif::delay_cs(fps)
 }
+
+/// Benchmark floor: copies a `bytes`-long buffer inside wasm `reps` times (the memory-copy
+/// baseline every frame time is read against). Returns a byte of the result so the copies
+/// cannot be optimised away.
+#[wasm_bindgen(js_name = copyBaseline)]
+pub fn copy_baseline(bytes: usize, reps: u32) -> u8 {
+    let src: Vec<u8> = (0..bytes).map(|i| i as u8).collect();
+    let mut dst = vec![0u8; bytes];
+    for r in 0..reps {
+        dst.copy_from_slice(&src);
+        dst[r as usize % bytes.max(1)] ^= 1;
+    }
+    dst[bytes / 2]
+}
