@@ -2,7 +2,7 @@
 import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
 import jpeg from 'jpeg-js';
-import { canvasSize, openApp } from './helpers.ts';
+import { canvasSize, changedCount, grey, openApp, waitShown } from './helpers.ts';
 
 /** A JPEG of a 300×200 test card with an EXIF APP1 segment saying Orientation = 6 (rotate 90° cw). */
 function rotatedJpeg(): Buffer {
@@ -64,4 +64,30 @@ test('without IndexedDB the editor still works and says work is not saved', asyn
   await page.getByRole('button', { name: 'Anchor 3', exact: true }).focus();
   await page.keyboard.press('ArrowUp');
   await expect(page.getByRole('button', { name: 'Undo' })).toBeEnabled();
+});
+
+test('if the render engine crashes, a new one takes over and the project is intact', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Anchor 3', exact: true }).focus();
+  await page.keyboard.press('ArrowUp');
+  await waitShown(page, 'pose');
+  const before = await grey(page);
+  await page.evaluate(() => (window as unknown as { __facewarp: { injectWorkerCrash(): Promise<void> } }).__facewarp.injectWorkerCrash());
+  // The next edit meets the dead engine; the app restarts it and renders the edit.
+  await page.keyboard.press('ArrowDown');
+  await page.keyboard.press('ArrowUp');
+  await expect(page.locator('#notice')).toContainText('restarted; your project is intact');
+  await waitShown(page, 'pose');
+  expect(changedCount(before, await grey(page))).toBe(0);
+  await expect(page.getByRole('button', { name: 'Undo' })).toBeEnabled();
+  await expect(page.getByRole('alert')).toBeHidden();
+});
+
+test('a .wasm that fails to load gives a clear message, not a blank page', async ({ page }) => {
+  await page.route(/\.wasm$/, (route) => route.fulfill({ status: 404, body: 'not found' }));
+  await page.goto('/');
+  await expect(page.getByRole('alert')).toContainText('could not be loaded', { timeout: 20_000 });
+  await expect(page.getByRole('heading', { name: 'facewarp' })).toBeVisible();
+  await expect(page.locator('#status')).toContainText('could not start');
 });

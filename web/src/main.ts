@@ -136,7 +136,7 @@ let spaceHeld = false;
 let appliedConfig = '';
 let recipe: Recipe | null = null;
 const view = new ViewTransform();
-const client = new RenderClient(appWorker(), wasmUrl);
+let client = new RenderClient(appWorker(), wasmUrl);
 
 /** The keyframe whose pose the preview edits (the first expression pose by default). */
 let activeKey = 1;
@@ -168,7 +168,7 @@ const player = new Player(
     el.play.textContent = playing ? 'Pause' : 'Play';
     el.play.setAttribute('aria-pressed', String(playing));
   },
-  (e) => showError(e),
+  (e) => void recoverFrom(e).then((ok) => { if (!ok) showError(e); }),
 );
 
 // ---------------------------------------------------------------- messages
@@ -226,7 +226,7 @@ async function ensureConfig(d: RecipeDoc): Promise<void> {
 }
 
 /** Read by `npm run bench` (first frame time, frames drawn during a scripted drag). */
-const stats = { firstFrameMs: 0, framesDrawn: 0 };
+const stats = { firstFrameMs: 0, framesDrawn: 0, injectWorkerCrash: () => client.injectCrash() };
 (window as unknown as { __facewarp: typeof stats }).__facewarp = stats;
 
 function putFrame(img: ImageData, label: string): void {
@@ -266,9 +266,40 @@ async function refreshPose(preview = false): Promise<void> {
     scheduleOverlay();
     markReady();
   } catch (e) {
+    if (await recoverFrom(e)) return;
     showError(e);
     renderErrorShown = true;
   }
+}
+
+let recovering: Promise<boolean> | null = null;
+
+/**
+ * If the worker died or its engine trapped, start a new one from the project the page
+ * holds (photo and recipe), say what happened, and render again. Nothing is lost: the
+ * document never lived only in the worker.
+ */
+function recoverFrom(e: unknown): Promise<boolean> {
+  const code = (e as { code?: string })?.code;
+  if (code !== 'ENGINE_CRASHED' && code !== 'WORKER_FAILED') return Promise.resolve(false);
+  recovering ??= (async () => {
+    client.terminate();
+    client = new RenderClient(appWorker(), wasmUrl);
+    appliedConfig = '';
+    const p = project().photo;
+    await client.whenReady();
+    await client.setPhoto(p.width, p.height, p.data);
+    notice('The render engine stopped and was restarted; your project is intact.');
+    newPlayerSource();
+    recovering = null;
+    void refreshPose();
+    return true;
+  })().catch((err) => {
+    recovering = null;
+    showError(err, 'The render engine could not be restarted: ');
+    return false;
+  });
+  return recovering;
 }
 
 let renderErrorShown = false;

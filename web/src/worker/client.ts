@@ -101,6 +101,19 @@ export class RenderClient {
     return (await this.call({ type: 'render-t', t, session })).frame!;
   }
 
+  /** Tests only: make the worker behave as if its engine had trapped. */
+  async injectCrash(): Promise<void> {
+    await this.call({ type: 'inject-crash' }).catch(() => {});
+  }
+
+  /** Stop the worker (after a crash, before starting a new one). */
+  terminate(): void {
+    this.worker.terminate();
+    const err: WireError = { code: 'WORKER_FAILED', message: 'the render worker was stopped' };
+    for (const p of this.pending.values()) p.resolve({ id: 0, ok: false, error: err });
+    this.pending.clear();
+  }
+
   /** Forget a session's photo and settings (a widget removed from the page). */
   async close(session: number): Promise<void> {
     await this.call({ type: 'close', session });

@@ -44,6 +44,8 @@ export type Request = { session?: number } & (
   | { type: 'close'; id: number }
   | { type: 'recipe'; id: number; recipe: string; method: string | null }
   | { type: 'render-t'; id: number; t: number }
+  /** Fault injection for the tests: behave as if the engine had trapped. */
+  | { type: 'inject-crash'; id: number }
 );
 
 /** What a widget needs to play a recipe the worker parsed (the page itself loads no wasm). */

@@ -191,7 +191,15 @@ async function exportAnimation(id: number, job: ExportJob, session: Session): Pr
   }
 }
 
+let crashed = false;
+
 function toWire(e: unknown) {
+  if (e instanceof WebAssembly.RuntimeError) {
+    // A trap (out of memory, or a bug) leaves the module in an unknown state: refuse further
+    // work so the page starts a fresh worker from its own copy of the project.
+    crashed = true;
+    return { code: 'ENGINE_CRASHED', message: `the warp engine stopped (${e.message})` };
+  }
   const err = e as { code?: string; message?: string; field?: string };
   return { code: err?.code ?? 'WORKER_ERROR', message: err?.message ?? String(e), field: err?.field };
 }
@@ -230,6 +238,8 @@ function meshOf(w: Warper): MeshInfo {
 }
 
 async function handle(req: Request): Promise<Response> {
+  if (crashed) throw Object.assign(new Error('the warp engine stopped earlier; start a new worker'), { code: 'ENGINE_CRASHED' });
+  if (req.type === 'inject-crash') throw new WebAssembly.RuntimeError('injected fault');
   if (req.type === 'init') {
     core ??= loadCore(req.wasm);
     await core;
