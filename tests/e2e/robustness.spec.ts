@@ -2,6 +2,7 @@
 import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
 import jpeg from 'jpeg-js';
+import { PNG } from 'pngjs';
 import { canvasSize, changedCount, grey, openApp, waitShown } from './helpers.ts';
 
 /** A JPEG of a 300×200 test card with an EXIF APP1 segment saying Orientation = 6 (rotate 90° cw). */
@@ -90,4 +91,28 @@ test('a .wasm that fails to load gives a clear message, not a blank page', async
   await expect(page.getByRole('alert')).toContainText('could not be loaded', { timeout: 20_000 });
   await expect(page.getByRole('heading', { name: 'facewarp' })).toBeVisible();
   await expect(page.locator('#status')).toContainText('could not start');
+});
+
+function pngOf(w: number, h: number): Buffer {
+  const png = new PNG({ width: w, height: h });
+  for (let i = 0; i < w * h; i++) png.data.set([(i * 37) % 256, (i * 91) % 256, 120, 255], i * 4);
+  return PNG.sync.write(png);
+}
+
+test('tiny and extreme photos: 1×1, 2×2, 20000×10; an empty file and an undecodable HEIC', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  const upload = page.getByLabel('Upload photo');
+  for (const [w, h, want] of [[1, 1, '1×1'], [2, 2, '2×2'], [20000, 10, '1024×1']] as const) {
+    await upload.setInputFiles({ name: `tiny-${w}x${h}.png`, mimeType: 'image/png', buffer: pngOf(w, h) });
+    await expect(page.locator('#status')).toContainText(`tiny-${w}x${h}.png: ${want}`);
+    await expect(page.getByRole('alert')).toBeHidden();
+  }
+  // The anchors did not fit these photos: the project started empty, and works.
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  await upload.setInputFiles({ name: 'empty.jpg', mimeType: 'image/jpeg', buffer: Buffer.alloc(0) });
+  await expect(page.getByRole('alert')).toContainText('is empty');
+  const heic = Buffer.concat([Buffer.from([0, 0, 0, 0x18]), Buffer.from('ftypheic'), Buffer.alloc(64)]);
+  await upload.setInputFiles({ name: 'IMG_0001.HEIC', mimeType: 'image/heic', buffer: heic });
+  await expect(page.getByRole('alert')).toContainText('HEIC');
+  await expect(page.locator('#status')).toContainText('tiny-20000x10.png: 1024×1');
 });

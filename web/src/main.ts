@@ -1310,8 +1310,17 @@ async function loadFile(file: File | Blob, name: string): Promise<void> {
   }
   clearError();
   const d = history.current.doc;
-  const keep = d.anchors.length > 0;
-  const next = keep ? { ...scaleDoc(d, photo.width, photo.height), name } : emptyDoc(photo.width, photo.height, name);
+  let keep = d.anchors.length > 0;
+  let next = keep ? { ...scaleDoc(d, photo.width, photo.height), name } : emptyDoc(photo.width, photo.height, name);
+  if (keep) {
+    try {
+      Recipe.parse(JSON.stringify(next)).free();
+    } catch {
+      // On a tiny or very different photo the scaled anchors would collide: start empty.
+      keep = false;
+      next = emptyDoc(photo.width, photo.height, name);
+    }
+  }
   live = null;
   history.push({ doc: next, photo });
   dirty = true;
