@@ -110,6 +110,17 @@ async function coreBench() {
       w.free();
     }
   }
+  // The triangulation alone (setAnchors + triangles) and the RBF solve alone (one fit and a
+  // single-point evaluation), for 68 and 500 anchors.
+  results.solve = [];
+  for (const n of [68, 500]) {
+    const { src, dst } = anchors(n, 1024);
+    const w = new core.Warper(1024, 1024, photo(1024));
+    results.solve.push({ anchors: n, step: 'triangulation', ms: time(() => { w.setAnchors(src, new Float64Array(0)); w.triangles(); }) });
+    w.setMethod('rbf');
+    results.solve.push({ anchors: n, step: 'rbf solve', ms: time(() => w.mapPoint(dst, 512, 512), { warm: 1, runs: 5 }) });
+    w.free();
+  }
   const img512 = photo(512);
   for (const n of [10, 50, 100, 200, 500]) {
     const { src, dst } = anchors(n, 512);
@@ -128,6 +139,26 @@ async function coreBench() {
 }
 
 /** 30 frames of a real warp of the sample photo at 512², encoded as one GIF. */
+/** How GIF export time and wasm memory grow with the frame count (256², streamed). */
+async function framesBench() {
+  const core = await loadCoreNode();
+  const img = photo(256);
+  const r = core.Recipe.parse(readFileSync(join(root, 'public/samples/astronaut.recipe.json'), 'utf8')).scaledTo(256, 256);
+  const w = r.createWarper(img);
+  results.scaling.frames = [];
+  for (const n of [10, 30, 100, 300]) {
+    const t = performance.now();
+    const g = new core.GifEncoder(256, 256, img, 'none', 0);
+    for (let k = 0; k < n; k++) {
+      w.render(r.positionsAt(k / (n - 1))).free();
+      g.addFrame(w.output(), 4);
+    }
+    const bytes = g.finish().length;
+    g.free();
+    results.scaling.frames.push({ method: 'piecewise', x: n, ms: performance.now() - t, bytes, wasmMemoryMB: core.memory.buffer.byteLength / 2 ** 20 });
+  }
+}
+
 async function gifBench() {
   const core = await loadCoreNode();
   const img = photo(512);
@@ -243,6 +274,7 @@ async function browserBench() {
 
 results.machine = { cores: cpus().length, cpu: cpus()[0]?.model, node: process.version };
 await coreBench();
+await framesBench();
 await gifBench();
 nativeBench();
 sizes();
@@ -261,6 +293,8 @@ console.log(`widget: face-warp.js + worker ${ws.moduleBytes} B (${ws.moduleGzip}
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
 console.log(`memory copy of a 1024² RGBA frame inside wasm: ${results.memcpyMs.toFixed(2)} ms`);
+for (const r of results.solve) console.log(`${r.step} alone, ${r.anchors} anchors (wasm): ${r.ms.toFixed(2)} ms`);
+console.log(`GIF export at 256² (render + encode, streamed): ${results.scaling.frames.map((f) => `${f.x} frames ${f.ms.toFixed(0)} ms, wasm memory ${f.wasmMemoryMB.toFixed(1)} MB`).join('; ')}`);
 for (const [k, label] of [['side', 'image side (68 anchors)'], ['anchors', 'anchors (512²)']]) {
   for (const m of ['piecewise', 'rbf']) console.log(`scaling with ${label}, ${m}: ${results.scaling[k].filter((r) => r.method === m).map((r) => `${r.x}→${r.ms === null ? r.error : r.ms.toFixed(1) + ' ms'}`).join(', ')}`);
 }
