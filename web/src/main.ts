@@ -976,14 +976,8 @@ el.newBtn.addEventListener('click', async () => {
 
 el.exportBtn.addEventListener('click', () => {
   const d = { ...history.current.doc, image: { ...history.current.doc.image, src: project().photo.name } };
-  const blob = new Blob([`${JSON.stringify(d, null, 2)}\n`], { type: 'application/json' });
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(blob);
-  a.download = `${project().photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.recipe.json`;
-  document.body.appendChild(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  const name = `${project().photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.recipe.json`;
+  download(name, 'application/json', new TextEncoder().encode(`${JSON.stringify(d, null, 2)}\n`).buffer as ArrayBuffer);
   dirty = false;
 });
 
