@@ -2,16 +2,16 @@
 // photo, place and drag anchors in two views, and watch the warp live and animated.
 // State: an undo history of immutable projects (recipe document + photo); the render
 // worker turns the current one into pixels.
-import { isCoreError, loadCore, Recipe } from './core/index.ts';
+import { loadCore, Recipe } from './core/index.ts';
 import {
   addAnchor, addKeyframe, deleteAnchors, duplicateKeyframe, emptyDoc, keyframeTimes, moveKeyframe, removeKeyframe, setKeyframe, guessMirrors, METHODS, moveAnchors, pairMirror,
   positionsOf, scaleDoc, setSigma, sources, unpairMirror, type Method, type Pair, type RecipeDoc, type Space,
 } from './editor/document.ts';
 import { History } from './editor/history.ts';
 import { hitTest, inBox } from './editor/hit.ts';
-import { clearProject, loadProject, saveProject, setAside } from './editor/storage.ts';
+import { loadProject, saveProject, setAside } from './editor/storage.ts';
 import { LONG_PRESS_MS, Tool, type Effect } from './editor/tool.ts';
-import { loadPhoto, MAX_WORKING_SIZE, PhotoError } from './render/photo.ts';
+import { loadPhoto, MAX_WORKING_SIZE } from './render/photo.ts';
 import { Player } from './render/player.ts';
 import { screenPoint, ViewTransform, type ScreenPoint } from './render/view.ts';
 import { appWorker, RenderClient } from './worker/client.ts';
@@ -130,7 +130,6 @@ let lastFrame: FrameResult | null = null;
 let box: { view: Space; from: ScreenPoint; to: ScreenPoint } | null = null;
 let showing: 'pose' | 'frame' = 'frame';
 let dirty = false;
-let savedOnce = false;
 let saveBroken = false;
 let spaceHeld = false;
 let appliedConfig = '';
@@ -175,7 +174,8 @@ const player = new Player(
 
 function showError(e: unknown, prefix = ''): void {
   const msg = e instanceof Error ? e.message : String(e);
-  const code = isCoreError(e) || e instanceof PhotoError ? ` (${(e as { code: string }).code})` : (e as { code?: string })?.code ? ` (${(e as { code: string }).code})` : '';
+  const c = (e as { code?: unknown })?.code;
+  const code = typeof c === 'string' ? ` (${c})` : '';
   el.alert.textContent = `${prefix}${msg.charAt(0).toUpperCase()}${msg.slice(1)}${code}`;
   el.alert.hidden = false;
 }
@@ -1381,7 +1381,6 @@ async function save(): Promise<void> {
     await saveProject({ recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: await pngOf(photo), photoName: photo.name, savedAt: Date.now() });
     if (saveBroken) notice('Saving works again.');
     saveBroken = false;
-    savedOnce = true;
   } catch (e) {
     if (!saveBroken) notice(`Your work is not being saved in this browser (${e instanceof Error ? e.message : String(e)}). Use Export recipe to keep it.`);
     saveBroken = true;
@@ -1450,8 +1449,6 @@ async function main(): Promise<void> {
   await player.seek(0);
   markReady();
   if (!matchMedia('(prefers-reduced-motion: reduce)').matches) player.play();
-  void savedOnce;
-  void clearProject;
 }
 
 main().catch((e) => {

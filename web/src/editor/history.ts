@@ -15,11 +15,6 @@ export class History<T> {
     this.future = [];
   }
 
-  /** Replace the current state without a new undo step (e.g. live drag updates). */
-  replace(next: T): void {
-    this.current = next;
-  }
-
   get canUndo(): boolean {
     return this.past.length > 0;
   }

@@ -56,10 +56,6 @@ export async function loadProject(): Promise<SavedProject | null> {
   return p as SavedProject;
 }
 
-export function clearProject(): Promise<void> {
-  return tx('readwrite', (s) => s.delete(KEY)).then(() => undefined);
-}
-
 /** Move an unreadable saved project aside (kept, never overwritten), freeing the slot. */
 export async function setAside(): Promise<void> {
   const raw = await tx<unknown>('readonly', (s) => s.get(KEY));

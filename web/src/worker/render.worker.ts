@@ -3,7 +3,7 @@
 import { GifEncoder, gifDelay, loadCore, Recipe, Warper } from '../core/index.ts';
 import { strToU8, zipSync } from 'fflate';
 import { ArrayBufferTarget, Muxer } from 'webm-muxer';
-import type { ExportFile, ExportJob, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
+import type { ExportFile, ExportJob, FrameResult, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
 
 interface Session {
   recipe: Recipe | null;
@@ -233,6 +233,22 @@ function apply(w: Warper, c: WarpConfig, scale: number) {
   w.setAnchors(src, sig);
 }
 
+/** Render one pose on `w` and package the pixels (transferred) with what the render found. */
+function frameOf(w: Warper, positions: Float64Array, preview: boolean): FrameResult {
+  const info = w.render(positions);
+  const frame = {
+    width: w.width,
+    height: w.height,
+    pixels: w.output().buffer as ArrayBuffer,
+    foldedTriangles: preview ? new Uint32Array(0) : info.foldedTriangles,
+    foldPixels: info.foldPixels,
+    condition: info.condition,
+    preview,
+  };
+  info.free();
+  return frame;
+}
+
 function meshOf(w: Warper): MeshInfo {
   return { allSources: w.allSources(), triangles: w.triangles(), sigmas: w.sigmas() };
 }
@@ -316,13 +332,7 @@ async function handle(req: Request): Promise<Response> {
     }
     case 'render-t': {
       if (!s.full || !s.recipe) throw Object.assign(new Error('no recipe loaded'), { code: 'NO_RECIPE' });
-      const info = s.full.render(s.recipe.positionsAt(req.t));
-      const frame = {
-        width: s.full.width, height: s.full.height, pixels: s.full.output().buffer as ArrayBuffer,
-        foldedTriangles: info.foldedTriangles, foldPixels: info.foldPixels, condition: info.condition, preview: false,
-      };
-      info.free();
-      return { id: req.id, ok: true, frame };
+      return { id: req.id, ok: true, frame: frameOf(s.full, s.recipe.positionsAt(req.t), false) };
     }
     case 'close':
       s.recipe?.free();
@@ -335,19 +345,7 @@ async function handle(req: Request): Promise<Response> {
       if (!w || !s.full) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
       const k = w.width / s.full.width;
       const pos = k === 1 ? req.positions : req.positions.map((v) => (v + 0.5) * k - 0.5);
-      const info = w.render(pos);
-      const pixels = w.output().buffer as ArrayBuffer;
-      const frame = {
-        width: w.width,
-        height: w.height,
-        pixels,
-        foldedTriangles: req.preview ? new Uint32Array(0) : info.foldedTriangles,
-        foldPixels: info.foldPixels,
-        condition: info.condition,
-        preview: req.preview,
-      };
-      info.free();
-      return { id: req.id, ok: true, frame };
+      return { id: req.id, ok: true, frame: frameOf(w, pos, req.preview) };
     }
   }
 }
