@@ -48,8 +48,9 @@ const wbVersion = /wasm-bindgen\s*=\s*"=([0-9.]+)"/.exec(cargoToml)[1];
 const have = output('wasm-bindgen', ['--version']);
 if (!have || !have.includes(wbVersion)) {
   console.log(`[setup] installing wasm-bindgen-cli ${wbVersion} (once; about 9 minutes on 2 cores)`);
-  // No --locked: it fails on a yanked dependency of this version.
-  run('cargo', ['install', 'wasm-bindgen-cli', '--version', wbVersion]);
+  // No --locked: it fails on a yanked dependency of this version. --force: cargo's own
+  // record may say "installed" while the binary is gone or another version is on PATH.
+  run('cargo', ['install', '--force', 'wasm-bindgen-cli', '--version', wbVersion]);
 }
 
 // 3. Chromium for Playwright (npx playwright install cannot download here).
