@@ -59,6 +59,15 @@ function anchors(n, side) {
   return { src: new Float64Array(src), dst: new Float64Array(dst) };
 }
 
+/** A fresh wasm instance (its own memory), so each case's peak memory is its own. */
+let instances = 0;
+async function freshCore() {
+  const url = new URL(`../web/src/core/pkg/facewarp_core.js?instance=${instances++}`, import.meta.url);
+  const core = await import(url.href);
+  const exports = core.initSync({ module: readFileSync(new URL('../web/src/core/pkg/facewarp_core_bg.wasm', import.meta.url)) });
+  return { ...core, memory: exports.memory };
+}
+
 async function coreBench() {
   const core = await loadCoreNode();
   // The floor: copying one 1024² RGBA frame inside wasm (the copy of 4 MiB source bytes is
@@ -74,11 +83,19 @@ async function coreBench() {
     for (const n of [20, 68, 150]) {
       const { src, dst } = anchors(n, side);
       for (const method of ['piecewise', 'rbf']) {
-        const w = new core.Warper(side, side, img);
+        const c = await freshCore();
+        const w = new c.Warper(side, side, img);
         w.setMethod(method);
         w.setAnchors(src, new Float64Array(0));
         const ms = time(() => w.render(dst).free());
-        results.core.push({ where: 'wasm (Node)', method, side, anchors: n, ms, mpixPerS: (side * side) / ms / 1000, wasmMemoryMB: core.memory.buffer.byteLength / 2 ** 20 });
+        const row = { where: 'wasm (Node)', method, side, anchors: n, ms, mpixPerS: (side * side) / ms / 1000, wasmMemoryMB: c.memory.buffer.byteLength / 2 ** 20 };
+        if (method === 'rbf') {
+          // Step-wise: the fit alone, fit + field (support box, error-bounded grid), the whole frame.
+          const fit = time(() => w.rbfStage(dst, 0));
+          const field = time(() => w.rbfStage(dst, 1));
+          row.steps = { fitMs: fit, fieldMs: Math.max(0, field - fit), resampleMs: Math.max(0, ms - field), gridStep: w.rbfStage(dst, 1) };
+        }
+        results.core.push(row);
         w.free();
       }
     }
@@ -95,6 +112,7 @@ async function coreBench() {
     results.core.push({ where: 'wasm (Node)', method: `${method}*`, side: 1024, anchors: r.anchorCount, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
     w.free();
   }
+  results.kernel = core.kernelSelfTest(10_000);
   const mem = core.memory.buffer.byteLength / 2 ** 20;
   results.core.peakWasmMemoryMB = mem;
   // How time grows with the work: image side, anchor count.
@@ -282,8 +300,10 @@ await browserBench();
 
 const pad = (s, n) => String(s).padEnd(n);
 console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine.cpu}), Node ${results.machine.node}, Chromium ${results.machine.chromium ?? '?'}; one core per measurement\n`);
-console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}Mpix/s`);
-for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${r.mpixPerS.toFixed(0)}`);
+console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}${pad('Mpix/s', 8)}${pad('wasm MB', 9)}rbf steps: fit / field / resample ms (grid step)`);
+const steps = (s) => (s ? `${s.fitMs.toFixed(2)} / ${s.fieldMs.toFixed(2)} / ${s.resampleMs.toFixed(2)} (${s.gridStep})` : '');
+for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${pad(r.mpixPerS.toFixed(0), 8)}${pad(r.wasmMemoryMB?.toFixed(1) ?? '', 9)}${steps(r.steps)}`);
+console.log(`bilinear kernel in the wasm: ${results.kernel}`);
 for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes`);
 console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); the other rows move every anchor.');
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);

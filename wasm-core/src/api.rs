@@ -175,6 +175,14 @@ impl Warper {
     }
 
     /// Where output point (x, y) samples the source for pose `dst`; undefined outside the mesh.
+    /// Benchmark only: run the RBF steps up to `stage` (0 fit, 1 + field, 2 whole frame);
+    /// returns the grid step chosen.
+    #[wasm_bindgen(js_name = rbfStage)]
+    pub fn rbf_stage(&mut self, dst: &[f64], stage: u8) -> Result<usize, JsValue> {
+        let pts = points(dst, "destination positions")?;
+        self.inner.rbf_stage(&pts, stage).map_err(js_error)
+    }
+
     #[wasm_bindgen(js_name = mapPoint)]
     pub fn map_point(&mut self, dst: &[f64], x: f64, y: f64) -> Result<Option<Vec<f64>>, JsValue> {
         let pts = points(dst, "destination positions")?;
@@ -374,4 +382,11 @@ pub fn copy_baseline(bytes: usize, reps: u32) -> u8 {
         dst[r as usize % bytes.max(1)] ^= 1;
     }
     dst[bytes / 2]
+}
+
+/// The bilinear kernel this build runs (`"simd128"` or `"scalar"`) and how many of `samples`
+/// random samples its fast paths get different from the scalar reference (0 expected).
+#[wasm_bindgen(js_name = kernelSelfTest)]
+pub fn kernel_self_test(samples: u32) -> String {
+    format!("{} {}", crate::resample::KERNEL, crate::resample::kernel_mismatches(samples))
 }

@@ -144,8 +144,13 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
         if nw == 0.0 || !nw.is_finite() {
             break;
         }
+        let prev = smax2;
         smax2 = nw / norm(&v);
         v = w.iter().map(|x| x / nw).collect();
+        // An estimate for thresholds that are decades apart: 0.1 % is plenty.
+        if (smax2 - prev).abs() <= 1e-3 * smax2 {
+            break;
+        }
     }
     let mut v = start;
     let mut inv_smin2 = 0.0;
@@ -155,8 +160,12 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
         if !nw.is_finite() || nw == 0.0 {
             return f64::INFINITY;
         }
+        let prev = inv_smin2;
         inv_smin2 = nw / norm(&v);
         v = w.iter().map(|x| x / nw).collect();
+        if (inv_smin2 - prev).abs() <= 1e-3 * inv_smin2 {
+            break;
+        }
     }
     (smax2 * inv_smin2).sqrt()
 }

@@ -12,7 +12,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::resample::sample_fixed;
+use crate::resample::sample_span;
 use glam::DVec2;
 
 /// `s = (m[0] x + m[1] y + m[2], m[3] x + m[4] y + m[5])`.
@@ -111,20 +111,11 @@ impl Piecewise {
                 let yf = y as f64;
                 let row = &mut out[y as usize * stride..(y as usize + 1) * stride];
                 let span = &mut row[x0 as usize * 4..(x1 as usize + 1) * 4];
-                // Incremental steps along the row in fixed point (1/256 px grid with 16 more
-                // fraction bits): no per-pixel matrix work and no float-to-int conversion.
                 const ONE: f64 = 256.0 * 65536.0;
                 let fix = |v: f64| (v * ONE).round().clamp(-9e15, 9e15) as i64;
-                let mut ax = fix(m[0] * x0 as f64 + m[1] * yf + m[2]);
-                let mut ay = fix(m[3] * x0 as f64 + m[4] * yf + m[5]);
-                let (dx, dy) = (fix(m[0]), fix(m[3]));
-                for px in span.chunks_exact_mut(4) {
-                    let fx = ((ax + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-                    let fy = ((ay + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-                    px.copy_from_slice(&sample_fixed(img, fx, fy).to_le_bytes());
-                    ax += dx;
-                    ay += dy;
-                }
+                let ax = fix(m[0] * x0 as f64 + m[1] * yf + m[2]);
+                let ay = fix(m[3] * x0 as f64 + m[4] * yf + m[5]);
+                sample_span(img, span, ax, ay, fix(m[0]), fix(m[3]));
             });
         }
     }

@@ -6,7 +6,7 @@
 
 use crate::image::RgbaImage;
 use crate::rbf::RbfField;
-use crate::resample::sample_fixed;
+use crate::resample::sample_any;
 use glam::DVec2;
 
 /// Largest allowed difference between the interpolated and the exact map, in pixels.
@@ -114,16 +114,14 @@ impl Grid {
     }
 }
 
-/// Render `f` into `out`; returns the grid step used and the pixels of cells where the
-/// map folds (Jacobian determinant ≤ 0 at a node), which are also marked in `fold_mask`.
-pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8]) -> (usize, u32) {
-    let (w, h) = (img.width as usize, img.height as usize);
+/// The support box and the coarsest grid within the error bound (the field-evaluation
+/// step of a render), or None when nothing moves.
+fn field(f: &RbfField, w: usize, h: usize) -> Option<(Grid, (usize, usize, usize, usize))> {
     let a = f.affine.m;
     let identity = a == [1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
     // With an identity affine part, nothing outside the Gaussians' support moves.
     let bbox = if identity { support(f, w, h) } else { Some((0, 0, w - 1, h - 1)) };
-    out.copy_from_slice(&img.data);
-    let Some((bx0, by0, bx1, by1)) = bbox else { return (0, 0) };
+    let (bx0, by0, bx1, by1) = bbox?;
     // Coarsest grid whose interpolation stays within MAX_ERROR_PX of the exact map, measured
     // at probe points halfway between nodes inside the support (where cubic error peaks).
     // The finest step (2) is used if no coarser one meets the bound; tiny images use 1.
@@ -139,19 +137,37 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
             break;
         }
     }
-    let grid = grid.unwrap_or_else(|| build_grid(f, w, h, 1));
+    Some((grid.unwrap_or_else(|| build_grid(f, w, h, 1)), (bx0, by0, bx1, by1)))
+}
+
+/// Only the field-evaluation step of [`render`] (support box and grid); returns the grid
+/// step, 0 when nothing moves. For the benchmark's step-wise timings.
+pub fn field_step(f: &RbfField, w: usize, h: usize) -> usize {
+    field(f, w, h).map_or(0, |(g, _)| g.step)
+}
+
+/// Render `f` into `out`; returns the grid step used and the pixels of cells where the
+/// map folds (Jacobian determinant ≤ 0 at a node), which are also marked in `fold_mask`.
+pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8]) -> (usize, u32) {
+    let (w, h) = (img.width as usize, img.height as usize);
+    let a = f.affine.m;
+    out.copy_from_slice(&img.data);
+    let Some((grid, (bx0, by0, bx1, by1))) = field(f, w, h) else { return (0, 0) };
     let step = grid.step;
     let stride = w * 4;
     let span = bx1 - bx0 + 1;
     let mut col_x = vec![0.0f64; grid.nx];
     let mut col_y = vec![0.0f64; grid.nx];
-    let wxs: Vec<(usize, [f64; 4])> = (bx0..=bx1)
-        .map(|x| {
-            let gx = x as f64 / step as f64 + 1.0;
-            let ix = (gx.floor() as usize).min(grid.nx - 3).max(1);
-            (ix, cr(gx - ix as f64))
-        })
+    // Per pixel column of the support box: its grid cell and Catmull-Rom weights (f32: the
+    // displacement is a few pixels, so f32 rounding is far below the 1/256 px sampling grid).
+    let cols: Vec<usize> = (bx0..=bx1).map(|x| ((x as f64 / step as f64 + 1.0).floor() as usize).min(grid.nx - 3).max(1)).collect();
+    let wts: Vec<[f32; 4]> = (bx0..=bx1)
+        .zip(&cols)
+        .map(|(x, &ix)| cr(x as f64 / step as f64 + 1.0 - ix as f64).map(|v| v as f32))
         .collect();
+    let mut taps_x = vec![[0f32; 4]; span];
+    let mut taps_y = vec![[0f32; 4]; span];
+    let (mut fxs, mut fys) = (vec![0i32; span], vec![0i32; span]);
     for y in by0..=by1 {
         // Vertical pass once per row for every grid column, then 4 taps per pixel.
         let gy = y as f64 / step as f64 + 1.0;
@@ -167,26 +183,34 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
             col_x[ix] = sx;
             col_y[ix] = sy;
         }
+        for i in 0..span {
+            let ix = cols[i];
+            taps_x[i] = std::array::from_fn(|t| col_x[ix + t - 1] as f32);
+            taps_y[i] = std::array::from_fn(|t| col_y[ix + t - 1] as f32);
+        }
+        // Source positions for the row in the resampler's 1/256 px grid: a branch-free loop
+        // the compiler vectorises. The affine part is exact in f64 at the row start.
+        let yf = y as f64;
+        let (sx0, sy0) = (a[0] * bx0 as f64 + a[1] * yf + a[2], a[3] * bx0 as f64 + a[4] * yf + a[5]);
+        let (ax0, ay0) = ((sx0 * 256.0) as f32, (sy0 * 256.0) as f32);
+        let (adx, ady) = ((a[0] * 256.0) as f32, (a[3] * 256.0) as f32);
+        for i in 0..span {
+            let (wx, tx, ty) = (&wts[i], &taps_x[i], &taps_y[i]);
+            let dx = wx[0] * tx[0] + wx[1] * tx[1] + wx[2] * tx[2] + wx[3] * tx[3];
+            let dy = wx[0] * ty[0] + wx[1] * ty[1] + wx[2] * ty[2] + wx[3] * ty[3];
+            let k = i as f32;
+            fxs[i] = (ax0 + adx * k + dx * 256.0 + 0.5) as i32;
+            fys[i] = (ay0 + ady * k + dy * 256.0 + 0.5) as i32;
+        }
         let row = &mut out[y * stride + bx0 * 4..y * stride + (bx1 + 1) * 4];
-        for (i, px) in row.chunks_exact_mut(4).enumerate().take(span) {
+        for (i, px) in row.chunks_exact_mut(4).enumerate() {
             let x = bx0 + i;
-            let (ix, wx) = wxs[i];
-            let mut dx = 0.0;
-            let mut dy = 0.0;
-            for t in 0..4 {
-                dx += wx[t] * col_x[ix + t - 1];
-                dy += wx[t] * col_y[ix + t - 1];
-            }
-            let (xf, yf) = (x as f64, y as f64);
-            let sx = a[0] * xf + a[1] * yf + a[2] + dx;
-            let sy = a[3] * xf + a[4] * yf + a[5] + dy;
+            let (fx, fy) = (fxs[i], fys[i]);
             // Below half a resampling step the pixel maps to itself: keep the copy.
-            let fx = (sx * 256.0 + 0.5).floor() as i32;
-            let fy = (sy * 256.0 + 0.5).floor() as i32;
             if fx == (x as i32) << 8 && fy == (y as i32) << 8 {
                 continue;
             }
-            px.copy_from_slice(&sample_fixed(img, fx, fy).to_le_bytes());
+            px.copy_from_slice(&sample_any(img, fx, fy).to_le_bytes());
         }
     }
     // Folds, per grid cell: det(I + ∇d) ≤ 0 at its top-left node (finite differences).

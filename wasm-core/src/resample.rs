@@ -6,18 +6,10 @@
 
 use crate::image::RgbaImage;
 
-/// Spread two 8-bit channels held in 16-bit lanes (`0x00BB00RR`) to 32-bit lanes of a u64.
-#[inline(always)]
-fn widen(v: u32) -> u64 {
-    (v & 0xffff) as u64 | (((v >> 16) as u64) << 32)
-}
-
 /// Sample `img` at fixed-point `(fx, fy)` (1/256 px, pixel centres at multiples of 256),
 /// edge-clamped, as a packed little-endian RGBA `u32`.
 ///
-/// Exactly `Σ p·w / 65536` rounded, with w the bilinear weights in 1/256 steps: the
-/// horizontal pass keeps two channels per u32 (16-bit lanes, at most 255·256), the
-/// vertical pass two per u64 (32-bit lanes), so no precision is dropped between passes.
+/// Weights are in 1/256 steps; see [`blend`] for the rounding.
 #[inline(always)]
 pub fn sample_fixed(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
     let w = img.width as i32;
@@ -36,6 +28,21 @@ pub fn sample_fixed(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
     let get = |i: usize| px.get(i).copied().unwrap_or(0);
     let (p00, p10) = (get(y0 * stride + x0), get(y0 * stride + x1));
     let (p01, p11) = (get(y1 * stride + x0), get(y1 * stride + x1));
+    blend(p00, p10, p01, p11, ax, ay)
+}
+
+/// Spread two 8-bit channels held in 16-bit lanes (`0x00BB00RR`) to 32-bit lanes of a u64.
+#[inline(always)]
+fn widen(v: u32) -> u64 {
+    (v & 0xffff) as u64 | (((v >> 16) as u64) << 32)
+}
+
+/// The bilinear blend of four packed pixels with fractions `ax`, `ay` in 1/256: exactly
+/// `Σ p·w / 65536` rounded. The horizontal pass keeps two channels per u32 (16-bit lanes,
+/// at most 255·256), the vertical pass two per u64 (32-bit lanes), so no precision is
+/// dropped between passes. The SIMD path computes the same integers.
+#[inline(always)]
+fn blend(p00: u32, p10: u32, p01: u32, p11: u32, ax: u32, ay: u32) -> u32 {
     const M: u32 = 0x00ff_00ff;
     let (bx, by) = (256 - ax, 256 - ay);
     let rb_top = (p00 & M) * bx + (p10 & M) * ax;
@@ -50,6 +57,104 @@ pub fn sample_fixed(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
     let g = (ga & 0xff) as u32;
     let a = ((ga >> 32) & 0xff) as u32;
     r | (g << 8) | (b << 16) | (a << 24)
+}
+
+/// Sample at fixed-point `(fx, fy)` (1/256 px) known to lie in `[0, (w−1)·256) × [0, (h−1)·256)`,
+/// so all four neighbours exist: no clamping and no bounds checks. Same result as `sample_fixed`.
+#[inline(always)]
+fn sample_interior(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
+    let stride = img.width as usize;
+    let i = (fy >> 8) as usize * stride + (fx >> 8) as usize;
+    let (ax, ay) = ((fx & 255) as u32, (fy & 255) as u32);
+    debug_assert!(i + stride + 1 < img.packed.len());
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        // SAFETY: the caller guarantees x0 ≤ w − 2 and y0 ≤ h − 2, so i + stride + 1 < w·h.
+        unsafe { simd::blend_at(img.packed.as_ptr(), i, stride, ax, ay) }
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    {
+        // SAFETY: as above.
+        let (p00, p10, p01, p11) = unsafe {
+            let px = img.packed.as_ptr();
+            (*px.add(i), *px.add(i + 1), *px.add(i + stride), *px.add(i + stride + 1))
+        };
+        blend(p00, p10, p01, p11, ax, ay)
+    }
+}
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod simd {
+    use core::arch::wasm32::*;
+
+    /// `blend` of the 2×2 block at `px[i]`: both rows in one vector [p00 p10 | p01 p11],
+    /// each column's channels paired with the row below as 16-bit lanes, the vertical pass
+    /// as two `i32x4.dot_i16x8` (exact, ≤ 255·256 per channel), then the horizontal pass in
+    /// 32-bit lanes, rounded once.
+    #[inline(always)]
+    pub unsafe fn blend_at(px: *const u32, i: usize, stride: usize, ax: u32, ay: u32) -> u32 {
+        let v = v128_load64_zero(px.add(i) as *const u64);
+        let v = v128_load64_lane::<1>(v, px.add(i + stride) as *const u64);
+        let z = u8x16_splat(0);
+        // Bytes 0..4 = p00, 4..8 = p10, 8..12 = p01, 12..16 = p11; index 16 is a zero byte.
+        let c0 = i8x16_shuffle::<0, 16, 8, 16, 1, 16, 9, 16, 2, 16, 10, 16, 3, 16, 11, 16>(v, z);
+        let c1 = i8x16_shuffle::<4, 16, 12, 16, 5, 16, 13, 16, 6, 16, 14, 16, 7, 16, 15, 16>(v, z);
+        let wy = u32x4_splat((256 - ay) | (ay << 16));
+        let s0 = i32x4_dot_i16x8(c0, wy);
+        let s1 = i32x4_dot_i16x8(c1, wy);
+        let r = i32x4_add(i32x4_add(i32x4_mul(s0, u32x4_splat(256 - ax)), i32x4_mul(s1, u32x4_splat(ax))), u32x4_splat(32768));
+        let r = u32x4_shr(r, 16);
+        let r16 = u16x8_narrow_i32x4(r, r);
+        let bytes = u8x16_narrow_i16x8(r16, r16);
+        i32x4_extract_lane::<0>(bytes) as u32
+    }
+}
+/// Whether `(fx, fy)` can take the unchecked path of [`sample_any`].
+#[inline(always)]
+fn interior(img: &RgbaImage, fx: i32, fy: i32) -> bool {
+    ((fx as u32) < (img.width - 1) * 256) & ((fy as u32) < (img.height - 1) * 256)
+}
+
+/// `sample_fixed`, taking the unchecked path when all four neighbours are inside.
+#[inline(always)]
+pub fn sample_any(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
+    if interior(img, fx, fy) {
+        sample_interior(img, fx, fy)
+    } else {
+        sample_fixed(img, fx, fy)
+    }
+}
+
+/// Resample a row span whose source positions step linearly: output pixel k samples
+/// `((ax + k·dx), (ay + k·dy))` in 1/2²⁴ px (the 1/256 grid with 16 more fraction bits,
+/// rounded to it per pixel). No per-pixel matrix work and no float-to-int conversion.
+pub fn sample_span(img: &RgbaImage, out: &mut [u8], mut ax: i64, mut ay: i64, dx: i64, dy: i64) {
+    let n = out.len() / 4;
+    if n == 0 {
+        return;
+    }
+    let lim = |v: i64| ((v + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+    let last = (n - 1) as i64;
+    let (ex, ey) = (ax.saturating_add(dx.saturating_mul(last)), ay.saturating_add(dy.saturating_mul(last)));
+    if interior(img, lim(ax), lim(ay)) && interior(img, lim(ex), lim(ey)) {
+        // Both ends inside, so every pixel between is (the positions are linear in k and
+        // the interior is convex): no per-pixel checks.
+        let dst = out.as_mut_ptr() as *mut u32;
+        for k in 0..n {
+            let (fx, fy) = (((ax + 32768) >> 16) as i32, ((ay + 32768) >> 16) as i32);
+            // SAFETY: k < n = out.len() / 4; unaligned store into `out`.
+            unsafe { dst.add(k).write_unaligned(sample_interior(img, fx, fy).to_le()) };
+            ax += dx;
+            ay += dy;
+        }
+        return;
+    }
+    for px in out.chunks_exact_mut(4) {
+        let (fx, fy) = (lim(ax), lim(ay));
+        px.copy_from_slice(&sample_any(img, fx, fy).to_le_bytes());
+        ax += dx;
+        ay += dy;
+    }
 }
 
 /// Float position → the resampler's 1/256 px grid. `+ 0.5` then truncate rounds to
@@ -74,5 +179,70 @@ pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8]) {
     debug_assert_eq!(out.len(), 4 * n);
     for (px, m) in out.chunks_exact_mut(4).zip(map.chunks_exact(2)) {
         px.copy_from_slice(&sample(src, m[0] as f32, m[1] as f32));
+    }
+}
+
+/// Which bilinear kernel this build runs: `"simd128"` or `"scalar"`.
+pub const KERNEL: &str = if cfg!(all(target_arch = "wasm32", target_feature = "simd128")) { "simd128" } else { "scalar" };
+
+/// Compare the build's interior kernel (SIMD in wasm) and the span fast path with the
+/// scalar reference `blend`/`sample_fixed` on `n` random 2×2 blocks and spans of a random
+/// image; returns how many samples differ (0 expected). The wasm test suite calls it so
+/// that both code paths are checked in the binary that ships.
+pub fn kernel_mismatches(n: u32) -> u32 {
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let (w, h) = (37u32, 23u32);
+    let data: Vec<u8> = (0..w * h * 4).map(|_| rnd() as u8).collect();
+    let img = RgbaImage::new(w, h, data).expect("valid size");
+    let mut bad = 0;
+    for _ in 0..n {
+        let fx = (rnd() % ((w as u64 - 1) * 256)) as i32;
+        let fy = (rnd() % ((h as u64 - 1) * 256)) as i32;
+        let (i, s) = ((fy >> 8) as usize * w as usize + (fx >> 8) as usize, w as usize);
+        let p = &img.packed;
+        let reference = blend(p[i], p[i + 1], p[i + s], p[i + s + 1], (fx & 255) as u32, (fy & 255) as u32);
+        bad += (sample_interior(&img, fx, fy) != reference) as u32;
+        bad += (sample_fixed(&img, fx, fy) != reference) as u32;
+        // A span that starts here, steps a random affine amount, and may leave the image.
+        let (dx, dy) = ((rnd() % 600_000) as i64 - 300_000, (rnd() % 600_000) as i64 - 300_000);
+        let (ax, ay) = ((fx as i64) << 16, (fy as i64) << 16);
+        let len = 1 + (rnd() % 40) as usize;
+        let mut out = vec![0u8; len * 4];
+        sample_span(&img, &mut out, ax, ay, dx, dy);
+        for k in 0..len {
+            let lim = |v: i64| ((v + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+            let want = sample_fixed(&img, lim(ax + dx * k as i64), lim(ay + dy * k as i64));
+            bad += (u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]) != want) as u32;
+        }
+    }
+    bad
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernels_agree_with_the_scalar_reference() {
+        assert_eq!(kernel_mismatches(20_000), 0);
+    }
+
+    #[test]
+    fn blend_is_exact_rounding_of_the_weighted_sum() {
+        let (p00, p10, p01, p11) = (0x10_20_30_40u32, 0xff_00_80_01, 0x00_ff_7f_fe, 0x80_80_80_80);
+        for (ax, ay) in [(0u32, 0u32), (1, 255), (128, 128), (255, 3), (77, 190)] {
+            let got = blend(p00, p10, p01, p11, ax, ay).to_le_bytes();
+            for c in 0..4 {
+                let ch = |p: u32| (p.to_le_bytes()[c]) as u32;
+                let sum = ch(p00) * (256 - ax) * (256 - ay) + ch(p10) * ax * (256 - ay) + ch(p01) * (256 - ax) * ay + ch(p11) * ax * ay;
+                assert_eq!(got[c] as u32, (sum + 32768) >> 16, "channel {c} at ({ax}, {ay})");
+            }
+        }
     }
 }

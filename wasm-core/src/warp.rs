@@ -320,6 +320,24 @@ impl Warper {
     }
 
     /// The backward map at one destination point for the given pose (tests, UI probes).
+    /// The RBF steps of `render` run separately, for the benchmark: `stage` 0 = the fit
+    /// (system, LU, condition, weights), 1 = fit and field (support box, error-bounded
+    /// grid), 2 = the whole frame. Returns the grid step (0 for stage 0).
+    pub fn rbf_stage(&mut self, dst: &[DVec2], stage: u8) -> Result<usize> {
+        if !matches!(self.method, Method::Rbf | Method::RbfPaper) || dst.len() != self.user_src.len() {
+            return Err(CoreError::BadParameter("rbf_stage needs the rbf method and one position per anchor".into()));
+        }
+        if stage >= 2 {
+            self.render(dst)?;
+            return Ok(0);
+        }
+        let n_user = self.user_src.len();
+        let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
+        let form = if self.method == Method::Rbf { Form::Displacement } else { Form::Paper };
+        let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
+        Ok(if stage == 1 { crate::rbf_grid::field_step(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
+    }
+
     pub fn map_point(&mut self, dst: &[DVec2], p: DVec2) -> Result<Option<DVec2>> {
         let n_user = self.user_src.len();
         if dst.len() != n_user {

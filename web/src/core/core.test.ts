@@ -120,6 +120,14 @@ describe('Warper', () => {
   });
 });
 
+describe('resampling kernel', () => {
+  it('runs the SIMD kernel in the shipped wasm, and it agrees with the scalar reference sample for sample', () => {
+    const [kernel, mismatches] = core.kernelSelfTest(50_000).split(' ');
+    expect(kernel).toBe('simd128');
+    expect(Number(mismatches)).toBe(0);
+  });
+});
+
 describe('Recipe', () => {
   const sample = readFileSync(new URL('../../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8');
 
