@@ -33,6 +33,9 @@ pub struct RecipeAnchor {
     pub label: Option<String>,
     /// Index of the mirror partner (symmetric editing), if paired.
     pub mirror: Option<usize>,
+    /// The iBUG 300-W landmark (0–67) "Find face" placed this anchor on, if any; the
+    /// expression presets move anchors by it.
+    pub landmark: Option<u8>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -187,7 +190,7 @@ impl Recipe {
         let mut anchor_list = Vec::with_capacity(list.len());
         for (i, a) in list.iter().enumerate() {
             let p = format!("anchors[{i}]");
-            let o = object(a, &p, &["x", "y", "sigma", "label", "mirror"])?;
+            let o = object(a, &p, &["x", "y", "sigma", "label", "mirror", "landmark"])?;
             let x = number(o.get("x").ok_or_else(|| bad(join(&p, "x"), "is required"))?, &join(&p, "x"), -m, width as f64 - 1.0 + m)?;
             let y = number(o.get("y").ok_or_else(|| bad(join(&p, "y"), "is required"))?, &join(&p, "y"), -m, height as f64 - 1.0 + m)?;
             let sigma = o.get("sigma").map(|s| number(s, &join(&p, "sigma"), anchors::MIN_SIGMA, smax)).transpose()?;
@@ -196,7 +199,14 @@ impl Recipe {
             if mirror == Some(i as u64) {
                 return Err(bad(join(&p, "mirror"), "an anchor cannot be its own mirror partner"));
             }
-            anchor_list.push(RecipeAnchor { pos: DVec2::new(x, y), sigma, label, mirror: mirror.map(|m| m as usize) });
+            let landmark = o.get("landmark").map(|m| integer(m, &join(&p, "landmark"), 0, 67)).transpose()?;
+            anchor_list.push(RecipeAnchor {
+                pos: DVec2::new(x, y),
+                sigma,
+                label,
+                mirror: mirror.map(|m| m as usize),
+                landmark: landmark.map(|m| m as u8),
+            });
         }
         let src: Vec<DVec2> = anchor_list.iter().map(|a| a.pos).collect();
         if let Some((a, b, d)) = anchors::closest_pair_below(&src, anchors::MIN_ANCHOR_SPACING) {
@@ -335,6 +345,9 @@ impl Recipe {
                 }
                 if let Some(m) = a.mirror {
                     o["mirror"] = json!(m);
+                }
+                if let Some(l) = a.landmark {
+                    o["landmark"] = json!(l);
                 }
                 o
             })

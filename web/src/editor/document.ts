@@ -12,6 +12,8 @@ export interface AnchorDoc {
   sigma?: number;
   label?: string;
   mirror?: number;
+  /** iBUG 300-W landmark index (0–67) when "Find face" placed this anchor. */
+  landmark?: number;
 }
 
 export interface KeyframeDoc {

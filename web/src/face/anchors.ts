@@ -1,0 +1,75 @@
+// From 68 detected landmarks to an anchor set: the points that move in expressions
+// (jaw, brows, nose, eyelids, lips) on their landmarks, plus still points on the
+// forehead, the hairline and a ring around the face so hair and background stay put.
+
+import type { AnchorDoc, Pair } from '../editor/document.ts';
+import { MIRROR, faceFrame, fromFace, toFace } from './presets.ts';
+
+const REGION: [number, number, string][] = [
+  [0, 16, 'jaw'],
+  [17, 26, 'brow'],
+  [27, 35, 'nose'],
+  [36, 47, 'eye'],
+  [48, 59, 'lips'],
+  [60, 67, 'inner lips'],
+];
+const regionOf = (i: number) => REGION.find(([a, b]) => i >= a && i <= b)?.[2] ?? 'face';
+
+/** Anchors never closer than this (px): closer pairs make the RBF system ill-conditioned. */
+const MIN_SPACING = 2;
+
+/**
+ * Anchors for one face. The inner-lip landmarks are used only when the mouth is open
+ * (closed, they sit on top of each other). Still points outside the photo are left out.
+ */
+export function landmarksToAnchors(landmarks: Pair[], width: number, height: number): AnchorDoc[] {
+  if (landmarks.length !== 68) throw new Error(`expected 68 landmarks, got ${landmarks.length}`);
+  const lm = new Map(landmarks.map((p, i) => [i, p] as [number, Pair]));
+  const f = faceFrame(lm);
+  const mouthOpen = Math.hypot(landmarks[62][0] - landmarks[66][0], landmarks[62][1] - landmarks[66][1]) > 0.08 * f.iod;
+  const out: (AnchorDoc & { key: string; pairKey?: string })[] = [];
+  const inside = ([x, y]: Pair) => x >= 1 && y >= 1 && x <= width - 2 && y <= height - 2;
+  const tooClose = ([x, y]: Pair) => out.some((a) => Math.hypot(a.x - x, a.y - y) < MIN_SPACING);
+  const push = (p: Pair, a: Omit<AnchorDoc, 'x' | 'y'> & { key: string; pairKey?: string }) => {
+    if (!inside(p) || tooClose(p)) return;
+    out.push({ x: Math.round(p[0] * 100) / 100, y: Math.round(p[1] * 100) / 100, ...a });
+  };
+  for (let i = 0; i < 68; i++) {
+    if (i >= 60 && !mouthOpen) continue;
+    push(landmarks[i], { landmark: i, label: `${regionOf(i)} · landmark ${i}`, key: `l${i}`, pairKey: MIRROR[i] !== i ? `l${MIRROR[i]}` : undefined });
+  }
+  // Still points in the face frame (u across, v down; unit = inter-ocular distance).
+  const q = (i: number) => toFace(f, landmarks[i]);
+  const still = (name: string, pos: Pair, key: string, pairKey?: string) => push(fromFace(f, pos), { label: name, key, pairKey });
+  const centre = toFace(f, [landmarks.reduce((s, p) => s + p[0], 0) / 68, landmarks.reduce((s, p) => s + p[1], 0) / 68]);
+  // Forehead (half an eye distance above the brows) and hairline (a whole one).
+  for (const [i, name] of [[17, 'outer'], [19, 'middle'], [21, 'inner']] as [number, string][]) {
+    const m = MIRROR[i];
+    for (const [lift, what] of [[0.5, 'forehead'], [1.05, 'hairline']] as [number, string][]) {
+      const [u, v] = q(i);
+      const [mu, mv] = q(m);
+      still(`${what}, ${name} right`, [u, v - lift], `${what}${i}`, `${what}${m}`);
+      still(`${what}, ${name} left`, [mu, mv - lift], `${what}${m}`, `${what}${i}`);
+    }
+  }
+  for (const [lift, what] of [[0.5, 'forehead'], [1.05, 'hairline']] as [number, string][]) {
+    const top = (q(21)[1] + q(22)[1]) / 2;
+    still(`${what}, centre`, [0, top - lift], `${what}c`);
+  }
+  // A ring around the jaw line, 0.45 eye distances outside it (cheeks, neck, background).
+  for (let j = 0; j <= 16; j += 2) {
+    const [u, v] = q(j);
+    const d: Pair = [u - centre[0], v - centre[1]];
+    const n = Math.hypot(d[0], d[1]) || 1;
+    const m = 16 - j;
+    still(`around the face ${j / 2 + 1}`, [u + (0.45 * d[0]) / n, v + (0.45 * d[1]) / n], `ring${j}`, m !== j ? `ring${m}` : undefined);
+  }
+  // Temples, beside the outer brow ends.
+  still('temple right', [q(0)[0] - 0.3, q(17)[1] - 0.1], 'templeR', 'templeL');
+  still('temple left', [q(16)[0] + 0.3, q(26)[1] - 0.1], 'templeL', 'templeR');
+  const byKey = new Map(out.map((a, i) => [a.key, i]));
+  return out.map(({ key: _key, pairKey, ...a }) => {
+    const m = pairKey !== undefined ? byKey.get(pairKey) : undefined;
+    return m !== undefined ? { ...a, mirror: m } : a;
+  });
+}

@@ -1,0 +1,182 @@
+// Expression presets from FACS action units (web/src/face/facs.json): normalise the face,
+// mirror the one-sided tables, blend expressions with intensities, and turn the result
+// into anchor positions. Pure functions, no DOM, unit-tested in presets.test.ts.
+
+import facs from './facs.json';
+import type { AnchorDoc, Pair } from '../editor/document.ts';
+
+type Move = [number, number];
+interface UnitTable {
+  name: string;
+  moves: Record<string, Move>;
+  toward?: Record<string, [number, number]>;
+}
+export type Side = 'both' | 'left' | 'right';
+export interface ExpressionDef {
+  label: string;
+  units: Record<string, number>;
+  side?: Side;
+}
+
+export const ACTION_UNITS = facs.actionUnits as unknown as Record<string, UnitTable>;
+export const EXPRESSIONS = facs.expressions as unknown as Record<string, ExpressionDef>;
+
+/** iBUG 300-W left/right correspondence (index → its mirror; midline points map to themselves). */
+export const MIRROR: number[] = (() => {
+  const m = Array.from({ length: 68 }, (_, i) => i);
+  const pair = (a: number, b: number) => ((m[a] = b), (m[b] = a));
+  for (let j = 0; j <= 7; j++) pair(j, 16 - j);
+  for (let j = 0; j < 5; j++) pair(17 + j, 26 - j);
+  pair(31, 35), pair(32, 34);
+  [[36, 45], [37, 44], [38, 43], [39, 42], [40, 47], [41, 46]].forEach(([a, b]) => pair(a, b));
+  [[48, 54], [49, 53], [50, 52], [55, 59], [56, 58], [60, 64], [61, 63], [65, 67]].forEach(([a, b]) => pair(a, b));
+  return m;
+})();
+
+/** The face-normalised frame: origin between the eye centres, unit = inter-ocular distance,
+ * u from the person's right eye to their left, v down the face. */
+export interface FaceFrame {
+  origin: Pair;
+  u: Pair;
+  v: Pair;
+  iod: number;
+}
+
+const mean = (pts: Pair[]): Pair => [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
+
+/** The frame from landmark positions (index → position); needs the twelve eye points 36–47. */
+export function faceFrame(lm: Map<number, Pair>): FaceFrame {
+  const eye = (from: number) => {
+    const pts: Pair[] = [];
+    for (let i = from; i < from + 6; i++) {
+      const p = lm.get(i);
+      if (!p) throw new Error(`expressions need the eye anchors that Find face places (landmark ${i} is missing)`);
+      pts.push(p);
+    }
+    return mean(pts);
+  };
+  const r = eye(36);
+  const l = eye(42);
+  const iod = Math.hypot(l[0] - r[0], l[1] - r[1]);
+  if (!(iod > 1)) throw new Error('the eye anchors are on top of each other: the face cannot be measured');
+  const u: Pair = [(l[0] - r[0]) / iod, (l[1] - r[1]) / iod];
+  return { origin: [(r[0] + l[0]) / 2, (r[1] + l[1]) / 2], u, v: [-u[1], u[0]], iod };
+}
+
+export function toFace(f: FaceFrame, p: Pair): Pair {
+  const d: Pair = [p[0] - f.origin[0], p[1] - f.origin[1]];
+  return [(d[0] * f.u[0] + d[1] * f.u[1]) / f.iod, (d[0] * f.v[0] + d[1] * f.v[1]) / f.iod];
+}
+
+export function fromFace(f: FaceFrame, q: Pair): Pair {
+  return [f.origin[0] + f.iod * (q[0] * f.u[0] + q[1] * f.v[0]), f.origin[1] + f.iod * (q[0] * f.u[1] + q[1] * f.v[1])];
+}
+
+/** Landmark displacements (face units) and eyelid closures for a blend of expressions. */
+export interface Blend {
+  moves: Map<number, Move>;
+  /** landmark → [target landmark, fraction of the way there] */
+  toward: Map<number, [number, number]>;
+}
+
+/** One action unit's table on the given side(s), scaled by `weight`, added into `out`.
+ * The tables describe the person's right side; the left side is its mirror (du negated).
+ * Midline points are moved once, whatever the side. */
+export function addUnit(out: Blend, au: string, weight: number, side: Side = 'both'): void {
+  const t = ACTION_UNITS[au];
+  if (!t) throw new Error(`unknown action unit ${au}`);
+  const add = (id: number, m: Move) => {
+    const cur = out.moves.get(id) ?? [0, 0];
+    out.moves.set(id, [cur[0] + m[0] * weight, cur[1] + m[1] * weight]);
+  };
+  for (const [k, m] of Object.entries(t.moves)) {
+    const id = Number(k);
+    const mid = MIRROR[id] === id;
+    if (mid) add(id, m);
+    else {
+      if (side !== 'left') add(id, m);
+      if (side !== 'right') add(MIRROR[id], [-m[0], m[1]]);
+    }
+  }
+  for (const [k, [target, frac]] of Object.entries(t.toward ?? {})) {
+    const id = Number(k);
+    const sets: [number, number][] = [];
+    if (side !== 'left') sets.push([id, target]);
+    if (side !== 'right') sets.push([MIRROR[id], MIRROR[target]]);
+    for (const [a, b] of sets) out.toward.set(a, [b, Math.min(1, (out.toward.get(a)?.[1] ?? 0) + frac * weight)]);
+  }
+}
+
+export interface MixEntry {
+  expression: string;
+  /** 0–1 */
+  intensity: number;
+}
+
+/** The blend of several expressions, each at its intensity (0–1). */
+export function blend(mix: MixEntry[]): Blend {
+  const out: Blend = { moves: new Map(), toward: new Map() };
+  for (const { expression, intensity } of mix) {
+    const e = EXPRESSIONS[expression];
+    if (!e) throw new Error(`unknown expression “${expression}”`);
+    const k = Math.max(0, Math.min(1, intensity));
+    if (k === 0) continue;
+    for (const [au, w] of Object.entries(e.units)) addUnit(out, au, w * k, e.side ?? 'both');
+  }
+  return out;
+}
+
+/** Upper/lower pairs that must not cross (eyelids, lips): the upper point stays this far
+ * (face units) above the lower one. */
+const KEEP_APART: [number, number][] = [[37, 41], [38, 40], [44, 46], [43, 47], [61, 67], [62, 66], [63, 65], [50, 58], [51, 57], [52, 56]];
+const MIN_GAP = 0.012;
+
+/** Landmark positions after the blend: `base` is the pose before the expression (index →
+ * position), `neutral` the landmarks' source positions (they fix the face frame and the
+ * blink targets). Landmarks absent from `base` are ignored. */
+export function applyBlend(b: Blend, base: Map<number, Pair>, neutral: Map<number, Pair>): Map<number, Pair> {
+  const f = faceFrame(neutral);
+  const q = new Map<number, Pair>();
+  for (const [id, p] of base) q.set(id, toFace(f, p));
+  for (const [id, [target, frac]] of b.toward) {
+    const p = q.get(id);
+    const t = q.get(target);
+    if (p && t) q.set(id, [p[0] + (t[0] - p[0]) * frac, p[1] + (t[1] - p[1]) * frac]);
+  }
+  for (const [id, m] of b.moves) {
+    const p = q.get(id);
+    if (p) q.set(id, [p[0] + m[0], p[1] + m[1]]);
+  }
+  for (const [up, low] of KEEP_APART) {
+    const a = q.get(up);
+    const c = q.get(low);
+    if (a && c && a[1] > c[1] - MIN_GAP) {
+      const mid = (a[1] + c[1]) / 2;
+      q.set(up, [a[0], Math.min(a[1], mid - MIN_GAP / 2)]);
+      q.set(low, [c[0], Math.max(c[1], mid + MIN_GAP / 2)]);
+    }
+  }
+  const out = new Map<number, Pair>();
+  for (const [id, p] of q) out.set(id, fromFace(f, p));
+  return out;
+}
+
+/** New positions for a pose: every anchor placed on a landmark moves by the blend, the
+ * others stay where `pose` has them. Throws when the face cannot be measured. */
+export function expressionPose(anchors: AnchorDoc[], pose: Pair[], mix: MixEntry[]): Pair[] {
+  const base = new Map<number, Pair>();
+  const neutral = new Map<number, Pair>();
+  const index = new Map<number, number>();
+  anchors.forEach((a, i) => {
+    if (a.landmark === undefined || index.has(a.landmark)) return;
+    index.set(a.landmark, i);
+    base.set(a.landmark, pose[i]);
+    neutral.set(a.landmark, [a.x, a.y]);
+  });
+  if (index.size === 0) throw new Error('no anchor sits on a face landmark: use Find face first');
+  const moved = applyBlend(blend(mix), base, neutral);
+  return pose.map((p, i) => {
+    const id = anchors[i].landmark;
+    return id !== undefined && index.get(id) === i ? moved.get(id) ?? p : p;
+  });
+}
