@@ -5,8 +5,11 @@
 import { loadCore, Recipe } from './core/index.ts';
 import {
   addAnchor, addKeyframe, deleteAnchors, duplicateKeyframe, emptyDoc, keyframeTimes, moveKeyframe, removeKeyframe, setKeyframe, guessMirrors, METHODS, moveAnchors, pairMirror,
-  positionsOf, scaleDoc, setSigma, sources, unpairMirror, type Method, type Pair, type RecipeDoc, type Space,
+  placeAnchors, positionsOf, scaleDoc, setPose, setSigma, sources, unpairMirror, type Method, type Pair, type RecipeDoc, type Space,
 } from './editor/document.ts';
+import { landmarksToAnchors } from './face/anchors.ts';
+import type { DetectedFace } from './face/detect.ts';
+import { EXPRESSIONS, expressionPose, type MixEntry } from './face/presets.ts';
 import { History } from './editor/history.ts';
 import { hitTest, inBox } from './editor/hit.ts';
 import { loadProject, saveProject, setAside } from './editor/storage.ts';
@@ -98,6 +101,14 @@ const el = {
   embedCode: $<HTMLTextAreaElement>('embed-code'),
   embedCopy: $<HTMLButtonElement>('embed-copy'),
   embedFiles: $<HTMLButtonElement>('embed-files'),
+  findFace: $<HTMLButtonElement>('find-face'),
+  expression: $<HTMLSelectElement>('expression'),
+  intensity: $<HTMLInputElement>('intensity'),
+  intensityOut: $<HTMLOutputElement>('intensity-out'),
+  exprCombine: $<HTMLButtonElement>('expr-combine'),
+  exprMix: $('expr-mix'),
+  faces: document.querySelector<HTMLElement>('.viewport[data-view="source"] .faces')!,
+  faceChoice: $<HTMLDialogElement>('face-choice'),
   confirm: $<HTMLDialogElement>('confirm'),
   confirmText: $('confirm-text'),
   confirmOk: $<HTMLButtonElement>('confirm-ok'),
@@ -138,6 +149,12 @@ const view = new ViewTransform();
 let client = new RenderClient(appWorker(), wasmUrl);
 
 /** The keyframe whose pose the preview edits (the first expression pose by default). */
+/** Faces offered for picking (several found), in image pixels. */
+let facesFound: DetectedFace[] = [];
+let faceModelLoaded = false;
+/** The expression being shaped: which pose, the positions it started from, the mix, and
+ * the positions it produced (hand edits made since are kept as offsets from those). */
+let exprSession: { key: number; base: Pair[]; mix: MixEntry[]; applied: Pair[] } | null = null;
 let activeKey = 1;
 const poseKey = (d: RecipeDoc) => Math.max(0, Math.min(d.keyframes.length - 1, activeKey));
 
@@ -226,7 +243,7 @@ async function ensureConfig(d: RecipeDoc): Promise<void> {
 }
 
 /** Read by `npm run bench` (first frame time, frames drawn during a scripted drag). */
-const stats = { firstFrameMs: 0, framesDrawn: 0, injectWorkerCrash: () => client.injectCrash() };
+const stats = { firstFrameMs: 0, framesDrawn: 0, detectMs: 0, injectWorkerCrash: () => client.injectCrash() };
 (window as unknown as { __facewarp: typeof stats }).__facewarp = stats;
 
 function putFrame(img: ImageData, label: string): void {
@@ -460,6 +477,7 @@ function layoutHandles(): void {
       b.setAttribute('aria-pressed', String(selection.has(i)));
     });
   }
+  layoutFaces();
 }
 
 let overlayQueued = false;
@@ -587,6 +605,7 @@ function updateControls(): void {
   el.loopCount.value = d.animation?.loopCount ? String(d.animation.loopCount) : '';
   el.loopCount.disabled = el.loop.value === 'once';
   updateEstimate();
+  updateExpressionControls();
   if (placing === null && !addMode && recipe) el.status.textContent = statusText();
 }
 
@@ -943,6 +962,219 @@ el.pair.addEventListener('click', () => {
   if (sel.length === 2) commit(pairMirror(history.current.doc, sel[0], sel[1]));
   else if (sel.length === 1) commit(unpairMirror(history.current.doc, sel));
 });
+// ---------------------------------------------------------------- find face, expressions
+
+
+for (const [value, e] of Object.entries(EXPRESSIONS)) el.expression.add(new Option(e.label, value));
+
+function layoutFaces(): void {
+  const layer = el.faces;
+  layer.hidden = facesFound.length === 0;
+  while (layer.children.length > facesFound.length) layer.lastElementChild!.remove();
+  facesFound.forEach((f, i) => {
+    let b = layer.children[i] as HTMLButtonElement | undefined;
+    if (!b) {
+      b = document.createElement('button');
+      b.type = 'button';
+      b.className = 'face-box';
+      b.append(document.createElement('span'));
+      b.addEventListener('click', () => void useFace(facesFound[Number(b!.dataset.face)]));
+      b.addEventListener('pointerdown', (e) => e.stopPropagation());
+      layer.append(b);
+    }
+    b.dataset.face = String(i);
+    b.setAttribute('aria-label', `Face ${i + 1} of ${facesFound.length}`);
+    b.firstElementChild!.textContent = String(i + 1);
+    const a = view.toScreen({ x: f.box.x, y: f.box.y });
+    const c = view.toScreen({ x: f.box.x + f.box.width, y: f.box.y + f.box.height });
+    Object.assign(b.style, { left: `${a.x}px`, top: `${a.y}px`, width: `${c.x - a.x}px`, height: `${c.y - a.y}px` });
+  });
+}
+
+async function findFace(): Promise<void> {
+  el.findFace.disabled = true;
+  el.findFace.setAttribute('aria-busy', 'true');
+  facesFound = [];
+  layoutFaces();
+  const photoAtStart = project().photo;
+  el.status.textContent = faceModelLoaded ? 'Looking for faces…' : 'Loading the face model (once, from this site; the photo stays on this device)…';
+  try {
+    const { detectFaces } = await import('./face/detect.ts');
+    const t0 = performance.now();
+    const found = await detectFaces(el.source, (text) => (el.status.textContent = text));
+    stats.detectMs = performance.now() - t0;
+    faceModelLoaded = true;
+    if (project().photo !== photoAtStart) return; // another photo came in meanwhile
+    if (found.length === 0) {
+      showError(new Error('no face was found in this photo. Place anchors by hand: double-click on the source photo (or try a larger, frontal, well-lit face).'));
+      el.status.textContent = statusText();
+      return;
+    }
+    clearError();
+    if (found.length === 1) {
+      await useFace(found[0]);
+      return;
+    }
+    facesFound = found;
+    layoutFaces();
+    el.status.textContent = `Found ${found.length} faces: click the one to animate (Esc cancels).`;
+    (el.faces.firstElementChild as HTMLElement | null)?.focus();
+  } catch (e) {
+    showError(e, 'Find face failed: ');
+    el.status.textContent = statusText();
+  } finally {
+    el.findFace.disabled = false;
+    el.findFace.removeAttribute('aria-busy');
+  }
+}
+
+function askKeepOrReplace(count: number): Promise<'keep' | 'replace' | 'cancel'> {
+  el.faceChoice.querySelector('p')!.textContent = `This photo already has ${count} anchor${count === 1 ? '' : 's'}. Replace them with the face's anchors, or keep them and add the face's?`;
+  el.faceChoice.showModal();
+  return new Promise((resolve) => {
+    el.faceChoice.addEventListener('close', () => resolve((el.faceChoice.returnValue || 'cancel') as 'keep' | 'replace' | 'cancel'), { once: true });
+  });
+}
+
+async function useFace(f: DetectedFace): Promise<void> {
+  facesFound = [];
+  layoutFaces();
+  const { width, height } = project().photo;
+  const placed = landmarksToAnchors(f.landmarks, width, height);
+  const d = history.current.doc;
+  let keep = false;
+  if (d.anchors.length > 0) {
+    const choice = await askKeepOrReplace(d.anchors.length);
+    if (choice === 'cancel') {
+      el.status.textContent = statusText();
+      return;
+    }
+    keep = choice === 'keep';
+  }
+  player.pause();
+  exprSession = null;
+  const next = placeAnchors(history.current.doc, placed, keep);
+  commit(next);
+  if (history.current.doc !== next) return;
+  if (poseKey(next) === 0 && next.keyframes.length > 1) activeKey = 1;
+  setSelection(new Set());
+  updateExpressionControls();
+  notice(`Placed ${placed.length} anchors on the face (${placed.filter((a) => a.landmark !== undefined).length} on landmarks, the rest hold the hair and background still). Pick an Expression, or drag any anchor.`);
+}
+
+
+function hasLandmarks(d: RecipeDoc): boolean {
+  return d.anchors.some((a) => a.landmark !== undefined);
+}
+
+const mixText = (mix: MixEntry[]) => mix.filter((m) => m.expression).map((m) => `${EXPRESSIONS[m.expression].label} ${Math.round(m.intensity * 100)} %`).join(' + ');
+
+/** The session for the edited pose, if it still applies (same pose, same anchors). */
+function currentSession(d: RecipeDoc): typeof exprSession {
+  const s = exprSession;
+  return s && s.key === poseKey(d) && s.applied.length === d.anchors.length && d.keyframes.length > s.key ? s : null;
+}
+
+function updateExpressionControls(): void {
+  const d = doc();
+  const ok = hasLandmarks(d);
+  el.expression.disabled = !ok;
+  el.intensity.disabled = !ok;
+  el.expression.title = ok ? '' : 'Use Find face first: expressions move the anchors it places';
+  const session = currentSession(history.current.doc);
+  if (!session && exprSession) {
+    // Another pose (or another anchor set): start over there.
+    exprSession = null;
+    el.expression.value = '';
+  }
+  el.exprCombine.disabled = !session || !el.expression.value;
+  el.exprMix.textContent = session && session.mix.filter((m) => m.expression).length > 1 ? mixText(session.mix) : '';
+}
+
+/** Apply the chosen expression (at the chosen intensity) to the edited pose. From the
+ * neutral pose, a new pose is made after it, so "neutral → expression → neutral" is one
+ * choice. `final` false previews without an undo step (slider moving). */
+function applyExpression(final: boolean): void {
+  const chosen = el.expression.value;
+  const intensity = Number(el.intensity.value) / 100;
+  el.intensityOut.value = `${el.intensity.value} %`;
+  let d = history.current.doc;
+  if (!hasLandmarks(d)) return;
+  let session = currentSession(d);
+  let base: Pair[];
+  if (session) {
+    // Keep hand edits made since the last application, as offsets.
+    const now = positionsOf(d, session.key);
+    base = session.base.map((p, i) => [p[0] + now[i][0] - session!.applied[i][0], p[1] + now[i][1] - session!.applied[i][1]] as Pair);
+  } else {
+    if (!chosen) return;
+    let k = poseKey(d);
+    if (k === 0) {
+      d = addKeyframe(d, 0);
+      k = 1;
+    }
+    base = positionsOf(d, k).map((p) => [p[0], p[1]] as Pair);
+    session = { key: k, base, mix: [], applied: base };
+  }
+  const mix = session.mix.length ? [...session.mix] : [{ expression: chosen, intensity }];
+  mix[mix.length - 1] = { expression: chosen, intensity };
+  let next: RecipeDoc;
+  let applied: Pair[];
+  try {
+    applied = expressionPose(d.anchors, base, mix.filter((m) => m.expression));
+    next = setPose(d, session.key, applied);
+  } catch (e) {
+    showError(e, 'The expression was not applied: ');
+    return;
+  }
+  const kf = next.keyframes[session.key];
+  const label = mix.filter((m) => m.expression).map((m) => EXPRESSIONS[m.expression].label.toLowerCase()).join(' + ') || 'neutral';
+  const generic = !kf.name || /^(pose \d+|expression|neutral)$/.test(kf.name) || Object.values(EXPRESSIONS).some((e) => kf.name!.startsWith(e.label.toLowerCase()));
+  if (generic) next = setKeyframe(next, session.key, { name: label });
+  player.pause();
+  activeKey = session.key;
+  if (!final) {
+    live = next;
+    layoutHandles();
+    scheduleOverlay();
+    void refreshPose(true);
+    return;
+  }
+  exprSession = { key: session.key, base, mix, applied };
+  commit(next);
+  if (history.current.doc !== next) exprSession = null;
+  updateExpressionControls();
+}
+
+el.findFace.addEventListener('click', () => void findFace());
+el.expression.addEventListener('change', () => applyExpression(true));
+el.intensity.addEventListener('input', () => {
+  if (el.expression.value) applyExpression(false);
+  else el.intensityOut.value = `${el.intensity.value} %`;
+});
+el.intensity.addEventListener('change', () => {
+  if (el.expression.value) applyExpression(true);
+});
+el.exprCombine.addEventListener('click', () => {
+  // Keep the mix so far and start a new entry: the next choice adds to it.
+  const session = currentSession(history.current.doc);
+  if (!session) return;
+  exprSession = { ...session, mix: [...session.mix, { expression: '', intensity: 1 }] };
+  el.expression.value = '';
+  el.intensity.value = '100';
+  el.intensityOut.value = '100 %';
+  updateExpressionControls();
+  el.exprMix.textContent = `${mixText(exprSession!.mix)} + …`;
+  el.expression.focus();
+});
+document.addEventListener('keydown', (e) => {
+  if (e.key === 'Escape' && facesFound.length) {
+    facesFound = [];
+    layoutFaces();
+    el.status.textContent = statusText();
+  }
+});
+
 el.guess.addEventListener('click', () => {
   const d = guessMirrors(history.current.doc);
   const pairs = d.anchors.filter((a) => a.mirror !== undefined).length / 2;

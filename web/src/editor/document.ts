@@ -285,3 +285,25 @@ export function keyframeTimes(doc: RecipeDoc): { starts: number[]; total: number
   });
   return { starts, total: t };
 }
+
+/**
+ * Put a new set of anchors on the photo (from "Find face"). `keep` appends them to the
+ * anchors already there (their mirror indices shifted); otherwise they replace them. Every
+ * pose of the new anchors starts at the neutral position; the timing is kept.
+ */
+export function placeAnchors(doc: RecipeDoc, placed: AnchorDoc[], keep: boolean): RecipeDoc {
+  const base = keep ? explicitPositions(doc) : { ...doc, anchors: [] as AnchorDoc[], keyframes: doc.keyframes.map((kf, k) => (k === 0 ? { ...kf, positions: undefined } : { ...kf, positions: [] as Pair[] })) };
+  const offset = base.anchors.length;
+  const added = placed.map((a) => (a.mirror !== undefined ? { ...a, mirror: a.mirror + offset } : { ...a }));
+  const neutral = added.map((a) => [a.x, a.y] as Pair);
+  return {
+    ...base,
+    anchors: [...base.anchors, ...added],
+    keyframes: base.keyframes.map((kf) => (kf.positions ? { ...kf, positions: [...kf.positions, ...neutral.map((p) => [p[0], p[1]] as Pair)] } : kf)),
+  };
+}
+
+/** Set every anchor's position in pose `k` at once. */
+export function setPose(doc: RecipeDoc, k: number, positions: Pair[]): RecipeDoc {
+  return withKeyframePositions(doc, k, positions);
+}

@@ -15,8 +15,8 @@ const REGION: [number, number, string][] = [
 ];
 const regionOf = (i: number) => REGION.find(([a, b]) => i >= a && i <= b)?.[2] ?? 'face';
 
-/** Anchors never closer than this (px): closer pairs make the RBF system ill-conditioned. */
-const MIN_SPACING = 2;
+/** Anchors never closer than this (px; the core refuses 0.5): closer pairs make the RBF system ill-conditioned. */
+const MIN_SPACING = 1;
 
 /**
  * Anchors for one face. The inner-lip landmarks are used only when the mouth is open

@@ -48,18 +48,68 @@ export function loadDetector(base = modelBase()): Promise<FaceApi> {
   return loading;
 }
 
-/** Every face found in `image`, largest first. */
-export async function detectFaces(image: HTMLCanvasElement, base?: string): Promise<DetectedFace[]> {
+type Found = DetectedFace;
+
+function toFace(f: { detection: { box: { x: number; y: number; width: number; height: number }; score: number }; landmarks: { positions: { x: number; y: number }[] } }, dx = 0, dy = 0): Found {
+  const b = f.detection.box;
+  return {
+    box: { x: b.x + dx, y: b.y + dy, width: b.width, height: b.height },
+    score: f.detection.score,
+    landmarks: f.landmarks.positions.map((p) => [p.x + dx, p.y + dy] as Pair),
+  };
+}
+
+function iou(a: Found['box'], b: Found['box']): number {
+  const w = Math.min(a.x + a.width, b.x + b.width) - Math.max(a.x, b.x);
+  const h = Math.min(a.y + a.height, b.y + b.height) - Math.max(a.y, b.y);
+  if (w <= 0 || h <= 0) return 0;
+  const i = w * h;
+  return i / (a.width * a.height + b.width * b.height - i);
+}
+
+/** Keep the best of overlapping detections (the same face seen from two tiles). */
+function suppress(faces: Found[]): Found[] {
+  const out: Found[] = [];
+  for (const f of [...faces].sort((a, b) => b.score - a.score)) if (out.every((g) => iou(f.box, g.box) < 0.3)) out.push(f);
+  return out;
+}
+
+/** Tiles for small faces (group photos): 512 px squares, overlapping by a quarter. */
+const TILE = 512;
+const STEP = 384;
+
+/**
+ * Every face found in `image`, largest first. The whole photo is searched first; when that
+ * finds nothing, or only small faces, in a photo wider than one tile, it is searched again
+ * in overlapping tiles, enlarged, so faces of 30–120 px in a group photo are found too.
+ */
+export async function detectFaces(image: HTMLCanvasElement, onProgress?: (text: string) => void, base?: string): Promise<DetectedFace[]> {
   const faceapi = await loadDetector(base);
-  // 416 px input: the detector's default; small faces in group photos need the larger 608.
-  const size = Math.max(image.width, image.height) > 900 ? 608 : 416;
-  const options = new faceapi.TinyFaceDetectorOptions({ inputSize: size, scoreThreshold: 0.35 });
-  const found = await faceapi.detectAllFaces(image, options).withFaceLandmarks();
-  return found
-    .map((f) => ({
-      box: { x: f.detection.box.x, y: f.detection.box.y, width: f.detection.box.width, height: f.detection.box.height },
-      score: f.detection.score,
-      landmarks: f.landmarks.positions.map((p) => [p.x, p.y] as Pair),
-    }))
-    .sort((a, b) => b.box.width * b.box.height - a.box.width * a.box.height);
+  const whole = await faceapi.detectAllFaces(image, new faceapi.TinyFaceDetectorOptions({ inputSize: 416, scoreThreshold: 0.35 })).withFaceLandmarks();
+  let faces = whole.map((f) => toFace(f));
+  const big = faces.some((f) => f.box.width > 0.15 * Math.min(image.width, image.height));
+  if (!big && Math.max(image.width, image.height) > TILE * 1.2) {
+    const xs: number[] = [];
+    const ys: number[] = [];
+    for (let x = 0; ; x += STEP) { xs.push(Math.min(x, Math.max(0, image.width - TILE))); if (x + TILE >= image.width) break; }
+    for (let y = 0; ; y += STEP) { ys.push(Math.min(y, Math.max(0, image.height - TILE))); if (y + TILE >= image.height) break; }
+    const tile = document.createElement('canvas');
+    let done = 0;
+    const total = xs.length * ys.length;
+    for (const y of ys) for (const x of xs) {
+      onProgress?.(`Looking for small faces: part ${++done} of ${total}…`);
+      tile.width = Math.min(TILE, image.width - x);
+      tile.height = Math.min(TILE, image.height - y);
+      tile.getContext('2d')!.drawImage(image, x, y, tile.width, tile.height, 0, 0, tile.width, tile.height);
+      const found = await faceapi.detectAllFaces(tile, new faceapi.TinyFaceDetectorOptions({ inputSize: 608, scoreThreshold: 0.35 })).withFaceLandmarks();
+      for (const f of found) {
+        const b = f.detection.box;
+        // A face cut by an inner tile edge is seen whole from the neighbouring tile.
+        const cut = (b.x < 2 && x > 0) || (b.y < 2 && y > 0) || (b.x + b.width > tile.width - 2 && x + tile.width < image.width) || (b.y + b.height > tile.height - 2 && y + tile.height < image.height);
+        if (!cut) faces.push(toFace(f, x, y));
+      }
+    }
+    faces = suppress(faces);
+  }
+  return faces.sort((a, b) => b.box.width * b.box.height - a.box.width * a.box.height);
 }

@@ -153,8 +153,8 @@ describe('anchors from landmarks', () => {
     const browTop = Math.min(...LM.slice(17, 27).map((p) => p[1]));
     expect(still.filter((a) => a.label!.startsWith('hairline')).every((a) => a.y < browTop - 30)).toBe(true);
     for (const a of anchors) if (a.mirror !== undefined) expect(anchors[a.mirror].mirror).toBe(anchors.indexOf(a));
-    // No two anchors closer than 2 px.
-    for (let i = 0; i < anchors.length; i++) for (let j = i + 1; j < anchors.length; j++) expect(Math.hypot(anchors[i].x - anchors[j].x, anchors[i].y - anchors[j].y)).toBeGreaterThanOrEqual(2);
+    // No two anchors closer than 1 px.
+    for (let i = 0; i < anchors.length; i++) for (let j = i + 1; j < anchors.length; j++) expect(Math.hypot(anchors[i].x - anchors[j].x, anchors[i].y - anchors[j].y)).toBeGreaterThanOrEqual(1);
   });
 
   it('leaves out still points that would fall outside a cropped photo', () => {

@@ -1,0 +1,186 @@
+// "Find face" and the expression presets, as a person uses them, on the real photos.
+// Every request the page makes is logged and must stay on the page's own origin.
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import { GifReader } from 'omggif';
+import { PNG } from 'pngjs';
+import { openApp } from './helpers.ts';
+
+const fixture = (name: string) => new URL(`../fixtures/${name}`, import.meta.url).pathname;
+type Recipe = { anchors: { x: number; y: number; landmark?: number }[]; keyframes: { name?: string; positions?: [number, number][] }[] };
+
+function logRequests(page: Page): string[] {
+  const urls: string[] = [];
+  page.on('request', (r) => urls.push(r.url()));
+  return urls;
+}
+
+function expectSameOrigin(page: Page, urls: string[]): void {
+  const origin = new URL(page.url()).origin;
+  const away = urls.filter((u) => !u.startsWith(`${origin}/`) && !u.startsWith('data:') && !u.startsWith('blob:'));
+  expect(away, `requests that left ${origin}`).toEqual([]);
+  // The model really was loaded from here.
+  expect(urls.some((u) => u.endsWith('/face/face_landmark_68_model.bin'))).toBe(true);
+}
+
+async function exportRecipe(page: Page): Promise<Recipe> {
+  const download = page.waitForEvent('download');
+  await page.getByRole('button', { name: 'Export recipe' }).click();
+  return JSON.parse(readFileSync((await (await download).path())!, 'utf8'));
+}
+
+async function findFaceReplacing(page: Page): Promise<void> {
+  await page.getByRole('button', { name: 'Find face' }).click();
+  // The sample already has hand-placed anchors: the app asks before replacing them.
+  await page.getByRole('button', { name: 'Replace anchors' }).click({ timeout: 60_000 });
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 30_000 });
+}
+
+const byLandmark = (r: Recipe, k: number) => {
+  const pos = r.keyframes[k].positions ?? r.anchors.map((a) => [a.x, a.y] as [number, number]);
+  const out = new Map<number, [number, number]>();
+  r.anchors.forEach((a, i) => a.landmark !== undefined && out.set(a.landmark, pos[i]));
+  return out;
+};
+
+test('Find face places 68 landmark anchors on the astronaut; happy and surprise move them as they should', async ({ page }) => {
+  const urls = logRequests(page);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await findFaceReplacing(page);
+  const r = await exportRecipe(page);
+  const lm = byLandmark(r, 0);
+  expect(lm.size).toBe(68);
+  const nose = lm.get(30)!;
+  expect(Math.hypot(nose[0] - 223, nose[1] - 128)).toBeLessThan(4);
+  // Still anchors hold hair and background: some above the brows, some outside the jaw.
+  expect(r.anchors.filter((a) => a.landmark === undefined).length).toBeGreaterThanOrEqual(12);
+
+  await page.getByLabel('Expression').selectOption({ label: 'Happy' });
+  await expect(page.locator('#pose-name')).toContainText('happy');
+  const happy = await exportRecipe(page);
+  const n0 = byLandmark(happy, 0);
+  const h = byLandmark(happy, 1);
+  // Lip corners 48 (image left) and 54 (image right): up, and outwards.
+  expect(h.get(48)![0]).toBeLessThan(n0.get(48)![0] - 2);
+  expect(h.get(48)![1]).toBeLessThan(n0.get(48)![1] - 2);
+  expect(h.get(54)![0]).toBeGreaterThan(n0.get(54)![0] + 2);
+  expect(h.get(54)![1]).toBeLessThan(n0.get(54)![1] - 2);
+  // One choice made the animation neutral → happy → neutral (ping-pong over two poses).
+  expect(happy.keyframes).toHaveLength(2);
+
+  // Half intensity moves the corners about half as far.
+  const slider = page.getByLabel('Intensity');
+  await slider.fill('50');
+  await expect(page.locator('#intensity-out')).toHaveText('50 %');
+  const half = byLandmark(await exportRecipe(page), 1);
+  const dy = (m: Map<number, [number, number]>) => n0.get(48)![1] - m.get(48)![1];
+  expect(dy(half) / dy(h)).toBeGreaterThan(0.4);
+  expect(dy(half) / dy(h)).toBeLessThan(0.6);
+  await slider.fill('100');
+
+  await page.getByLabel('Expression').selectOption({ label: 'Surprise' });
+  await expect(page.locator('#pose-name')).toContainText('surprise');
+  const s = byLandmark(await exportRecipe(page), 1);
+  for (const brow of [19, 24]) expect(s.get(brow)![1]).toBeLessThan(n0.get(brow)![1] - 2);
+  expect(s.get(8)![1]).toBeGreaterThan(n0.get(8)![1] + 6); // the chin: jaw open
+  // Surprise replaced happy (not added to it): the lip corners are back near neutral height.
+  expect(Math.abs(s.get(48)![1] - n0.get(48)![1])).toBeLessThan(3);
+
+  // Combined: happy on top of surprise.
+  await page.getByRole('button', { name: 'Combine another' }).click();
+  await page.getByLabel('Expression').selectOption({ label: 'Happy' });
+  await expect(page.locator('#expr-mix')).toContainText('Surprise 100 % + Happy 100 %');
+  const both = byLandmark(await exportRecipe(page), 1);
+  expect(both.get(8)![1]).toBeGreaterThan(n0.get(8)![1] + 6);
+  expect(both.get(54)![0]).toBeGreaterThan(n0.get(54)![0] + 2);
+
+  // Every moved anchor stays editable; undo steps back through the choices.
+  await page.getByRole('button', { name: 'Undo' }).click();
+  await expect(page.locator('#pose-name')).toContainText('surprise');
+  await expect(page.getByRole('alert')).toBeHidden();
+  expectSameOrigin(page, urls);
+});
+
+test('upload → Find face → happy → Download GIF: the mouth moves, the background does not', async ({ page }) => {
+  const urls = logRequests(page);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Upload photo').setInputFiles(fixture('astronaut.png'));
+  await expect(page.locator('#status')).toContainText('astronaut.png');
+  await findFaceReplacing(page);
+  await page.getByLabel('Expression').selectOption('happy');
+  await page.getByLabel('Dithering').selectOption('none');
+  const download = page.waitForEvent('download', { timeout: 90_000 });
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  const bytes = readFileSync((await (await download).path())!);
+  const g = new GifReader(new Uint8Array(bytes));
+  expect(g.numFrames()).toBeGreaterThan(10);
+  const frame = (i: number) => {
+    const px = new Uint8Array(g.width * g.height * 4);
+    for (let k = 0; k <= i; k++) g.decodeAndBlitFrameRGBA(k, px);
+    return px;
+  };
+  const first = frame(0);
+  const mid = frame(Math.floor(g.numFrames() / 2));
+  const diffIn = (x0: number, y0: number, x1: number, y1: number) => {
+    let n = 0;
+    for (let y = y0; y < y1; y++) for (let x = x0; x < x1; x++) {
+      const i = (y * g.width + x) * 4;
+      if (Math.abs(first[i] - mid[i]) + Math.abs(first[i + 1] - mid[i + 1]) + Math.abs(first[i + 2] - mid[i + 2]) > 24) n++;
+    }
+    return n;
+  };
+  expect(diffIn(195, 135, 255, 165)).toBeGreaterThan(100); // mouth
+  expect(diffIn(0, 300, 512, 512)).toBe(0); // body and background
+  expect(diffIn(0, 0, 512, 30)).toBe(0);
+  expectSameOrigin(page, urls);
+});
+
+test('on the group photo several faces are offered; clicking one places anchors on it', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
+  await expect(page.locator('#status')).toContainText('solvay1927.png: 1024×698');
+  await page.getByRole('button', { name: 'Find face' }).click();
+  await expect(page.locator('#status')).toContainText(/Found \d+ faces/, { timeout: 60_000 });
+  const faces = page.getByRole('button', { name: /^Face \d+ of \d+$/ });
+  expect(await faces.count()).toBeGreaterThanOrEqual(5);
+  const third = faces.nth(2);
+  const box = await third.boundingBox();
+  await third.click();
+  await page.getByRole('button', { name: 'Replace anchors' }).click();
+  await expect(page.locator('#notice')).toContainText('on landmarks');
+  await expect(faces).toHaveCount(0);
+  // The nose-tip anchor sits inside the box that was clicked.
+  const titles = await page.locator('[data-view="source"] [data-anchor]').evaluateAll((els) => els.map((e) => ({ t: e.getAttribute('title') ?? '', r: e.getBoundingClientRect() })));
+  const nose = titles.find((x) => x.t.includes('landmark 30)'))!;
+  expect(nose.r.x).toBeGreaterThan(box!.x);
+  expect(nose.r.x).toBeLessThan(box!.x + box!.width);
+  expect(nose.r.y).toBeGreaterThan(box!.y);
+  expect(nose.r.y).toBeLessThan(box!.y + box!.height);
+});
+
+test('a photo with no face says so and leaves the anchors as they were', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // A 256×256 smooth gradient: no face anywhere.
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'gradient.png', mimeType: 'image/png', buffer: gradientPng() });
+  await expect(page.locator('#status')).toContainText('gradient.png');
+  const before = await page.locator('#anchor-count').textContent();
+  await page.getByRole('button', { name: 'Find face' }).click();
+  await expect(page.getByRole('alert')).toContainText('No face was found', { timeout: 60_000 });
+  await expect(page.locator('#anchor-count')).toHaveText(before!);
+  await expect(page.getByLabel('Expression')).toBeDisabled();
+});
+
+function gradientPng(): Buffer {
+  const p = new PNG({ width: 256, height: 256 });
+  for (let i = 0; i < 256 * 256; i++) {
+    p.data[i * 4] = i % 256;
+    p.data[i * 4 + 1] = (i >> 8) & 255;
+    p.data[i * 4 + 2] = 128;
+    p.data[i * 4 + 3] = 255;
+  }
+  return PNG.sync.write(p);
+}
