@@ -15,6 +15,9 @@ export default defineConfig({
     outDir: '../dist',
     emptyOutDir: true,
     target: 'es2022',
+    // The face model chunk (face-api with tfjs, ~1.3 MB) is large by nature and loaded only
+    // when someone presses Find face.
+    chunkSizeWarningLimit: 1400,
     rollupOptions: {
       input: { main: here('./web/index.html'), embed: here('./web/embed.html') },
     },

@@ -184,3 +184,30 @@ function gradientPng(): Buffer {
   }
   return PNG.sync.write(p);
 }
+
+test('the built app finds the face under the strict Content-Security-Policy, from its own origin only', async ({ page }) => {
+  const urls = logRequests(page);
+  const errors: string[] = [];
+  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  page.on('pageerror', (e) => errors.push(e.message));
+  const res = await page.goto('http://127.0.0.1:4174/');
+  expect(res!.headers()['content-security-policy']).toContain("script-src 'self' 'wasm-unsafe-eval'");
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.evaluate(() => new Promise<void>((resolve) => {
+    const r = indexedDB.deleteDatabase('facewarp');
+    r.onsuccess = r.onerror = r.onblocked = () => resolve();
+  }));
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  const violations = page.evaluate(() => new Promise<string[]>((resolve) => {
+    const seen: string[] = [];
+    document.addEventListener('securitypolicyviolation', (e) => seen.push(`${e.violatedDirective} ${e.blockedURI}`));
+    setTimeout(() => resolve(seen), 8000);
+  }));
+  await findFaceReplacing(page);
+  await page.getByLabel('Expression').selectOption('surprise');
+  await expect(page.locator('#pose-name')).toContainText('surprise');
+  expect(await violations).toEqual([]);
+  expect(errors).toEqual([]);
+  expectSameOrigin(page, urls);
+});

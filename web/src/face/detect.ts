@@ -106,7 +106,10 @@ export async function detectFaces(image: HTMLCanvasElement, onProgress?: (text: 
         const b = f.detection.box;
         // A face cut by an inner tile edge is seen whole from the neighbouring tile.
         const cut = (b.x < 2 && x > 0) || (b.y < 2 && y > 0) || (b.x + b.width > tile.width - 2 && x + tile.width < image.width) || (b.y + b.height > tile.height - 2 && y + tile.height < image.height);
-        if (!cut) faces.push(toFace(f, x, y));
+        // A face filling most of a tile would have been found in the whole photo: in a
+        // tile, such boxes are texture (captions, clothing), not faces.
+        const huge = b.width > 0.5 * TILE || b.height > 0.5 * TILE;
+        if (!cut && !huge) faces.push(toFace(f, x, y));
       }
     }
     faces = suppress(faces);
