@@ -224,12 +224,23 @@ function sizes() {
     singleFileBytes: single.length, singleFileGzip: gzipSync(single, { level: 9 }).length,
   };
   const dir = join(root, 'dist', 'assets');
-  let js = 0, jsGz = 0, wasm = 0, wasmGz = 0;
+  // What the first load fetches (app JS + the core's wasm) against what only "Find face"
+  // fetches (the face-api chunk, its tfjs wasm and the weights in dist/face/).
+  let js = 0, jsGz = 0, wasm = 0, wasmGz = 0, face = 0, faceGz = 0;
   for (const f of readdirSync(dir)) {
     const b = readFileSync(join(dir, f));
-    if (f.endsWith('.js')) { js += b.length; jsGz += gzipSync(b, { level: 9 }).length; }
-    if (f.endsWith('.wasm')) { wasm += b.length; wasmGz += gzipSync(b, { level: 9 }).length; }
+    const gz = gzipSync(b, { level: 9 }).length;
+    if (f.startsWith('face-api') || f.startsWith('detect-')) { face += b.length; faceGz += gz; continue; }
+    if (f.endsWith('.js')) { js += b.length; jsGz += gz; }
+    if (f.endsWith('.wasm')) { wasm += b.length; wasmGz += gz; }
   }
+  let model = 0, modelGz = 0;
+  for (const f of readdirSync(join(root, 'dist', 'face'))) {
+    if (f.includes('threaded') || f === 'tfjs-backend-wasm.wasm' || f.endsWith('.txt')) continue; // not fetched when SIMD is there
+    const b = readFileSync(join(root, 'dist', 'face', f));
+    model += b.length; modelGz += gzipSync(b, { level: 9 }).length;
+  }
+  results.faceSizes = { codeBytes: face, codeGzip: faceGz, modelBytes: model, modelGzip: modelGz };
   results.sizes = { appJsBytes: js, appJsGzip: jsGz, wasmBytes: wasm, wasmGzip: wasmGz };
 }
 
@@ -284,6 +295,31 @@ async function browserBench() {
       results.browser[`dragFps_${method}`] = frames / secs;
       results.browser[`dragPointerEvents_${method}`] = i / secs;
     }
+    // Face detection on the 512² astronaut (the sample): the first press loads the model,
+    // later ones only detect. Medians of 5 detections after that.
+    {
+      const p2 = await ctx.newPage();
+      await p2.goto('http://127.0.0.1:4173/');
+      await p2.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+      await p2.evaluate(() => new Promise((r) => { const q = indexedDB.deleteDatabase('facewarp'); q.onsuccess = q.onerror = q.onblocked = () => r(); }));
+      await p2.reload();
+      await p2.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+      const detect = async () => {
+        const t = Date.now();
+        await p2.getByRole('button', { name: 'Find face' }).click();
+        await p2.getByRole('button', { name: 'Replace anchors' }).click({ timeout: 60_000 });
+        await p2.waitForFunction(() => !document.getElementById('notice').hidden && document.getElementById('notice').textContent.includes('on landmarks'));
+        const ms = await p2.evaluate(() => window.__facewarp.detectMs);
+        await p2.evaluate(() => { document.getElementById('notice').hidden = true; document.getElementById('notice').textContent = ''; });
+        return { ms, wall: Date.now() - t };
+      };
+      const first = await detect();
+      const later = [];
+      for (let k = 0; k < 5; k++) later.push((await detect()).ms);
+      results.browser.faceFirstMs = first.ms;
+      results.browser.faceDetectMs = median(later);
+      await p2.close();
+    }
     await browser.close();
   } finally {
     server.kill();
@@ -310,8 +346,12 @@ console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toF
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 const ws = results.widgetSizes;
 console.log(`widget: face-warp.js + worker ${ws.moduleBytes} B (${ws.moduleGzip} gzip) + the same wasm; face-warp.single.js ${ws.singleFileBytes} B (${ws.singleFileGzip} gzip)`);
+const fs2 = results.faceSizes;
+console.log(`face model (loaded only by Find face): code ${fs2.codeBytes} B (${fs2.codeGzip} gzip), weights + tfjs wasm ${fs2.modelBytes} B (${fs2.modelGzip} gzip)`);
+console.log(`first load, app JS + wasm: ${((results.sizes.appJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
+console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² astronaut: ${results.browser.faceDetectMs?.toFixed(0)} ms per detection (first press, model load included: ${results.browser.faceFirstMs?.toFixed(0)} ms)`);
 console.log(`memory copy of a 1024² RGBA frame inside wasm: ${results.memcpyMs.toFixed(2)} ms`);
 for (const r of results.solve) console.log(`${r.step} alone, ${r.anchors} anchors (wasm): ${r.ms.toFixed(2)} ms`);
 console.log(`GIF export at 256² (render + encode, streamed): ${results.scaling.frames.map((f) => `${f.x} frames ${f.ms.toFixed(0)} ms, wasm memory ${f.wasmMemoryMB.toFixed(1)} MB`).join('; ')}`);
