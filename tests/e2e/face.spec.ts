@@ -147,18 +147,24 @@ test('on the group photo several faces are offered; clicking one places anchors 
   const faces = page.getByRole('button', { name: /^Face \d+ of \d+$/ });
   expect(await faces.count()).toBeGreaterThanOrEqual(5);
   const third = faces.nth(2);
-  const box = await third.boundingBox();
+  // Positions relative to the source view (the page reflows when the notice appears).
+  const vp = page.locator('.viewport[data-view="source"]');
+  const rel = async (r: { x: number; y: number; width: number; height: number }) => {
+    const v = (await vp.boundingBox())!;
+    return { x: r.x - v.x, y: r.y - v.y, width: r.width, height: r.height };
+  };
+  const box = await rel((await third.boundingBox())!);
   await third.click();
   await page.getByRole('button', { name: 'Replace anchors' }).click();
   await expect(page.locator('#notice')).toContainText('on landmarks');
   await expect(faces).toHaveCount(0);
   // The nose-tip anchor sits inside the box that was clicked.
-  const titles = await page.locator('[data-view="source"] [data-anchor]').evaluateAll((els) => els.map((e) => ({ t: e.getAttribute('title') ?? '', r: e.getBoundingClientRect() })));
-  const nose = titles.find((x) => x.t.includes('landmark 30)'))!;
-  expect(nose.r.x).toBeGreaterThan(box!.x);
-  expect(nose.r.x).toBeLessThan(box!.x + box!.width);
-  expect(nose.r.y).toBeGreaterThan(box!.y);
-  expect(nose.r.y).toBeLessThan(box!.y + box!.height);
+  const nose = await rel((await page.locator('[data-view="source"] [data-anchor][title*="landmark 30)"]').boundingBox())!);
+  const cx = nose.x + nose.width / 2, cy = nose.y + nose.height / 2;
+  expect(cx).toBeGreaterThan(box.x);
+  expect(cx).toBeLessThan(box.x + box.width);
+  expect(cy).toBeGreaterThan(box.y);
+  expect(cy).toBeLessThan(box.y + box.height);
 });
 
 test('a photo with no face says so and leaves the anchors as they were', async ({ page }) => {
