@@ -12,7 +12,7 @@ import type { DetectedFace } from './face/detect.ts';
 import { EXPRESSIONS, expressionPose, type MixEntry } from './face/presets.ts';
 import { History } from './editor/history.ts';
 import { hitTest, inBox } from './editor/hit.ts';
-import { loadProject, saveProject, setAside } from './editor/storage.ts';
+import { forgetAll, isQuotaError, loadProject, saveProject, setAside } from './editor/storage.ts';
 import { LONG_PRESS_MS, Tool, type Effect } from './editor/tool.ts';
 import { loadPhoto, MAX_WORKING_SIZE } from './render/photo.ts';
 import { Player } from './render/player.ts';
@@ -29,6 +29,8 @@ interface Photo {
   height: number;
   data: Uint8ClampedArray<ArrayBuffer>;
   png?: Promise<Blob>;
+  animated?: boolean;
+  transparent?: boolean;
 }
 
 interface Project {
@@ -46,6 +48,7 @@ const el = {
   importInput: $<HTMLInputElement>('import'),
   exportBtn: $<HTMLButtonElement>('export'),
   newBtn: $<HTMLButtonElement>('new'),
+  forget: $<HTMLButtonElement>('forget'),
   undo: $<HTMLButtonElement>('undo'),
   redo: $<HTMLButtonElement>('redo'),
   play: $<HTMLButtonElement>('play'),
@@ -202,13 +205,22 @@ function clearError(): void {
   el.alert.textContent = '';
 }
 
-function notice(text: string | null): void {
+/** A message above the workspace, optionally with buttons that act on it. */
+function notice(text: string | null, actions: { label: string; run: () => void }[] = []): void {
   el.notice.hidden = !text;
   el.notice.textContent = text ?? '';
+  for (const a of actions) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.textContent = a.label;
+    b.addEventListener('click', a.run);
+    el.notice.append(' ', b);
+  }
 }
 
-function confirmDiscard(text: string): Promise<boolean> {
+function confirmDiscard(text: string, ok = 'Discard'): Promise<boolean> {
   el.confirmText.textContent = text;
+  el.confirmOk.textContent = ok;
   el.confirm.showModal();
   return new Promise((resolve) => {
     el.confirm.addEventListener('close', () => resolve(el.confirm.returnValue === 'ok'), { once: true });
@@ -1206,6 +1218,8 @@ el.newBtn.addEventListener('click', async () => {
   notice('New project: double-click the source photo to add anchors.');
 });
 
+el.forget.addEventListener('click', () => void forgetProject());
+
 el.exportBtn.addEventListener('click', () => {
   const d = { ...history.current.doc, image: { ...history.current.doc.image, src: project().photo.name } };
   const name = `${project().photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.recipe.json`;
@@ -1552,9 +1566,13 @@ async function loadFile(file: File | Blob, name: string): Promise<void> {
   dirty = true;
   setSelection([]);
   await afterChange(true);
-  notice(keep
-    ? `Loaded "${name}" (${photo.width}×${photo.height}). Your ${d.anchors.length} anchors were kept, scaled to it: drag the source points onto the face, or press New to start empty. Undo brings the previous photo back.`
-    : `Loaded "${name}" (${photo.width}×${photo.height}). Double-click the source photo to add anchors.`);
+  const extra = [
+    photo.animated ? 'It is animated: facewarp uses its first frame.' : '',
+    photo.transparent ? 'It has transparent areas: they stay transparent in PNG frames and sprite sheets, and become white in GIF and video.' : '',
+  ].filter(Boolean).join(' ');
+  notice(`${keep
+    ? `Loaded "${name}" (${photo.width}×${photo.height}). Your ${d.anchors.length} anchors were kept, scaled to it: drag the source points onto the face, press Find face, or press New to start empty. Undo brings the previous photo back.`
+    : `Loaded "${name}" (${photo.width}×${photo.height}). Double-click the source photo to add anchors, or press Find face.`}${extra ? ` ${extra}` : ''}`);
 }
 
 el.upload.addEventListener('change', () => {
@@ -1594,6 +1612,7 @@ window.addEventListener('paste', (e) => {
 
 let saveTimer = 0;
 function scheduleSave(): void {
+  unsaved = true;
   clearTimeout(saveTimer);
   saveTimer = window.setTimeout(save, 300);
 }
@@ -1607,21 +1626,102 @@ function pngOf(p: Photo): Promise<Blob> {
   return p.png;
 }
 
-async function save(): Promise<void> {
+/** This page load's id in saved records, and the `savedAt` of the record it last read or wrote. */
+const TAB = Math.random().toString(36).slice(2) + Date.now().toString(36);
+let lastSavedAt: number | null = null;
+/** Another tab saved this project: autosave stops until the person chooses. */
+let conflict = false;
+/** A committed change not yet in IndexedDB (what the close warning is about). */
+let unsaved = false;
+const channel = typeof BroadcastChannel === 'function' ? new BroadcastChannel('facewarp-project') : null;
+
+function showConflict(): void {
+  conflict = true;
+  notice('This project was changed in another tab. Saving here is paused so neither tab overwrites the other.', [
+    { label: 'Open the other tab’s version', run: () => location.reload() },
+    { label: 'Keep this tab’s version', run: () => void save(true) },
+  ]);
+}
+
+channel?.addEventListener('message', (e: MessageEvent) => {
+  const m = e.data as { type?: string; tab?: string; savedAt?: number };
+  if (m?.type === 'saved' && m.tab !== TAB && typeof m.savedAt === 'number' && m.savedAt > (lastSavedAt ?? -1)) showConflict();
+  if (m?.type === 'forgotten' && m.tab !== TAB) {
+    conflict = true;
+    notice('This project was forgotten in another tab; this tab no longer saves it.', [{ label: 'Save it here again', run: () => void save(true) }]);
+  }
+});
+
+function exportRecipeNow(): void {
+  el.exportBtn.click();
+}
+
+async function save(force = false): Promise<void> {
+  if (conflict && !force) return;
   const { doc: d, photo } = project();
+  const savedAt = Math.max(Date.now(), (lastSavedAt ?? 0) + 1);
   try {
-    await saveProject({ recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: await pngOf(photo), photoName: photo.name, savedAt: Date.now() });
-    if (saveBroken) notice('Saving works again.');
+    const outcome = await saveProject(
+      { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: await pngOf(photo), photoName: photo.name, savedAt, tab: TAB },
+      lastSavedAt,
+      force,
+    );
+    if (outcome === 'conflict') {
+      showConflict();
+      return;
+    }
+    lastSavedAt = savedAt;
+    channel?.postMessage({ type: 'saved', tab: TAB, savedAt });
+    if (project().doc === d) unsaved = false;
+    if (saveBroken || conflict) notice(conflict ? 'Saved this tab’s version.' : 'Saving works again.');
     saveBroken = false;
+    conflict = false;
   } catch (e) {
-    if (!saveBroken) notice(`Your work is not being saved in this browser (${e instanceof Error ? e.message : String(e)}). Use Export recipe to keep it.`);
+    if (!saveBroken) {
+      const why = isQuotaError(e)
+        ? 'the browser’s storage for this site is full'
+        : e instanceof Error ? e.message : String(e);
+      notice(`Your work is not being saved in this browser (${why}). Download the recipe to keep it.`, [{ label: 'Download recipe', run: exportRecipeNow }]);
+    }
     saveBroken = true;
   }
 }
 
+// Warn on close only while something committed is not yet saved.
 window.addEventListener('beforeunload', (e) => {
-  if (saveBroken && dirty) e.preventDefault();
+  if (unsaved) e.preventDefault();
 });
+// Save at once when the tab is hidden (closing, switching away on a phone).
+document.addEventListener('visibilitychange', () => {
+  if (document.visibilityState === 'hidden' && unsaved) {
+    clearTimeout(saveTimer);
+    void save();
+  }
+});
+
+async function forgetProject(): Promise<void> {
+  if (!(await confirmDiscard('Forget this project? The photo and anchors saved in this browser are deleted (nothing else is stored), and the sample opens. Export the recipe first to keep it.', 'Forget'))) return;
+  clearTimeout(saveTimer);
+  conflict = true; // no autosave of the old state while it is deleted
+  try {
+    await forgetAll();
+  } catch (e) {
+    showError(e, 'The saved project could not be deleted: ');
+    conflict = false;
+    return;
+  }
+  channel?.postMessage({ type: 'forgotten', tab: TAB });
+  const sample = await openSample();
+  history.reset(sample);
+  lastSavedAt = null;
+  unsaved = false;
+  dirty = false;
+  await afterChange(true);
+  conflict = false;
+  unsaved = false;
+  clearTimeout(saveTimer);
+  notice('Forgotten: nothing of that project is stored in this browser any more. This is the sample (it is saved again only when you edit it).');
+}
 
 // ---------------------------------------------------------------- start
 
@@ -1660,6 +1760,7 @@ async function openSaved(): Promise<Project | null> {
     const d = JSON.parse(saved.recipe) as RecipeDoc;
     const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
     if (photo.width !== d.image.width || photo.height !== d.image.height) throw new Error('photo and recipe sizes differ');
+    lastSavedAt = saved.savedAt;
     return { doc: d, photo: { ...photo, png: Promise.resolve(saved.photo) } };
   } catch {
     await setAside().catch(() => {});

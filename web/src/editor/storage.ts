@@ -6,6 +6,8 @@ export interface SavedProject {
   photo: Blob;
   photoName: string;
   savedAt: number;
+  /** Which tab wrote it (random per page load), so two tabs do not silently overwrite each other. */
+  tab?: string;
 }
 
 const DB = 'facewarp';
@@ -44,8 +46,55 @@ function tx<T>(mode: IDBTransactionMode, run: (s: IDBObjectStore) => IDBRequest<
   );
 }
 
-export function saveProject(p: SavedProject): Promise<void> {
-  return tx('readwrite', (s) => s.put(p, KEY)).then(() => undefined);
+/**
+ * Save `p` unless another tab saved after `known` (the `savedAt` this tab last read or
+ * wrote): then nothing is written and the answer is "conflict". `force` overwrites anyway.
+ * Read and write happen in one transaction.
+ */
+export function saveProject(p: SavedProject, known: number | null = null, force = false): Promise<'saved' | 'conflict'> {
+  return open().then(
+    (db) =>
+      new Promise<'saved' | 'conflict'>((resolve, reject) => {
+        const t = db.transaction(STORE, 'readwrite');
+        const store = t.objectStore(STORE);
+        let outcome: 'saved' | 'conflict' = 'saved';
+        const get = store.get(KEY);
+        get.onsuccess = () => {
+          const cur = get.result as Partial<SavedProject> | undefined;
+          const theirs = cur && typeof cur.savedAt === 'number' && cur.tab !== undefined && cur.tab !== p.tab && cur.savedAt > (known ?? -1);
+          if (theirs && !force) outcome = 'conflict';
+          else store.put(p, KEY);
+        };
+        t.oncomplete = () => {
+          db.close();
+          resolve(outcome);
+        };
+        t.onerror = t.onabort = () => {
+          db.close();
+          reject(t.error ?? get.error ?? new Error('IndexedDB transaction failed'));
+        };
+      }),
+  );
+}
+
+/** Whether an error from saving means the browser's storage is full. */
+export function isQuotaError(e: unknown): boolean {
+  const name = (e as { name?: string } | null)?.name;
+  return name === 'QuotaExceededError' || name === 'NS_ERROR_DOM_QUOTA_REACHED';
+}
+
+/** Delete everything this app stored in this browser (the project and any set-aside copies). */
+export function forgetAll(): Promise<void> {
+  return new Promise((resolve, reject) => {
+    if (typeof indexedDB === 'undefined') {
+      resolve();
+      return;
+    }
+    const r = indexedDB.deleteDatabase(DB);
+    r.onsuccess = () => resolve();
+    r.onerror = () => reject(r.error ?? new Error('the saved project could not be deleted'));
+    r.onblocked = () => resolve(); // deleted once other tabs close their connections
+  });
 }
 
 export async function loadProject(): Promise<SavedProject | null> {

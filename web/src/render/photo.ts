@@ -90,6 +90,58 @@ export interface LoadedPhoto extends Rgba {
   /** Size before downscaling (after EXIF orientation). */
   originalWidth: number;
   originalHeight: number;
+  /** An animated GIF, WebP or PNG: only its first frame is used. */
+  animated?: boolean;
+  /** Some pixels are not fully opaque (kept as they are; composited only where a format has no alpha). */
+  transparent?: boolean;
+}
+
+/** Whether the file holds more than one frame (GIF: a second image block; WebP: the VP8X
+ * animation flag; PNG: an `acTL` chunk before the image data). */
+export function isAnimated(b: Uint8Array, format: Format): boolean {
+  try {
+    if (format === 'webp') return ascii(b, 12, 4) === 'VP8X' && (b[20] & 0x02) !== 0;
+    if (format === 'png') {
+      let i = 8;
+      const dv = new DataView(b.buffer, b.byteOffset, b.byteLength);
+      while (i + 8 <= b.length) {
+        const len = dv.getUint32(i);
+        const type = ascii(b, i + 4, 4);
+        if (type === 'acTL') return true;
+        if (type === 'IDAT' || type === 'IEND') return false;
+        i += 12 + len;
+      }
+      return false;
+    }
+    if (format === 'gif') {
+      let i = 13;
+      if (b[10] & 0x80) i += 3 * (1 << ((b[10] & 7) + 1));
+      let images = 0;
+      const skipBlocks = () => {
+        while (i < b.length && b[i] !== 0) i += b[i] + 1;
+        i++;
+      };
+      while (i < b.length) {
+        const t = b[i];
+        if (t === 0x3b) break;
+        if (t === 0x21) {
+          i += 2;
+          skipBlocks();
+        } else if (t === 0x2c) {
+          if (++images > 1) return true;
+          const packed = b[i + 9];
+          i += 10;
+          if (packed & 0x80) i += 3 * (1 << ((packed & 7) + 1));
+          i++; // LZW minimum code size
+          skipBlocks();
+        } else break;
+      }
+      return false;
+    }
+  } catch {
+    return false;
+  }
+  return false;
 }
 
 /** Decode `file` to RGBA with its long side at most `workingSize` px. */
@@ -104,34 +156,43 @@ export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_
     throw new PhotoError(`"${name}" claims ${size.width}×${size.height} pixels; the limit is ${MAX_DECODE_PIXELS / 1e6} megapixels and ${MAX_DECODE_SIDE} px a side.`, 'IMAGE_TOO_LARGE');
   }
   const blob = file.type ? file : new Blob([file], { type: `image/${format}` });
+  // Animation is detected on the whole file for GIF (frames follow each other), else the head.
+  const animated = isAnimated(format === 'gif' && file.size <= 64 * 1024 * 1024 ? new Uint8Array(await file.arrayBuffer()) : head, format);
+  const ws = Math.max(16, Math.min(MAX_WORKING_SIZE, workingSize));
   let bitmap: ImageBitmap;
   try {
-    bitmap = await createImageBitmap(blob, { imageOrientation: 'from-image' });
+    // Big photos (e.g. 48 Mpix) are decoded straight to twice the working size where the
+    // header gives the size, so the full-resolution pixels never sit in memory at once.
+    // Only the width is given: the browser keeps the aspect ratio after EXIF orientation.
+    const big = size && size.width * size.height > 16_000_000 && Math.max(size.width, size.height) > 2 * ws;
+    const opts: ImageBitmapOptions = { imageOrientation: 'from-image', colorSpaceConversion: 'default', premultiplyAlpha: 'none' };
+    if (big) Object.assign(opts, { resizeWidth: Math.max(1, Math.round((size.width * 2 * ws) / Math.max(size.width, size.height))), resizeQuality: 'high' });
+    bitmap = await createImageBitmap(blob, opts);
   } catch {
     const why = format === 'heic' ? 'this browser cannot decode HEIC photos; convert it to JPEG first' : 'the file is damaged or truncated';
     throw new PhotoError(`"${name}" could not be decoded: ${why}.`, 'DECODE_FAILED');
   }
-  const ow = bitmap.width;
-  const oh = bitmap.height;
-  const ws = Math.max(16, Math.min(MAX_WORKING_SIZE, workingSize));
+  const ow = size && size.width * size.height > 16_000_000 ? (bitmap.width > bitmap.height) === (size.width > size.height) ? size.width : size.height : bitmap.width;
+  const oh = size && size.width * size.height > 16_000_000 ? (bitmap.width > bitmap.height) === (size.width > size.height) ? size.height : size.width : bitmap.height;
   const k = Math.min(1, ws / Math.max(ow, oh));
   const width = Math.max(1, Math.round(ow * k));
   const height = Math.max(1, Math.round(oh * k));
   try {
-    if (k < 1) {
-      const scaled = await createImageBitmap(bitmap, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' });
+    if (bitmap.width !== width || bitmap.height !== height) {
+      const scaled = await createImageBitmap(bitmap, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high', premultiplyAlpha: 'none' });
       bitmap.close();
       bitmap = scaled;
     }
     const canvas = new OffscreenCanvas(width, height);
     const ctx = canvas.getContext('2d', { willReadFrequently: true });
     if (!ctx) throw new PhotoError('this browser cannot read pixels from a canvas', 'DECODE_FAILED');
-    // Transparent areas become white, as the warp works on what a viewer sees.
-    ctx.fillStyle = '#fff';
-    ctx.fillRect(0, 0, width, height);
+    // Transparency is kept: the warp moves alpha with the colour, PNG output keeps it, and
+    // GIF and video (no alpha) composite onto white when they are written.
     ctx.drawImage(bitmap, 0, 0, width, height);
     const data = ctx.getImageData(0, 0, width, height).data;
-    return { width, height, data, name, format, originalWidth: ow, originalHeight: oh };
+    let transparent = false;
+    for (let i = 3; i < data.length; i += 4) if (data[i] !== 255) { transparent = true; break; }
+    return { width, height, data, name, format, originalWidth: ow, originalHeight: oh, animated, transparent };
   } finally {
     bitmap.close();
   }

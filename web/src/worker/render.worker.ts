@@ -9,6 +9,9 @@ interface Session {
   recipe: Recipe | null;
   full: Warper | null;
   half: Warper | null;
+  /** Whether the half-size warper holds the config (anchors 0.5–1 px apart at full size
+   * collide at half size; previews then render at full size). */
+  halfOk: boolean;
   config: WarpConfig | null;
   photo: { width: number; height: number; rgba: Uint8Array } | null;
 }
@@ -20,7 +23,7 @@ let core: Promise<void> | null = null;
 function sessionOf(n: number): Session {
   let s = sessions.get(n);
   if (!s) {
-    s = { recipe: null, full: null, half: null, config: null, photo: null };
+    s = { recipe: null, full: null, half: null, halfOk: false, config: null, photo: null };
     sessions.set(n, s);
   }
   return s;
@@ -58,12 +61,35 @@ async function pngOf(rgba: Uint8Array, w: number, h: number): Promise<Uint8Array
   return new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
 }
 
+/** GIF and VP9 carry no (partial) alpha: a transparent photo is composited onto white
+ * there. PNG frames and sprite sheets keep the alpha as it is. */
+function onWhite(rgba: Uint8Array): Uint8Array {
+  let opaque = true;
+  for (let i = 3; i < rgba.length; i += 4) {
+    if (rgba[i] !== 255) {
+      opaque = false;
+      break;
+    }
+  }
+  if (opaque) return rgba;
+  const out = new Uint8Array(rgba.length);
+  for (let i = 0; i < rgba.length; i += 4) {
+    const a = rgba[i + 3];
+    const w = (255 - a) * 255;
+    out[i] = ((rgba[i] * a + w + 127) / 255) | 0;
+    out[i + 1] = ((rgba[i + 1] * a + w + 127) / 255) | 0;
+    out[i + 2] = ((rgba[i + 2] * a + w + 127) / 255) | 0;
+    out[i + 3] = 255;
+  }
+  return out;
+}
+
 function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Sink {
   const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
-  const gif = new GifEncoder(img.width, img.height, img.rgba, job.dither, loops);
+  const gif = new GifEncoder(img.width, img.height, onWhite(img.rgba), job.dither, loops);
   const delay = gifDelay(recipe.fps);
   return {
-    add: async (rgba) => gif.addFrame(rgba, delay),
+    add: async (rgba) => gif.addFrame(onWhite(rgba), delay),
     finish: async () => [{ name: `${job.name}.gif`, type: 'image/gif', bytes: gif.finish().buffer as ArrayBuffer }],
     close: () => gif.free(),
   };
@@ -81,7 +107,7 @@ async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; he
   return {
     add: async (rgba, index) => {
       if (failure) throw failure;
-      const frame = new VideoFrame(rgba, { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
+      const frame = new VideoFrame(onWhite(rgba), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
       encoder.encode(frame, { keyFrame: index % 50 === 0 });
       frame.close();
       // Keep the encoder's queue short so memory stays flat.
@@ -223,6 +249,17 @@ function halve(src: Uint8Array, w: number, h: number): { w: number; h: number; d
   return { w: hw, h: hh, data: out };
 }
 
+/** The config on the half-size warper, if it fits there (see `Session.halfOk`). */
+function applyHalf(s: Session, c: WarpConfig): void {
+  if (!s.half || !s.full) return;
+  try {
+    apply(s.half, c, s.half.width / s.full.width);
+    s.halfOk = true;
+  } catch {
+    s.halfOk = false;
+  }
+}
+
 function apply(w: Warper, c: WarpConfig, scale: number) {
   w.setPinning(c.pinCorners, c.pinBorder);
   w.setMethod(c.method);
@@ -266,16 +303,20 @@ async function handle(req: Request): Promise<Response> {
   const s = sessionOf(req.session ?? 0);
   switch (req.type) {
     case 'photo': {
+      const sameSize = s.photo?.width === req.width && s.photo?.height === req.height;
       s.full?.free();
       s.half?.free();
+      // Anchors placed for another size are not this photo's: the page sends the new config.
+      if (!sameSize) s.config = null;
       const rgba = new Uint8Array(req.rgba);
       s.photo = { width: req.width, height: req.height, rgba };
       s.full = new Warper(req.width, req.height, rgba);
       const small = halve(rgba, req.width, req.height);
       s.half = new Warper(small.w, small.h, small.data);
+      s.halfOk = false;
       if (s.config) {
         apply(s.full, s.config, 1);
-        apply(s.half, s.config, small.w / req.width);
+        applyHalf(s, s.config);
       }
       return { id: req.id, ok: true };
     }
@@ -288,7 +329,7 @@ async function handle(req: Request): Promise<Response> {
         if (s.config) apply(s.full, s.config, 1);
         throw e;
       }
-      apply(s.half, req.config, s.half.width / s.full.width);
+      applyHalf(s, req.config);
       s.config = req.config;
       return { id: req.id, ok: true, mesh: meshOf(s.full) };
     }
@@ -312,7 +353,7 @@ async function handle(req: Request): Promise<Response> {
       };
       try {
         apply(s.full, cfg, 1);
-        apply(s.half, cfg, s.half.width / s.full.width);
+        applyHalf(s, cfg);
       } catch (e) {
         r.free();
         throw e;
@@ -341,11 +382,17 @@ async function handle(req: Request): Promise<Response> {
       sessions.delete(req.session ?? 0);
       return { id: req.id, ok: true };
     case 'render': {
-      const w = req.preview ? s.half : s.full;
-      if (!w || !s.full) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
-      const k = w.width / s.full.width;
-      const pos = k === 1 ? req.positions : req.positions.map((v) => (v + 0.5) * k - 0.5);
-      return { id: req.id, ok: true, frame: frameOf(w, pos, req.preview) };
+      if (!s.full) throw Object.assign(new Error('no photo loaded'), { code: 'NO_PHOTO' });
+      if (req.preview && s.half && s.halfOk) {
+        const k = s.half.width / s.full.width;
+        try {
+          return { id: req.id, ok: true, frame: frameOf(s.half, req.positions.map((v) => (v + 0.5) * k - 0.5), true) };
+        } catch (e) {
+          // A pose that only fails at half size (two destinations within 1 px): full size.
+          if (e instanceof WebAssembly.RuntimeError) throw e;
+        }
+      }
+      return { id: req.id, ok: true, frame: frameOf(s.full, req.positions, req.preview) };
     }
   }
 }
