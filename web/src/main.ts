@@ -1689,7 +1689,12 @@ async function save(force = false): Promise<void> {
 
 // Warn on close only while something committed is not yet saved.
 window.addEventListener('beforeunload', (e) => {
-  if (unsaved) e.preventDefault();
+  if (!unsaved) return;
+  e.preventDefault();
+  e.returnValue = ''; // older browsers need both
+});
+window.addEventListener('pagehide', () => {
+  if (unsaved) void save();
 });
 // Save at once when the tab is hidden (closing, switching away on a phone).
 document.addEventListener('visibilitychange', () => {

@@ -58,12 +58,20 @@ export function saveProject(p: SavedProject, known: number | null = null, force 
         const t = db.transaction(STORE, 'readwrite');
         const store = t.objectStore(STORE);
         let outcome: 'saved' | 'conflict' = 'saved';
+        let failure: unknown = null;
         const get = store.get(KEY);
         get.onsuccess = () => {
           const cur = get.result as Partial<SavedProject> | undefined;
           const theirs = cur && typeof cur.savedAt === 'number' && cur.tab !== undefined && cur.tab !== p.tab && cur.savedAt > (known ?? -1);
           if (theirs && !force) outcome = 'conflict';
-          else store.put(p, KEY);
+          else {
+            try {
+              store.put(p, KEY);
+            } catch (e) {
+              failure = e;
+              t.abort();
+            }
+          }
         };
         t.oncomplete = () => {
           db.close();
@@ -71,7 +79,7 @@ export function saveProject(p: SavedProject, known: number | null = null, force 
         };
         t.onerror = t.onabort = () => {
           db.close();
-          reject(t.error ?? get.error ?? new Error('IndexedDB transaction failed'));
+          reject(failure ?? t.error ?? get.error ?? new Error('IndexedDB transaction failed'));
         };
       }),
   );

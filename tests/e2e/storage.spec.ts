@@ -1,0 +1,134 @@
+// What the browser keeps: autosave when storage is full, two tabs on one project, the close
+// warning, and forgetting the project.
+import { expect, test, type Page } from '@playwright/test';
+import { openApp } from './helpers.ts';
+
+/** The saved project's first anchor x in the edited pose, read straight from IndexedDB. */
+async function savedX(page: Page): Promise<number | null> {
+  return page.evaluate(() => new Promise<number | null>((resolve) => {
+    const r = indexedDB.open('facewarp', 1);
+    r.onupgradeneeded = () => r.result.createObjectStore('projects');
+    r.onsuccess = () => {
+      const db = r.result;
+      const g = db.transaction('projects').objectStore('projects').get('current');
+      g.onsuccess = () => {
+        db.close();
+        const v = g.result as { recipe: string } | undefined;
+        resolve(v ? JSON.parse(v.recipe).keyframes[1].positions[0][0] : null);
+      };
+    };
+  }));
+}
+
+async function nudge(page: Page, key = 'ArrowRight'): Promise<void> {
+  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press(key);
+}
+
+test('with storage full the app keeps working, says so, and offers the recipe as a download', async ({ page }) => {
+  await page.addInitScript(() => {
+    const put = IDBObjectStore.prototype.put;
+    IDBObjectStore.prototype.put = function (this: IDBObjectStore, ...args: Parameters<typeof put>) {
+      if ((window as unknown as { __full?: boolean }).__full) {
+        const tx = this.transaction;
+        Object.defineProperty(tx, 'error', { get: () => new DOMException('The quota has been exceeded.', 'QuotaExceededError') });
+        throw new DOMException('The quota has been exceeded.', 'QuotaExceededError');
+      }
+      return put.apply(this, args);
+    };
+  });
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.evaluate(() => ((window as unknown as { __full?: boolean }).__full = true));
+  await nudge(page);
+  await expect(page.locator('#notice')).toContainText('storage for this site is full');
+  await expect(page.getByRole('alert')).toBeHidden();
+  // Editing goes on, and the recipe can be downloaded from the message.
+  await nudge(page);
+  const download = page.waitForEvent('download');
+  await page.locator('#notice').getByRole('button', { name: 'Download recipe' }).click();
+  const d = await download;
+  expect(d.suggestedFilename()).toBe('astronaut.recipe.json');
+  // Once space is back, saving resumes.
+  await page.evaluate(() => ((window as unknown as { __full?: boolean }).__full = false));
+  await nudge(page);
+  await expect(page.locator('#notice')).toContainText('Saving works again');
+});
+
+test('two tabs on one project do not silently overwrite each other', async ({ context }) => {
+  const a = await context.newPage();
+  await openApp(a, { fresh: true });
+  await a.getByRole('button', { name: 'Pause' }).click();
+  await nudge(a);
+  await expect.poll(() => savedX(a)).not.toBeNull();
+  const x0 = (await savedX(a))!;
+
+  const b = await context.newPage();
+  await b.goto('/');
+  await expect(b.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await b.getByRole('button', { name: 'Pause' }).click();
+  for (let i = 0; i < 5; i++) await nudge(b);
+  await expect.poll(() => savedX(b)).toBeCloseTo(x0 + 5, 6);
+  // Tab A hears of it at once, and its next edit does not overwrite tab B's work.
+  await expect(a.locator('#notice')).toContainText('changed in another tab');
+  await nudge(a, 'ArrowLeft');
+  await a.waitForTimeout(800);
+  expect(await savedX(a)).toBeCloseTo(x0 + 5, 6);
+  // Keeping A's version is a choice, and then B is told.
+  await a.locator('#notice').getByRole('button', { name: 'Keep this tab’s version' }).click();
+  await expect.poll(() => savedX(a)).toBeCloseTo(x0 - 1, 6);
+  await expect(b.locator('#notice')).toContainText('changed in another tab');
+  // B takes A's version by reloading.
+  await b.locator('#notice').getByRole('button', { name: 'Open the other tab’s version' }).click();
+  await expect(b.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(b.locator('#notice')).toBeHidden();
+  expect(await savedX(b)).toBeCloseTo(x0 - 1, 6);
+});
+
+test('closing warns only while a change is not saved yet', async ({ page }) => {
+  // Whether leaving would ask: a cancelable beforeunload, as the browser sends on close.
+  // (Headless Chromium shows no dialog for page.close, so the event itself is checked.)
+  const wouldAsk = () => page.evaluate(() => {
+    const e = new Event('beforeunload', { cancelable: true });
+    window.dispatchEvent(e);
+    return e.defaultPrevented;
+  });
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  expect(await wouldAsk()).toBe(false);
+  await nudge(page);
+  // Straight after the edit, before the autosave ran: it asks.
+  expect(await wouldAsk()).toBe(true);
+  await expect.poll(() => savedX(page)).not.toBeNull();
+  // Saved: it does not.
+  await expect.poll(wouldAsk).toBe(false);
+  // A reload keeps what was saved.
+  const x = await savedX(page);
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  expect(await savedX(page)).toBe(x);
+});
+
+test('Forget this project deletes what the browser stored and opens the sample', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('Delete');
+  await expect(page.locator('#anchor-count')).toHaveText('36');
+  await expect.poll(() => savedX(page)).not.toBeNull();
+  await page.getByRole('button', { name: 'Forget this project' }).click();
+  await page.getByRole('button', { name: 'Forget', exact: true }).click();
+  await expect(page.locator('#notice')).toContainText('Forgotten');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  await page.waitForTimeout(600);
+  const stored = await page.evaluate(async () => ({
+    dbs: (await indexedDB.databases()).map((d) => d.name),
+    local: localStorage.length,
+    session: sessionStorage.length,
+  }));
+  expect(stored).toEqual({ dbs: [], local: 0, session: 0 });
+  // After a reload the sample opens (nothing was saved again).
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+});
