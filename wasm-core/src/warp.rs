@@ -327,6 +327,7 @@ impl Warper {
         if !matches!(self.method, Method::Rbf | Method::RbfPaper) || dst.len() != self.user_src.len() {
             return Err(CoreError::BadParameter("rbf_stage needs the rbf method and one position per anchor".into()));
         }
+        anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
         if stage >= 2 {
             self.render(dst)?;
             return Ok(0);
@@ -338,12 +339,26 @@ impl Warper {
         Ok(if stage == 1 { crate::rbf_grid::field_step(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
     }
 
+    /// Where the warp for pose `dst` takes destination point `p` in the source; None where
+    /// no map is defined there (outside the piecewise mesh, or a global map's pole).
+    /// `p` must be finite and within one image size of the image.
     pub fn map_point(&mut self, dst: &[DVec2], p: DVec2) -> Result<Option<DVec2>> {
         let n_user = self.user_src.len();
         if dst.len() != n_user {
             return Err(CoreError::AnchorCountMismatch { expected: n_user, got: dst.len() });
         }
+        let (w, h) = (self.image.width as f64, self.image.height as f64);
+        if !(p.x.is_finite() && p.y.is_finite() && p.x.abs() <= 2.0 * w + 1.0 && p.y.abs() <= 2.0 * h + 1.0) {
+            return Err(CoreError::BadParameter(format!("point ({}, {}) is not within one image size of the {w}×{h} image", p.x, p.y)));
+        }
+        anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
         let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
+        let q = self.map_point_unchecked(&all_dst, p)?;
+        Ok(q.filter(|q| q.x.is_finite() && q.y.is_finite()))
+    }
+
+    fn map_point_unchecked(&mut self, all_dst: &[DVec2], p: DVec2) -> Result<Option<DVec2>> {
+        let all_dst = all_dst.to_vec();
         Ok(match self.method {
             Method::Piecewise => {
                 self.ensure_mesh()?;
