@@ -5,8 +5,8 @@ import jpeg from 'jpeg-js';
 import { PNG } from 'pngjs';
 import { canvasSize, changedCount, grey, openApp, waitShown } from './helpers.ts';
 
-/** A JPEG of a 300×200 test card with an EXIF APP1 segment saying Orientation = 6 (rotate 90° cw). */
-function rotatedJpeg(): Buffer {
+/** A JPEG of a 300×200 test card with an EXIF APP1 segment saying Orientation = `o` (6: rotate 90° cw). */
+function rotatedJpeg(o = 6): Buffer {
   const w = 300, h = 200;
   const data = Buffer.alloc(w * h * 4);
   for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
@@ -18,7 +18,7 @@ function rotatedJpeg(): Buffer {
     data[i + 3] = 255;
   }
   const jpg = jpeg.encode({ width: w, height: h, data }, 90).data;
-  const tiff = Buffer.from([0x49, 0x49, 0x2a, 0x00, 0x08, 0x00, 0x00, 0x00, 0x01, 0x00, 0x12, 0x01, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x06, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00]);
+  const tiff = Buffer.from([0x49, 0x49, 0x2a, 0x00, 0x08, 0x00, 0x00, 0x00, 0x01, 0x00, 0x12, 0x01, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, o, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00]);
   const payload = Buffer.concat([Buffer.from('Exif\0\0', 'binary'), tiff]);
   const app1 = Buffer.concat([Buffer.from([0xff, 0xe1, (payload.length + 2) >> 8, (payload.length + 2) & 255]), payload]);
   return Buffer.concat([jpg.subarray(0, 2), app1, jpg.subarray(2)]);
@@ -37,6 +37,29 @@ test('an EXIF-rotated JPEG is shown upright', async ({ page }) => {
   });
   expect(tr[0]).toBeGreaterThan(180);
   expect(tl[0]).toBeLessThan(100);
+});
+
+test('EXIF orientations 1–8 are all shown upright', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  // Where the card's red top-left quarter ends up, and the shown size, per orientation.
+  const want: Record<number, [string, number, number]> = {
+    1: ['tl', 300, 200], 2: ['tr', 300, 200], 3: ['br', 300, 200], 4: ['bl', 300, 200],
+    5: ['tl', 200, 300], 6: ['tr', 200, 300], 7: ['br', 200, 300], 8: ['bl', 200, 300],
+  };
+  for (let o = 1; o <= 8; o++) {
+    const [corner, w, h] = want[o];
+    await page.getByLabel('Upload photo').setInputFiles({ name: `orientation-${o}.jpg`, mimeType: 'image/jpeg', buffer: rotatedJpeg(o) });
+    await expect(page.locator('#status')).toContainText(`orientation-${o}.jpg: ${w}×${h}`);
+    const red = await page.evaluate(([cw, ch]) => {
+      const ctx = (document.getElementById('source') as HTMLCanvasElement).getContext('2d')!;
+      const at = (x: number, y: number) => ctx.getImageData(x, y, 1, 1).data[0];
+      return { tl: at(20, 20), tr: at(cw - 20, 20), bl: at(20, ch - 20), br: at(cw - 20, ch - 20) };
+    }, [w, h]);
+    for (const [k, v] of Object.entries(red)) {
+      if (k === corner) expect(v, `orientation ${o}: ${k}`).toBeGreaterThan(180);
+      else expect(v, `orientation ${o}: ${k}`).toBeLessThan(100);
+    }
+  }
 });
 
 test('a PNG claiming 50000×50000 is refused before decoding; an SVG is refused', async ({ page }) => {
@@ -85,11 +108,44 @@ test('if the render engine crashes, a new one takes over and the project is inta
   await expect(page.getByRole('alert')).toBeHidden();
 });
 
+test('if the engine crashes mid-export, the export stops with a message and a new engine carries on', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Export size').selectOption('512');
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  await expect(page.locator('#gif-progress')).toBeVisible();
+  await page.evaluate(() => (window as unknown as { __facewarp: { injectWorkerCrash(): Promise<void> } }).__facewarp.injectWorkerCrash().catch(() => {}));
+  await expect(page.locator('#notice')).toContainText('stopped while making the GIF', { timeout: 30_000 });
+  await expect(page.locator('#status')).toContainText('Export stopped');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  // The new engine exports.
+  const download = page.waitForEvent('download', { timeout: 60_000 });
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  expect((await download).suggestedFilename()).toBe('astronaut.gif');
+});
+
 test('a .wasm that fails to load gives a clear message, not a blank page', async ({ page }) => {
   await page.route(/\.wasm$/, (route) => route.fulfill({ status: 404, body: 'not found' }));
   await page.goto('/');
   await expect(page.getByRole('alert')).toContainText('could not be loaded', { timeout: 20_000 });
   await expect(page.getByRole('heading', { name: 'facewarp' })).toBeVisible();
+  await expect(page.locator('#status')).toContainText('could not start');
+});
+
+test('a .wasm served with the wrong MIME type still loads; one that is not wasm gives the message', async ({ page }) => {
+  // Wrong type, right bytes: the loader falls back from streaming compilation.
+  await page.route(/facewarp_core[^/]*\.wasm$/, async (route) => {
+    const res = await route.fetch();
+    await route.fulfill({ status: 200, body: await res.body(), headers: { 'content-type': 'text/plain' } });
+  });
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(page.getByRole('alert')).toBeHidden();
+  await page.unroute(/facewarp_core[^/]*\.wasm$/);
+  // Right type, wrong bytes (an HTML error page where the module should be).
+  await page.route(/facewarp_core[^/]*\.wasm$/, (route) => route.fulfill({ status: 200, body: '<!doctype html><p>Sorry', headers: { 'content-type': 'application/wasm' } }));
+  await page.reload();
+  await expect(page.getByRole('alert')).toContainText('could not be loaded', { timeout: 20_000 });
   await expect(page.locator('#status')).toContainText('could not start');
 });
 

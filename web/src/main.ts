@@ -1479,7 +1479,10 @@ async function runExport(kind: ExportKind): Promise<void> {
     const size = res.files.reduce((n, f) => n + f.bytes.byteLength, 0);
     el.status.textContent = `Saved ${res.files.map((f) => f.name).join(' and ')}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(size / 1024)} KB.`;
   } catch (e) {
-    showError(e, `The ${KIND_LABEL[kind]} could not be made: `);
+    if (await recoverFrom(e)) {
+      notice(`The render engine stopped while making the ${KIND_LABEL[kind]}; it was restarted and your project is intact. Try the export again.`);
+      el.status.textContent = 'Export stopped.';
+    } else showError(e, `The ${KIND_LABEL[kind]} could not be made: `);
   } finally {
     exporting = null;
     for (const b of exportButtons()) b.disabled = false;

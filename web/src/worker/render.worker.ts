@@ -203,6 +203,7 @@ async function exportAnimation(id: number, job: ExportJob, session: Session): Pr
     for (let i = 0; i < order.length; i++) {
       await yieldToMessages();
       if (cancelled.delete(id)) return { id, ok: true, cancelled: true };
+      if (crashed) throw Object.assign(new Error('the warp engine stopped during the export'), { code: 'ENGINE_CRASHED' });
       const k = order[i];
       warper.render(recipe.positionsAt(times[k])).free();
       await sink.add(warper.output(), i, k);
