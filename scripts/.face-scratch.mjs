@@ -1,0 +1,10 @@
+import { chromium } from '@playwright/test';
+const b = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox','--disable-gpu'] });
+const p = await b.newPage();
+const reqs = []; p.on('request', r => reqs.push(r.url()));
+p.on('console', m => console.log('console:', m.text().slice(0, 300)));
+await p.goto(process.argv[2] ?? 'http://127.0.0.1:5199/scratch-face.html');
+await p.waitForFunction(() => window.result, null, { timeout: 120000 });
+console.log(JSON.stringify(await p.evaluate(() => window.result)));
+console.log(reqs.filter(u => !u.startsWith('http://127.0.0.1:5199')).join('\n') || 'all same-origin', reqs.length);
+await b.close();

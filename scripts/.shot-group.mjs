@@ -1,0 +1,17 @@
+import { chromium } from '@playwright/test';
+const b = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu'] });
+const p = await b.newPage({ viewport: { width: 1280, height: 900 } });
+await p.goto('http://127.0.0.1:5199/'); await p.waitForSelector('body[data-ready="true"]');
+await p.getByRole('button', { name: 'Pause' }).click();
+await p.getByLabel('Upload photo').setInputFiles('/work/main/tests/fixtures/solvay1927.png');
+await p.waitForFunction(() => document.getElementById('status').textContent.includes('solvay'));
+const t0 = Date.now();
+await p.getByRole('button', { name: 'Find face' }).click();
+await p.waitForFunction(() => /Found \d+ faces/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+console.log('detect', Date.now() - t0, 'ms', await p.evaluate(() => document.getElementById('status').textContent));
+await p.locator('.viewport[data-view="source"]').screenshot({ path: '/tmp/shots/group.png' });
+await p.getByRole('button', { name: 'Face 3 of', exact: false }).click();
+await p.getByRole('button', { name: 'Replace anchors' }).click();
+await p.getByLabel('Expression').selectOption('surprise'); await p.waitForTimeout(1500);
+await p.locator('.workspace').screenshot({ path: '/tmp/shots/group-surprise.png' });
+await b.close();
