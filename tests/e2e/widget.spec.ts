@@ -87,13 +87,13 @@ test('the single-file build works on its own under the CSP', async ({ page }) =>
   expect(problems).toEqual([]);
 });
 
-test('a bad recipe and a CORS-blocked photo each give an error event and a message; the others play on', async ({ page }) => {
+test('a bad recipe, a CORS-blocked photo and an SVG each give an error event and a message; the others play on', async ({ page }) => {
   // A real page from the dev server (a page Playwright made up would count as a public
   // site, which Chromium forbids from reaching loopback addresses at all).
   await page.goto(`http://127.0.0.1:5173/@fs${new URL('./pages/widget-errors.html', import.meta.url).pathname}`);
   await expect.poll(() => page.evaluate(() => (window as unknown as { errors: { id: string; code: string }[] }).errors.map((e) => `${e.id}:${e.code}`).sort()), { timeout: 30_000 })
-    .toEqual(['badrecipe:BAD_RECIPE', 'cors:CORS_BLOCKED', 'evil:BAD_SRC']);
-  for (const id of ['badrecipe', 'cors', 'evil']) {
+    .toEqual(['badrecipe:BAD_RECIPE', 'cors:CORS_BLOCKED', 'evil:BAD_SRC', 'svg:UNSUPPORTED_FORMAT']);
+  for (const id of ['badrecipe', 'cors', 'evil', 'svg']) {
     const text = await page.evaluate((wid) => document.getElementById(wid)!.shadowRoot!.querySelector('[part=message]')!.textContent, id);
     expect(text).toMatch(/could not be shown/);
   }

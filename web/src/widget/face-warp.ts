@@ -2,6 +2,7 @@
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
 // visible message, never an uncaught exception or a blank box.
+import { loadPhoto, PhotoError } from '../render/photo.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient } from '../worker/client.ts';
 import { boolAttr, methodAttr, playOnAttr, safeImageUrl, safeRecipeUrl, WidgetError, type PlayOn } from './attributes.ts';
@@ -250,35 +251,27 @@ export class FaceWarpElement extends HTMLElement {
     return res.text();
   }
 
+  /** The photo's bytes, recognised and decoded as the app does (render/photo.ts): SVG and
+   * non-images refused, header sizes checked before decoding, EXIF orientation applied. */
   private async readPhoto(url: string): Promise<ImageData> {
-    const load = (cors: boolean) => new Promise<HTMLImageElement>((resolve, reject) => {
-      const img = new Image();
-      if (cors) img.crossOrigin = 'anonymous';
-      img.decoding = 'async';
-      img.onload = () => resolve(img);
-      img.onerror = () => reject(new Error('load failed'));
-      img.src = url;
-    });
-    let img: HTMLImageElement;
+    let res: Response;
     try {
-      img = await load(true);
+      res = await fetch(url, { credentials: 'same-origin' });
     } catch {
       // Did it fail because of CORS? Then the server answers a no-cors request (opaquely).
       const cross = new URL(url, document.baseURI).origin !== location.origin && !/^(data|blob):/.test(url);
       const reachable = cross && (await fetch(url, { mode: 'no-cors', credentials: 'omit' }).then(() => true, () => false));
       if (reachable) throw new WidgetError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
-      throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be loaded or decoded`);
+      throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be fetched`);
     }
-    const k = Math.min(1, MAX_SIDE / Math.max(img.naturalWidth, img.naturalHeight));
-    const w = Math.max(1, Math.round(img.naturalWidth * k));
-    const h = Math.max(1, Math.round(img.naturalHeight * k));
-    const c = new OffscreenCanvas(w, h);
-    const ctx = c.getContext('2d', { willReadFrequently: true })!;
-    ctx.drawImage(img, 0, 0, w, h);
+    if (!res.ok) throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} answered HTTP ${res.status}`);
+    const name = decodeURIComponent(new URL(url, document.baseURI).pathname.split('/').pop() || 'photo');
     try {
-      return ctx.getImageData(0, 0, w, h);
-    } catch {
-      throw new WidgetError('CORS_BLOCKED', `the photo ${url} cannot be read (cross-origin without CORS)`);
+      const p = await loadPhoto(await res.blob(), name, MAX_SIDE);
+      return new ImageData(p.data, p.width, p.height);
+    } catch (e) {
+      if (e instanceof PhotoError) throw new WidgetError(e.code, e.message);
+      throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be decoded`);
     }
   }
 
