@@ -47,6 +47,8 @@ test('Find face places 68 landmark anchors on the astronaut; happy and surprise 
   const urls = logRequests(page);
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
+  // Nothing of the face model is loaded until it is asked for.
+  expect(urls.filter((u) => new URL(u).pathname.startsWith('/face/') || /face-api|detect\.ts/.test(u))).toEqual([]);
   await findFaceReplacing(page);
   const r = await exportRecipe(page);
   const lm = byLandmark(r, 0);
