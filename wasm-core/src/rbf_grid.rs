@@ -128,9 +128,10 @@ fn field(f: &RbfField, w: usize, h: usize) -> Option<(Grid, (usize, usize, usize
     let mut grid: Option<Grid> = None;
     for &step in STEPS.iter().filter(|&&s| s < w.max(h)) {
         let g = build_grid(f, w, h, step);
-        let ok = probes(bx0, by0, bx1, by1, step).all(|p| {
-            let exact = f.map_point(p) - f.affine.apply(p);
-            (g.at(p.x, p.y) - exact).abs().max_element() <= MAX_ERROR_PX
+        let (xs, ys) = probe_lattice(bx0, by0, bx1, by1, step);
+        let exact = gaussians_on_lattice(f, &xs, &ys);
+        let ok = ys.iter().enumerate().all(|(j, &y)| {
+            xs.iter().enumerate().all(|(i, &x)| (g.at(x, y) - exact[j * xs.len() + i]).abs().max_element() <= MAX_ERROR_PX)
         });
         grid = Some(g);
         if ok {
@@ -239,12 +240,59 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
     (step, folds)
 }
 
-/// Points halfway between grid nodes inside the box (at most about 600 of them).
-fn probes(x0: usize, y0: usize, x1: usize, y1: usize, step: usize) -> impl Iterator<Item = DVec2> {
+/// Probe points halfway between grid nodes inside the box (at most about 600 of them), as
+/// the lattice of their x and y coordinates.
+fn probe_lattice(x0: usize, y0: usize, x1: usize, y1: usize, step: usize) -> (Vec<f64>, Vec<f64>) {
     let cells = ((x1 - x0) / step + 1) * ((y1 - y0) / step + 1);
     let stride = ((cells as f64 / 600.0).sqrt().ceil() as usize).max(1) * step;
     let half = step as f64 / 2.0;
-    (y0..=y1).step_by(stride).flat_map(move |y| {
-        (x0..=x1).step_by(stride).map(move |x| DVec2::new(x as f64 + half, y as f64 + half))
-    })
+    let xs = (x0..=x1).step_by(stride).map(|x| x as f64 + half).collect();
+    let ys = (y0..=y1).step_by(stride).map(|y| y as f64 + half).collect();
+    (xs, ys)
+}
+
+/// The Gaussian part of `f` evaluated exactly on a lattice (row-major, `ys` × `xs`). Each
+/// Gaussian is separable, so it costs |xs| + |ys| exponentials, not |xs| · |ys|.
+fn gaussians_on_lattice(f: &RbfField, xs: &[f64], ys: &[f64]) -> Vec<DVec2> {
+    let mut out = vec![DVec2::ZERO; xs.len() * ys.len()];
+    let (mut ex, mut ey) = (vec![0.0; xs.len()], vec![0.0; ys.len()]);
+    for i in 0..f.centers.len() {
+        let (c, k) = (f.centers[i], 0.5 / (f.sigma[i] * f.sigma[i]));
+        for (e, &x) in ex.iter_mut().zip(xs) {
+            *e = (-(x - c.x) * (x - c.x) * k).exp();
+        }
+        for (e, &y) in ey.iter_mut().zip(ys) {
+            *e = (-(y - c.y) * (y - c.y) * k).exp();
+        }
+        let w = DVec2::new(f.wx[i], f.wy[i]);
+        for (row, &eyj) in out.chunks_exact_mut(xs.len()).zip(&ey) {
+            let wy = w * eyj;
+            for (o, &exi) in row.iter_mut().zip(&ex) {
+                *o += wy * exi;
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rbf::{Form, RbfField};
+
+    #[test]
+    fn lattice_evaluation_matches_exact_evaluation() {
+        let src = [DVec2::new(10.0, 12.0), DVec2::new(40.0, 15.0), DVec2::new(25.0, 40.0), DVec2::new(5.0, 45.0)];
+        let dst = [DVec2::new(12.0, 11.0), DVec2::new(38.0, 18.0), DVec2::new(25.0, 36.0), DVec2::new(5.0, 45.0)];
+        let f = RbfField::fit(Form::Displacement, &src, &dst, &[6.0, 9.0, 7.5, 12.0], 0.0).unwrap();
+        let (xs, ys) = probe_lattice(0, 0, 49, 49, 4);
+        let lat = gaussians_on_lattice(&f, &xs, &ys);
+        for (j, &y) in ys.iter().enumerate() {
+            for (i, &x) in xs.iter().enumerate() {
+                let p = DVec2::new(x, y);
+                let exact = f.map_point(p) - f.affine.apply(p);
+                assert!((lat[j * xs.len() + i] - exact).length() < 1e-12, "at {p:?}");
+            }
+        }
+    }
 }
