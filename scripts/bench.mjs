@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// npm run bench [-- --json FILE]: speed and size figures, measured in one run on this
+// npm run bench [-- --json FILE] [-- --only PARTS]: speed and size figures, measured in one run on this
 // machine, printed as tables. Medians of repeated runs after warm-up. Nothing here is a test.
 import { execFileSync, spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, readdirSync, statSync, writeFileSync, mkdtempSync } from 'node:fs';
@@ -8,11 +8,12 @@ import { dirname, join, resolve as resolvePath } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { PNG } from 'pngjs';
 import { chromium } from '@playwright/test';
+import { GifReader } from 'omggif';
 import { loadCoreNode } from '../web/src/core/node.js';
 
 const root = new URL('..', import.meta.url).pathname;
 const jsonOut = process.argv.includes('--json') ? process.argv[process.argv.indexOf('--json') + 1] : null;
-const results = { machine: {}, core: [], browser: {}, sizes: {} };
+const results = { machine: {}, core: [], browser: {}, sizes: {}, scaling: { side: [], anchors: [] } };
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 function time(fn, { warm = 3, runs = 15 } = {}) {
@@ -116,7 +117,7 @@ async function coreBench() {
   const mem = core.memory.buffer.byteLength / 2 ** 20;
   results.core.peakWasmMemoryMB = mem;
   // How time grows with the work: image side, anchor count.
-  results.scaling = { side: [], anchors: [] };
+  results.scaling = { ...results.scaling, side: [], anchors: [] };
   for (const side of [256, 512, 1024, 2048]) {
     const img = photo(side);
     const { src, dst } = anchors(68, side);
@@ -195,8 +196,32 @@ async function gifBench() {
       bytes = g.finish().length;
       g.free();
     }, { warm: 1, runs: 5 });
+    // Quality: PSNR of the decoded GIF against the frames it was made from (RGB).
+    const g = new core.GifEncoder(512, 512, img, dither, 0);
+    for (const f of frames) g.addFrame(f, 4);
+    const file = g.finish();
+    g.free();
+    const reader = new GifReader(file);
+    const px = new Uint8Array(512 * 512 * 4);
+    let se = 0, count = 0;
+    for (let k = 0; k < 30; k++) {
+      reader.decodeAndBlitFrameRGBA(k, px);
+      for (let i = 0; i < px.length; i += 4) for (let c = 0; c < 3; c++) { const d = px[i + c] - frames[k][i + c]; se += d * d; count++; }
+    }
+    const psnr = 10 * Math.log10((255 * 255) / (se / count));
     results.gif = results.gif ?? [];
-    results.gif.push({ frames: 30, side: 512, dither, ms, bytes });
+    results.gif.push({ frames: 30, side: 512, dither, ms, bytes, psnr });
+  }
+  // The baseline the issue names: Pillow's adaptive palette on the same frames, if present.
+  try {
+    const dir = mkdtempSync(join(tmpdir(), 'fw-gif-'));
+    const rawPath = join(dir, 'frames.rgba');
+    writeFileSync(rawPath, Buffer.concat(frames.map((f) => Buffer.from(f))));
+    const out = execFileSync('python3', [join(root, 'scripts/pillow_gif.py'), rawPath, '512', '512', '30'], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] });
+    results.gifPillow = JSON.parse(out);
+  } catch (e) {
+    results.gifPillow = null;
+    results.gifPillowError = String(e.message ?? e).split('\n')[0];
   }
 }
 
@@ -327,12 +352,19 @@ async function browserBench() {
 }
 
 results.machine = { cores: cpus().length, cpu: cpus()[0]?.model, node: process.version };
-await coreBench();
-await framesBench();
-await gifBench();
-nativeBench();
-sizes();
-await browserBench();
+// `-- --only gif` (or core, frames, native, sizes, browser; comma-separated) runs a part.
+const only = process.argv.includes('--only') ? process.argv[process.argv.indexOf('--only') + 1].split(',') : null;
+const want = (part) => !only || only.includes(part);
+if (want('core')) await coreBench();
+if (want('frames')) await framesBench();
+if (want('gif')) await gifBench();
+if (want('native')) nativeBench();
+if (want('sizes')) sizes();
+if (want('browser')) await browserBench();
+if (only) {
+  console.log(JSON.stringify(results, null, 1));
+  process.exit(0);
+}
 
 const pad = (s, n) => String(s).padEnd(n);
 console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine.cpu}), Node ${results.machine.node}, Chromium ${results.machine.chromium ?? '?'}; one core per measurement\n`);
@@ -340,7 +372,9 @@ console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anch
 const steps = (s) => (s ? `${s.fitMs.toFixed(2)} / ${s.fieldMs.toFixed(2)} / ${s.resampleMs.toFixed(2)} (${s.gridStep})` : '');
 for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${pad(r.mpixPerS.toFixed(0), 8)}${pad(r.wasmMemoryMB?.toFixed(1) ?? '', 9)}${steps(r.steps)}`);
 console.log(`bilinear kernel in the wasm: ${results.kernel}`);
-for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes`);
+for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes, PSNR ${g.psnr.toFixed(2)} dB against the frames`);
+const pil = results.gifPillow;
+console.log(pil ? `Pillow (adaptive palette, per frame) on the same frames: ${pil.ms.toFixed(0)} ms, ${pil.bytes} bytes, PSNR ${pil.psnr.toFixed(2)} dB` : 'Pillow baseline: not run (python3 with Pillow not found)');
 console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); the other rows move every anchor.');
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
