@@ -160,19 +160,23 @@ async function coreBench() {
 /** 30 frames of a real warp of the sample photo at 512², encoded as one GIF. */
 /** How GIF export time and wasm memory grow with the frame count (256², streamed). */
 async function framesBench() {
-  const core = await loadCoreNode();
-  const img = photo(256);
-  const r = core.Recipe.parse(readFileSync(join(root, 'public/samples/astronaut.recipe.json'), 'utf8')).scaledTo(256, 256);
-  const w = r.createWarper(img);
   results.scaling.frames = [];
   for (const n of [10, 30, 100, 300]) {
+    // A fresh instance per count, so its memory is this export's own; the file streams out
+    // of wasm frame by frame (takeBytes), as the app's worker does.
+    const core = await freshCore();
+    const img = photo(256);
+    const r = core.Recipe.parse(readFileSync(join(root, 'public/samples/astronaut.recipe.json'), 'utf8')).scaledTo(256, 256);
+    const w = r.createWarper(img);
     const t = performance.now();
     const g = new core.GifEncoder(256, 256, img, 'none', 0);
+    let bytes = 0;
     for (let k = 0; k < n; k++) {
       w.render(r.positionsAt(k / (n - 1))).free();
       g.addFrame(w.output(), 4);
+      bytes += g.takeBytes().length;
     }
-    const bytes = g.finish().length;
+    bytes += g.finish().length;
     g.free();
     results.scaling.frames.push({ method: 'piecewise', x: n, ms: performance.now() - t, bytes, wasmMemoryMB: core.memory.buffer.byteLength / 2 ** 20 });
   }
@@ -320,6 +324,19 @@ async function browserBench() {
       results.browser[`dragFps_${method}`] = frames / secs;
       results.browser[`dragPointerEvents_${method}`] = i / secs;
     }
+    // The worker's wasm memory after editing (both drags) at 1024², then after exporting 300
+    // frames at the working size (streamed into the encoder, so it should not grow).
+    results.browser.editWasmMB = (await page.evaluate(() => window.__facewarp.workerWasmBytes())) / 2 ** 20;
+    await page.locator('#frames').fill('300');
+    await page.locator('#frames').press('Enter');
+    await page.getByLabel('Export size').selectOption('0');
+    await page.getByLabel('Dithering').selectOption('none');
+    const exportStart = Date.now();
+    const dl = page.waitForEvent('download', { timeout: 600_000 });
+    await page.getByRole('button', { name: 'Download GIF' }).click();
+    await dl;
+    results.browser.export300Ms = Date.now() - exportStart;
+    results.browser.exportWasmMB = (await page.evaluate(() => window.__facewarp.workerWasmBytes())) / 2 ** 20;
     // Face detection on the 512² astronaut (the sample): the first press loads the model,
     // later ones only detect. Medians of 5 detections after that.
     {
@@ -385,6 +402,7 @@ console.log(`face model (loaded only by Find face): code ${fs2.codeBytes} B (${f
 console.log(`first load, app JS + wasm: ${((results.sizes.appJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
+console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);
 console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² astronaut: ${results.browser.faceDetectMs?.toFixed(0)} ms per detection (first press, model load included: ${results.browser.faceFirstMs?.toFixed(0)} ms)`);
 console.log(`memory copy of a 1024² RGBA frame inside wasm: ${results.memcpyMs.toFixed(2)} ms`);
 for (const r of results.solve) console.log(`${r.step} alone, ${r.anchors} anchors (wasm): ${r.ms.toFixed(2)} ms`);

@@ -347,6 +347,14 @@ impl GifEncoder {
         self.inner.add_frame(rgba, delay_cs).map_err(js_error)
     }
 
+    /// The bytes written since the last call (the file is every `takeBytes()` and then
+    /// `finish()`, concatenated): call it after each frame so long exports do not
+    /// accumulate in wasm memory.
+    #[wasm_bindgen(js_name = takeBytes)]
+    pub fn take_bytes(&mut self) -> Vec<u8> {
+        self.inner.take_bytes()
+    }
+
     /// Bytes written so far.
     #[wasm_bindgen(getter, js_name = byteLength)]
     pub fn byte_length(&self) -> usize {

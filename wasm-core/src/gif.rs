@@ -106,6 +106,8 @@ pub struct GifWriter {
     prev: Vec<u8>,
     cur: Vec<u8>,
     frames: u32,
+    /// Bytes handed out by `take_bytes` (the file so far is those plus what the encoder holds).
+    taken: usize,
 }
 
 fn gif_err(e: impl std::fmt::Display) -> CoreError {
@@ -124,16 +126,25 @@ impl GifWriter {
         if loop_count != 1 {
             encoder.set_repeat(repeat).map_err(gif_err)?;
         }
-        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0 })
+        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, taken: 0 })
     }
 
     pub fn frames(&self) -> u32 {
         self.frames
     }
 
-    /// Bytes written so far.
+    /// Bytes written so far (including those already taken).
     pub fn len(&self) -> usize {
-        self.encoder.as_ref().map_or(0, |e| e.get_ref().len())
+        self.taken + self.encoder.as_ref().map_or(0, |e| e.get_ref().len())
+    }
+
+    /// The bytes written since the last call, handed out so the file does not accumulate
+    /// here: long exports stream out and memory stays flat. The file is the concatenation of
+    /// every `take_bytes` and then `finish`.
+    pub fn take_bytes(&mut self) -> Vec<u8> {
+        let bytes = self.encoder.as_mut().map(|e| std::mem::take(e.get_mut())).unwrap_or_default();
+        self.taken += bytes.len();
+        bytes
     }
 
     pub fn is_empty(&self) -> bool {
@@ -253,6 +264,23 @@ mod tests {
         let psnr = 10.0 * (255.0f64 * 255.0 / err).log10();
         // A uniform 16×16 grid would reach 36.6 dB here; NeuQuant, trained on 4096 pixels, about 32.
         assert!(psnr > 30.0, "PSNR {psnr:.1} dB");
+    }
+
+    #[test]
+    fn a_streamed_file_is_the_same_file() {
+        let (w, h) = (24u32, 16u32);
+        let frame = |k: u32| -> Vec<u8> { (0..w * h).flat_map(|i| [((i + k * 5) * 7 % 256) as u8, (i * 3 % 256) as u8, 90, 255]).collect() };
+        let make = || GifWriter::new(w, h, Palette::from_rgba(&frame(0), 64), Dither::Ordered, 0).unwrap();
+        let (mut whole, mut streamed) = (make(), make());
+        let mut parts = streamed.take_bytes();
+        for k in 0..12 {
+            whole.add_frame(&frame(k), 4).unwrap();
+            streamed.add_frame(&frame(k), 4).unwrap();
+            parts.extend(streamed.take_bytes());
+            assert_eq!(streamed.len(), whole.len());
+        }
+        parts.extend(streamed.finish().unwrap());
+        assert_eq!(parts, whole.finish().unwrap());
     }
 
     #[test]

@@ -255,7 +255,7 @@ async function ensureConfig(d: RecipeDoc): Promise<void> {
 }
 
 /** Read by `npm run bench` (first frame time, frames drawn during a scripted drag). */
-const stats = { firstFrameMs: 0, framesDrawn: 0, detectMs: 0, injectWorkerCrash: () => client.injectCrash() };
+const stats = { firstFrameMs: 0, framesDrawn: 0, detectMs: 0, injectWorkerCrash: () => client.injectCrash(), workerWasmBytes: () => client.wasmBytes() };
 (window as unknown as { __facewarp: typeof stats }).__facewarp = stats;
 
 function putFrame(img: ImageData, label: string): void {

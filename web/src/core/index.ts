@@ -19,11 +19,19 @@ export function isCoreError(e: unknown): e is CoreError {
 export type WasmSource = string | URL | ArrayBuffer | Uint8Array;
 
 let ready: Promise<void> | null = null;
+let memory: WebAssembly.Memory | null = null;
+
+/** Bytes of the module's memory (0 before it loaded). */
+export function wasmMemoryBytes(): number {
+  return memory?.buffer.byteLength ?? 0;
+}
 
 /** Load and instantiate the wasm module once. */
 export function loadCore(source: WasmSource): Promise<void> {
   ready ??= init({ module_or_path: source instanceof Uint8Array ? source.slice().buffer : source }).then(
-    () => undefined,
+    (exports) => {
+      memory = exports.memory;
+    },
     (e: unknown) => {
       ready = null;
       const why = e instanceof Error ? e.message : String(e);

@@ -101,6 +101,11 @@ export class RenderClient {
     return (await this.call({ type: 'render-t', t, session })).frame!;
   }
 
+  /** Bytes of the worker's WebAssembly memory (its high-water mark: wasm memory never shrinks). */
+  async wasmBytes(): Promise<number> {
+    return (await this.call({ type: 'stats' })).wasmBytes ?? 0;
+  }
+
   /** Tests only: make the worker behave as if its engine had trapped. */
   async injectCrash(): Promise<void> {
     await this.call({ type: 'inject-crash' }).catch(() => {});

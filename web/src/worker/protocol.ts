@@ -46,6 +46,8 @@ export type Request = { session?: number } & (
   | { type: 'render-t'; id: number; t: number }
   /** Fault injection for the tests: behave as if the engine had trapped. */
   | { type: 'inject-crash'; id: number }
+  /** How much memory the engine holds (for the benchmark). */
+  | { type: 'stats'; id: number }
 );
 
 /** What a widget needs to play a recipe the worker parsed (the page itself loads no wasm). */
@@ -93,6 +95,6 @@ export interface ExportResult {
 }
 
 export type Response =
-  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; exported?: ExportResult; cancelled?: boolean; recipe?: RecipeSummary }
+  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; exported?: ExportResult; cancelled?: boolean; recipe?: RecipeSummary; wasmBytes?: number }
   | { id: number; ok: false; error: WireError }
   | { id: number; progress: number };

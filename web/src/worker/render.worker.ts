@@ -1,6 +1,6 @@
 // The render worker: holds the photo (full size, and half size for previews while
 // dragging) inside wasm and renders frames on request. The main thread never warps.
-import { GifEncoder, gifDelay, loadCore, Recipe, Warper } from '../core/index.ts';
+import { GifEncoder, gifDelay, loadCore, Recipe, Warper, wasmMemoryBytes } from '../core/index.ts';
 import { strToU8, zipSync } from 'fflate';
 import { ArrayBufferTarget, Muxer } from 'webm-muxer';
 import type { ExportFile, ExportJob, FrameResult, MeshInfo, Request, Response, WarpConfig } from './protocol.ts';
@@ -88,9 +88,24 @@ function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: n
   const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
   const gif = new GifEncoder(img.width, img.height, onWhite(img.rgba), job.dither, loops);
   const delay = gifDelay(recipe.fps);
+  // The file leaves wasm memory frame by frame (a long export would otherwise keep its
+  // whole file, and wasm memory never shrinks).
+  const parts: Uint8Array[] = [];
   return {
-    add: async (rgba) => gif.addFrame(onWhite(rgba), delay),
-    finish: async () => [{ name: `${job.name}.gif`, type: 'image/gif', bytes: gif.finish().buffer as ArrayBuffer }],
+    add: async (rgba) => {
+      gif.addFrame(onWhite(rgba), delay);
+      parts.push(gif.takeBytes());
+    },
+    finish: async () => {
+      parts.push(gif.finish());
+      const file = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
+      let at = 0;
+      for (const p of parts) {
+        file.set(p, at);
+        at += p.length;
+      }
+      return [{ name: `${job.name}.gif`, type: 'image/gif', bytes: file.buffer as ArrayBuffer }];
+    },
     close: () => gif.free(),
   };
 }
@@ -294,6 +309,7 @@ function meshOf(w: Warper): MeshInfo {
 async function handle(req: Request): Promise<Response> {
   if (crashed) throw Object.assign(new Error('the warp engine stopped earlier; start a new worker'), { code: 'ENGINE_CRASHED' });
   if (req.type === 'inject-crash') throw new WebAssembly.RuntimeError('injected fault');
+  if (req.type === 'stats') return { id: req.id, ok: true, wasmBytes: wasmMemoryBytes() };
   if (req.type === 'init') {
     core ??= loadCore(req.wasm);
     await core;
