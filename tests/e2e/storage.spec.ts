@@ -96,9 +96,17 @@ test('closing warns only while a change is not saved yet', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   expect(await wouldAsk()).toBe(false);
-  await nudge(page);
-  // Straight after the edit, before the autosave ran: it asks.
-  expect(await wouldAsk()).toBe(true);
+  // Straight after an edit, before the autosave ran (0.3 s later): it asks. The key press
+  // and the check run in one go, so a slow machine cannot let the autosave slip between.
+  const askedRightAfter = await page.evaluate(() => {
+    const handle = [...document.querySelectorAll<HTMLElement>('[data-view="destination"] [data-anchor]')][0];
+    handle.focus();
+    handle.dispatchEvent(new KeyboardEvent('keydown', { key: 'ArrowRight', bubbles: true, cancelable: true }));
+    const e = new Event('beforeunload', { cancelable: true });
+    window.dispatchEvent(e);
+    return e.defaultPrevented;
+  });
+  expect(askedRightAfter).toBe(true);
   await expect.poll(() => savedX(page)).not.toBeNull();
   // Saved: it does not.
   await expect.poll(wouldAsk).toBe(false);

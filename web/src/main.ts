@@ -639,6 +639,7 @@ function commit(next: Project | RecipeDoc): void {
   live = null;
   clearError();
   history.push(p);
+  unsaved = true; // until the autosave (scheduled by afterChange) has written it
   dirty = true;
   afterChange();
 }
@@ -1566,6 +1567,7 @@ async function loadFile(file: File | Blob, name: string): Promise<void> {
   }
   live = null;
   history.push({ doc: next, photo });
+  unsaved = true;
   dirty = true;
   setSelection([]);
   await afterChange(true);
