@@ -137,3 +137,12 @@ test('with reduced motion nothing starts by itself and a play button is offered'
   await button.click();
   await expect.poll(() => page.evaluate(() => (document.getElementById('auto') as unknown as { playing: boolean }).playing)).toBe(true);
 });
+
+test('a recipe over 10 MB is refused while it is read, with an error event and a message', async ({ page }) => {
+  const big = `{"format":"facewarp-recipe","version":1,"name":"${'x'.repeat(12 * 1024 * 1024)}"}`;
+  await page.route('**/samples/astronaut.recipe.json', (route) => route.fulfill({ status: 200, contentType: 'application/json', body: big }));
+  await page.goto(devPage('widget-props.html'));
+  await expect.poll(() => page.evaluate(() => (window as unknown as { events: string[] }).events), { timeout: 30_000 }).toEqual(['error:BAD_RECIPE']);
+  const text = await page.evaluate(() => document.getElementById('w')!.shadowRoot!.querySelector('[part=message]')!.textContent);
+  expect(text).toContain('larger than 10 MB');
+});

@@ -248,7 +248,22 @@ export class FaceWarpElement extends HTMLElement {
     if (!res.ok) throw new WidgetError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
     const len = Number(res.headers.get('content-length') ?? 0);
     if (len > MAX_RECIPE_BYTES) throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-    return res.text();
+    // Without a length (chunked, compressed), count while reading and stop at the limit.
+    const reader = res.body?.getReader();
+    if (!reader) return res.text();
+    const parts: Uint8Array[] = [];
+    let size = 0;
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      size += value.length;
+      if (size > MAX_RECIPE_BYTES) {
+        await reader.cancel();
+        throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+      }
+      parts.push(value);
+    }
+    return new TextDecoder().decode(await new Blob(parts as BlobPart[]).arrayBuffer());
   }
 
   /** The photo's bytes, recognised and decoded as the app does (render/photo.ts): SVG and
