@@ -212,6 +212,17 @@ impl Recipe {
         if let Some((a, b, d)) = anchors::closest_pair_below(&src, anchors::MIN_ANCHOR_SPACING) {
             return Err(bad(format!("anchors[{b}]"), format!("is {d:.3} px from anchors[{a}]; anchors must be at least 0.5 px apart")));
         }
+        // The RBF solve is dense: its limit counts the pins too. A recipe that names rbf with
+        // more is refused here, not at its first frame.
+        if matches!(method, Method::Rbf | Method::RbfPaper) {
+            let total = src.len() + anchors::pins(width, height, pinning, &src).len();
+            if total > anchors::MAX_RBF_ANCHORS {
+                return Err(bad(
+                    "anchors",
+                    format!("{total} anchors with the pins is more than {} supports ({}); use piecewise, or fewer anchors", method.name(), anchors::MAX_RBF_ANCHORS),
+                ));
+            }
+        }
 
         let kl = req("keyframes")?.as_array().ok_or_else(|| bad("keyframes", "must be an array"))?;
         if kl.is_empty() || kl.len() > MAX_KEYFRAMES {
@@ -441,6 +452,19 @@ mod tests {
             assert_eq!(e.code(), "BAD_RECIPE");
             assert_eq!(e.field(), Some(field), "{e}");
         }
+    }
+
+    #[test]
+    fn refuses_more_anchors_than_rbf_supports_only_for_rbf() {
+        let anchors: Vec<String> = (0..1000).map(|i| format!("{{\"x\":{},\"y\":{}}}", 5 + (i % 40) * 12, 5 + (i / 40) * 12)).collect();
+        let text = |method: &str| format!(
+            r#"{{"format":"facewarp-recipe","version":1,"image":{{"width":512,"height":512}},"method":"{method}","anchors":[{}],"keyframes":[{{}}]}}"#,
+            anchors.join(",")
+        );
+        let e = Recipe::parse(&text("rbf")).unwrap_err();
+        assert_eq!(e.field(), Some("anchors"), "{e}");
+        assert!(e.to_string().contains("1000"), "{e}");
+        assert!(Recipe::parse(&text("piecewise")).is_ok());
     }
 
     #[test]
