@@ -978,7 +978,12 @@ el.pair.addEventListener('click', () => {
 // ---------------------------------------------------------------- find face, expressions
 
 
-for (const [value, e] of Object.entries(EXPRESSIONS)) el.expression.add(new Option(e.label, value));
+for (const [group, label] of [['expression', 'Expressions'], ['unit', 'Action units (FACS)']] as const) {
+  const g = document.createElement('optgroup');
+  g.label = label;
+  for (const [value, e] of Object.entries(EXPRESSIONS)) if (e.group === group) g.append(new Option(e.label, value));
+  el.expression.append(g);
+}
 
 function layoutFaces(): void {
   const layer = el.faces;

@@ -190,3 +190,19 @@ describe('anchors from landmarks', () => {
     expect(expressionPose(anchors, edited, [{ expression: 'happy', intensity: 1 }])[nose]).toEqual(edited[nose]);
   });
 });
+
+describe('action units on their own', () => {
+  it('are offered on both sides, and on one side where that matters', () => {
+    expect(EXPRESSIONS['au12'].units).toEqual({ 12: 1 });
+    expect(EXPRESSIONS['au12-left'].side).toBe('left');
+    expect(EXPRESSIONS['au26-left']).toBeUndefined();
+    // A one-sided smile: their left lip corner (54, image right) moves, their right (48) does not.
+    const b = blend([{ expression: 'au12-left', intensity: 1 }]);
+    expect(b.moves.get(54)![1]).toBeLessThan(0);
+    expect(b.moves.has(48)).toBe(false);
+    // The same unit from a named expression and on its own moves the same.
+    const alone = blend([{ expression: 'au26', intensity: 1 }]);
+    const surprise = blend([{ expression: 'surprise', intensity: 1 }]);
+    expect(surprise.moves.get(8)![1]).toBeCloseTo(alone.moves.get(8)![1], 12);
+  });
+});

@@ -16,10 +16,28 @@ export interface ExpressionDef {
   label: string;
   units: Record<string, number>;
   side?: Side;
+  /** "expression" (the named EMFACS combinations) or "unit" (one action unit). */
+  group: 'expression' | 'unit';
 }
 
 export const ACTION_UNITS = facs.actionUnits as unknown as Record<string, UnitTable>;
-export const EXPRESSIONS = facs.expressions as unknown as Record<string, ExpressionDef>;
+
+/** Action units that read differently on one side of the face get left and right versions
+ * (a one-sided smile, a raised brow, a wink); the jaw and the nose act as one. */
+const TWO_SIDED_ONLY = new Set(['9', '23', '26']);
+
+/** Everything the Expression control offers: the named expressions from facs.json, then
+ * each action unit on its own (both sides, and the person's left or right where it matters). */
+export const EXPRESSIONS: Record<string, ExpressionDef> = (() => {
+  const out: Record<string, ExpressionDef> = {};
+  for (const [k, e] of Object.entries(facs.expressions as Record<string, Omit<ExpressionDef, 'group'>>)) out[k] = { ...e, group: 'expression' };
+  for (const [au, t] of Object.entries(ACTION_UNITS)) {
+    out[`au${au}`] = { label: `AU ${au} ${t.name.toLowerCase()}`, units: { [au]: 1 }, group: 'unit' };
+    if (TWO_SIDED_ONLY.has(au)) continue;
+    for (const side of ['left', 'right'] as const) out[`au${au}-${side}`] = { label: `AU ${au} ${t.name.toLowerCase()}, their ${side}`, units: { [au]: 1 }, side, group: 'unit' };
+  }
+  return out;
+})();
 
 /** iBUG 300-W left/right correspondence (index → its mirror; midline points map to themselves). */
 export const MIRROR: number[] = (() => {
