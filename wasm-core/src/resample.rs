@@ -125,6 +125,12 @@ pub fn sample_any(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
     }
 }
 
+/// A span position (1/2²⁴ px) rounded to the resampler's 1/256 px grid, saturated to i32.
+#[inline(always)]
+fn span_fixed(v: i64) -> i32 {
+    ((v + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32
+}
+
 /// Resample a row span whose source positions step linearly: output pixel k samples
 /// `((ax + k·dx), (ay + k·dy))` in 1/2²⁴ px (the 1/256 grid with 16 more fraction bits,
 /// rounded to it per pixel). No per-pixel matrix work and no float-to-int conversion.
@@ -133,7 +139,7 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], mut ax: i64, mut ay: i64, dx
     if n == 0 {
         return;
     }
-    let lim = |v: i64| ((v + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+    let lim = span_fixed;
     let last = (n - 1) as i64;
     let (ex, ey) = (ax.saturating_add(dx.saturating_mul(last)), ay.saturating_add(dy.saturating_mul(last)));
     if interior(img, lim(ax), lim(ay)) && interior(img, lim(ex), lim(ey)) {
@@ -216,8 +222,7 @@ pub fn kernel_mismatches(n: u32) -> u32 {
         let mut out = vec![0u8; len * 4];
         sample_span(&img, &mut out, ax, ay, dx, dy);
         for k in 0..len {
-            let lim = |v: i64| ((v + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-            let want = sample_fixed(&img, lim(ax + dx * k as i64), lim(ay + dy * k as i64));
+            let want = sample_fixed(&img, span_fixed(ax + dx * k as i64), span_fixed(ay + dy * k as i64));
             bad += (u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]) != want) as u32;
         }
     }

@@ -41,6 +41,15 @@ impl Method {
         }
     }
 
+    /// The RBF form of an RBF method.
+    fn rbf_form(self) -> Option<Form> {
+        match self {
+            Method::Rbf => Some(Form::Displacement),
+            Method::RbfPaper => Some(Form::Paper),
+            _ => None,
+        }
+    }
+
     pub fn is_local(self) -> bool {
         matches!(self, Method::Piecewise | Method::Rbf | Method::RbfPaper)
     }
@@ -204,6 +213,11 @@ impl Warper {
         self.mesh = None;
     }
 
+    /// Destinations for the user anchors followed by the pins (which stay where they are).
+    fn with_pins(&self, dst: &[DVec2]) -> Vec<DVec2> {
+        dst.iter().copied().chain(self.src[self.user_src.len()..].iter().copied()).collect()
+    }
+
     fn ensure_mesh(&mut self) -> Result<()> {
         if self.mesh.is_none() {
             self.mesh = Some(Mesh::delaunay(&self.src)?);
@@ -219,7 +233,7 @@ impl Warper {
             return Err(CoreError::AnchorCountMismatch { expected: n_user, got: dst.len() });
         }
         anchors::check_points(dst, w, h, "destination")?;
-        let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
+        let all_dst = self.with_pins(dst);
         let n = all_dst.len();
         let method = self.method;
         self.fold_mask.fill(0);
@@ -269,7 +283,7 @@ impl Warper {
                 report.folded_triangles = pw.folded;
             }
             Method::Rbf | Method::RbfPaper => {
-                let form = if method == Method::Rbf { Form::Displacement } else { Form::Paper };
+                let form = method.rbf_form().expect("an RBF method");
                 let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
                 report.condition = field.condition;
                 let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask);
@@ -324,18 +338,15 @@ impl Warper {
     /// (system, LU, condition, weights), 1 = fit and field (support box, error-bounded
     /// grid), 2 = the whole frame. Returns the grid step (0 for stage 0).
     pub fn rbf_stage(&mut self, dst: &[DVec2], stage: u8) -> Result<usize> {
-        if !matches!(self.method, Method::Rbf | Method::RbfPaper) || dst.len() != self.user_src.len() {
+        let Some(form) = self.method.rbf_form().filter(|_| dst.len() == self.user_src.len()) else {
             return Err(CoreError::BadParameter("rbf_stage needs the rbf method and one position per anchor".into()));
-        }
+        };
         anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
         if stage >= 2 {
             self.render(dst)?;
             return Ok(0);
         }
-        let n_user = self.user_src.len();
-        let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
-        let form = if self.method == Method::Rbf { Form::Displacement } else { Form::Paper };
-        let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
+        let field = RbfField::fit(form, &self.src, &self.with_pins(dst), &self.sigma, self.smoothing)?;
         Ok(if stage == 1 { crate::rbf_grid::field_step(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
     }
 
@@ -352,23 +363,17 @@ impl Warper {
             return Err(CoreError::BadParameter(format!("point ({}, {}) is not within one image size of the {w}×{h} image", p.x, p.y)));
         }
         anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
-        let all_dst: Vec<DVec2> = dst.iter().copied().chain(self.src[n_user..].iter().copied()).collect();
-        let q = self.map_point_unchecked(&all_dst, p)?;
-        Ok(q.filter(|q| q.x.is_finite() && q.y.is_finite()))
-    }
-
-    fn map_point_unchecked(&mut self, all_dst: &[DVec2], p: DVec2) -> Result<Option<DVec2>> {
-        let all_dst = all_dst.to_vec();
-        Ok(match self.method {
+        let all_dst = self.with_pins(dst);
+        let q = match self.method {
             Method::Piecewise => {
                 self.ensure_mesh()?;
                 Piecewise::new(self.mesh.as_ref().expect("mesh"), &self.src, &all_dst).map_point(p)
             }
-            Method::Rbf | Method::RbfPaper => {
-                let form = if self.method == Method::Rbf { Form::Displacement } else { Form::Paper };
-                Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p))
-            }
-            m => Some(GlobalMap::fit(m.global().expect("global"), &self.src, &all_dst)?.map_point(p)),
-        })
+            m => match m.rbf_form() {
+                Some(form) => Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p)),
+                None => Some(GlobalMap::fit(m.global().expect("global"), &self.src, &all_dst)?.map_point(p)),
+            },
+        };
+        Ok(q.filter(|q| q.x.is_finite() && q.y.is_finite()))
     }
 }
