@@ -28,22 +28,37 @@ function open(): Promise<IDBDatabase> {
   });
 }
 
-function tx<T>(mode: IDBTransactionMode, run: (s: IDBObjectStore) => IDBRequest<T>): Promise<T> {
+/**
+ * One transaction on the store. `body` issues its requests and returns a function that
+ * reads the answer once the transaction has committed; `fail` aborts with a given error.
+ */
+function transact<T>(mode: IDBTransactionMode, body: (s: IDBObjectStore, fail: (e: unknown) => void) => () => T): Promise<T> {
   return open().then(
     (db) =>
       new Promise<T>((resolve, reject) => {
         const t = db.transaction(STORE, mode);
-        const r = run(t.objectStore(STORE));
+        let failure: unknown = null;
+        const answer = body(t.objectStore(STORE), (e) => {
+          failure = e;
+          t.abort();
+        });
         t.oncomplete = () => {
           db.close();
-          resolve(r.result);
+          resolve(answer());
         };
         t.onerror = t.onabort = () => {
           db.close();
-          reject(t.error ?? r.error ?? new Error('IndexedDB transaction failed'));
+          reject(failure ?? t.error ?? new Error('IndexedDB transaction failed'));
         };
       }),
   );
+}
+
+function tx<T>(mode: IDBTransactionMode, run: (s: IDBObjectStore) => IDBRequest<T>): Promise<T> {
+  return transact(mode, (s) => {
+    const r = run(s);
+    return () => r.result;
+  });
 }
 
 /**
@@ -52,37 +67,23 @@ function tx<T>(mode: IDBTransactionMode, run: (s: IDBObjectStore) => IDBRequest<
  * Read and write happen in one transaction.
  */
 export function saveProject(p: SavedProject, known: number | null = null, force = false): Promise<'saved' | 'conflict'> {
-  return open().then(
-    (db) =>
-      new Promise<'saved' | 'conflict'>((resolve, reject) => {
-        const t = db.transaction(STORE, 'readwrite');
-        const store = t.objectStore(STORE);
-        let outcome: 'saved' | 'conflict' = 'saved';
-        let failure: unknown = null;
-        const get = store.get(KEY);
-        get.onsuccess = () => {
-          const cur = get.result as Partial<SavedProject> | undefined;
-          const theirs = cur && typeof cur.savedAt === 'number' && cur.tab !== undefined && cur.tab !== p.tab && cur.savedAt > (known ?? -1);
-          if (theirs && !force) outcome = 'conflict';
-          else {
-            try {
-              store.put(p, KEY);
-            } catch (e) {
-              failure = e;
-              t.abort();
-            }
-          }
-        };
-        t.oncomplete = () => {
-          db.close();
-          resolve(outcome);
-        };
-        t.onerror = t.onabort = () => {
-          db.close();
-          reject(failure ?? t.error ?? get.error ?? new Error('IndexedDB transaction failed'));
-        };
-      }),
-  );
+  return transact('readwrite', (store, fail) => {
+    let outcome: 'saved' | 'conflict' = 'saved';
+    const get = store.get(KEY);
+    get.onsuccess = () => {
+      const cur = get.result as Partial<SavedProject> | undefined;
+      const theirs = cur && typeof cur.savedAt === 'number' && cur.tab !== undefined && cur.tab !== p.tab && cur.savedAt > (known ?? -1);
+      if (theirs && !force) outcome = 'conflict';
+      else {
+        try {
+          store.put(p, KEY);
+        } catch (e) {
+          fail(e);
+        }
+      }
+    };
+    return () => outcome;
+  });
 }
 
 /** Whether an error from saving means the browser's storage is full. */

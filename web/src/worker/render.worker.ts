@@ -61,17 +61,16 @@ async function pngOf(rgba: Uint8Array, w: number, h: number): Promise<Uint8Array
   return new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
 }
 
+/** Whether every pixel is fully opaque. */
+function opaque(rgba: Uint8Array): boolean {
+  for (let i = 3; i < rgba.length; i += 4) if (rgba[i] !== 255) return false;
+  return true;
+}
+
 /** GIF and VP9 carry no (partial) alpha: a transparent photo is composited onto white
- * there. PNG frames and sprite sheets keep the alpha as it is. */
+ * there. PNG frames and sprite sheets keep the alpha as it is. Frames of an opaque photo
+ * are opaque (the warp only blends its pixels), so sinks decide once, from the photo. */
 function onWhite(rgba: Uint8Array): Uint8Array {
-  let opaque = true;
-  for (let i = 3; i < rgba.length; i += 4) {
-    if (rgba[i] !== 255) {
-      opaque = false;
-      break;
-    }
-  }
-  if (opaque) return rgba;
   const out = new Uint8Array(rgba.length);
   for (let i = 0; i < rgba.length; i += 4) {
     const a = rgba[i + 3];
@@ -84,16 +83,20 @@ function onWhite(rgba: Uint8Array): Uint8Array {
   return out;
 }
 
+/** `onWhite` if the photo has any transparency, else the frame as it is. */
+const flattenerFor = (photo: Uint8Array) => (opaque(photo) ? (rgba: Uint8Array) => rgba : onWhite);
+
 function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Sink {
   const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
-  const gif = new GifEncoder(img.width, img.height, onWhite(img.rgba), job.dither, loops);
+  const flatten = flattenerFor(img.rgba);
+  const gif = new GifEncoder(img.width, img.height, flatten(img.rgba), job.dither, loops);
   const delay = gifDelay(recipe.fps);
   // The file leaves wasm memory frame by frame (a long export would otherwise keep its
   // whole file, and wasm memory never shrinks).
   const parts: Uint8Array[] = [];
   return {
     add: async (rgba) => {
-      gif.addFrame(onWhite(rgba), delay);
+      gif.addFrame(flatten(rgba), delay);
       parts.push(gif.takeBytes());
     },
     finish: async () => {
@@ -110,7 +113,8 @@ function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: n
   };
 }
 
-async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number }): Promise<Sink> {
+async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Promise<Sink> {
+  const flatten = flattenerFor(img.rgba);
   if (typeof VideoEncoder === 'undefined') throw Object.assign(new Error('this browser cannot encode video (no WebCodecs)'), { code: 'VIDEO_UNSUPPORTED' });
   const config: VideoEncoderConfig = { codec: 'vp09.00.10.08', width: img.width, height: img.height, bitrate: 4_000_000, framerate: recipe.fps };
   if (!(await VideoEncoder.isConfigSupported(config)).supported) throw Object.assign(new Error('this browser cannot encode VP9 video'), { code: 'VIDEO_UNSUPPORTED' });
@@ -122,7 +126,7 @@ async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; he
   return {
     add: async (rgba, index) => {
       if (failure) throw failure;
-      const frame = new VideoFrame(onWhite(rgba), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
+      const frame = new VideoFrame(flatten(rgba), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
       encoder.encode(frame, { keyFrame: index % 50 === 0 });
       frame.close();
       // Keep the encoder's queue short so memory stays flat.
