@@ -60,14 +60,7 @@ function anchors(n, side) {
   return { src: new Float64Array(src), dst: new Float64Array(dst) };
 }
 
-/** A fresh wasm instance (its own memory), so each case's peak memory is its own. */
-let instances = 0;
-async function freshCore() {
-  const url = new URL(`../web/src/core/pkg/facewarp_core.js?instance=${instances++}`, import.meta.url);
-  const core = await import(url.href);
-  const exports = core.initSync({ module: readFileSync(new URL('../web/src/core/pkg/facewarp_core_bg.wasm', import.meta.url)) });
-  return { ...core, memory: exports.memory };
-}
+const freshCore = () => loadCoreNode({ fresh: true });
 
 async function coreBench() {
   const core = await loadCoreNode();

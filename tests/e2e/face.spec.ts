@@ -198,15 +198,8 @@ test('the built app finds the face under the strict Content-Security-Policy, fro
   const errors: string[] = [];
   page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
   page.on('pageerror', (e) => errors.push(e.message));
-  const res = await page.goto('http://127.0.0.1:4174/');
+  const res = await openApp(page, { fresh: true, url: 'http://127.0.0.1:4174/' });
   expect(res!.headers()['content-security-policy']).toContain("script-src 'self' 'wasm-unsafe-eval'");
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
-  await page.evaluate(() => new Promise<void>((resolve) => {
-    const r = indexedDB.deleteDatabase('facewarp');
-    r.onsuccess = r.onerror = r.onblocked = () => resolve();
-  }));
-  await page.reload();
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   const violations = page.evaluate(() => new Promise<string[]>((resolve) => {
     const seen: string[] = [];
     document.addEventListener('securitypolicyviolation', (e) => seen.push(`${e.violatedDirective} ${e.blockedURI}`));

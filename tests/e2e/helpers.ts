@@ -1,7 +1,9 @@
-import { expect, type Page } from '@playwright/test';
+import { expect, type Page, type Response } from '@playwright/test';
 
-export async function openApp(page: Page, opts: { fresh?: boolean } = {}): Promise<void> {
-  await page.goto('/');
+/** Open the app (the dev server, or `url`), optionally without a saved project; the first
+ * navigation's response is returned (for its headers). */
+export async function openApp(page: Page, opts: { fresh?: boolean; url?: string } = {}): Promise<Response | null> {
+  const res = await page.goto(opts.url ?? '/');
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   if (opts.fresh) {
     // Start from the sample, not from what an earlier test autosaved.
@@ -12,6 +14,7 @@ export async function openApp(page: Page, opts: { fresh?: boolean } = {}): Promi
     await page.reload();
     await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   }
+  return res;
 }
 
 /** Wait until the preview shows `what` ("pose", or a frame index) for the current document version. */

@@ -639,12 +639,14 @@ function commit(next: Project | RecipeDoc): void {
   live = null;
   clearError();
   history.push(p);
-  unsaved = true; // until the autosave (scheduled by afterChange) has written it
   dirty = true;
   afterChange();
 }
 
-async function afterChange(photoChanged = false): Promise<void> {
+/** Bring everything up to date with the current project; `save` schedules the autosave
+ * (at once, so the change counts as unsaved from this moment). */
+async function afterChange(photoChanged = false, save = true): Promise<void> {
+  if (save) scheduleSave();
   live = null;
   version++;
   document.body.dataset.version = String(version);
@@ -654,7 +656,6 @@ async function afterChange(photoChanged = false): Promise<void> {
   player.pause();
   await refreshPose();
   updateControls();
-  scheduleSave();
 }
 
 /** The photo the worker holds (cached frames belong to it). */
@@ -1226,12 +1227,13 @@ el.newBtn.addEventListener('click', async () => {
 
 el.forget.addEventListener('click', () => void forgetProject());
 
-el.exportBtn.addEventListener('click', () => {
+function exportRecipe(): void {
   const d = { ...history.current.doc, image: { ...history.current.doc.image, src: project().photo.name } };
   const name = `${project().photo.name.replace(/\.[^.]+$/, '') || 'facewarp'}.recipe.json`;
   download(name, 'application/json', new TextEncoder().encode(`${JSON.stringify(d, null, 2)}\n`).buffer as ArrayBuffer);
   dirty = false;
-});
+}
+el.exportBtn.addEventListener('click', exportRecipe);
 
 el.importInput.addEventListener('change', async () => {
   const f = el.importInput.files?.[0];
@@ -1572,7 +1574,6 @@ async function loadFile(file: File | Blob, name: string): Promise<void> {
   }
   live = null;
   history.push({ doc: next, photo });
-  unsaved = true;
   dirty = true;
   setSelection([]);
   await afterChange(true);
@@ -1662,10 +1663,6 @@ channel?.addEventListener('message', (e: MessageEvent) => {
   }
 });
 
-function exportRecipeNow(): void {
-  el.exportBtn.click();
-}
-
 async function save(force = false): Promise<void> {
   if (conflict && !force) return;
   const { doc: d, photo } = project();
@@ -1691,7 +1688,7 @@ async function save(force = false): Promise<void> {
       const why = isQuotaError(e)
         ? 'the browser’s storage for this site is full'
         : e instanceof Error ? e.message : String(e);
-      notice(`Your work is not being saved in this browser (${why}). Download the recipe to keep it.`, [{ label: 'Download recipe', run: exportRecipeNow }]);
+      notice(`Your work is not being saved in this browser (${why}). Download the recipe to keep it.`, [{ label: 'Download recipe', run: exportRecipe }]);
     }
     saveBroken = true;
   }
@@ -1722,19 +1719,16 @@ async function forgetProject(): Promise<void> {
     await forgetAll();
   } catch (e) {
     showError(e, 'The saved project could not be deleted: ');
-    conflict = false;
     return;
+  } finally {
+    conflict = false;
   }
   channel?.postMessage({ type: 'forgotten', tab: TAB });
-  const sample = await openSample();
-  history.reset(sample);
+  history.reset(await openSample());
   lastSavedAt = null;
   unsaved = false;
   dirty = false;
-  await afterChange(true);
-  conflict = false;
-  unsaved = false;
-  clearTimeout(saveTimer);
+  await afterChange(true, false);
   notice('Forgotten: nothing of that project is stored in this browser any more. This is the sample (it is saved again only when you edit it).');
 }
 

@@ -3,7 +3,7 @@
 // forehead, the hairline and a ring around the face so hair and background stay put.
 
 import type { AnchorDoc, Pair } from '../editor/document.ts';
-import { MIRROR, faceFrame, fromFace, toFace } from './presets.ts';
+import { MIRROR, faceFrame, fromFace, mean, toFace } from './presets.ts';
 
 const REGION: [number, number, string][] = [
   [0, 16, 'jaw'],
@@ -41,7 +41,7 @@ export function landmarksToAnchors(landmarks: Pair[], width: number, height: num
   // Still points in the face frame (u across, v down; unit = inter-ocular distance).
   const q = (i: number) => toFace(f, landmarks[i]);
   const still = (name: string, pos: Pair, key: string, pairKey?: string) => push(fromFace(f, pos), { label: name, key, pairKey });
-  const centre = toFace(f, [landmarks.reduce((s, p) => s + p[0], 0) / 68, landmarks.reduce((s, p) => s + p[1], 0) / 68]);
+  const centre = toFace(f, mean(landmarks));
   // Forehead (half an eye distance above the brows) and hairline (a whole one).
   for (const [i, name] of [[17, 'outer'], [19, 'middle'], [21, 'inner']] as [number, string][]) {
     const m = MIRROR[i];

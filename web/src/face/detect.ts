@@ -50,7 +50,7 @@ export function loadDetector(base = modelBase()): Promise<FaceApi> {
 
 type Found = DetectedFace;
 
-function toFace(f: { detection: { box: { x: number; y: number; width: number; height: number }; score: number }; landmarks: { positions: { x: number; y: number }[] } }, dx = 0, dy = 0): Found {
+function fromDetection(f: { detection: { box: { x: number; y: number; width: number; height: number }; score: number }; landmarks: { positions: { x: number; y: number }[] } }, dx = 0, dy = 0): Found {
   const b = f.detection.box;
   return {
     box: { x: b.x + dx, y: b.y + dy, width: b.width, height: b.height },
@@ -86,7 +86,7 @@ const STEP = 384;
 export async function detectFaces(image: HTMLCanvasElement, onProgress?: (text: string) => void, base?: string): Promise<DetectedFace[]> {
   const faceapi = await loadDetector(base);
   const whole = await faceapi.detectAllFaces(image, new faceapi.TinyFaceDetectorOptions({ inputSize: 416, scoreThreshold: 0.35 })).withFaceLandmarks();
-  let faces = whole.map((f) => toFace(f));
+  let faces = whole.map((f) => fromDetection(f));
   const big = faces.some((f) => f.box.width > 0.15 * Math.min(image.width, image.height));
   if (!big && Math.max(image.width, image.height) > TILE * 1.2) {
     const xs: number[] = [];
@@ -109,7 +109,7 @@ export async function detectFaces(image: HTMLCanvasElement, onProgress?: (text: 
         // A face filling most of a tile would have been found in the whole photo: in a
         // tile, such boxes are texture (captions, clothing), not faces.
         const huge = b.width > 0.5 * TILE || b.height > 0.5 * TILE;
-        if (!cut && !huge) faces.push(toFace(f, x, y));
+        if (!cut && !huge) faces.push(fromDetection(f, x, y));
       }
     }
     faces = suppress(faces);

@@ -60,7 +60,7 @@ export interface FaceFrame {
   iod: number;
 }
 
-const mean = (pts: Pair[]): Pair => [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
+export const mean = (pts: Pair[]): Pair => [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
 
 /** The frame from landmark positions (index → position); needs the twelve eye points 36–47. */
 export function faceFrame(lm: Map<number, Pair>): FaceFrame {

@@ -159,21 +159,22 @@ export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_
   // Animation is detected on the whole file for GIF (frames follow each other), else the head.
   const animated = isAnimated(format === 'gif' && file.size <= 64 * 1024 * 1024 ? new Uint8Array(await file.arrayBuffer()) : head, format);
   const ws = Math.max(16, Math.min(MAX_WORKING_SIZE, workingSize));
+  // Big photos (e.g. 48 Mpix) are decoded straight to twice the working size where the
+  // header gives the size, so the full-resolution pixels never sit in memory at once.
+  // Only the width is given: the browser keeps the aspect ratio after EXIF orientation.
+  const big = size && size.width * size.height > 16_000_000 && Math.max(size.width, size.height) > 2 * ws ? size : null;
   let bitmap: ImageBitmap;
   try {
-    // Big photos (e.g. 48 Mpix) are decoded straight to twice the working size where the
-    // header gives the size, so the full-resolution pixels never sit in memory at once.
-    // Only the width is given: the browser keeps the aspect ratio after EXIF orientation.
-    const big = size && size.width * size.height > 16_000_000 && Math.max(size.width, size.height) > 2 * ws;
     const opts: ImageBitmapOptions = { imageOrientation: 'from-image', colorSpaceConversion: 'default', premultiplyAlpha: 'none' };
-    if (big) Object.assign(opts, { resizeWidth: Math.max(1, Math.round((size.width * 2 * ws) / Math.max(size.width, size.height))), resizeQuality: 'high' });
+    if (big) Object.assign(opts, { resizeWidth: Math.max(1, Math.round((big.width * 2 * ws) / Math.max(big.width, big.height))), resizeQuality: 'high' });
     bitmap = await createImageBitmap(blob, opts);
   } catch {
     const why = format === 'heic' ? 'this browser cannot decode HEIC photos; convert it to JPEG first' : 'the file is damaged or truncated';
     throw new PhotoError(`"${name}" could not be decoded: ${why}.`, 'DECODE_FAILED');
   }
-  const ow = size && size.width * size.height > 16_000_000 ? (bitmap.width > bitmap.height) === (size.width > size.height) ? size.width : size.height : bitmap.width;
-  const oh = size && size.width * size.height > 16_000_000 ? (bitmap.width > bitmap.height) === (size.width > size.height) ? size.height : size.width : bitmap.height;
+  // The size before downscaling: the header's for a big photo (turned if EXIF turned it).
+  const turned = big !== null && bitmap.width > bitmap.height !== big.width > big.height;
+  const [ow, oh] = !big ? [bitmap.width, bitmap.height] : turned ? [big.height, big.width] : [big.width, big.height];
   const k = Math.min(1, ws / Math.max(ow, oh));
   const width = Math.max(1, Math.round(ow * k));
   const height = Math.max(1, Math.round(oh * k));
