@@ -22,6 +22,9 @@ impl HasPosition for Vertex {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
+    /// Per triangle, which of its edges (k → k+1) belong to no other triangle: the mesh's
+    /// boundary, where the rasteriser includes pixel centres lying exactly on the edge.
+    pub outer: Vec<[bool; 3]>,
 }
 
 impl Mesh {
@@ -47,9 +50,22 @@ impl Mesh {
                 let [a, b, c] = f.vertices();
                 [a.data().anchor, b.data().anchor, c.data().anchor]
             })
-            .collect();
-        Ok(Mesh { triangles })
+            .collect::<Vec<_>>();
+        let outer = outer_edges(&triangles);
+        Ok(Mesh { triangles, outer })
     }
+}
+
+/// For each triangle, which of its edges (k → k+1) belong to no other triangle.
+pub fn outer_edges(triangles: &[[u32; 3]]) -> Vec<[bool; 3]> {
+    let key = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
+    let mut count = std::collections::HashMap::with_capacity(triangles.len() * 3);
+    for t in triangles {
+        for k in 0..3 {
+            *count.entry(key(t[k], t[(k + 1) % 3])).or_insert(0u8) += 1;
+        }
+    }
+    triangles.iter().map(|t| std::array::from_fn(|k| count[&key(t[k], t[(k + 1) % 3])] == 1)).collect()
 }
 
 #[cfg(test)]

@@ -63,19 +63,26 @@ pub struct Piecewise {
     affines: Vec<Option<Affine>>,
     dst_tris: Vec<[DVec2; 3]>,
     outer: Vec<[bool; 3]>,
-    /// Triangles whose three vertices did not move: the output already holds their pixels.
+    /// Triangles whose three vertices did not move: their pixels are the photo's.
     still: Vec<bool>,
     /// Triangles whose destination orientation is flipped (or collapsed) relative to the source.
     pub folded: Vec<u32>,
+    /// Whether the destination triangles tile the whole frame (see [`tiles_frame`]), so
+    /// every output pixel is written by exactly one triangle and no copy of the photo is
+    /// needed underneath.
+    tiles: bool,
 }
 
 impl Piecewise {
-    pub fn new(mesh: &Mesh, src: &[DVec2], dst: &[DVec2]) -> Piecewise {
+    /// The warp taking `src` to `dst` through `mesh`, for a `w`×`h` frame.
+    pub fn new(mesh: &Mesh, src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> Piecewise {
         let mut affines = Vec::with_capacity(mesh.triangles.len());
         let mut dst_tris = Vec::with_capacity(mesh.triangles.len());
         let mut folded = Vec::new();
-        let outer = outer_edges(&mesh.triangles);
         let mut still = Vec::with_capacity(mesh.triangles.len());
+        // The rasteriser sees vertices snapped to 1/256 px: tiling needs every snapped
+        // destination triangle to keep its source orientation too.
+        let mut snapped_ok = true;
         for (t, tri) in mesh.triangles.iter().enumerate() {
             let s = tri.map(|i| src[i as usize]);
             let d = tri.map(|i| dst[i as usize]);
@@ -85,34 +92,54 @@ impl Piecewise {
             if area_s * area_d <= 0.0 {
                 folded.push(t as u32);
             }
-            affines.push(Affine::from_triangles(d, s));
+            snapped_ok &= (snapped_area(d) as f64).signum() == area_s.signum() && snapped_area(d) != 0;
+            let affine = Affine::from_triangles(d, s);
+            snapped_ok &= affine.is_some();
+            affines.push(affine);
             dst_tris.push(d);
         }
-        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer, still, folded }
+        let tiles = folded.is_empty() && snapped_ok && tiles_frame(src, dst, w, h);
+        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer: mesh.outer.clone(), still, folded, tiles }
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
     }
 
-    /// Render into `out` (RGBA, same size as `img`). The photo is copied first, so
-    /// triangles that did not move (background between pins and still anchors) cost nothing.
+    /// Whether the triangles tile the frame (so `render` writes every pixel once and needs
+    /// no copy of the photo underneath).
+    pub fn tiles(&self) -> bool {
+        self.tiles
+    }
+
+    /// Render into `out` (RGBA, same size as `img`). When the triangles tile the frame,
+    /// each pixel is written once: still triangles copy the photo's rows, the others warp.
+    /// Otherwise (pins off, folds, anchors on the frame's edge) the photo is copied first so
+    /// pixels outside every triangle keep it, and still triangles cost nothing.
     pub fn render(&self, img: &RgbaImage, out: &mut [u8]) {
-        out.copy_from_slice(&img.data);
+        if !self.tiles {
+            out.copy_from_slice(&img.data);
+        }
         let (w, h) = (img.width, img.height);
         let stride = w as usize * 4;
         for (((d, aff), outer), &still) in self.dst_tris.iter().zip(&self.affines).zip(&self.outer).zip(&self.still) {
             let Some(aff) = aff else { continue };
             if still {
+                if self.tiles {
+                    raster_spans(*d, *outer, w, h, |y, x0, x1| {
+                        let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
+                        out[r.clone()].copy_from_slice(&img.data[r]);
+                    });
+                }
                 continue;
             }
             let m = aff.m;
             raster_spans(*d, *outer, w, h, |y, x0, x1| {
                 let yf = y as f64;
-                let row = &mut out[y as usize * stride..(y as usize + 1) * stride];
-                let span = &mut row[x0 as usize * 4..(x1 as usize + 1) * 4];
+                let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
+                // 1/2²⁴ px, rounded half up: `floor` is one wasm instruction, `round` a call.
                 const ONE: f64 = 256.0 * 65536.0;
-                let fix = |v: f64| (v * ONE).round().clamp(-9e15, 9e15) as i64;
+                let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e15, 9e15) as i64;
                 let ax = fix(m[0] * x0 as f64 + m[1] * yf + m[2]);
                 let ay = fix(m[3] * x0 as f64 + m[4] * yf + m[5]);
                 sample_span(img, span, ax, ay, fix(m[0]), fix(m[3]));
@@ -135,16 +162,35 @@ impl Piecewise {
     }
 }
 
-/// For each triangle, which of its edges (k → k+1) belong to no other triangle.
-pub fn outer_edges(triangles: &[[u32; 3]]) -> Vec<[bool; 3]> {
-    let key = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
-    let mut count = std::collections::HashMap::with_capacity(triangles.len() * 3);
-    for t in triangles {
-        for k in 0..3 {
-            *count.entry(key(t[k], t[(k + 1) % 3])).or_insert(0u8) += 1;
-        }
+/// Whether a fold-free piecewise map with these vertices tiles the `w`×`h` frame exactly:
+/// the four corners are vertices, every vertex on the frame's edge stays where it is, and
+/// every other vertex is strictly inside the frame before and after. The map then takes
+/// the frame onto itself one to one, so (with the exact fill rule) every pixel centre
+/// lies in exactly one destination triangle.
+pub fn tiles_frame(src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> bool {
+    if w < 2 || h < 2 || src.len() != dst.len() {
+        return false;
     }
-    triangles.iter().map(|t| std::array::from_fn(|k| count[&key(t[k], t[(k + 1) % 3])] == 1)).collect()
+    let (xm, ym) = ((w - 1) as f64, (h - 1) as f64);
+    let corners = [DVec2::new(0.0, 0.0), DVec2::new(xm, 0.0), DVec2::new(xm, ym), DVec2::new(0.0, ym)];
+    let strictly_inside = |p: DVec2| p.x > 0.0 && p.x < xm && p.y > 0.0 && p.y < ym;
+    let on_edge = |p: DVec2| (p.x == 0.0 || p.x == xm) && (0.0..=ym).contains(&p.y) || (p.y == 0.0 || p.y == ym) && (0.0..=xm).contains(&p.x);
+    corners.iter().all(|c| src.iter().zip(dst).any(|(s, d)| s == c && d == c))
+        && src.iter().zip(dst).all(|(&s, &d)| if on_edge(s) { s == d } else { strictly_inside(s) && strictly_inside(d) })
+}
+
+/// Twice the signed area of a triangle after the rasteriser's snapping (1/256 px units²).
+fn snapped_area(d: [DVec2; 3]) -> i64 {
+    let v = d.map(snap);
+    (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0)
+}
+
+/// A vertex on the rasteriser's 1/256 px grid. Non-finite or absurd coordinates were
+/// rejected by validation, but stay safe.
+#[inline]
+fn snap(p: DVec2) -> (i64, i64) {
+    let lim = 1e9;
+    ((p.x * FP as f64).round().clamp(-lim, lim) as i64, (p.y * FP as f64).round().clamp(-lim, lim) as i64)
 }
 
 /// Fixed-point unit for vertex snapping: 1/256 px.
@@ -170,13 +216,7 @@ fn ceil_div(a: i64, b: i64) -> i64 {
 /// `outer[k]` marks edge `d[k]→d[k+1]` as part of the mesh's outer boundary: a pixel
 /// centre exactly on such an edge has no other triangle to go to, so it is included.
 pub fn raster_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32, mut span: impl FnMut(u32, u32, u32)) {
-    // Snap; non-finite or absurd coordinates were rejected by validation, but stay safe.
-    let lim = 1e9;
-    let mut v = d.map(|p| {
-        let x = (p.x * FP as f64).round().clamp(-lim, lim) as i64;
-        let y = (p.y * FP as f64).round().clamp(-lim, lim) as i64;
-        (x, y)
-    });
+    let mut v = d.map(snap);
     let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0);
     if area == 0 {
         return;
@@ -192,31 +232,80 @@ pub fn raster_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32, mut span: i
     let max_y = v.iter().map(|p| p.1).max().unwrap_or(0);
     let y_lo = ceil_div(min_y, FP).max(0);
     let y_hi = floor_div(max_y, FP).min(h as i64 - 1);
+    if y_lo > y_hi {
+        return;
+    }
+    // Each sloped edge bounds x by floor(N(y) / D) with N linear in y and D > 0, stepped
+    // row by row (exactly: quotient and remainder); horizontal edges are a per-row test.
+    // With py = 256 y and c = dx (py − a.y), E(px) = c − dy (px − a.x) at px = 256 x:
+    //   dy > 0 (E falls with x): x ≤ floor((c + dy a.x) / 256 dy), or < it when the pixel
+    //     on the edge belongs to the neighbour (not an outer edge): floor((… − 1) / 256 dy);
+    //   dy < 0 (E rises with x): x ≥ ceil((−dy a.x − c) / −256 dy).
+    let mut lo: [Option<FloorStep>; 3] = [None; 3];
+    let mut hi: [Option<FloorStep>; 3] = [None; 3];
+    let mut flat = [None; 3];
+    for (k, &(a, b, inclusive)) in edges.iter().enumerate() {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        if dy > 0 {
+            let n = dx * (y_lo * FP - a.1) + dy * a.0 - (!inclusive) as i64;
+            hi[k] = Some(FloorStep::new(n, dx * FP, FP * dy));
+        } else if dy < 0 {
+            let e = -dy;
+            let d = FP * e;
+            let n = e * a.0 - dx * (y_lo * FP - a.1) + d - 1;
+            lo[k] = Some(FloorStep::new(n, -dx * FP, d));
+        } else {
+            flat[k] = Some((a, dx, inclusive));
+        }
+    }
     for y in y_lo..=y_hi {
         let py = y * FP;
         let mut x_lo = 0i64;
         let mut x_hi = w as i64 - 1;
-        for &(a, b, inclusive) in &edges {
-            let dx = b.0 - a.0;
-            let dy = b.1 - a.1;
-            let c = dx * (py - a.1);
-            // E(px) = c - dy * (px - a.x), px = 256 x.
-            if dy == 0 {
+        for k in 0..3 {
+            if let Some(f) = &mut hi[k] {
+                x_hi = x_hi.min(f.q);
+                f.step();
+            } else if let Some(f) = &mut lo[k] {
+                x_lo = x_lo.max(f.q);
+                f.step();
+            } else if let Some((a, dx, inclusive)) = flat[k] {
+                let c = dx * (py - a.1);
                 if !(c > 0 || (c == 0 && (dx > 0 || inclusive))) {
                     x_hi = -1;
                 }
-            } else if dy > 0 {
-                // Decreasing in x; on the edge counts as outside unless the edge is outer.
-                let bound = if inclusive { floor_div(c + dy * a.0, FP * dy) } else { ceil_div(c + dy * a.0, FP * dy) - 1 };
-                x_hi = x_hi.min(bound);
-            } else {
-                // Increasing in x; on the edge counts as inside.
-                let e = -dy;
-                x_lo = x_lo.max(ceil_div(e * a.0 - c, FP * e));
             }
         }
         if x_lo <= x_hi {
             span(y as u32, x_lo as u32, x_hi as u32);
+        }
+    }
+}
+
+/// floor(N / D) for N = n₀ + k·b at k = 0, 1, 2, …, with D > 0: quotient and remainder
+/// carried from row to row, so a row costs two additions instead of a division.
+#[derive(Clone, Copy)]
+struct FloorStep {
+    q: i64,
+    r: i64,
+    dq: i64,
+    dr: i64,
+    d: i64,
+}
+
+impl FloorStep {
+    fn new(n: i64, b: i64, d: i64) -> FloorStep {
+        let (q, dq) = (floor_div(n, d), floor_div(b, d));
+        FloorStep { q, r: n - q * d, dq, dr: b - dq * d, d }
+    }
+
+    #[inline(always)]
+    fn step(&mut self) {
+        self.q += self.dq;
+        self.r += self.dr;
+        if self.r >= self.d {
+            self.r -= self.d;
+            self.q += 1;
         }
     }
 }
@@ -234,6 +323,80 @@ mod tests {
             assert!(a.apply(from[i]).distance(to[i]) < 1e-12);
         }
         assert!(Affine::from_triangles([DVec2::ZERO, DVec2::ONE, DVec2::splat(2.0)], to).is_none());
+    }
+
+    /// The per-row division form the stepped rasteriser replaced: the spans must agree.
+    fn reference_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32) -> Vec<(u32, u32, u32)> {
+        let mut v = d.map(|p| ((p.x * FP as f64).round() as i64, (p.y * FP as f64).round() as i64));
+        let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0);
+        let mut out = Vec::new();
+        if area == 0 {
+            return out;
+        }
+        let mut incl = outer;
+        if area < 0 {
+            v.swap(1, 2);
+            incl = [outer[2], outer[1], outer[0]];
+        }
+        let edges = [(v[0], v[1], incl[0]), (v[1], v[2], incl[1]), (v[2], v[0], incl[2])];
+        let y_lo = ceil_div(v.iter().map(|p| p.1).min().unwrap(), FP).max(0);
+        let y_hi = floor_div(v.iter().map(|p| p.1).max().unwrap(), FP).min(h as i64 - 1);
+        for y in y_lo..=y_hi {
+            let py = y * FP;
+            let (mut x_lo, mut x_hi) = (0i64, w as i64 - 1);
+            for &(a, b, inclusive) in &edges {
+                let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+                let c = dx * (py - a.1);
+                if dy == 0 {
+                    if !(c > 0 || (c == 0 && (dx > 0 || inclusive))) {
+                        x_hi = -1;
+                    }
+                } else if dy > 0 {
+                    let bound = if inclusive { floor_div(c + dy * a.0, FP * dy) } else { ceil_div(c + dy * a.0, FP * dy) - 1 };
+                    x_hi = x_hi.min(bound);
+                } else {
+                    x_lo = x_lo.max(ceil_div(-dy * a.0 - c, FP * -dy));
+                }
+            }
+            if x_lo <= x_hi {
+                out.push((y as u32, x_lo as u32, x_hi as u32));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn stepped_edges_match_per_row_division() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let (w, h) = (97u32, 61u32);
+        for i in 0..5000 {
+            // Vertices off and on the 1/256 grid and on pixel centres, some outside the image,
+            // thin and tiny triangles included.
+            let coord = |r: u64, span: f64| {
+                let v = (r % 100_000) as f64 / 100_000.0 * span - 0.2 * span;
+                if r % 7 == 0 { v.round() } else { v }
+            };
+            let mut d = [DVec2::ZERO; 3];
+            for p in &mut d {
+                *p = DVec2::new(coord(rnd(), 1.4 * w as f64), coord(rnd(), 1.4 * h as f64));
+            }
+            if i % 5 == 0 {
+                d[2] = d[0] + (d[1] - d[0]) * 0.5 + DVec2::new(0.01, -0.02);
+            }
+            if i % 11 == 0 {
+                d[1].y = d[0].y;
+            }
+            let outer = [rnd() % 2 == 0, rnd() % 2 == 0, rnd() % 2 == 0];
+            let mut got = Vec::new();
+            raster_spans(d, outer, w, h, |y, x0, x1| got.push((y, x0, x1)));
+            assert_eq!(got, reference_spans(d, outer, w, h), "triangle {d:?}, outer {outer:?}");
+        }
     }
 
     #[test]

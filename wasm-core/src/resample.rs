@@ -87,26 +87,72 @@ fn sample_interior(img: &RgbaImage, fx: i32, fy: i32) -> u32 {
 mod simd {
     use core::arch::wasm32::*;
 
-    /// `blend` of the 2×2 block at `px[i]`: both rows in one vector [p00 p10 | p01 p11],
-    /// each column's channels paired with the row below as 16-bit lanes, the vertical pass
-    /// as two `i32x4.dot_i16x8` (exact, ≤ 255·256 per channel), then the horizontal pass in
-    /// 32-bit lanes, rounded once.
+    /// `blend` of the 2×2 block at `px[i]`: [`span_px`] with this pixel's weights, its
+    /// channel lanes narrowed to one packed pixel.
     #[inline(always)]
     pub unsafe fn blend_at(px: *const u32, i: usize, stride: usize, ax: u32, ay: u32) -> u32 {
-        let v = v128_load64_zero(px.add(i) as *const u64);
-        let v = v128_load64_lane::<1>(v, px.add(i + stride) as *const u64);
-        let z = u8x16_splat(0);
-        // Bytes 0..4 = p00, 4..8 = p10, 8..12 = p01, 12..16 = p11; index 16 is a zero byte.
-        let c0 = i8x16_shuffle::<0, 16, 8, 16, 1, 16, 9, 16, 2, 16, 10, 16, 3, 16, 11, 16>(v, z);
-        let c1 = i8x16_shuffle::<4, 16, 12, 16, 5, 16, 13, 16, 6, 16, 14, 16, 7, 16, 15, 16>(v, z);
-        let wy = u32x4_splat((256 - ay) | (ay << 16));
-        let s0 = i32x4_dot_i16x8(c0, wy);
-        let s1 = i32x4_dot_i16x8(c1, wy);
-        let r = i32x4_add(i32x4_add(i32x4_mul(s0, u32x4_splat(256 - ax)), i32x4_mul(s1, u32x4_splat(ax))), u32x4_splat(32768));
-        let r = u32x4_shr(r, 16);
-        let r16 = u16x8_narrow_i32x4(r, r);
-        let bytes = u8x16_narrow_i16x8(r16, r16);
-        i32x4_extract_lane::<0>(bytes) as u32
+        let (wx, wy) = (u32x4_splat((256 - ax) | (ax << 16)), u32x4_splat((256 - ay) | (ay << 16)));
+        let r = span_px::<0>(px, i, stride, wx, wy);
+        // The low byte of each channel's lane.
+        i32x4_extract_lane::<0>(i8x16_shuffle::<0, 4, 8, 12, 0, 4, 8, 12, 0, 4, 8, 12, 0, 4, 8, 12>(r, r)) as u32
+    }
+
+    /// One pixel of [`span4`]: lane `J` of the four pixels' packed weights. The block's two
+    /// rows load widened to 16-bit lanes and interleave so each channel's top and bottom
+    /// values pair up; the vertical pass is a `dot_i16x8` per column (≤ 255·256 each). Both
+    /// columns' sums then share one 32-bit lane as 16-bit halves, biased by −32768 so they
+    /// fit signed lanes, and the horizontal pass is one more `dot_i16x8`; the bias is a
+    /// constant (`32768 · 256`, the weights sum to 256) added back with the rounding.
+    #[inline(always)]
+    unsafe fn span_px<const J: usize>(px: *const u32, i: usize, stride: usize, wx: v128, wy: v128) -> v128 {
+        let t = u16x8_load_extend_u8x8(px.add(i) as *const u8);
+        let b = u16x8_load_extend_u8x8(px.add(i + stride) as *const u8);
+        let wy = i32x4_shuffle::<J, J, J, J>(wy, wy);
+        let s0 = i32x4_dot_i16x8(i16x8_shuffle::<0, 8, 1, 9, 2, 10, 3, 11>(t, b), wy);
+        let s1 = i32x4_dot_i16x8(i16x8_shuffle::<4, 12, 5, 13, 6, 14, 7, 15>(t, b), wy);
+        let pair = v128_xor(v128_or(s0, i32x4_shl(s1, 16)), u32x4_splat(0x8000_8000));
+        let h = i32x4_dot_i16x8(pair, i32x4_shuffle::<J, J, J, J>(wx, wx));
+        u32x4_shr(i32x4_add(h, u32x4_splat(0x80_0000 + 0x8000)), 16)
+    }
+
+    /// The interior span loop four pixels at a time: positions `a + k·d` (1/2²⁴ px, the
+    /// rounding half already added) stepped in i64 for the addresses and, as their low 32
+    /// bits, four lanes at once for the fractions (bits 16..24 are the same either way).
+    /// Returns how many pixels it wrote (a multiple of 4); the caller does the rest.
+    #[inline(always)]
+    pub unsafe fn span4(px: *const u32, stride: usize, dst: *mut u32, n: usize, mut ax: i64, mut ay: i64, dx: i64, dy: i64) -> usize {
+        let lanes = |a: i64, d: i64| i32x4(a as i32, a.wrapping_add(d) as i32, a.wrapping_add(2 * d) as i32, a.wrapping_add(3 * d) as i32);
+        let (mut xv, mut yv) = (lanes(ax, dx), lanes(ay, dy));
+        let (dx4, dy4) = (i32x4_splat(dx.wrapping_mul(4) as i32), i32x4_splat(dy.wrapping_mul(4) as i32));
+        // (256 − f) | f << 16 per lane: the dot weights of a pair.
+        let weights = |v: v128| {
+            let f = v128_and(u32x4_shr(v, 16), u32x4_splat(255));
+            i32x4_add(i32x4_sub(i32x4_shl(f, 16), f), u32x4_splat(256))
+        };
+        let mut k = 0;
+        while k + 4 <= n {
+            let (wx, wy) = (weights(xv), weights(yv));
+            let mut at = || {
+                let i = (ay >> 24) as usize * stride + (ax >> 24) as usize;
+                ax += dx;
+                ay += dy;
+                i
+            };
+            let r0 = span_px::<0>(px, at(), stride, wx, wy);
+            let r1 = span_px::<1>(px, at(), stride, wx, wy);
+            let r2 = span_px::<2>(px, at(), stride, wx, wy);
+            let r3 = span_px::<3>(px, at(), stride, wx, wy);
+            // Every lane is 0..=255: keep the low byte of each 32-bit lane by two "unzip low"
+            // shuffles (written as shuffles: as narrowing ops LLVM adds needless clamps).
+            let lo = i16x8_shuffle::<0, 2, 4, 6, 8, 10, 12, 14>(r0, r1);
+            let hi = i16x8_shuffle::<0, 2, 4, 6, 8, 10, 12, 14>(r2, r3);
+            let bytes = i8x16_shuffle::<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(lo, hi);
+            v128_store(dst.add(k) as *mut v128, bytes);
+            xv = i32x4_add(xv, dx4);
+            yv = i32x4_add(yv, dy4);
+            k += 4;
+        }
+        k
     }
 }
 /// Whether `(fx, fy)` can take the unchecked path of [`sample_any`].
@@ -134,32 +180,56 @@ fn span_fixed(v: i64) -> i32 {
 /// Resample a row span whose source positions step linearly: output pixel k samples
 /// `((ax + k·dx), (ay + k·dy))` in 1/2²⁴ px (the 1/256 grid with 16 more fraction bits,
 /// rounded to it per pixel). No per-pixel matrix work and no float-to-int conversion.
-pub fn sample_span(img: &RgbaImage, out: &mut [u8], mut ax: i64, mut ay: i64, dx: i64, dy: i64) {
+pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, dy: i64) {
     let n = out.len() / 4;
-    if n == 0 {
+    let at = |k: usize| {
+        let k = k as i64;
+        (span_fixed(ax.saturating_add(dx.saturating_mul(k))), span_fixed(ay.saturating_add(dy.saturating_mul(k))))
+    };
+    let inside = |k: usize| {
+        let (fx, fy) = at(k);
+        interior(img, fx, fy)
+    };
+    // The pixels whose whole 2×2 block is inside form one run (rounded positions are
+    // monotone in k and the interior is a box): peel the edge-clamped ones off both ends,
+    // usually none or one where a span meets the image border.
+    let mut lo = 0;
+    while lo < n && !inside(lo) {
+        lo += 1;
+    }
+    let mut hi = n;
+    while hi > lo && !inside(hi - 1) {
+        hi -= 1;
+    }
+    let dst = out.as_mut_ptr() as *mut u32;
+    for k in (0..lo).chain(hi..n) {
+        let (fx, fy) = at(k);
+        // SAFETY: k < n = out.len() / 4; unaligned store into `out`.
+        unsafe { dst.add(k).write_unaligned(sample_fixed(img, fx, fy).to_le()) };
+    }
+    if lo == hi {
         return;
     }
-    let lim = span_fixed;
-    let last = (n - 1) as i64;
-    let (ex, ey) = (ax.saturating_add(dx.saturating_mul(last)), ay.saturating_add(dy.saturating_mul(last)));
-    if interior(img, lim(ax), lim(ay)) && interior(img, lim(ex), lim(ey)) {
-        // Both ends inside, so every pixel between is (the positions are linear in k and
-        // the interior is convex): no per-pixel checks.
-        let dst = out.as_mut_ptr() as *mut u32;
-        for k in 0..n {
-            let (fx, fy) = (((ax + 32768) >> 16) as i32, ((ay + 32768) >> 16) as i32);
-            // SAFETY: k < n = out.len() / 4; unaligned store into `out`.
-            unsafe { dst.add(k).write_unaligned(sample_interior(img, fx, fy).to_le()) };
-            ax += dx;
-            ay += dy;
-        }
-        return;
+    // The run: every position interior, so no per-pixel checks. Exact here (interior
+    // positions are far from overflow); the rounding half is added once.
+    let (mut px, mut py) = (ax + dx * lo as i64 + 32768, ay + dy * lo as i64 + 32768);
+    let mut k = lo;
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        // SAFETY: every position of the run is interior, so each block is inside the
+        // image; span4 writes at most hi − lo pixels from `dst + lo`.
+        let done = unsafe { simd::span4(img.packed.as_ptr(), img.width as usize, dst.add(lo), hi - lo, px, py, dx, dy) };
+        px += dx * done as i64;
+        py += dy * done as i64;
+        k += done;
     }
-    for px in out.chunks_exact_mut(4) {
-        let (fx, fy) = (lim(ax), lim(ay));
-        px.copy_from_slice(&sample_any(img, fx, fy).to_le_bytes());
-        ax += dx;
-        ay += dy;
+    while k < hi {
+        let (fx, fy) = ((px >> 16) as i32, (py >> 16) as i32);
+        // SAFETY: k < hi ≤ n; unaligned store into `out`.
+        unsafe { dst.add(k).write_unaligned(sample_interior(img, fx, fy).to_le()) };
+        px += dx;
+        py += dy;
+        k += 1;
     }
 }
 

@@ -92,6 +92,8 @@ pub struct Warper {
     out: Vec<u8>,
     map: Vec<f64>,
     fold_mask: Vec<u8>,
+    /// Whether `fold_mask` holds any marks (so the next render must clear it).
+    fold_marks: bool,
 }
 
 impl Warper {
@@ -100,6 +102,7 @@ impl Warper {
         let mut w = Warper {
             out: image.data.clone(),
             fold_mask: vec![0; n / 4],
+            fold_marks: false,
             image,
             method: Method::Piecewise,
             pinning: Pinning::default(),
@@ -236,7 +239,10 @@ impl Warper {
         let all_dst = self.with_pins(dst);
         let n = all_dst.len();
         let method = self.method;
-        self.fold_mask.fill(0);
+        if self.fold_marks {
+            self.fold_mask.fill(0);
+            self.fold_marks = false;
+        }
         if n_user == 0 {
             // No anchors: nothing moves, whatever the method needs otherwise.
             self.out.copy_from_slice(&self.image.data);
@@ -278,7 +284,7 @@ impl Warper {
         match method {
             Method::Piecewise => {
                 let mesh = self.mesh.as_ref().expect("mesh built above");
-                let pw = Piecewise::new(mesh, &self.src, &all_dst);
+                let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h);
                 pw.render(&self.image, &mut self.out);
                 report.folded_triangles = pw.folded;
             }
@@ -288,11 +294,13 @@ impl Warper {
                 report.condition = field.condition;
                 let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask);
                 report.fold_pixels = folds;
+                self.fold_marks = folds > 0;
             }
             _ => {
                 let g = GlobalMap::fit(method.global().expect("global method"), &self.src, &all_dst)?;
                 g.fill_map(w, h, &mut self.map);
                 report.fold_pixels = self.finish_map();
+                self.fold_marks = report.fold_pixels > 0;
             }
         }
         Ok(report)
@@ -367,7 +375,7 @@ impl Warper {
         let q = match self.method {
             Method::Piecewise => {
                 self.ensure_mesh()?;
-                Piecewise::new(self.mesh.as_ref().expect("mesh"), &self.src, &all_dst).map_point(p)
+                Piecewise::new(self.mesh.as_ref().expect("mesh"), &self.src, &all_dst, self.image.width, self.image.height).map_point(p)
             }
             m => match m.rbf_form() {
                 Some(form) => Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p)),

@@ -54,7 +54,7 @@ fn identity_gives_the_photo_back_bit_for_bit() {
     let all: Vec<DVec2> = src.iter().copied().chain([DVec2::ZERO, DVec2::new(511.0, 0.0), DVec2::new(511.0, 511.0), DVec2::new(0.0, 511.0)]).collect();
     let mesh = Mesh::delaunay(&all).unwrap();
     let mut out = vec![0u8; img.data.len()];
-    Piecewise::new(&mesh, &all, &all).render(&img, &mut out);
+    Piecewise::new(&mesh, &all, &all, 512, 512).render(&img, &mut out);
     assert!(out == img.data, "piecewise rasteriser is not lossless for the identity");
     let field = RbfField::fit(Form::Displacement, &all, &all, &vec![6.0; all.len()], 0.0).unwrap();
     let mut map = Vec::new();
@@ -105,6 +105,67 @@ fn piecewise_matches_a_brute_force_reference() {
         }
         assert!(worst <= 1.0, "round {round}: max difference {worst} levels");
     }
+}
+
+#[test]
+fn a_tiling_warp_writes_every_pixel_once() {
+    // With the corners pinned and no fold, the rasteriser paints no copy of the photo
+    // underneath: every pixel must come from exactly one triangle. Rendering over three
+    // different backgrounds must give the same frame. Some anchors hold still, so the
+    // still triangles' copy of the photo is covered too.
+    let img = fixture("astronaut.png");
+    let (w, h) = (512u32, 512u32);
+    let mut rng = Rng(5);
+    let corners = [DVec2::ZERO, DVec2::new(511.0, 0.0), DVec2::new(511.0, 511.0), DVec2::new(0.0, 511.0)];
+    let edge = [DVec2::new(200.0, 0.0), DVec2::new(511.0, 300.0), DVec2::new(90.0, 511.0), DVec2::new(0.0, 128.0)];
+    for round in 0..4 {
+        let src = random_anchors(&mut rng, 20 + 15 * round, w, h, 12.0, 20.0);
+        let mut dst = moved(&mut rng, &src, 4.0);
+        for d in dst.iter_mut().zip(&src).step_by(3) {
+            *d.0 = *d.1;
+        }
+        let pins: Vec<DVec2> = corners.iter().chain(if round % 2 == 0 { &edge[..] } else { &[] }).copied().collect();
+        let all_src: Vec<DVec2> = src.iter().chain(&pins).copied().collect();
+        let all_dst: Vec<DVec2> = dst.iter().chain(&pins).copied().collect();
+        let mesh = Mesh::delaunay(&all_src).unwrap();
+        let pw = Piecewise::new(&mesh, &all_src, &all_dst, w, h);
+        assert!(pw.folded.is_empty() && pw.tiles(), "round {round}: expected a tiling warp");
+        let frames: Vec<Vec<u8>> = [vec![0u8; img.data.len()], vec![255u8; img.data.len()], img.data.clone()]
+            .into_iter()
+            .map(|mut out| {
+                pw.render(&img, &mut out);
+                out
+            })
+            .collect();
+        assert!(frames[0] == frames[1] && frames[1] == frames[2], "round {round}: some pixel kept its background");
+        assert!(frames[0] != img.data, "round {round}: nothing moved");
+    }
+    // Not tiling: a corner missing, a vertex on the frame's edge that moves, a vertex outside
+    // the frame, a fold. Those keep the photo underneath (pixels outside every triangle).
+    let inner = [DVec2::new(100.0, 100.0), DVec2::new(300.0, 120.0), DVec2::new(200.0, 350.0)];
+    let with = |extra: &[DVec2]| -> Vec<DVec2> { inner.iter().chain(&corners).chain(extra).copied().collect() };
+    let check = |src: Vec<DVec2>, dst: Vec<DVec2>, why: &str| {
+        let mesh = Mesh::delaunay(&src).unwrap();
+        let pw = Piecewise::new(&mesh, &src, &dst, w, h);
+        assert!(!pw.tiles(), "{why}: reported as tiling");
+        let mut a = img.data.clone();
+        pw.render(&img, &mut a);
+        let mut b = vec![0u8; img.data.len()];
+        pw.render(&img, &mut b);
+        assert!(a == b, "{why}: the photo underneath was not painted first");
+    };
+    let s = with(&[]);
+    check(s[..6].to_vec(), s[..6].iter().map(|p| *p + DVec2::new(if p.x > 0.0 && p.x < 511.0 { 3.0 } else { 0.0 }, 0.0)).collect(), "a missing corner");
+    let s = with(&[DVec2::new(250.0, 0.0)]);
+    let mut d = s.clone();
+    d[7].y = 6.0;
+    check(s, d, "an edge vertex moving inwards");
+    let s = with(&[DVec2::new(250.0, -10.0)]);
+    check(s.clone(), s, "a vertex outside the frame");
+    let s = with(&[]);
+    let mut d = s.clone();
+    d[0] = DVec2::new(320.0, 300.0);
+    check(s, d, "a fold");
 }
 
 #[test]
