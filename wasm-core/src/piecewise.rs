@@ -134,15 +134,14 @@ impl Piecewise {
                 continue;
             }
             let m = aff.m;
+            // 1/2²⁴ px, rounded half up: `floor` is one wasm instruction, `round` a call.
+            const ONE: f64 = 256.0 * 65536.0;
+            let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e15, 9e15) as i64;
+            let (dx, dy) = (fix(m[0]), fix(m[3]));
             raster_spans(*d, *outer, w, h, |y, x0, x1| {
-                let yf = y as f64;
+                let (xf, yf) = (x0 as f64, y as f64);
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
-                // 1/2²⁴ px, rounded half up: `floor` is one wasm instruction, `round` a call.
-                const ONE: f64 = 256.0 * 65536.0;
-                let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e15, 9e15) as i64;
-                let ax = fix(m[0] * x0 as f64 + m[1] * yf + m[2]);
-                let ay = fix(m[3] * x0 as f64 + m[4] * yf + m[5]);
-                sample_span(img, span, ax, ay, fix(m[0]), fix(m[3]));
+                sample_span(img, span, fix(m[0] * xf + m[1] * yf + m[2]), fix(m[3] * xf + m[4] * yf + m[5]), dx, dy);
             });
         }
     }

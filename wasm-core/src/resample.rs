@@ -93,8 +93,8 @@ mod simd {
     pub unsafe fn blend_at(px: *const u32, i: usize, stride: usize, ax: u32, ay: u32) -> u32 {
         let (wx, wy) = (u32x4_splat((256 - ax) | (ax << 16)), u32x4_splat((256 - ay) | (ay << 16)));
         let r = span_px::<0>(px, i, stride, wx, wy);
-        // The low byte of each channel's lane.
-        i32x4_extract_lane::<0>(i8x16_shuffle::<0, 4, 8, 12, 0, 4, 8, 12, 0, 4, 8, 12, 0, 4, 8, 12>(r, r)) as u32
+        // Byte 2 of each channel's lane.
+        i32x4_extract_lane::<0>(i8x16_shuffle::<2, 6, 10, 14, 2, 6, 10, 14, 2, 6, 10, 14, 2, 6, 10, 14>(r, r)) as u32
     }
 
     /// One pixel of [`span4`]: lane `J` of the four pixels' packed weights. The block's two
@@ -112,44 +112,52 @@ mod simd {
         let s1 = i32x4_dot_i16x8(i16x8_shuffle::<4, 12, 5, 13, 6, 14, 7, 15>(t, b), wy);
         let pair = v128_xor(v128_or(s0, i32x4_shl(s1, 16)), u32x4_splat(0x8000_8000));
         let h = i32x4_dot_i16x8(pair, i32x4_shuffle::<J, J, J, J>(wx, wx));
-        u32x4_shr(i32x4_add(h, u32x4_splat(0x80_0000 + 0x8000)), 16)
+        i32x4_add(h, u32x4_splat(0x80_0000 + 0x8000))
     }
 
-    /// The interior span loop four pixels at a time: positions `a + k·d` (1/2²⁴ px, the
-    /// rounding half already added) stepped in i64 for the addresses and, as their low 32
-    /// bits, four lanes at once for the fractions (bits 16..24 are the same either way).
-    /// Returns how many pixels it wrote (a multiple of 4); the caller does the rest.
+    /// Four pixels of an interior run: positions `a + j·d` (j = 0..4, 1/2²⁴ px, rounding
+    /// half added); `fx`, `fy` hold their low 32 bits as lanes (bits 16..24 are the
+    /// fractions, the same as in the i64 values). Stored to `dst[0..4]`.
+    #[inline(always)]
+    unsafe fn group(px: *const u32, stride: usize, dst: *mut u32, ax: i64, ay: i64, dx: i64, dy: i64, fx: v128, fy: v128) {
+        // (256 − f) | f << 16 per lane: the dot weights of a pair. (Written with a 16-bit
+        // subtraction: as 32-bit arithmetic LLVM turns it into a slower multiply.)
+        let weights = |v: v128| {
+            let f = v128_and(u32x4_shr(v, 16), u32x4_splat(255));
+            v128_or(i32x4_shl(f, 16), i16x8_sub(u32x4_splat(256), f))
+        };
+        let (wx, wy) = (weights(fx), weights(fy));
+        let at = |j: i64| ((ay + j * dy) >> 24) as usize * stride + ((ax + j * dx) >> 24) as usize;
+        let r0 = span_px::<0>(px, at(0), stride, wx, wy);
+        let r1 = span_px::<1>(px, at(1), stride, wx, wy);
+        let r2 = span_px::<2>(px, at(2), stride, wx, wy);
+        let r3 = span_px::<3>(px, at(3), stride, wx, wy);
+        // Each channel's byte is bits 16..24 of its lane, the bits above are zero: keep
+        // the high halves ("unzip high": a shift and a pack), then narrow to bytes.
+        let lo = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(r0, r1);
+        let hi = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(r2, r3);
+        v128_store(dst as *mut v128, u8x16_narrow_i16x8(lo, hi));
+    }
+
+    /// The interior span loop, eight pixels per iteration, then four if that many are left.
+    /// Positions `a + k·d` are in 1/2²⁴ px with the rounding half already added. Returns how
+    /// many pixels it wrote (a multiple of 4); the caller does the rest.
     #[inline(always)]
     pub unsafe fn span4(px: *const u32, stride: usize, dst: *mut u32, n: usize, mut ax: i64, mut ay: i64, dx: i64, dy: i64) -> usize {
         let lanes = |a: i64, d: i64| i32x4(a as i32, a.wrapping_add(d) as i32, a.wrapping_add(2 * d) as i32, a.wrapping_add(3 * d) as i32);
-        let (mut xv, mut yv) = (lanes(ax, dx), lanes(ay, dy));
+        let (mut fx, mut fy) = (lanes(ax, dx), lanes(ay, dy));
         let (dx4, dy4) = (i32x4_splat(dx.wrapping_mul(4) as i32), i32x4_splat(dy.wrapping_mul(4) as i32));
-        // (256 − f) | f << 16 per lane: the dot weights of a pair.
-        let weights = |v: v128| {
-            let f = v128_and(u32x4_shr(v, 16), u32x4_splat(255));
-            i32x4_add(i32x4_sub(i32x4_shl(f, 16), f), u32x4_splat(256))
-        };
         let mut k = 0;
-        while k + 4 <= n {
-            let (wx, wy) = (weights(xv), weights(yv));
-            let mut at = || {
-                let i = (ay >> 24) as usize * stride + (ax >> 24) as usize;
-                ax += dx;
-                ay += dy;
-                i
-            };
-            let r0 = span_px::<0>(px, at(), stride, wx, wy);
-            let r1 = span_px::<1>(px, at(), stride, wx, wy);
-            let r2 = span_px::<2>(px, at(), stride, wx, wy);
-            let r3 = span_px::<3>(px, at(), stride, wx, wy);
-            // Every lane is 0..=255: keep the low byte of each 32-bit lane by two "unzip low"
-            // shuffles (written as shuffles: as narrowing ops LLVM adds needless clamps).
-            let lo = i16x8_shuffle::<0, 2, 4, 6, 8, 10, 12, 14>(r0, r1);
-            let hi = i16x8_shuffle::<0, 2, 4, 6, 8, 10, 12, 14>(r2, r3);
-            let bytes = i8x16_shuffle::<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(lo, hi);
-            v128_store(dst.add(k) as *mut v128, bytes);
-            xv = i32x4_add(xv, dx4);
-            yv = i32x4_add(yv, dy4);
+        while k + 8 <= n {
+            group(px, stride, dst.add(k), ax, ay, dx, dy, fx, fy);
+            let (fx2, fy2) = (i32x4_add(fx, dx4), i32x4_add(fy, dy4));
+            group(px, stride, dst.add(k + 4), ax + 4 * dx, ay + 4 * dy, dx, dy, fx2, fy2);
+            (fx, fy) = (i32x4_add(fx2, dx4), i32x4_add(fy2, dy4));
+            (ax, ay) = (ax + 8 * dx, ay + 8 * dy);
+            k += 8;
+        }
+        if k + 4 <= n {
+            group(px, stride, dst.add(k), ax, ay, dx, dy, fx, fy);
             k += 4;
         }
         k
@@ -182,9 +190,16 @@ fn span_fixed(v: i64) -> i32 {
 /// rounded to it per pixel). No per-pixel matrix work and no float-to-int conversion.
 pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, dy: i64) {
     let n = out.len() / 4;
+    // Saturating arithmetic costs a 128-bit multiply in wasm, needed only for absurd maps:
+    // with |a| < 2⁶⁰, |d| ≤ 2⁴⁸ (16 million px per pixel) and k < 2¹⁴, a + k·d fits in i64.
+    let plain = ax.unsigned_abs() < 1 << 60 && ay.unsigned_abs() < 1 << 60 && dx.unsigned_abs() <= 1 << 48 && dy.unsigned_abs() <= 1 << 48 && n < 1 << 14;
     let at = |k: usize| {
         let k = k as i64;
-        (span_fixed(ax.saturating_add(dx.saturating_mul(k))), span_fixed(ay.saturating_add(dy.saturating_mul(k))))
+        if plain {
+            (span_fixed(ax + dx * k), span_fixed(ay + dy * k))
+        } else {
+            (span_fixed(ax.saturating_add(dx.saturating_mul(k))), span_fixed(ay.saturating_add(dy.saturating_mul(k))))
+        }
     };
     let inside = |k: usize| {
         let (fx, fy) = at(k);
