@@ -67,9 +67,9 @@ pub struct Piecewise {
     still: Vec<bool>,
     /// Triangles whose destination orientation is flipped (or collapsed) relative to the source.
     pub folded: Vec<u32>,
-    /// Whether the destination triangles tile the whole frame (see [`tiles_frame`]), so
-    /// every output pixel is written by exactly one triangle and no copy of the photo is
-    /// needed underneath.
+    /// Whether the destination triangles tile the whole frame (see [`tiles_frame`]) and
+    /// mostly move: then every output pixel is written by exactly one triangle and no copy
+    /// of the photo goes underneath.
     tiles: bool,
 }
 
@@ -98,7 +98,11 @@ impl Piecewise {
             affines.push(affine);
             dst_tris.push(d);
         }
-        let tiles = folded.is_empty() && snapped_ok && tiles_frame(src, dst, w, h);
+        // Copying the still triangles row span by row span beats one copy of the whole photo
+        // only while they are a small part of the frame.
+        let still_area: f64 = dst_tris.iter().zip(&still).filter(|(_, &s)| s).map(|(d, _)| cross(d[0], d[1], d[2]).abs() / 2.0).sum();
+        let mostly_moving = still_area < 0.25 * w as f64 * h as f64;
+        let tiles = mostly_moving && folded.is_empty() && snapped_ok && tiles_frame(src, dst, w, h);
         Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer: mesh.outer.clone(), still, folded, tiles }
     }
 
@@ -106,8 +110,8 @@ impl Piecewise {
         &self.triangles
     }
 
-    /// Whether the triangles tile the frame (so `render` writes every pixel once and needs
-    /// no copy of the photo underneath).
+    /// Whether `render` writes every pixel once, with no copy of the photo underneath (the
+    /// triangles tile the frame and most of it moves).
     pub fn tiles(&self) -> bool {
         self.tiles
     }
