@@ -2,7 +2,7 @@
 // facewarp command line: the same wasm core as the app, run by Node.
 //   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
 //   facewarp render recipe.json --out frame.png --t 0.5
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { closeSync, mkdirSync, openSync, readFileSync, renameSync, rmSync, writeFileSync, writeSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
@@ -151,24 +151,41 @@ async function renderCommand(argv) {
     process.stderr.write(`facewarp: wrote ${times.length} frames to ${values.out}\n`);
     return;
   }
-  // GIF: frames in playback order (ping-pong comes back down), one global palette.
+  // GIF: frames in playback order (ping-pong comes back down), one global palette. Each
+  // frame is rendered when it is due (ping-pong renders the way back again) and its bytes go
+  // straight to the file, so memory stays flat however many frames there are. The file is
+  // written beside the output and renamed at the end: a failure leaves no half GIF.
   const order = recipe.playbackOrder();
   const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
   const gif = new core.GifEncoder(img.width, img.height, img.data, values.dither, loops);
   const delay = core.gifDelay(recipe.fps);
-  const cache = new Map();
-  for (const k of order) {
-    let frame = cache.get(k);
-    if (!frame) {
-      warper.render(recipe.positionsAt(times[k])).free();
-      frame = warper.output();
-      cache.set(k, frame);
-    }
-    gif.addFrame(frame, delay);
+  const partial = `${values.out}.partial`;
+  let fd;
+  try {
+    fd = openSync(partial, 'w');
+  } catch (e) {
+    throw new Error(`cannot write ${values.out}: ${e.code === 'ENOENT' ? 'no such folder' : e.message}`);
   }
-  const bytes = gif.finish();
-  writeFileSync(values.out, bytes);
-  process.stderr.write(`facewarp: wrote ${values.out}: ${order.length} frames, ${img.width}×${img.height}, ${bytes.length} bytes\n`);
+  let size = 0;
+  const write = (bytes) => {
+    writeSync(fd, bytes);
+    size += bytes.length;
+  };
+  try {
+    for (const k of order) {
+      warper.render(recipe.positionsAt(times[k])).free();
+      gif.addFrame(warper.output(), delay);
+      write(gif.takeBytes());
+    }
+    write(gif.finish());
+    closeSync(fd);
+    renameSync(partial, values.out);
+  } catch (e) {
+    try { closeSync(fd); } catch { /* already closed */ }
+    rmSync(partial, { force: true });
+    throw e;
+  }
+  process.stderr.write(`facewarp: wrote ${values.out}: ${order.length} frames, ${img.width}×${img.height}, ${size} bytes\n`);
 }
 
 function report(info) {

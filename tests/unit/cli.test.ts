@@ -1,6 +1,6 @@
 // The command line as a person uses it: real files in, PNG out, one-line errors.
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import jpeg from 'jpeg-js';
@@ -137,6 +137,8 @@ describe('facewarp render', () => {
     expect(r.status, r.stderr).toBe(0);
     const g = new GifReader(new Uint8Array(readFileSync(gif)));
     expect([g.width, g.height, g.numFrames(), g.loopCount()]).toEqual([512, 512, 76, 0]);
+    // Streamed through a file beside the output, renamed at the end: nothing else is left.
+    expect(existsSync(`${gif}.partial`)).toBe(false);
     expect(g.frameInfo(10).delay).toBe(4);
     const first = new Uint8Array(512 * 512 * 4);
     g.decodeAndBlitFrameRGBA(0, first);
@@ -169,5 +171,20 @@ describe('facewarp render', () => {
     expect(res.stderr).toMatch(/recipe field `keyframes\[1\]\.easing`.*wobble.*BAD_RECIPE/);
     const out = cli('render', recipe, '--out', join(tmp, 'x.png'), '--t', '2');
     expect(out.status).toBe(2);
+  });
+
+  it('says which GIF it cannot write, and leaves nothing half-written', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'fw-cli-gif-'));
+    const r = cli('render', recipe, '--out', join(dir, 'no-such-folder', 'anim.gif'));
+    expect(r.status).toBe(1);
+    expect(r.stderr.trim()).toMatch(/^facewarp: error: cannot write .*no-such-folder\/anim\.gif: no such folder$/);
+    // A finished export leaves just the GIF (it is written as anim.gif.partial, then renamed).
+    const bad = join(dir, 'copy.recipe.json');
+    const rec = JSON.parse(readFileSync(recipe, 'utf8'));
+    rec.image.src = join(root, 'public', 'samples', 'astronaut.png');
+    writeFileSync(bad, JSON.stringify(rec));
+    const ok = cli('render', bad, '--out', join(dir, 'anim.gif'));
+    expect(ok.status, ok.stderr).toBe(0);
+    expect(readdirSync(dir).sort()).toEqual(['anim.gif', 'copy.recipe.json']);
   });
 });
