@@ -370,13 +370,7 @@ mod tests {
 
     #[test]
     fn stepped_edges_match_per_row_division() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut rnd = crate::resample::xorshift(0x2545_f491_4f6c_dd1d);
         let (w, h) = (97u32, 61u32);
         for i in 0..5000 {
             // Vertices off and on the 1/256 grid and on pixel centres, some outside the image,

@@ -276,18 +276,22 @@ pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8]) {
 /// Which bilinear kernel this build runs: `"simd128"` or `"scalar"`.
 pub const KERNEL: &str = if cfg!(all(target_arch = "wasm32", target_feature = "simd128")) { "simd128" } else { "scalar" };
 
+/// A small deterministic generator (xorshift64) for self-checks and tests.
+pub(crate) fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    }
+}
+
 /// Compare the build's interior kernel (SIMD in wasm) and the span fast path with the
 /// scalar reference `blend`/`sample_fixed` on `n` random 2×2 blocks and spans of a random
 /// image; returns how many samples differ (0 expected). The wasm test suite calls it so
 /// that both code paths are checked in the binary that ships.
 pub fn kernel_mismatches(n: u32) -> u32 {
-    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        seed
-    };
+    let mut rnd = xorshift(0x9e37_79b9_7f4a_7c15);
     let (w, h) = (37u32, 23u32);
     let data: Vec<u8> = (0..w * h * 4).map(|_| rnd() as u8).collect();
     let img = RgbaImage::new(w, h, data).expect("valid size");
