@@ -184,3 +184,21 @@ test('mirror partners move together, mirrored', async ({ page }) => {
   expect(b1.x - b0.x).toBeCloseTo(10, 0);
   expect(b1.y - b0.y).toBeCloseTo(a1.y - a0.y, 0);
 });
+
+test('on a phone nothing sticks out sideways: no horizontal scrolling, every control on screen', async ({ page }) => {
+  for (const width of [390, 320]) {
+    await page.setViewportSize({ width, height: 800 });
+    await openApp(page);
+    const { scroll, outside } = await page.evaluate(() => {
+      const w = document.documentElement.clientWidth;
+      const outside = [...document.querySelectorAll('button, select, input, label, output')]
+        .filter((el) => (el as HTMLElement).offsetParent !== null && !el.closest('dialog, .handles, .visually-hidden'))
+        .map((el) => ({ el, r: el.getBoundingClientRect() }))
+        .filter(({ r }) => r.width > 0 && (r.right > w + 0.5 || r.left < -0.5))
+        .map(({ el, r }) => `${el.tagName.toLowerCase()}#${el.id || (el.textContent ?? '').trim().slice(0, 20)} ${Math.round(r.left)}–${Math.round(r.right)}`);
+      return { scroll: document.documentElement.scrollWidth - w, outside };
+    });
+    expect(outside, `controls past the edge at ${width} px`).toEqual([]);
+    expect(scroll, `horizontal overflow at ${width} px`).toBeLessThanOrEqual(0);
+  }
+});

@@ -242,8 +242,9 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
         let (fx, fy) = ((px >> 16) as i32, (py >> 16) as i32);
         // SAFETY: k < hi ≤ n; unaligned store into `out`.
         unsafe { dst.add(k).write_unaligned(sample_interior(img, fx, fy).to_le()) };
-        px += dx;
-        py += dy;
+        // Wrapping: past a one-pixel run an absurd step may leave i64 (never used).
+        px = px.wrapping_add(dx);
+        py = py.wrapping_add(dy);
         k += 1;
     }
 }
