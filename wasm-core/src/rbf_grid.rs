@@ -6,7 +6,7 @@
 
 use crate::image::RgbaImage;
 use crate::rbf::RbfField;
-use crate::resample::sample_any;
+use crate::resample::sample_row;
 use glam::DVec2;
 
 /// Largest allowed difference between the interpolated and the exact map, in pixels.
@@ -203,16 +203,8 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
             fxs[i] = (ax0 + adx * k + dx * 256.0 + 0.5) as i32;
             fys[i] = (ay0 + ady * k + dy * 256.0 + 0.5) as i32;
         }
-        let row = &mut out[y * stride + bx0 * 4..y * stride + (bx1 + 1) * 4];
-        for (i, px) in row.chunks_exact_mut(4).enumerate() {
-            let x = bx0 + i;
-            let (fx, fy) = (fxs[i], fys[i]);
-            // Below half a resampling step the pixel maps to itself: keep the copy.
-            if fx == (x as i32) << 8 && fy == (y as i32) << 8 {
-                continue;
-            }
-            px.copy_from_slice(&sample_any(img, fx, fy).to_le_bytes());
-        }
+        // Pixels that map to themselves (below half a resampling step) keep the copy.
+        sample_row(img, &mut out[y * stride + bx0 * 4..y * stride + (bx1 + 1) * 4], &fxs[..span], &fys[..span], bx0 as u32, y as u32);
     }
     // Folds, per grid cell: det(I + ∇d) ≤ 0 at its top-left node (finite differences).
     let mut folds = 0u32;

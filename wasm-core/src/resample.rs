@@ -115,28 +115,64 @@ mod simd {
         i32x4_add(h, u32x4_splat(0x80_0000 + 0x8000))
     }
 
+    /// (256 − f) | f << 16 per lane, f = the lane's low 8 bits: the dot weights of a pair.
+    /// (Written with a 16-bit subtraction: as 32-bit arithmetic LLVM turns it into a slower
+    /// multiply.)
+    #[inline(always)]
+    fn weights(f: v128) -> v128 {
+        let f = v128_and(f, u32x4_splat(255));
+        v128_or(i32x4_shl(f, 16), i16x8_sub(u32x4_splat(256), f))
+    }
+
+    /// Four pixels: the blocks at pixel indices `at`, with the pixels' weights as lanes.
+    /// Returns their 16 bytes.
+    #[inline(always)]
+    unsafe fn blocks(px: *const u32, stride: usize, at: [usize; 4], wx: v128, wy: v128) -> v128 {
+        let r0 = span_px::<0>(px, at[0], stride, wx, wy);
+        let r1 = span_px::<1>(px, at[1], stride, wx, wy);
+        let r2 = span_px::<2>(px, at[2], stride, wx, wy);
+        let r3 = span_px::<3>(px, at[3], stride, wx, wy);
+        // Each channel's byte is bits 16..24 of its lane, the bits above are zero: keep
+        // the high halves ("unzip high": a shift and a pack), then narrow to bytes.
+        let lo = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(r0, r1);
+        let hi = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(r2, r3);
+        u8x16_narrow_i16x8(lo, hi)
+    }
+
     /// Four pixels of an interior run: positions `a + j·d` (j = 0..4, 1/2²⁴ px, rounding
     /// half added); `fx`, `fy` hold their low 32 bits as lanes (bits 16..24 are the
     /// fractions, the same as in the i64 values). Stored to `dst[0..4]`.
     #[inline(always)]
     unsafe fn group(px: *const u32, stride: usize, dst: *mut u32, ax: i64, ay: i64, dx: i64, dy: i64, fx: v128, fy: v128) {
-        // (256 − f) | f << 16 per lane: the dot weights of a pair. (Written with a 16-bit
-        // subtraction: as 32-bit arithmetic LLVM turns it into a slower multiply.)
-        let weights = |v: v128| {
-            let f = v128_and(u32x4_shr(v, 16), u32x4_splat(255));
-            v128_or(i32x4_shl(f, 16), i16x8_sub(u32x4_splat(256), f))
-        };
-        let (wx, wy) = (weights(fx), weights(fy));
         let at = |j: i64| ((ay + j * dy) >> 24) as usize * stride + ((ax + j * dx) >> 24) as usize;
-        let r0 = span_px::<0>(px, at(0), stride, wx, wy);
-        let r1 = span_px::<1>(px, at(1), stride, wx, wy);
-        let r2 = span_px::<2>(px, at(2), stride, wx, wy);
-        let r3 = span_px::<3>(px, at(3), stride, wx, wy);
-        // Each channel's byte is bits 16..24 of its lane, the bits above are zero: keep
-        // the high halves ("unzip high": a shift and a pack), then narrow to bytes.
-        let lo = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(r0, r1);
-        let hi = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(r2, r3);
-        v128_store(dst as *mut v128, u8x16_narrow_i16x8(lo, hi));
+        let (wx, wy) = (weights(u32x4_shr(fx, 16)), weights(u32x4_shr(fy, 16)));
+        v128_store(dst as *mut v128, blocks(px, stride, [at(0), at(1), at(2), at(3)], wx, wy));
+    }
+
+    /// Pixels at arbitrary positions (1/256 px), four at a time where all four blocks are
+    /// inside; a group whose four positions are the pixels' own (`own_x + j`, `own_y`, in
+    /// 1/256 px) is left as it is. Returns how many pixels it covered (a multiple of 4): it
+    /// stops at the first group that is not wholly inside, for the caller's checked path.
+    #[inline(always)]
+    pub unsafe fn gather4(px: *const u32, w: u32, h: u32, dst: *mut u32, fxs: &[i32], fys: &[i32], own_x: i32, own_y: i32) -> usize {
+        let stride = w as usize;
+        let (xlim, ylim) = (u32x4_splat((w - 1) * 256), u32x4_splat((h - 1) * 256));
+        let (mut ox, oy) = (i32x4(own_x, own_x + 256, own_x + 512, own_x + 768), i32x4_splat(own_y));
+        let mut i = 0;
+        while i + 4 <= fxs.len() {
+            let fx = v128_load(fxs.as_ptr().add(i) as *const v128);
+            let fy = v128_load(fys.as_ptr().add(i) as *const v128);
+            if !i32x4_all_true(v128_and(u32x4_lt(fx, xlim), u32x4_lt(fy, ylim))) {
+                break;
+            }
+            if !i32x4_all_true(v128_and(i32x4_eq(fx, ox), i32x4_eq(fy, oy))) {
+                let at = |j: usize| (fys[i + j] >> 8) as usize * stride + (fxs[i + j] >> 8) as usize;
+                v128_store(dst.add(i) as *mut v128, blocks(px, stride, [at(0), at(1), at(2), at(3)], weights(fx), weights(fy)));
+            }
+            ox = i32x4_add(ox, u32x4_splat(1024));
+            i += 4;
+        }
+        i
     }
 
     /// The interior span loop, eight pixels per iteration, then four if that many are left.
@@ -249,6 +285,35 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
     }
 }
 
+/// Resample the row of pixels (`x0`…, `y`) of `out` (RGBA, holding the photo's pixels)
+/// from per-pixel source positions `fxs[i]`, `fys[i]` (1/256 px), edge-clamped: the same
+/// pixels as [`sample_any`] one by one, four at a time where their blocks are inside.
+/// Pixels whose position is their own keep the photo's value already there.
+pub fn sample_row(img: &RgbaImage, out: &mut [u8], fxs: &[i32], fys: &[i32], x0: u32, y: u32) {
+    let n = (out.len() / 4).min(fxs.len()).min(fys.len());
+    let dst = out.as_mut_ptr() as *mut u32;
+    let own = |i: usize| (((x0 as usize + i) << 8) as i32, (y << 8) as i32);
+    let mut i = 0;
+    while i < n {
+        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+        {
+            // SAFETY: gather4 writes only groups whose four blocks are all inside the
+            // image, and at most n pixels of `out` (groups of 4 within n).
+            let (ox, oy) = own(i);
+            i += unsafe { simd::gather4(img.packed.as_ptr(), img.width, img.height, dst.add(i), &fxs[i..n], &fys[i..n], ox, oy) };
+            if i >= n {
+                break;
+            }
+        }
+        // One pixel the checked way (a group with an edge-clamped block, or the tail).
+        if (fxs[i], fys[i]) != own(i) {
+            // SAFETY: i < n ≤ out.len() / 4; unaligned store into `out`.
+            unsafe { dst.add(i).write_unaligned(sample_any(img, fxs[i], fys[i]).to_le()) };
+        }
+        i += 1;
+    }
+}
+
 /// Float position → the resampler's 1/256 px grid. `+ 0.5` then truncate rounds to
 /// nearest for everything that survives the clamp (negatives clamp to 0 either way),
 /// without the libm call `f32::round` costs; NaN becomes 0 (`as` saturates).
@@ -313,6 +378,30 @@ pub fn kernel_mismatches(n: u32) -> u32 {
         sample_span(&img, &mut out, ax, ay, dx, dy);
         for k in 0..len {
             let want = sample_fixed(&img, span_fixed(ax + dx * k as i64), span_fixed(ay + dy * k as i64));
+            bad += (u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]) != want) as u32;
+        }
+        // A row at per-pixel positions: mostly near the pixels, some far outside, some runs
+        // of the pixels' own positions (left as the photo's), over a copy of the photo's row.
+        let (x0, y) = ((rnd() % w as u64) as u32, (rnd() % h as u64) as u32);
+        let len = 1 + (rnd() % 40).min((w - x0) as u64 - 1) as usize;
+        let own = rnd() % 3 == 0;
+        let pos: Vec<(i32, i32)> = (0..len)
+            .map(|k| {
+                let (ox, oy) = (((x0 as usize + k) << 8) as i32, (y << 8) as i32);
+                match rnd() % 8 {
+                    _ if own => (ox, oy),
+                    0 => ((rnd() % 40_000) as i32 - 20_000, (rnd() % 40_000) as i32 - 20_000),
+                    1 => (ox, oy),
+                    _ => (ox + (rnd() % 1500) as i32 - 750, oy + (rnd() % 1500) as i32 - 750),
+                }
+            })
+            .collect();
+        let (fxs, fys): (Vec<i32>, Vec<i32>) = pos.iter().copied().unzip();
+        let row = (y * w + x0) as usize * 4..(y * w + x0) as usize * 4 + len * 4;
+        let mut out = img.data[row.clone()].to_vec();
+        sample_row(&img, &mut out, &fxs, &fys, x0, y);
+        for k in 0..len {
+            let want = sample_fixed(&img, fxs[k], fys[k]);
             bad += (u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]) != want) as u32;
         }
     }
