@@ -59,10 +59,13 @@ pub struct GlobalMap {
     coef: Vec<f64>,
 }
 
-fn terms(kind: GlobalKind, p: DVec2) -> Vec<f64> {
+/// The basis terms of the bilinear (first 4) or quadratic (all 6) map at `p`, and how many
+/// there are. (A fixed array: this runs once per pixel of every frame.)
+fn terms(kind: GlobalKind, p: DVec2) -> ([f64; 6], usize) {
+    let t = [1.0, p.x, p.y, p.x * p.y, p.x * p.x, p.y * p.y];
     match kind {
-        GlobalKind::Bilinear => vec![1.0, p.x, p.y, p.x * p.y],
-        GlobalKind::Polynomial => vec![1.0, p.x, p.y, p.x * p.y, p.x * p.x, p.y * p.y],
+        GlobalKind::Bilinear => (t, 4),
+        GlobalKind::Polynomial => (t, 6),
         GlobalKind::Perspective => unreachable!(),
     }
 }
@@ -97,8 +100,8 @@ impl GlobalMap {
                 least_squares(&a, &b, 8).ok_or_else(singular)?
             }
             _ => {
-                let k = terms(kind, DVec2::ZERO).len();
-                let a: Vec<f64> = d.iter().flat_map(|p| terms(kind, *p)).collect();
+                let k = terms(kind, DVec2::ZERO).1;
+                let a: Vec<f64> = d.iter().flat_map(|p| terms(kind, *p).0.into_iter().take(k)).collect();
                 let bx: Vec<f64> = s.iter().map(|q| q.x).collect();
                 let by: Vec<f64> = s.iter().map(|q| q.y).collect();
                 let mut cx = least_squares(&a, &bx, k).ok_or_else(singular)?;
@@ -119,9 +122,8 @@ impl GlobalMap {
                 DVec2::new((c[0] * q.x + c[1] * q.y + c[2]) / w, (c[3] * q.x + c[4] * q.y + c[5]) / w)
             }
             _ => {
-                let t = terms(self.kind, q);
-                let k = t.len();
-                let dot = |o: usize| t.iter().zip(&c[o..o + k]).map(|(a, b)| a * b).sum::<f64>();
+                let (t, k) = terms(self.kind, q);
+                let dot = |o: usize| t[..k].iter().zip(&c[o..o + k]).map(|(a, b)| a * b).sum::<f64>();
                 DVec2::new(dot(0), dot(k))
             }
         };

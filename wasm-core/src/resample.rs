@@ -331,11 +331,18 @@ pub fn sample(img: &RgbaImage, sx: f32, sy: f32) -> [u8; 4] {
 /// Resample a whole frame through a dense backward map: `map[2*i], map[2*i+1]` is the
 /// source position of output pixel `i`.
 pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8]) {
-    let n = src.width as usize * src.height as usize;
-    debug_assert_eq!(map.len(), 2 * n);
-    debug_assert_eq!(out.len(), 4 * n);
-    for (px, m) in out.chunks_exact_mut(4).zip(map.chunks_exact(2)) {
-        px.copy_from_slice(&sample(src, m[0] as f32, m[1] as f32));
+    let (w, h) = (src.width as usize, src.height as usize);
+    debug_assert_eq!(map.len(), 2 * w * h);
+    debug_assert_eq!(out.len(), 4 * w * h);
+    let (mut fxs, mut fys) = (vec![0i32; w], vec![0i32; w]);
+    for y in 0..h {
+        for (x, m) in map[2 * y * w..2 * (y + 1) * w].chunks_exact(2).enumerate() {
+            (fxs[x], fys[x]) = (to_fixed(m[0] as f32), to_fixed(m[1] as f32));
+        }
+        // The photo's row first: pixels that map to themselves keep it (as `sample` gives).
+        let row = &mut out[4 * y * w..4 * (y + 1) * w];
+        row.copy_from_slice(&src.data[4 * y * w..4 * (y + 1) * w]);
+        sample_row(src, row, &fxs, &fys, 0, y as u32);
     }
 }
 
