@@ -27,8 +27,15 @@ impl Dither {
 /// Up to 256 colours and a lookup table from 6-6-6-bit RGB to the nearest of them.
 pub struct Palette {
     pub rgb: Vec<u8>,
-    lut: Vec<u8>,
+    /// The colours as integers, for the nearest-colour search.
+    pal: Vec<[i32; 3]>,
+    /// 6-6-6-bit RGB bin → palette index, searched the first time a bin is used (`UNSET`
+    /// until then): an animation's frames touch a few thousand of the 262 144 bins, so
+    /// filling them all up front (67 million distances) was most of an export's time.
+    lut: Vec<u16>,
 }
+
+const UNSET: u16 = u16::MAX;
 
 /// NeuQuant looks at one pixel in `factor`: enough samples (~25 000) for a good palette,
 /// no more than needed (1 for small images, at most 10, its documented balance).
@@ -49,34 +56,43 @@ impl Palette {
     /// A palette of exactly these colours (tests, fixed palettes).
     pub fn from_colors(rgb: Vec<u8>) -> Palette {
         let n = rgb.len() / 3;
-        let mut lut = vec![0u8; 1 << 18];
-        let pal: Vec<[i32; 3]> = (0..n).map(|i| [rgb[3 * i] as i32, rgb[3 * i + 1] as i32, rgb[3 * i + 2] as i32]).collect();
-        for (key, slot) in lut.iter_mut().enumerate() {
-            // Centre of the 6-bit bin; plain RGB distance (what PSNR measures).
-            let r = (((key >> 12) & 63) << 2 | 2) as i32;
-            let g = (((key >> 6) & 63) << 2 | 2) as i32;
-            let b = ((key & 63) << 2 | 2) as i32;
-            let mut best = 0;
-            let mut best_d = i32::MAX;
-            for (i, p) in pal.iter().enumerate() {
-                let d = (p[0] - r) * (p[0] - r) + (p[1] - g) * (p[1] - g) + (p[2] - b) * (p[2] - b);
-                if d < best_d {
-                    best_d = d;
-                    best = i;
-                }
+        let pal = (0..n).map(|i| [rgb[3 * i] as i32, rgb[3 * i + 1] as i32, rgb[3 * i + 2] as i32]).collect();
+        Palette { rgb, pal, lut: vec![UNSET; 1 << 18] }
+    }
+
+    /// The palette colour nearest the centre of a 6-bit bin; plain RGB distance (what PSNR
+    /// measures), the first of equals.
+    fn nearest(&self, key: usize) -> u8 {
+        let r = (((key >> 12) & 63) << 2 | 2) as i32;
+        let g = (((key >> 6) & 63) << 2 | 2) as i32;
+        let b = ((key & 63) << 2 | 2) as i32;
+        let mut best = 0;
+        let mut best_d = i32::MAX;
+        for (i, p) in self.pal.iter().enumerate() {
+            let d = (p[0] - r) * (p[0] - r) + (p[1] - g) * (p[1] - g) + (p[2] - b) * (p[2] - b);
+            if d < best_d {
+                best_d = d;
+                best = i;
             }
-            *slot = best as u8;
         }
-        Palette { rgb, lut }
+        best as u8
     }
 
     #[inline]
-    pub fn index(&self, r: u8, g: u8, b: u8) -> u8 {
-        self.lut[((r as usize >> 2) << 12) | ((g as usize >> 2) << 6) | (b as usize >> 2)]
+    pub fn index(&mut self, r: u8, g: u8, b: u8) -> u8 {
+        let key = ((r as usize >> 2) << 12) | ((g as usize >> 2) << 6) | (b as usize >> 2);
+        match self.lut[key] {
+            UNSET => {
+                let i = self.nearest(key);
+                self.lut[key] = i as u16;
+                i
+            }
+            i => i as u8,
+        }
     }
 
     /// Map a whole RGBA frame to palette indices.
-    pub fn map(&self, rgba: &[u8], width: u32, dither: Dither, out: &mut Vec<u8>) {
+    pub fn map(&mut self, rgba: &[u8], width: u32, dither: Dither, out: &mut Vec<u8>) {
         out.clear();
         out.reserve(rgba.len() / 4);
         const BAYER: [[i16; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
@@ -241,7 +257,7 @@ mod tests {
 
     #[test]
     fn palette_maps_its_own_colours_exactly() {
-        let p = Palette::from_colors(vec![0, 0, 0, 255, 255, 255, 200, 30, 40]);
+        let mut p = Palette::from_colors(vec![0, 0, 0, 255, 255, 255, 200, 30, 40]);
         assert_eq!(p.index(3, 2, 1), 0);
         assert_eq!(p.index(250, 250, 250), 1);
         assert_eq!(p.index(200, 30, 40), 2);
@@ -255,7 +271,7 @@ mod tests {
                 img.extend_from_slice(&[(x * 4) as u8, (y * 4) as u8, 128, 255]);
             }
         }
-        let p = Palette::from_rgba(&img, 256);
+        let mut p = Palette::from_rgba(&img, 256);
         let mut idx = Vec::new();
         p.map(&img, 64, Dither::None, &mut idx);
         let err: f64 = img.chunks_exact(4).zip(&idx).map(|(px, &i)| {
@@ -296,7 +312,7 @@ mod tests {
         }
         let pal = Palette::from_rgba(&base, 64);
         for dither in [Dither::None, Dither::Ordered] {
-            let mut g = GifWriter::new(w, h, Palette { rgb: pal.rgb.clone(), lut: pal.lut.clone() }, dither, 0).unwrap();
+            let mut g = GifWriter::new(w, h, Palette { rgb: pal.rgb.clone(), pal: pal.pal.clone(), lut: pal.lut.clone() }, dither, 0).unwrap();
             g.add_frame(&base, 4).unwrap();
             g.add_frame(&moved, 4).unwrap();
             g.add_frame(&moved, 1).unwrap();

@@ -8,7 +8,7 @@ use facewarp_core::gif::{Dither, Palette};
 fn photo_palette_is_at_least_as_good_as_pillows_adaptive_one() {
     let img = common::fixture("astronaut.png");
     let t = std::time::Instant::now();
-    let p = Palette::from_rgba(&img.data, 256);
+    let mut p = Palette::from_rgba(&img.data, 256);
     let built = t.elapsed();
     let mut idx = Vec::new();
     p.map(&img.data, img.width, Dither::None, &mut idx);
