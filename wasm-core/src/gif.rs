@@ -96,18 +96,23 @@ impl Palette {
         out.clear();
         out.reserve(rgba.len() / 4);
         const BAYER: [[i16; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
-        let w = width as usize;
-        for (i, p) in rgba.chunks_exact(4).enumerate() {
-            let (r, g, b) = match dither {
-                Dither::None => (p[0], p[1], p[2]),
-                Dither::Ordered => {
-                    // Threshold in [-8, +7] levels, about half a palette step on a photo.
-                    let t = BAYER[(i / w) & 3][(i % w) & 3] - 8;
-                    let f = |v: u8| (v as i16 + t).clamp(0, 255) as u8;
-                    (f(p[0]), f(p[1]), f(p[2]))
+        match dither {
+            Dither::None => {
+                for p in rgba.chunks_exact(4) {
+                    out.push(self.index(p[0], p[1], p[2]));
                 }
-            };
-            out.push(self.index(r, g, b));
+            }
+            Dither::Ordered => {
+                // Row by row, so the threshold needs no division per pixel.
+                for (y, row) in rgba.chunks(4 * (width as usize).max(1)).enumerate() {
+                    // Threshold in [-8, +7] levels, about half a palette step on a photo.
+                    let t = BAYER[y & 3].map(|v| v - 8);
+                    for (x, p) in row.chunks_exact(4).enumerate() {
+                        let f = |v: u8| (v as i16 + t[x & 3]).clamp(0, 255) as u8;
+                        out.push(self.index(f(p[0]), f(p[1]), f(p[2])));
+                    }
+                }
+            }
         }
     }
 }
