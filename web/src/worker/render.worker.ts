@@ -46,7 +46,16 @@ async function photoAt(photo: Session['photo'], size: number): Promise<{ width: 
   return { width, height, rgba: new Uint8Array(ctx.getImageData(0, 0, width, height).data.buffer) };
 }
 
-const yieldToMessages = () => new Promise<void>((r) => setTimeout(r, 0));
+/** Let queued messages (a cancel, a preview request) run between export frames. A message
+ * to ourselves, not `setTimeout(0)`: nested timers are clamped to 4 ms, which a 300-frame
+ * export would spend 1.2 s waiting on. */
+const wake = new MessageChannel();
+const woken: (() => void)[] = [];
+wake.port1.onmessage = () => woken.shift()?.();
+const yieldToMessages = () => new Promise<void>((r) => {
+  woken.push(r);
+  wake.port2.postMessage(0);
+});
 
 /** One output format: takes frames in playback order, then produces its files. */
 interface Sink {
