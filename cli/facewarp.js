@@ -174,7 +174,7 @@ async function renderCommand(argv) {
   try {
     for (const k of order) {
       warper.render(recipe.positionsAt(times[k])).free();
-      gif.addFrame(warper.output(), delay);
+      gif.addWarperFrame(warper, delay);
       write(gif.takeBytes());
     }
     write(gif.finish());

@@ -68,6 +68,9 @@ test('an export can be cancelled halfway, and the next one completes', async ({ 
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByLabel('Export size').selectOption('0');
+  // Long enough to be caught halfway (the sample's own 76 frames take well under a second).
+  await page.locator('#frames').fill('400');
+  await page.locator('#frames').press('Enter');
   await page.getByRole('button', { name: 'Download GIF' }).click();
   const bar = page.getByRole('progressbar');
   await expect(bar).toBeVisible();
@@ -75,6 +78,8 @@ test('an export can be cancelled halfway, and the next one completes', async ({ 
   await page.getByRole('button', { name: 'Cancel' }).click();
   await expect(page.locator('#status')).toContainText('cancelled');
   await expect(bar).toBeHidden();
+  await page.locator('#frames').fill('');
+  await page.locator('#frames').press('Enter');
   await page.getByLabel('Export size').selectOption('256');
   const { r } = frames(await downloadGif(page));
   expect([r.width, r.height]).toEqual([256, 256]);

@@ -347,6 +347,14 @@ impl GifEncoder {
         self.inner.add_frame(rgba, delay_cs).map_err(js_error)
     }
 
+    /// Add the last frame `warper` rendered, straight from wasm memory (no copy out to JS
+    /// and back in); the same file as `addFrame(warper.output(), delayCs)`. Alpha is
+    /// ignored, as in `addFrame`: composite a transparent photo first and use `addFrame`.
+    #[wasm_bindgen(js_name = addWarperFrame)]
+    pub fn add_warper_frame(&mut self, warper: &Warper, delay_cs: u16) -> Result<(), JsValue> {
+        self.inner.add_frame(warper.inner.output(), delay_cs).map_err(js_error)
+    }
+
     /// The bytes written since the last call (the file is every `takeBytes()` and then
     /// `finish()`, concatenated): call it after each frame so long exports do not
     /// accumulate in wasm memory.

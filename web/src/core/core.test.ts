@@ -128,6 +128,29 @@ describe('resampling kernel', () => {
   });
 });
 
+describe('GifEncoder', () => {
+  it('takes a frame straight from a Warper: the same file as passing its pixels', () => {
+    const w = new core.Warper(photo.width, photo.height, rgba);
+    w.setAnchors(src, new Float64Array(0));
+    const direct = new core.GifEncoder(photo.width, photo.height, rgba, 'ordered', 0);
+    const copied = new core.GifEncoder(photo.width, photo.height, rgba, 'ordered', 0);
+    const parts: Uint8Array[][] = [[], []];
+    for (const t of [0, 0.5, 1]) {
+      w.render(src.map((v, i) => v + t * (dst[i] - v))).free();
+      direct.addWarperFrame(w, 4);
+      copied.addFrame(w.output(), 4);
+      parts[0].push(direct.takeBytes());
+      parts[1].push(copied.takeBytes());
+    }
+    parts[0].push(direct.finish());
+    parts[1].push(copied.finish());
+    const [a, b] = parts.map((p) => Buffer.concat(p));
+    expect(a.length).toBeGreaterThan(1000);
+    expect(Buffer.compare(a, b)).toBe(0);
+    for (const o of [w, direct, copied]) o.free();
+  });
+});
+
 describe('Recipe', () => {
   const sample = readFileSync(new URL('../../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8');
 

@@ -57,9 +57,16 @@ const yieldToMessages = () => new Promise<void>((r) => {
   wake.port2.postMessage(0);
 });
 
+/** A rendered frame: its pixels copied out on first ask, or read in place by the GIF
+ * encoder through the warper. */
+interface Frame {
+  rgba(): Uint8Array;
+  warper: Warper;
+}
+
 /** One output format: takes frames in playback order, then produces its files. */
 interface Sink {
-  add(rgba: Uint8Array, index: number, k: number): Promise<void>;
+  add(frame: Frame, index: number, k: number): Promise<void>;
   finish(): Promise<ExportFile[]>;
   close(): void;
 }
@@ -97,15 +104,17 @@ const flattenerFor = (photo: Uint8Array) => (opaque(photo) ? (rgba: Uint8Array) 
 
 function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Sink {
   const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
-  const flatten = flattenerFor(img.rgba);
-  const gif = new GifEncoder(img.width, img.height, flatten(img.rgba), job.dither, loops);
+  const clear = opaque(img.rgba);
+  const gif = new GifEncoder(img.width, img.height, clear ? img.rgba : onWhite(img.rgba), job.dither, loops);
   const delay = gifDelay(recipe.fps);
   // The file leaves wasm memory frame by frame (a long export would otherwise keep its
   // whole file, and wasm memory never shrinks).
   const parts: Uint8Array[] = [];
   return {
-    add: async (rgba) => {
-      gif.addFrame(flatten(rgba), delay);
+    add: async (frame) => {
+      // An opaque photo's frames go to the encoder without leaving wasm memory.
+      if (clear) gif.addWarperFrame(frame.warper, delay);
+      else gif.addFrame(onWhite(frame.rgba()), delay);
       parts.push(gif.takeBytes());
     },
     finish: async () => {
@@ -133,9 +142,9 @@ async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; he
   encoder.configure(config);
   const us = 1e6 / recipe.fps;
   return {
-    add: async (rgba, index) => {
+    add: async (f, index) => {
       if (failure) throw failure;
-      const frame = new VideoFrame(flatten(rgba), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
+      const frame = new VideoFrame(flatten(f.rgba()), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
       encoder.encode(frame, { keyFrame: index % 50 === 0 });
       frame.close();
       // Keep the encoder's queue short so memory stays flat.
@@ -156,9 +165,9 @@ async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; he
 function framesSink(job: ExportJob, img: { width: number; height: number }, frameCount: number): Sink {
   const files: Record<string, Uint8Array> = {};
   return {
-    add: async (rgba, _index, k) => {
+    add: async (frame, _index, k) => {
       const name = `frame-${String(k).padStart(4, '0')}.png`;
-      if (!files[name]) files[name] = await pngOf(rgba, img.width, img.height);
+      if (!files[name]) files[name] = await pngOf(frame.rgba(), img.width, img.height);
     },
     finish: async () => {
       files['frames.json'] = strToU8(JSON.stringify({ frames: frameCount, width: img.width, height: img.height, pattern: 'frame-NNNN.png' }, null, 2));
@@ -177,10 +186,10 @@ function spriteSink(job: ExportJob, recipe: Recipe, img: { width: number; height
   const ctx = sheet.getContext('2d')!;
   const seen = new Set<number>();
   return {
-    add: async (rgba, _index, k) => {
+    add: async (frame, _index, k) => {
       if (seen.has(k)) return;
       seen.add(k);
-      ctx.putImageData(new ImageData(new Uint8ClampedArray(rgba), img.width, img.height), (k % columns) * img.width, Math.floor(k / columns) * img.height);
+      ctx.putImageData(new ImageData(new Uint8ClampedArray(frame.rgba()), img.width, img.height), (k % columns) * img.width, Math.floor(k / columns) * img.height);
     },
     finish: async () => {
       const png = await (await sheet.convertToBlob({ type: 'image/png' })).arrayBuffer();
@@ -234,7 +243,8 @@ async function exportAnimation(id: number, job: ExportJob, session: Session): Pr
       if (crashed) throw Object.assign(new Error('the warp engine stopped during the export'), { code: 'ENGINE_CRASHED' });
       const k = order[i];
       warper.render(recipe.positionsAt(times[k])).free();
-      await sink.add(warper.output(), i, k);
+      let copy: Uint8Array | null = null;
+      await sink.add({ rgba: () => (copy ??= warper.output()), warper }, i, k);
       (self as unknown as Worker).postMessage({ id, progress: (i + 1) / (order.length + 1) });
     }
     const files = await sink.finish();
