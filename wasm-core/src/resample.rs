@@ -153,13 +153,17 @@ mod simd {
     /// inside; a group whose four positions are the pixels' own (`own_x + j`, `own_y`, in
     /// 1/256 px) is left as it is. Returns how many pixels it covered (a multiple of 4): it
     /// stops at the first group that is not wholly inside, for the caller's checked path.
+    ///
+    /// Safety: `px` is a `w`×`h` image and `dst` has room for `fxs.len()` pixels; the
+    /// blocks read are checked here.
     #[inline(always)]
     pub unsafe fn gather4(px: *const u32, w: u32, h: u32, dst: *mut u32, fxs: &[i32], fys: &[i32], own_x: i32, own_y: i32) -> usize {
         let stride = w as usize;
         let (xlim, ylim) = (u32x4_splat((w - 1) * 256), u32x4_splat((h - 1) * 256));
         let (mut ox, oy) = (i32x4(own_x, own_x + 256, own_x + 512, own_x + 768), i32x4_splat(own_y));
+        let n = fxs.len().min(fys.len());
         let mut i = 0;
-        while i + 4 <= fxs.len() {
+        while i + 4 <= n {
             let fx = v128_load(fxs.as_ptr().add(i) as *const v128);
             let fy = v128_load(fys.as_ptr().add(i) as *const v128);
             if !i32x4_all_true(v128_and(u32x4_lt(fx, xlim), u32x4_lt(fy, ylim))) {
@@ -178,6 +182,9 @@ mod simd {
     /// The interior span loop, eight pixels per iteration, then four if that many are left.
     /// Positions `a + k·d` are in 1/2²⁴ px with the rounding half already added. Returns how
     /// many pixels it wrote (a multiple of 4); the caller does the rest.
+    ///
+    /// Safety: `px` is an image `stride` pixels wide, every position `a + k·d` (k < n) is
+    /// interior (its whole 2×2 block inside), and `dst` has room for `n` pixels.
     #[inline(always)]
     pub unsafe fn span4(px: *const u32, stride: usize, dst: *mut u32, n: usize, mut ax: i64, mut ay: i64, dx: i64, dy: i64) -> usize {
         let lanes = |a: i64, d: i64| i32x4(a as i32, a.wrapping_add(d) as i32, a.wrapping_add(2 * d) as i32, a.wrapping_add(3 * d) as i32);
