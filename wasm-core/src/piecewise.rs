@@ -92,7 +92,8 @@ impl Piecewise {
             if area_s * area_d <= 0.0 {
                 folded.push(t as u32);
             }
-            snapped_ok &= (snapped_area(d) as f64).signum() == area_s.signum() && snapped_area(d) != 0;
+            let snapped = snapped_area(d);
+            snapped_ok &= snapped != 0 && (snapped as f64).signum() == area_s.signum();
             let affine = Affine::from_triangles(d, s);
             snapped_ok &= affine.is_some();
             affines.push(affine);
