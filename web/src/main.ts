@@ -151,13 +151,13 @@ let recipe: Recipe | null = null;
 const view = new ViewTransform();
 let client = new RenderClient(appWorker(), wasmUrl);
 
-/** The keyframe whose pose the preview edits (the first expression pose by default). */
 /** Faces offered for picking (several found), in image pixels. */
 let facesFound: DetectedFace[] = [];
 let faceModelLoaded = false;
 /** The expression being shaped: which pose, the positions it started from, the mix, and
  * the positions it produced (hand edits made since are kept as offsets from those). */
 let exprSession: { key: number; base: Pair[]; mix: MixEntry[]; applied: Pair[] } | null = null;
+/** The keyframe whose pose the preview edits (the first expression pose by default). */
 let activeKey = 1;
 const poseKey = (d: RecipeDoc) => Math.max(0, Math.min(d.keyframes.length - 1, activeKey));
 
@@ -978,7 +978,6 @@ el.pair.addEventListener('click', () => {
 });
 // ---------------------------------------------------------------- find face, expressions
 
-
 for (const [group, label] of [['expression', 'Expressions'], ['unit', 'Action units (FACS)']] as const) {
   const g = document.createElement('optgroup');
   g.label = label;
@@ -1080,7 +1079,6 @@ async function useFace(f: DetectedFace): Promise<void> {
   updateExpressionControls();
   notice(`Placed ${placed.length} anchors on the face (${placed.filter((a) => a.landmark !== undefined).length} on landmarks, the rest hold the hair and background still). Pick an Expression, or drag any anchor.`);
 }
-
 
 function hasLandmarks(d: RecipeDoc): boolean {
   return d.anchors.some((a) => a.landmark !== undefined);
@@ -1700,15 +1698,17 @@ window.addEventListener('beforeunload', (e) => {
   e.preventDefault();
   e.returnValue = ''; // older browsers need both
 });
-window.addEventListener('pagehide', () => {
-  if (unsaved) void save();
-});
-// Save at once when the tab is hidden (closing, switching away on a phone).
+// Save at once when the tab is hidden (closing, switching away on a phone) or the page
+// goes; closing a tab fires both, and the second finds the first's save under way.
+let flushing: Promise<void> | null = null;
+function flushSave(): void {
+  if (!unsaved || flushing) return;
+  clearTimeout(saveTimer);
+  flushing = save().finally(() => (flushing = null));
+}
+window.addEventListener('pagehide', flushSave);
 document.addEventListener('visibilitychange', () => {
-  if (document.visibilityState === 'hidden' && unsaved) {
-    clearTimeout(saveTimer);
-    void save();
-  }
+  if (document.visibilityState === 'hidden') flushSave();
 });
 
 async function forgetProject(): Promise<void> {
