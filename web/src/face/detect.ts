@@ -48,9 +48,7 @@ export function loadDetector(base = modelBase()): Promise<FaceApi> {
   return loading;
 }
 
-type Found = DetectedFace;
-
-function fromDetection(f: { detection: { box: { x: number; y: number; width: number; height: number }; score: number }; landmarks: { positions: { x: number; y: number }[] } }, dx = 0, dy = 0): Found {
+function fromDetection(f: { detection: { box: { x: number; y: number; width: number; height: number }; score: number }; landmarks: { positions: { x: number; y: number }[] } }, dx = 0, dy = 0): DetectedFace {
   const b = f.detection.box;
   return {
     box: { x: b.x + dx, y: b.y + dy, width: b.width, height: b.height },
@@ -59,7 +57,7 @@ function fromDetection(f: { detection: { box: { x: number; y: number; width: num
   };
 }
 
-function iou(a: Found['box'], b: Found['box']): number {
+function iou(a: DetectedFace['box'], b: DetectedFace['box']): number {
   const w = Math.min(a.x + a.width, b.x + b.width) - Math.max(a.x, b.x);
   const h = Math.min(a.y + a.height, b.y + b.height) - Math.max(a.y, b.y);
   if (w <= 0 || h <= 0) return 0;
@@ -68,8 +66,8 @@ function iou(a: Found['box'], b: Found['box']): number {
 }
 
 /** Keep the best of overlapping detections (the same face seen from two tiles). */
-function suppress(faces: Found[]): Found[] {
-  const out: Found[] = [];
+function suppress(faces: DetectedFace[]): DetectedFace[] {
+  const out: DetectedFace[] = [];
   for (const f of [...faces].sort((a, b) => b.score - a.score)) if (out.every((g) => iou(f.box, g.box) < 0.3)) out.push(f);
   return out;
 }
@@ -96,12 +94,13 @@ export async function detectFaces(image: HTMLCanvasElement, onProgress?: (text: 
     const tile = document.createElement('canvas');
     let done = 0;
     const total = xs.length * ys.length;
+    const tileOptions = new faceapi.TinyFaceDetectorOptions({ inputSize: 608, scoreThreshold: 0.35 });
     for (const y of ys) for (const x of xs) {
       onProgress?.(`Looking for small faces: part ${++done} of ${total}…`);
       tile.width = Math.min(TILE, image.width - x);
       tile.height = Math.min(TILE, image.height - y);
       tile.getContext('2d')!.drawImage(image, x, y, tile.width, tile.height, 0, 0, tile.width, tile.height);
-      const found = await faceapi.detectAllFaces(tile, new faceapi.TinyFaceDetectorOptions({ inputSize: 608, scoreThreshold: 0.35 })).withFaceLandmarks();
+      const found = await faceapi.detectAllFaces(tile, tileOptions).withFaceLandmarks();
       for (const f of found) {
         const b = f.detection.box;
         // A face cut by an inner tile edge is seen whole from the neighbouring tile.

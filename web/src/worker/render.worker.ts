@@ -99,9 +99,6 @@ function onWhite(rgba: Uint8Array): Uint8Array {
   return out;
 }
 
-/** `onWhite` if the photo has any transparency, else the frame as it is. */
-const flattenerFor = (photo: Uint8Array) => (opaque(photo) ? (rgba: Uint8Array) => rgba : onWhite);
-
 function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Sink {
   const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
   const clear = opaque(img.rgba);
@@ -132,7 +129,7 @@ function gifSink(job: ExportJob, recipe: Recipe, img: { width: number; height: n
 }
 
 async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; height: number; rgba: Uint8Array }): Promise<Sink> {
-  const flatten = flattenerFor(img.rgba);
+  const clear = opaque(img.rgba);
   if (typeof VideoEncoder === 'undefined') throw Object.assign(new Error('this browser cannot encode video (no WebCodecs)'), { code: 'VIDEO_UNSUPPORTED' });
   const config: VideoEncoderConfig = { codec: 'vp09.00.10.08', width: img.width, height: img.height, bitrate: 4_000_000, framerate: recipe.fps };
   if (!(await VideoEncoder.isConfigSupported(config)).supported) throw Object.assign(new Error('this browser cannot encode VP9 video'), { code: 'VIDEO_UNSUPPORTED' });
@@ -144,7 +141,7 @@ async function webmSink(job: ExportJob, recipe: Recipe, img: { width: number; he
   return {
     add: async (f, index) => {
       if (failure) throw failure;
-      const frame = new VideoFrame(flatten(f.rgba()), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
+      const frame = new VideoFrame(clear ? f.rgba() : onWhite(f.rgba()), { format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: Math.round(index * us), duration: Math.round(us) });
       encoder.encode(frame, { keyFrame: index % 50 === 0 });
       frame.close();
       // Keep the encoder's queue short so memory stays flat.
