@@ -179,6 +179,58 @@ mod simd {
         i
     }
 
+    /// Four pixels per iteration of a run that moves exactly one source pixel per pixel at
+    /// constant fractions `ax`, `ay`: output `k` is the block at `px[i + k]`. The rows are
+    /// read twice, at `i + k` and one pixel on, so each column sits beside its right-hand
+    /// neighbour's copy. The vertical pass is a lerp in 16-bit lanes, `(t << 8) + (b − t)·ay`:
+    /// the result is at most 255·256, so wrapping arithmetic is exact, and one multiply does
+    /// two columns. The rounding half and a −32768 bias are folded in (the horizontal weights
+    /// sum to 256, so they come out as a constant `32768 − 2²³`), the horizontal pass is one
+    /// `dot_i16x8` per pixel. Same integers as [`span_px`]. Returns how many pixels it wrote
+    /// (a multiple of 4).
+    ///
+    /// Safety: `px` holds `len` pixels in rows of `stride`; every block `i + k` (k < n) is
+    /// inside. Loads read up to four pixels past the last block's top-left, checked against `len`.
+    #[inline(always)]
+    pub unsafe fn shift4(px: *const u32, len: usize, stride: usize, dst: *mut u32, n: usize, i: usize, ax: u32, ay: u32) -> usize {
+        let wy = u16x8_splat(ay as u16);
+        let bias = u16x8_splat(0x8080);
+        let wx = u32x4_splat((256 - ax) | (ax << 16));
+        // Two columns' channels, vertically blended and biased.
+        let lerp = |t: v128, b: v128| i16x8_add(v128_xor(i16x8_shl(t, 8), bias), i16x8_mul(i16x8_sub(b, t), wy));
+        let group = |k: usize| {
+            let at = px.add(i + k);
+            let load = |j: usize| u16x8_load_extend_u8x8(at.add(j) as *const u8);
+            let a01 = lerp(load(0), load(stride));
+            let a23 = lerp(load(2), load(stride + 2));
+            let b12 = lerp(load(1), load(stride + 1));
+            let b34 = lerp(load(3), load(stride + 3));
+            let h0 = i32x4_dot_i16x8(i16x8_shuffle::<0, 8, 1, 9, 2, 10, 3, 11>(a01, b12), wx);
+            let h1 = i32x4_dot_i16x8(i16x8_shuffle::<4, 12, 5, 13, 6, 14, 7, 15>(a01, b12), wx);
+            let h2 = i32x4_dot_i16x8(i16x8_shuffle::<0, 8, 1, 9, 2, 10, 3, 11>(a23, b34), wx);
+            let h3 = i32x4_dot_i16x8(i16x8_shuffle::<4, 12, 5, 13, 6, 14, 7, 15>(a23, b34), wx);
+            // Byte 2 of each lane is its byte minus 128 (mod 256): keep the high halves, then
+            // their low bytes, and flip the top bit.
+            let lo = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(h0, h1);
+            let hi = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(h2, h3);
+            let bytes = i8x16_shuffle::<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(lo, hi);
+            v128_store(dst.add(k) as *mut v128, v128_xor(bytes, u8x16_splat(0x80)));
+        };
+        // Reads end at pixel i + k + stride + 5 for a group at k.
+        let n = n.min(len.saturating_sub(stride + 5).saturating_sub(i) + 1);
+        let mut k = 0;
+        while k + 8 <= n {
+            group(k);
+            group(k + 4);
+            k += 8;
+        }
+        if k + 4 <= n {
+            group(k);
+            k += 4;
+        }
+        k
+    }
+
     /// The interior span loop, eight pixels per iteration, then four if that many are left.
     /// Positions `a + k·d` are in 1/2²⁴ px with the rounding half already added. Returns how
     /// many pixels it wrote (a multiple of 4); the caller does the rest.
@@ -228,6 +280,42 @@ fn span_fixed(v: i64) -> i32 {
     ((v + 32768) >> 16).clamp(i32::MIN as i64, i32::MAX as i64) as i32
 }
 
+/// How many steps `k = 0, 1, …` keep `(a + k·e) >> 16` where it starts.
+#[inline(always)]
+fn run_len(a: i64, e: i64) -> usize {
+    let r = a & 0xffff;
+    match e {
+        0 => usize::MAX,
+        e if e > 0 => ((0xffff - r) / e + 1) as usize,
+        e => (r / -e + 1) as usize,
+    }
+}
+
+/// `n` pixels at `(fx + 256 k, fy)` (1/256 px, all interior): one source pixel per pixel at
+/// constant fractions. Whole pixels are a copy; otherwise a constant-weight pass.
+#[inline(always)]
+fn translate(img: &RgbaImage, dst: *mut u32, n: usize, fx: i32, fy: i32) {
+    let (w, i) = (img.width as usize, (fy >> 8) as usize * img.width as usize + (fx >> 8) as usize);
+    let (ax, ay) = ((fx & 255) as u32, (fy & 255) as u32);
+    debug_assert!(i + n + w <= img.packed.len());
+    if ax == 0 && ay == 0 {
+        // SAFETY: the blocks i..i+n are inside, so are their top-left pixels; `dst` has room for n.
+        unsafe { core::ptr::copy_nonoverlapping(img.packed.as_ptr().add(i), dst, n) };
+        return;
+    }
+    let mut k = 0;
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        // SAFETY: every block i + k (k < n) is inside; shift4 checks its reads against the length.
+        k = unsafe { simd::shift4(img.packed.as_ptr(), img.packed.len(), w, dst, n, i, ax, ay) };
+    }
+    while k < n {
+        // SAFETY: k < n; the caller's `dst` has room for n pixels.
+        unsafe { dst.add(k).write_unaligned(sample_interior(img, fx + 256 * k as i32, fy).to_le()) };
+        k += 1;
+    }
+}
+
 /// Resample a row span whose source positions step linearly: output pixel k samples
 /// `((ax + k·dx), (ay + k·dy))` in 1/2²⁴ px (the 1/256 grid with 16 more fraction bits,
 /// rounded to it per pixel). No per-pixel matrix work and no float-to-int conversion.
@@ -272,6 +360,21 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
     // positions are far from overflow); the rounding half is added once.
     let (mut px, mut py) = (ax + dx * lo as i64 + 32768, ay + dy * lo as i64 + 32768);
     let mut k = lo;
+    // Close to a translation (within 1/4096 px per pixel of one pixel right, nothing down),
+    // the rounded position moves exactly one pixel per pixel at constant fractions for
+    // stretches of 16 pixels or more: those go through the constant-weight pass.
+    let ex = dx - (1 << 24);
+    if ex.unsigned_abs() < 1 << 12 && dy.unsigned_abs() < 1 << 12 {
+        while k < hi {
+            let l = run_len(px, ex).min(run_len(py, dy)).min(hi - k);
+            // SAFETY: k + l ≤ hi ≤ n: `dst + k` has room for l pixels.
+            translate(img, unsafe { dst.add(k) }, l, (px >> 16) as i32, (py >> 16) as i32);
+            px += dx * l as i64;
+            py += dy * l as i64;
+            k += l;
+        }
+        return;
+    }
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     {
         // SAFETY: every position of the run is interior, so each block is inside the
@@ -384,8 +487,16 @@ pub fn kernel_mismatches(n: u32) -> u32 {
         let reference = blend(p[i], p[i + 1], p[i + s], p[i + s + 1], (fx & 255) as u32, (fy & 255) as u32);
         bad += (sample_interior(&img, fx, fy) != reference) as u32;
         bad += (sample_fixed(&img, fx, fy) != reference) as u32;
-        // A span that starts here, steps a random affine amount, and may leave the image.
-        let (dx, dy) = ((rnd() % 600_000) as i64 - 300_000, (rnd() % 600_000) as i64 - 300_000);
+        // A span that starts here, steps a random affine amount, and may leave the image;
+        // one in three steps one pixel right within 1/4096 px (the constant-weight pass), some
+        // of them exactly, some on whole pixels (a copy).
+        let (dx, dy) = match rnd() % 6 {
+            0 => ((1 << 24) + (rnd() % 8192) as i64 - 4096, (rnd() % 8192) as i64 - 4096),
+            1 => (1 << 24, 0),
+            _ => ((rnd() % 600_000) as i64 - 300_000, (rnd() % 600_000) as i64 - 300_000),
+        };
+        let fx = if dx == 1 << 24 && rnd() % 2 == 0 { fx & !255 } else { fx };
+        let fy = if dx == 1 << 24 && rnd() % 2 == 0 { fy & !255 } else { fy };
         let (ax, ay) = ((fx as i64) << 16, (fy as i64) << 16);
         let len = 1 + (rnd() % 40) as usize;
         let mut out = vec![0u8; len * 4];
