@@ -144,9 +144,17 @@ mod simd {
     /// fractions, the same as in the i64 values). Stored to `dst[0..4]`.
     #[inline(always)]
     unsafe fn group(px: *const u32, stride: usize, dst: *mut u32, ax: i64, ay: i64, dx: i64, dy: i64, fx: v128, fy: v128) {
-        let at = |j: i64| ((ay + j * dy) >> 24) as usize * stride + ((ax + j * dx) >> 24) as usize;
         let (wx, wy) = (weights(u32x4_shr(fx, 16)), weights(u32x4_shr(fy, 16)));
-        v128_store(dst as *mut v128, blocks(px, stride, [at(0), at(1), at(2), at(3)], wx, wy));
+        let (x0, y0) = (ax >> 24, ay >> 24);
+        // Integer parts move monotonically, one way, so when the last block is three
+        // columns on in the same row, the four blocks are neighbours: one address.
+        if ((ax + 3 * dx) >> 24) - x0 == 3 && (ay + 3 * dy) >> 24 == y0 {
+            let i = y0 as usize * stride + x0 as usize;
+            v128_store(dst as *mut v128, blocks(px, stride, [i, i + 1, i + 2, i + 3], wx, wy));
+        } else {
+            let at = |j: i64| ((ay + j * dy) >> 24) as usize * stride + ((ax + j * dx) >> 24) as usize;
+            v128_store(dst as *mut v128, blocks(px, stride, [at(0), at(1), at(2), at(3)], wx, wy));
+        }
     }
 
     /// Pixels at arbitrary positions (1/256 px), four at a time where all four blocks are
