@@ -497,10 +497,12 @@ pub fn kernel_mismatches(n: u32) -> u32 {
         bad += (sample_fixed(&img, fx, fy) != reference) as u32;
         // A span that starts here, steps a random affine amount, and may leave the image;
         // one in three steps one pixel right within 1/4096 px (the constant-weight pass), some
-        // of them exactly, some on whole pixels (a copy).
+        // of them exactly, some on whole pixels (a copy); one in six about one pixel right
+        // (blocks that are mostly neighbours).
         let (dx, dy) = match rnd() % 6 {
             0 => ((1 << 24) + (rnd() % 8192) as i64 - 4096, (rnd() % 8192) as i64 - 4096),
             1 => (1 << 24, 0),
+            2 => ((1 << 24) + (rnd() % 2_000_000) as i64 - 1_000_000, (rnd() % 2_000_000) as i64 - 1_000_000),
             _ => ((rnd() % 600_000) as i64 - 300_000, (rnd() % 600_000) as i64 - 300_000),
         };
         let fx = if dx == 1 << 24 && rnd() % 2 == 0 { fx & !255 } else { fx };
