@@ -234,52 +234,56 @@ pub fn raster_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32, mut span: i
     let edges = [(v[0], v[1], incl[0]), (v[1], v[2], incl[1]), (v[2], v[0], incl[2])];
     let min_y = v.iter().map(|p| p.1).min().unwrap_or(0);
     let max_y = v.iter().map(|p| p.1).max().unwrap_or(0);
-    let y_lo = ceil_div(min_y, FP).max(0);
-    let y_hi = floor_div(max_y, FP).min(h as i64 - 1);
+    let mut y_lo = ceil_div(min_y, FP).max(0);
+    let mut y_hi = floor_div(max_y, FP).min(h as i64 - 1);
+    // A horizontal edge (E = dx (py − a.y)) admits whole rows or none: it narrows the rows.
+    for &(a, b, inclusive) in &edges {
+        let dx = b.0 - a.0;
+        if b.1 == a.1 && dx > 0 {
+            // E ≥ 0: the rows at or below the edge.
+            y_lo = y_lo.max(ceil_div(a.1, FP));
+        } else if b.1 == a.1 {
+            // dx < 0: the rows above it, and the row on it if the edge is inclusive.
+            y_hi = y_hi.min(if inclusive { floor_div(a.1, FP) } else { ceil_div(a.1, FP) - 1 });
+        }
+    }
     if y_lo > y_hi {
         return;
     }
     // Each sloped edge bounds x by floor(N(y) / D) with N linear in y and D > 0, stepped
-    // row by row (exactly: quotient and remainder); horizontal edges are a per-row test.
+    // row by row (exactly: quotient and remainder).
     // With py = 256 y and c = dx (py − a.y), E(px) = c − dy (px − a.x) at px = 256 x:
     //   dy > 0 (E falls with x): x ≤ floor((c + dy a.x) / 256 dy), or < it when the pixel
     //     on the edge belongs to the neighbour (not an outer edge): floor((… − 1) / 256 dy);
     //   dy < 0 (E rises with x): x ≥ ceil((−dy a.x − c) / −256 dy).
-    let mut lo: [Option<FloorStep>; 3] = [None; 3];
-    let mut hi: [Option<FloorStep>; 3] = [None; 3];
-    let mut flat = [None; 3];
-    for (k, &(a, b, inclusive)) in edges.iter().enumerate() {
+    // A triangle has one or two edges of each kind; a missing one is a bound that never binds.
+    let never = |q: i64| FloorStep { q, r: 0, dq: 0, dr: 0, d: 1 };
+    // Held in four variables (not an array indexed at run time) so they stay in registers.
+    let (mut lo0, mut lo1, mut hi0, mut hi1) = (never(0), never(0), never(w as i64 - 1), never(w as i64 - 1));
+    let (mut any_lo, mut any_hi) = (false, false);
+    for &(a, b, inclusive) in &edges {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         if dy > 0 {
             let n = dx * (y_lo * FP - a.1) + dy * a.0 - (!inclusive) as i64;
-            hi[k] = Some(FloorStep::new(n, dx * FP, FP * dy));
+            let f = FloorStep::new(n, dx * FP, FP * dy);
+            if any_hi { hi1 = f } else { hi0 = f }
+            any_hi = true;
         } else if dy < 0 {
             let e = -dy;
             let d = FP * e;
             let n = e * a.0 - dx * (y_lo * FP - a.1) + d - 1;
-            lo[k] = Some(FloorStep::new(n, -dx * FP, d));
-        } else {
-            flat[k] = Some((a, dx, inclusive));
+            let f = FloorStep::new(n, -dx * FP, d);
+            if any_lo { lo1 = f } else { lo0 = f }
+            any_lo = true;
         }
     }
     for y in y_lo..=y_hi {
-        let py = y * FP;
-        let mut x_lo = 0i64;
-        let mut x_hi = w as i64 - 1;
-        for k in 0..3 {
-            if let Some(f) = &mut hi[k] {
-                x_hi = x_hi.min(f.q);
-                f.step();
-            } else if let Some(f) = &mut lo[k] {
-                x_lo = x_lo.max(f.q);
-                f.step();
-            } else if let Some((a, dx, inclusive)) = flat[k] {
-                let c = dx * (py - a.1);
-                if !(c > 0 || (c == 0 && (dx > 0 || inclusive))) {
-                    x_hi = -1;
-                }
-            }
-        }
+        let x_lo = lo0.q.max(lo1.q).max(0);
+        let x_hi = hi0.q.min(hi1.q).min(w as i64 - 1);
+        lo0.step();
+        lo1.step();
+        hi0.step();
+        hi1.step();
         if x_lo <= x_hi {
             span(y as u32, x_lo as u32, x_hi as u32);
         }
@@ -305,12 +309,11 @@ impl FloorStep {
 
     #[inline(always)]
     fn step(&mut self) {
-        self.q += self.dq;
+        // Branch-free: the carry is data-dependent and badly predicted.
         self.r += self.dr;
-        if self.r >= self.d {
-            self.r -= self.d;
-            self.q += 1;
-        }
+        let carry = (self.r >= self.d) as i64;
+        self.q += self.dq + carry;
+        self.r -= carry * self.d;
     }
 }
 

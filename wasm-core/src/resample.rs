@@ -311,12 +311,11 @@ fn translate(img: &RgbaImage, dst: *mut u32, n: usize, fx: i32, fy: i32) {
         unsafe { core::ptr::copy_nonoverlapping(img.packed.as_ptr().add(i), dst, n) };
         return;
     }
-    let mut k = 0;
+    // SAFETY: every block i + k (k < n) is inside; shift4 checks its reads against the length.
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-    {
-        // SAFETY: every block i + k (k < n) is inside; shift4 checks its reads against the length.
-        k = unsafe { simd::shift4(img.packed.as_ptr(), img.packed.len(), w, dst, n, i, ax, ay) };
-    }
+    let mut k = unsafe { simd::shift4(img.packed.as_ptr(), img.packed.len(), w, dst, n, i, ax, ay) };
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    let mut k = 0;
     while k < n {
         // SAFETY: k < n; the caller's `dst` has room for n pixels.
         unsafe { dst.add(k).write_unaligned(sample_interior(img, fx + 256 * k as i32, fy).to_le()) };
