@@ -16,8 +16,12 @@ const jsonOut = process.argv.includes('--json') ? process.argv[process.argv.inde
 const results = { machine: {}, core: [], browser: {}, sizes: {}, scaling: { side: [], anchors: [] } };
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-function time(fn, { warm = 3, runs = 15 } = {}) {
-  for (let i = 0; i < warm; i++) fn();
+// Warm-up runs at least `warm` times and for at least `warmMs`: each case starts a fresh
+// wasm instance, whose code V8 first runs from its baseline compiler and swaps for the
+// optimised code only after a while; timing before that measures the compiler, not the warp.
+function time(fn, { warm = 3, runs = 15, warmMs = 300 } = {}) {
+  const t0 = performance.now();
+  for (let i = 0; i < warm || performance.now() - t0 < warmMs; i++) fn();
   const ts = [];
   for (let i = 0; i < runs; i++) {
     const t = performance.now();

@@ -139,21 +139,49 @@ mod simd {
         u8x16_narrow_i16x8(lo, hi)
     }
 
+    #[inline(always)]
+    unsafe fn blocks_lerp(px: *const u32, stride: usize, at: [usize; 4], wx: v128, wy: v128) -> v128 {
+        let load = |j: usize| u16x8_load_extend_u8x8(px.add(j) as *const u8);
+        let bias = u16x8_splat(0x8080);
+        let lerp = |a: usize, w: v128| {
+            let t = load(a);
+            i16x8_add(v128_xor(i16x8_shl(t, 8), bias), i16x8_mul(i16x8_sub(load(a + stride), t), w))
+        };
+        let v0 = lerp(at[0], i32x4_shuffle::<0, 0, 0, 0>(wy, wy));
+        let v1 = lerp(at[1], i32x4_shuffle::<1, 1, 1, 1>(wy, wy));
+        let v2 = lerp(at[2], i32x4_shuffle::<2, 2, 2, 2>(wy, wy));
+        let v3 = lerp(at[3], i32x4_shuffle::<3, 3, 3, 3>(wy, wy));
+        let x01 = i64x2_shuffle::<0, 2>(v0, v1);
+        let y01 = i64x2_shuffle::<1, 3>(v0, v1);
+        let x23 = i64x2_shuffle::<0, 2>(v2, v3);
+        let y23 = i64x2_shuffle::<1, 3>(v2, v3);
+        let h0 = i32x4_dot_i16x8(i16x8_shuffle::<0, 8, 1, 9, 2, 10, 3, 11>(x01, y01), i32x4_shuffle::<0, 0, 0, 0>(wx, wx));
+        let h1 = i32x4_dot_i16x8(i16x8_shuffle::<4, 12, 5, 13, 6, 14, 7, 15>(x01, y01), i32x4_shuffle::<1, 1, 1, 1>(wx, wx));
+        let h2 = i32x4_dot_i16x8(i16x8_shuffle::<0, 8, 1, 9, 2, 10, 3, 11>(x23, y23), i32x4_shuffle::<2, 2, 2, 2>(wx, wx));
+        let h3 = i32x4_dot_i16x8(i16x8_shuffle::<4, 12, 5, 13, 6, 14, 7, 15>(x23, y23), i32x4_shuffle::<3, 3, 3, 3>(wx, wx));
+        let lo = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(h0, h1);
+        let hi = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(h2, h3);
+        let bytes = i8x16_shuffle::<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(lo, hi);
+        v128_xor(bytes, u8x16_splat(0x80))
+    }
+
     /// Four pixels of an interior run: positions `a + j·d` (j = 0..4, 1/2²⁴ px, rounding
     /// half added); `fx`, `fy` hold their low 32 bits as lanes (bits 16..24 are the
     /// fractions, the same as in the i64 values). Stored to `dst[0..4]`.
     #[inline(always)]
     unsafe fn group(px: *const u32, stride: usize, dst: *mut u32, ax: i64, ay: i64, dx: i64, dy: i64, fx: v128, fy: v128) {
-        let (wx, wy) = (weights(u32x4_shr(fx, 16)), weights(u32x4_shr(fy, 16)));
+        let wx = weights(u32x4_shr(fx, 16));
+        let f = v128_and(u32x4_shr(fy, 16), u32x4_splat(255));
+        let wy = v128_or(f, i32x4_shl(f, 16));
         let (x0, y0) = (ax >> 24, ay >> 24);
         // Integer parts move monotonically, one way, so when the last block is three
         // columns on in the same row, the four blocks are neighbours: one address.
         if ((ax + 3 * dx) >> 24) - x0 == 3 && (ay + 3 * dy) >> 24 == y0 {
             let i = y0 as usize * stride + x0 as usize;
-            v128_store(dst as *mut v128, blocks(px, stride, [i, i + 1, i + 2, i + 3], wx, wy));
+            v128_store(dst as *mut v128, blocks_lerp(px, stride, [i, i + 1, i + 2, i + 3], wx, wy));
         } else {
             let at = |j: i64| ((ay + j * dy) >> 24) as usize * stride + ((ax + j * dx) >> 24) as usize;
-            v128_store(dst as *mut v128, blocks(px, stride, [at(0), at(1), at(2), at(3)], wx, wy));
+            v128_store(dst as *mut v128, blocks_lerp(px, stride, [at(0), at(1), at(2), at(3)], wx, wy));
         }
     }
 
