@@ -67,10 +67,10 @@ pub struct Piecewise {
     still: Vec<bool>,
     /// Triangles whose destination orientation is flipped (or collapsed) relative to the source.
     pub folded: Vec<u32>,
-    /// Whether the destination triangles tile the whole frame (see [`tiles_frame`]) and
-    /// mostly move: then every output pixel is written by exactly one triangle and no copy
-    /// of the photo goes underneath.
-    tiles: bool,
+    /// Whether the destination triangles cover the whole frame (see [`covers_frame`]) and
+    /// mostly move: then every output pixel is written by a triangle (exactly one without
+    /// folds) and no copy of the photo goes underneath.
+    covers: bool,
 }
 
 impl Piecewise {
@@ -80,9 +80,8 @@ impl Piecewise {
         let mut dst_tris = Vec::with_capacity(mesh.triangles.len());
         let mut folded = Vec::new();
         let mut still = Vec::with_capacity(mesh.triangles.len());
-        // The rasteriser sees vertices snapped to 1/256 px: tiling needs every snapped
-        // destination triangle to keep its source orientation too.
-        let mut snapped_ok = true;
+        // A destination triangle too thin for an affine map is skipped; covering needs none.
+        let mut all_maps = true;
         for (t, tri) in mesh.triangles.iter().enumerate() {
             let s = tri.map(|i| src[i as usize]);
             let d = tri.map(|i| dst[i as usize]);
@@ -92,10 +91,8 @@ impl Piecewise {
             if area_s * area_d <= 0.0 {
                 folded.push(t as u32);
             }
-            let snapped = snapped_area(d);
-            snapped_ok &= snapped != 0 && (snapped as f64).signum() == area_s.signum();
             let affine = Affine::from_triangles(d, s);
-            snapped_ok &= affine.is_some();
+            all_maps &= affine.is_some();
             affines.push(affine);
             dst_tris.push(d);
         }
@@ -103,39 +100,41 @@ impl Piecewise {
         // only while they are a small part of the frame.
         let still_area: f64 = dst_tris.iter().zip(&still).filter(|(_, &s)| s).map(|(d, _)| cross(d[0], d[1], d[2]).abs() / 2.0).sum();
         let mostly_moving = still_area < 0.25 * w as f64 * h as f64;
-        let tiles = mostly_moving && folded.is_empty() && snapped_ok && tiles_frame(src, dst, w, h);
-        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer: mesh.outer.clone(), still, folded, tiles }
+        let covers = mostly_moving && all_maps && covers_frame(src, dst, w, h);
+        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer: mesh.outer.clone(), still, folded, covers }
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
     }
 
-    /// Whether `render` writes every pixel once, with no copy of the photo underneath (the
-    /// triangles tile the frame and most of it moves).
-    pub fn tiles(&self) -> bool {
-        self.tiles
+    /// Whether `render` writes every pixel, with no copy of the photo underneath (the
+    /// triangles cover the frame and most of it moves).
+    pub fn covers(&self) -> bool {
+        self.covers
     }
 
-    /// Render into `out` (RGBA, same size as `img`). When the triangles tile the frame,
-    /// each pixel is written once: still triangles copy the photo's rows, the others warp.
-    /// Otherwise (pins off, folds, anchors on the frame's edge) the photo is copied first so
-    /// pixels outside every triangle keep it, and still triangles cost nothing.
+    /// Render into `out` (RGBA, same size as `img`): the photo where nothing moves, then the
+    /// moving triangles in order (where folds overlap, the later one shows). When the
+    /// triangles cover the frame, the photo goes only under the still triangles, row span
+    /// by row span; otherwise (pins off, anchors on the frame's edge) it is copied whole
+    /// first, so pixels outside every triangle keep it, and still triangles cost nothing.
     pub fn render(&self, img: &RgbaImage, out: &mut [u8]) {
-        if !self.tiles {
-            out.copy_from_slice(&img.data);
-        }
         let (w, h) = (img.width, img.height);
         let stride = w as usize * 4;
+        if !self.covers {
+            out.copy_from_slice(&img.data);
+        } else {
+            for ((d, outer), _) in self.dst_tris.iter().zip(&self.outer).zip(&self.still).filter(|(_, &s)| s) {
+                raster_spans(*d, *outer, w, h, |y, x0, x1| {
+                    let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
+                    out[r.clone()].copy_from_slice(&img.data[r]);
+                });
+            }
+        }
         for (((d, aff), outer), &still) in self.dst_tris.iter().zip(&self.affines).zip(&self.outer).zip(&self.still) {
             let Some(aff) = aff else { continue };
             if still {
-                if self.tiles {
-                    raster_spans(*d, *outer, w, h, |y, x0, x1| {
-                        let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
-                        out[r.clone()].copy_from_slice(&img.data[r]);
-                    });
-                }
                 continue;
             }
             let m = aff.m;
@@ -166,12 +165,15 @@ impl Piecewise {
     }
 }
 
-/// Whether a fold-free piecewise map with these vertices tiles the `w`×`h` frame exactly:
-/// the four corners are vertices, every vertex on the frame's edge stays where it is, and
-/// every other vertex is strictly inside the frame before and after. The map then takes
-/// the frame onto itself one to one, so (with the exact fill rule) every pixel centre
-/// lies in exactly one destination triangle.
-pub fn tiles_frame(src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> bool {
+/// Whether a piecewise map with these vertices covers the `w`×`h` frame: the four corners
+/// are vertices, every vertex on the frame's edge stays where it is, and every other vertex
+/// is strictly inside the frame before and after. The mesh then spans the frame and its map
+/// leaves the frame's boundary where it is, so it has degree one: every point of the frame
+/// is covered by one more counter-clockwise destination triangle than clockwise ones, hence
+/// by at least one (exactly one without folds). The rasteriser decides pixel centres as if
+/// nudged off every edge, and keeps centres on the boundary for its outer edges, so every
+/// pixel is drawn, by exactly one triangle when nothing folds.
+pub fn covers_frame(src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> bool {
     if w < 2 || h < 2 || src.len() != dst.len() {
         return false;
     }
@@ -181,12 +183,6 @@ pub fn tiles_frame(src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> bool {
     let on_edge = |p: DVec2| (p.x == 0.0 || p.x == xm) && (0.0..=ym).contains(&p.y) || (p.y == 0.0 || p.y == ym) && (0.0..=xm).contains(&p.x);
     corners.iter().all(|c| src.iter().zip(dst).any(|(s, d)| s == c && d == c))
         && src.iter().zip(dst).all(|(&s, &d)| if on_edge(s) { s == d } else { strictly_inside(s) && strictly_inside(d) })
-}
-
-/// Twice the signed area of a triangle after the rasteriser's snapping (1/256 px units²).
-fn snapped_area(d: [DVec2; 3]) -> i64 {
-    let v = d.map(snap);
-    (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0)
 }
 
 /// A vertex on the rasteriser's 1/256 px grid. Non-finite or absurd coordinates were

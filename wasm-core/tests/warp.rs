@@ -108,19 +108,22 @@ fn piecewise_matches_a_brute_force_reference() {
 }
 
 #[test]
-fn a_tiling_warp_writes_every_pixel_once() {
-    // With the corners pinned and no fold, the rasteriser paints no copy of the photo
-    // underneath: every pixel must come from exactly one triangle. Rendering over three
-    // different backgrounds must give the same frame. Some anchors hold still, so the
-    // still triangles' copy of the photo is covered too.
+fn a_covering_warp_writes_every_pixel() {
+    // With the corners pinned, the rasteriser paints no copy of the photo underneath:
+    // every pixel must come from a triangle. Rendering over three different backgrounds
+    // must give the same frame. Some anchors hold still, so the still triangles' copy of
+    // the photo is covered too; the last rounds fold the mesh.
     let img = fixture("astronaut.png");
     let (w, h) = (512u32, 512u32);
     let mut rng = Rng(5);
     let corners = [DVec2::ZERO, DVec2::new(511.0, 0.0), DVec2::new(511.0, 511.0), DVec2::new(0.0, 511.0)];
     let edge = [DVec2::new(200.0, 0.0), DVec2::new(511.0, 300.0), DVec2::new(90.0, 511.0), DVec2::new(0.0, 128.0)];
-    for round in 0..4 {
-        let src = random_anchors(&mut rng, 20 + 15 * round, w, h, 12.0, 20.0);
-        let mut dst = moved(&mut rng, &src, 4.0);
+    let mut folded_rounds = 0;
+    for round in 0..8 {
+        // Rounds 4 on move anchors farther than they are apart: folds.
+        let (inset, reach) = if round < 4 { (12.0, 4.0) } else { (40.0, 30.0) };
+        let src = random_anchors(&mut rng, 20 + 15 * (round % 4), w, h, inset, 20.0);
+        let mut dst = moved(&mut rng, &src, reach);
         for d in dst.iter_mut().zip(&src).step_by(3) {
             *d.0 = *d.1;
         }
@@ -129,7 +132,8 @@ fn a_tiling_warp_writes_every_pixel_once() {
         let all_dst: Vec<DVec2> = dst.iter().chain(&pins).copied().collect();
         let mesh = Mesh::delaunay(&all_src).unwrap();
         let pw = Piecewise::new(&mesh, &all_src, &all_dst, w, h);
-        assert!(pw.folded.is_empty() && pw.tiles(), "round {round}: expected a tiling warp");
+        assert!(pw.covers(), "round {round}: expected a covering warp");
+        folded_rounds += !pw.folded.is_empty() as u32;
         let frames: Vec<Vec<u8>> = [vec![0u8; img.data.len()], vec![255u8; img.data.len()], img.data.clone()]
             .into_iter()
             .map(|mut out| {
@@ -140,14 +144,15 @@ fn a_tiling_warp_writes_every_pixel_once() {
         assert!(frames[0] == frames[1] && frames[1] == frames[2], "round {round}: some pixel kept its background");
         assert!(frames[0] != img.data, "round {round}: nothing moved");
     }
-    // Not tiling: a corner missing, a vertex on the frame's edge that moves, a vertex outside
-    // the frame, a fold. Those keep the photo underneath (pixels outside every triangle).
+    assert!(folded_rounds >= 2, "only {folded_rounds} rounds folded");
+    // Not covering: a corner missing, a vertex on the frame's edge that moves, a vertex
+    // outside the frame. Those keep the photo underneath (pixels outside every triangle).
     let inner = [DVec2::new(100.0, 100.0), DVec2::new(300.0, 120.0), DVec2::new(200.0, 350.0)];
     let with = |extra: &[DVec2]| -> Vec<DVec2> { inner.iter().chain(&corners).chain(extra).copied().collect() };
     let check = |src: Vec<DVec2>, dst: Vec<DVec2>, why: &str| {
         let mesh = Mesh::delaunay(&src).unwrap();
         let pw = Piecewise::new(&mesh, &src, &dst, w, h);
-        assert!(!pw.tiles(), "{why}: reported as tiling");
+        assert!(!pw.covers(), "{why}: reported as covering");
         let mut a = img.data.clone();
         pw.render(&img, &mut a);
         let mut b = vec![0u8; img.data.len()];
@@ -162,10 +167,6 @@ fn a_tiling_warp_writes_every_pixel_once() {
     check(s, d, "an edge vertex moving inwards");
     let s = with(&[DVec2::new(250.0, -10.0)]);
     check(s.clone(), s, "a vertex outside the frame");
-    let s = with(&[]);
-    let mut d = s.clone();
-    d[0] = DVec2::new(320.0, 300.0);
-    check(s, d, "a fold");
 }
 
 #[test]
