@@ -110,6 +110,24 @@ async function coreBench() {
     results.core.push({ where: 'wasm (Node)', method: `${method}*`, side: 1024, anchors: r.anchorCount, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
     w.free();
   }
+  // The hard case for piecewise: nothing near the identity. A 12×12 grid over the whole
+  // frame, every anchor moved by a wave of up to 12 px, so no span steps one pixel per pixel
+  // and every pixel takes the general path (per-pixel positions and weights).
+  {
+    const src = [], dst = [];
+    for (let j = 1; j <= 12; j++) for (let i = 1; i <= 12; i++) {
+      const x = (i * 1023) / 13, y = (j * 1023) / 13;
+      src.push(x, y);
+      dst.push(x + 12 * Math.sin(y / 90 + i), y + 12 * Math.cos(x / 70 + j));
+    }
+    const w = new core.Warper(1024, 1024, big);
+    w.setMethod('piecewise');
+    w.setAnchors(new Float64Array(src), new Float64Array(0));
+    const d = new Float64Array(dst);
+    const ms = time(() => w.render(d).free());
+    results.core.push({ where: 'wasm (Node)', method: 'piecewise†', side: 1024, anchors: 144, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
+    w.free();
+  }
   results.kernel = core.kernelSelfTest(10_000);
   const mem = core.memory.buffer.byteLength / 2 ** 20;
   results.core.peakWasmMemoryMB = mem;
@@ -389,7 +407,7 @@ console.log(`bilinear kernel in the wasm: ${results.kernel}`);
 for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes, PSNR ${g.psnr.toFixed(2)} dB against the frames`);
 const pil = results.gifPillow;
 console.log(pil ? `Pillow (adaptive palette, per frame) on the same frames: ${pil.ms.toFixed(0)} ms, ${pil.bytes} bytes, PSNR ${pil.psnr.toFixed(2)} dB` : 'Pillow baseline: not run (python3 with Pillow not found)');
-console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); the other rows move every anchor.');
+console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); † a wave over a 12×12 grid covering the frame: no region near the identity, every pixel on the general path; the other rows move every anchor of a face-like grid.');
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 const ws = results.widgetSizes;
