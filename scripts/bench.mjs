@@ -19,11 +19,14 @@ const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 // Warm-up runs at least `warm` times and for at least `warmMs`: each case starts a fresh
 // wasm instance, whose code V8 first runs from its baseline compiler and swaps for the
 // optimised code only after a while; timing before that measures the compiler, not the warp.
-function time(fn, { warm = 3, runs = 15, warmMs = 300 } = {}) {
+// The median is then taken over at least `runs` runs and at least `minMs` of them, so a
+// short burst of other work on the machine cannot make up half the samples.
+function time(fn, { warm = 3, runs = 15, warmMs = 300, minMs = 400 } = {}) {
   const t0 = performance.now();
   for (let i = 0; i < warm || performance.now() - t0 < warmMs; i++) fn();
   const ts = [];
-  for (let i = 0; i < runs; i++) {
+  const t1 = performance.now();
+  for (let i = 0; i < runs || performance.now() - t1 < minMs; i++) {
     const t = performance.now();
     fn();
     ts.push(performance.now() - t);

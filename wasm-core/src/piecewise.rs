@@ -137,15 +137,16 @@ impl Piecewise {
             if still {
                 continue;
             }
-            let m = aff.m;
-            // 1/2²⁴ px, rounded half up: `floor` is one wasm instruction, `round` a call.
+            // The map in 1/2²⁴ px, rounded half up (`floor` is one wasm instruction, `round` a
+            // call); a span's start is then integer arithmetic, off the exact map by at most
+            // (x + y + 1)/2 units, 1/16 000 px at 1024².
             const ONE: f64 = 256.0 * 65536.0;
-            let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e15, 9e15) as i64;
-            let (dx, dy) = (fix(m[0]), fix(m[3]));
+            let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
+            let m = aff.m.map(fix);
             raster_spans(*d, *outer, w, h, |y, x0, x1| {
-                let (xf, yf) = (x0 as f64, y as f64);
+                let (x, yy) = (x0 as i64, y as i64);
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
-                sample_span(img, span, fix(m[0] * xf + m[1] * yf + m[2]), fix(m[3] * xf + m[4] * yf + m[5]), dx, dy);
+                sample_span(img, span, m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3]);
             });
         }
     }
