@@ -132,7 +132,6 @@ mod simd {
         v128_or(i32x4_shl(f, 16), i16x8_sub(u32x4_splat(256), f))
     }
 
-
     /// Four pixels: the blocks at pixel indices `at`, with the pixels' weights as lanes (`wx`
     /// from [`weights`], `wy` from [`lerp_weights`]). Returns their 16 bytes.
     ///
