@@ -117,6 +117,34 @@ test('closing warns only while a change is not saved yet', async ({ page }) => {
   expect(await savedX(page)).toBe(x);
 });
 
+test('a save under way when the project is forgotten does not bring the project back', async ({ page }) => {
+  // Each save encodes the photo first: make that take 1.5 s, so a save is still under way
+  // when Forget is pressed.
+  await page.addInitScript(() => {
+    const encode = OffscreenCanvas.prototype.convertToBlob;
+    OffscreenCanvas.prototype.convertToBlob = async function (this: OffscreenCanvas, ...args: Parameters<typeof encode>) {
+      const blob = await encode.apply(this, args);
+      await new Promise((r) => setTimeout(r, 1500));
+      return blob;
+    };
+  });
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('Delete');
+  await expect(page.locator('#anchor-count')).toHaveText('36');
+  await page.waitForTimeout(500); // the autosave has started and is encoding the photo
+  await page.getByRole('button', { name: 'Forget this project' }).click();
+  await page.getByRole('button', { name: 'Forget', exact: true }).click();
+  await expect(page.locator('#notice')).toContainText('Forgotten');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  await page.waitForTimeout(2500); // past the end of that save
+  expect(await savedX(page)).toBeNull();
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+});
+
 test('Forget this project deletes what the browser stored and opens the sample', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();

@@ -1642,6 +1642,10 @@ let lastSavedAt: number | null = null;
 let conflict = false;
 /** A committed change not yet in IndexedDB (what the close warning is about). */
 let unsaved = false;
+/** Set while the project is being forgotten: nothing of it may be saved until the sample is open. */
+let forgetting = false;
+/** Counts "Forget"s: a save that began before one must not write the forgotten project back. */
+let forgotten = 0;
 const channel = typeof BroadcastChannel === 'function' ? new BroadcastChannel('facewarp-project') : null;
 
 function showConflict(): void {
@@ -1662,12 +1666,16 @@ channel?.addEventListener('message', (e: MessageEvent) => {
 });
 
 async function save(force = false): Promise<void> {
-  if (conflict && !force) return;
+  if ((conflict && !force) || forgetting) return;
   const { doc: d, photo } = project();
   const savedAt = Math.max(Date.now(), (lastSavedAt ?? 0) + 1);
+  const generation = forgotten;
   try {
+    const png = await pngOf(photo);
+    // Encoding the photo takes a while; the project may have been forgotten meanwhile.
+    if (generation !== forgotten || forgetting) return;
     const outcome = await saveProject(
-      { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: await pngOf(photo), photoName: photo.name, savedAt, tab: TAB },
+      { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: png, photoName: photo.name, savedAt, tab: TAB },
       lastSavedAt,
       force,
     );
@@ -1714,17 +1722,22 @@ document.addEventListener('visibilitychange', () => {
 async function forgetProject(): Promise<void> {
   if (!(await confirmDiscard('Forget this project? The photo and anchors saved in this browser are deleted (nothing else is stored), and the sample opens. Export the recipe first to keep it.', 'Forget'))) return;
   clearTimeout(saveTimer);
-  conflict = true; // no autosave of the old state while it is deleted
+  forgetting = true; // no save of the old state while it is deleted
+  forgotten += 1; // nor by a save already encoding its photo
   try {
     await forgetAll();
   } catch (e) {
+    forgetting = false;
     showError(e, 'The saved project could not be deleted: ');
+    if (unsaved) scheduleSave(); // a save this dropped is still owed
     return;
-  } finally {
-    conflict = false;
   }
   channel?.postMessage({ type: 'forgotten', tab: TAB });
-  history.reset(await openSample());
+  try {
+    history.reset(await openSample());
+  } finally {
+    forgetting = false;
+  }
   lastSavedAt = null;
   unsaved = false;
   dirty = false;
