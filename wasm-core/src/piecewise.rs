@@ -56,13 +56,12 @@ pub fn cross(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     (b - a).perp_dot(c - a)
 }
 
-/// The warp for one destination pose of a fixed mesh.
-pub struct Piecewise {
-    triangles: Vec<[u32; 3]>,
+/// The warp for one destination pose of a fixed mesh (borrowed: a frame copies none of it).
+pub struct Piecewise<'m> {
+    mesh: &'m Mesh,
     /// Destination → source map per triangle; None where the destination triangle is degenerate.
     affines: Vec<Option<Affine>>,
     dst_tris: Vec<[DVec2; 3]>,
-    outer: Vec<[bool; 3]>,
     /// Triangles whose three vertices did not move: their pixels are the photo's.
     still: Vec<bool>,
     /// Triangles whose destination orientation is flipped (or collapsed) relative to the source.
@@ -73,9 +72,9 @@ pub struct Piecewise {
     covers: bool,
 }
 
-impl Piecewise {
+impl<'m> Piecewise<'m> {
     /// The warp taking `src` to `dst` through `mesh`, for a `w`×`h` frame.
-    pub fn new(mesh: &Mesh, src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> Piecewise {
+    pub fn new(mesh: &'m Mesh, src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> Piecewise<'m> {
         let mut affines = Vec::with_capacity(mesh.triangles.len());
         let mut dst_tris = Vec::with_capacity(mesh.triangles.len());
         let mut folded = Vec::new();
@@ -101,11 +100,11 @@ impl Piecewise {
         let still_area: f64 = dst_tris.iter().zip(&still).filter(|(_, &s)| s).map(|(d, _)| cross(d[0], d[1], d[2]).abs() / 2.0).sum();
         let mostly_moving = still_area < 0.25 * w as f64 * h as f64;
         let covers = mostly_moving && all_maps && covers_frame(src, dst, w, h);
-        Piecewise { triangles: mesh.triangles.clone(), affines, dst_tris, outer: mesh.outer.clone(), still, folded, covers }
+        Piecewise { mesh, affines, dst_tris, still, folded, covers }
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
-        &self.triangles
+        &self.mesh.triangles
     }
 
     /// Whether `render` writes every pixel, with no copy of the photo underneath (the
@@ -125,14 +124,14 @@ impl Piecewise {
         if !self.covers {
             out.copy_from_slice(&img.data);
         } else {
-            for ((d, outer), _) in self.dst_tris.iter().zip(&self.outer).zip(&self.still).filter(|(_, &s)| s) {
+            for ((d, outer), _) in self.dst_tris.iter().zip(&self.mesh.outer).zip(&self.still).filter(|(_, &s)| s) {
                 raster_spans(*d, *outer, w, h, |y, x0, x1| {
                     let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
                     out[r.clone()].copy_from_slice(&img.data[r]);
                 });
             }
         }
-        for (((d, aff), outer), &still) in self.dst_tris.iter().zip(&self.affines).zip(&self.outer).zip(&self.still) {
+        for (((d, aff), outer), &still) in self.dst_tris.iter().zip(&self.affines).zip(&self.mesh.outer).zip(&self.still) {
             let Some(aff) = aff else { continue };
             if still {
                 continue;
