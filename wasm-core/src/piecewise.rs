@@ -170,9 +170,9 @@ impl<'m> Piecewise<'m> {
 /// is strictly inside the frame before and after. The mesh then spans the frame and its map
 /// leaves the frame's boundary where it is, so it has degree one: every point of the frame
 /// is covered by one more destination triangle that keeps its source orientation than by
-/// flipped ones, hence by at least one (exactly one without folds). The rasteriser decides pixel centres as if
-/// nudged off every edge, and keeps centres on the boundary for its outer edges, so every
-/// pixel is drawn, by exactly one triangle when nothing folds.
+/// flipped ones, hence by at least one (exactly one without folds). The rasteriser decides
+/// pixel centres as if nudged off every edge, and keeps centres on the boundary for its
+/// outer edges, so every pixel is drawn, by exactly one triangle when nothing folds.
 pub fn covers_frame(src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> bool {
     if w < 2 || h < 2 || src.len() != dst.len() {
         return false;
