@@ -25,6 +25,7 @@ impl Dither {
 }
 
 /// Up to 256 colours and a lookup table from 6-6-6-bit RGB to the nearest of them.
+#[derive(Clone)]
 pub struct Palette {
     pub rgb: Vec<u8>,
     /// The colours as integers, for the nearest-colour search.
@@ -317,7 +318,7 @@ mod tests {
         }
         let pal = Palette::from_rgba(&base, 64);
         for dither in [Dither::None, Dither::Ordered] {
-            let mut g = GifWriter::new(w, h, Palette { rgb: pal.rgb.clone(), pal: pal.pal.clone(), lut: pal.lut.clone() }, dither, 0).unwrap();
+            let mut g = GifWriter::new(w, h, pal.clone(), dither, 0).unwrap();
             g.add_frame(&base, 4).unwrap();
             g.add_frame(&moved, 4).unwrap();
             g.add_frame(&moved, 1).unwrap();
