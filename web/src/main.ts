@@ -1673,7 +1673,7 @@ async function save(force = false): Promise<void> {
   try {
     const png = await pngOf(photo);
     // Encoding the photo takes a while; the project may have been forgotten meanwhile.
-    if (generation !== forgotten || forgetting) return;
+    if (generation !== forgotten) return;
     const outcome = await saveProject(
       { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: png, photoName: photo.name, savedAt, tab: TAB },
       lastSavedAt,
