@@ -445,9 +445,13 @@ function chart(rows, title, xlabel) {
     const mine = pts.filter((r) => r.method === m);
     if (!mine.length) continue;
     svg += `<polyline fill="none" stroke="${colors[m]}" stroke-width="2" points="${mine.map((r) => `${px(r.x).toFixed(1)},${py(r.ms).toFixed(1)}`).join(' ')}"/>`;
-    for (const r of mine) svg += `<circle cx="${px(r.x).toFixed(1)}" cy="${py(r.ms).toFixed(1)}" r="3" fill="${colors[m]}"/><text x="${px(r.x).toFixed(1)}" y="${(py(r.ms) - 6).toFixed(1)}" text-anchor="middle" fill="${colors[m]}">${r.ms.toFixed(1)}</text>`;
+    // A value's label goes above its point, or below it where the other series is higher
+    // at that x (two labels at one x would otherwise print over each other) and there is
+    // room above the axis.
+    const below = (r) => py(r.ms) + 15 < H - B - 2 && pts.some((o) => o.x === r.x && o.method !== m && o.ms > r.ms);
+    for (const r of mine) svg += `<circle cx="${px(r.x).toFixed(1)}" cy="${py(r.ms).toFixed(1)}" r="3" fill="${colors[m]}"/><text x="${px(r.x).toFixed(1)}" y="${(py(r.ms) + (below(r) ? 15 : -6)).toFixed(1)}" text-anchor="middle" fill="${colors[m]}">${r.ms.toFixed(1)}</text>`;
     const last = mine[mine.length - 1];
-    svg += `<text x="${W - R + 8}" y="${py(last.ms).toFixed(1)}" fill="${colors[m]}">${m}</text>`;
+    svg += `<text x="${W - R + 8}" y="${(py(last.ms) + (below(last) ? 12 : 0)).toFixed(1)}" fill="${colors[m]}">${m}</text>`;
   }
   for (const r of [...new Set(pts.map((p) => p.x))]) svg += `<text x="${px(r).toFixed(1)}" y="${H - B + 14}" text-anchor="middle">${r}</text>`;
   return `${svg}</svg>\n`;
