@@ -8,6 +8,6 @@ export default defineConfig({
     outDir: '../dist/.worker-inline',
     emptyOutDir: true,
     target: 'es2022',
-    lib: { entry: 'src/worker/render.worker.ts', formats: ['es'], fileName: () => 'render.worker.js' },
+    lib: { entry: 'src/worker/widget.worker.ts', formats: ['es'], fileName: () => 'widget.worker.js' },
   },
 });

@@ -7,14 +7,15 @@ import { basename, dirname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
 import { readImage, writePng } from './image-io.js';
+import { exportOrder, frameFileName, gifLoops, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
-const USAGE = `usage:
+const usage = (methods) => `usage:
   facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
   facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png       one frame at time T (0…1)
   facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
   facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
   facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in one PNG + SHEET.json layout
-methods: piecewise (default), rbf, rbf-paper, perspective, bilinear, polynomial
+methods: ${methods}
 SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
 
 class UsageError extends Error {}
@@ -114,26 +115,19 @@ async function renderCommand(argv) {
   const times = recipe.frameTimes();
   if (kind === 'png' && values.sprite) {
     const n = times.length;
-    const columns = Math.ceil(Math.sqrt(n));
-    const rows = Math.ceil(n / columns);
-    const sheetW = columns * img.width;
-    const sheet = new Uint8Array(sheetW * rows * img.height * 4);
-    times.forEach((ft, k) => {
-      warper.render(recipe.positionsAt(ft)).free();
+    const grid = spriteGrid(n, img.width, img.height);
+    const sheet = new Uint8Array(grid.sheetWidth * grid.sheetHeight * 4);
+    for (const k of exportOrder('sprite', n, recipe.playbackOrder())) {
+      warper.render(recipe.positionsAt(times[k])).free();
       const f = warper.output();
-      const ox = (k % columns) * img.width;
-      const oy = Math.floor(k / columns) * img.height;
-      for (let y = 0; y < img.height; y++) sheet.set(f.subarray(y * img.width * 4, (y + 1) * img.width * 4), ((oy + y) * sheetW + ox) * 4);
-    });
-    writePng(values.out, sheetW, rows * img.height, sheet);
-    const layout = {
-      image: basename(values.out), frameWidth: img.width, frameHeight: img.height, columns, rows,
-      frames: Array.from(times, (_, k) => ({ x: (k % columns) * img.width, y: Math.floor(k / columns) * img.height, w: img.width, h: img.height })),
-      fps: recipe.fps, loop: recipe.loopMode, playbackOrder: Array.from(recipe.playbackOrder()),
-    };
+      const { x, y } = grid.at(k);
+      for (let row = 0; row < img.height; row++) sheet.set(f.subarray(row * img.width * 4, (row + 1) * img.width * 4), ((y + row) * grid.sheetWidth + x) * 4);
+    }
+    writePng(values.out, grid.sheetWidth, grid.sheetHeight, sheet);
+    const layout = spriteLayout({ image: basename(values.out), frameCount: n, width: img.width, height: img.height, fps: recipe.fps, loop: recipe.loopMode, playbackOrder: recipe.playbackOrder() });
     const jsonPath = values.out.replace(/\.png$/i, '.json');
     writeFileSync(jsonPath, `${JSON.stringify(layout, null, 2)}\n`);
-    process.stderr.write(`facewarp: wrote ${values.out} (${n} frames, ${columns}×${rows}) and ${jsonPath}\n`);
+    process.stderr.write(`facewarp: wrote ${values.out} (${n} frames, ${grid.columns}×${grid.rows}) and ${jsonPath}\n`);
     return;
   }
   if (kind === 'png') {
@@ -144,10 +138,10 @@ async function renderCommand(argv) {
   }
   if (kind === 'frames') {
     mkdirSync(values.out, { recursive: true });
-    times.forEach((ft, k) => {
-      warper.render(recipe.positionsAt(ft)).free();
-      writePng(join(values.out, `frame-${String(k).padStart(4, '0')}.png`), img.width, img.height, warper.output());
-    });
+    for (const k of exportOrder('frames', times.length, recipe.playbackOrder())) {
+      warper.render(recipe.positionsAt(times[k])).free();
+      writePng(join(values.out, frameFileName(k)), img.width, img.height, warper.output());
+    }
     process.stderr.write(`facewarp: wrote ${times.length} frames to ${values.out}\n`);
     return;
   }
@@ -155,9 +149,8 @@ async function renderCommand(argv) {
   // frame is rendered when it is due (ping-pong renders the way back again) and its bytes go
   // straight to the file, so memory stays flat however many frames there are. The file is
   // written beside the output and renamed at the end: a failure leaves no half GIF.
-  const order = recipe.playbackOrder();
-  const loops = recipe.loopMode === 'once' ? 1 : recipe.loopCount;
-  const gif = new core.GifEncoder(img.width, img.height, img.data, values.dither, loops);
+  const order = exportOrder('gif', times.length, recipe.playbackOrder());
+  const gif = new core.GifEncoder(img.width, img.height, img.data, values.dither, gifLoops(recipe.loopMode, recipe.loopCount));
   const delay = core.gifDelay(recipe.fps);
   const partial = `${values.out}.partial`;
   let fd;
@@ -192,8 +185,15 @@ function report(info) {
   const folded = info.foldedTriangles.length;
   if (folded > 0) process.stderr.write(`facewarp: warning: ${folded} triangle(s) fold over\n`);
   if (info.foldPixels > 0) process.stderr.write(`facewarp: warning: the map folds over at ${info.foldPixels} pixel(s)\n`);
-  if (info.condition > 1e6) process.stderr.write(`facewarp: warning: the RBF system is ill-conditioned (condition ${info.condition.toExponential(1)})\n`);
+  if (info.illConditioned) process.stderr.write(`facewarp: warning: the RBF system is ill-conditioned (condition ${info.condition.toExponential(1)})\n`);
 }
+
+// The method list is the core's; without a built core the usage says where to look.
+const methodNames = await loadCoreNode().then(
+  (core) => core.methodList().map((m, i) => (i === 0 ? `${m.name} (default)` : m.name)).join(', '),
+  () => '(build the core to list them: npm run build:wasm)',
+);
+const USAGE = usage(methodNames);
 
 const [command, ...rest] = process.argv.slice(2);
 try {

@@ -263,11 +263,21 @@ function sizes() {
   execFileSync('npm', ['run', '--silent', 'build:web'], { cwd: root, stdio: 'ignore' });
   const file = (p) => readFileSync(join(root, p));
   const widgetJs = file('dist/widget/face-warp.js');
-  const workerFile = readdirSync(join(root, 'dist/widget/assets')).find((f) => f.startsWith('render.worker'));
+  const workerFile = readdirSync(join(root, 'dist/widget/assets')).find((f) => f.startsWith('widget.worker'));
   const widgetWorker = file(`dist/widget/assets/${workerFile}`);
   const single = file('dist/widget/face-warp.single.js');
+  // The app's worker and the export code it loads only when an export starts (the chunks
+  // under worker/export/ and the muxer, zip and sinks they import): the widget's worker
+  // must carry none of it.
+  const assets = readdirSync(join(root, 'dist/assets'));
+  const appWorker = assets.filter((f) => f.startsWith('render.worker') && f.endsWith('.js')).map((f) => file(`dist/assets/${f}`));
+  const exportChunks = assets.filter((f) => /^(run|gif|webm|frames|sprite|layout|pixels)-.*\.js$/.test(f)).map((f) => file(`dist/assets/${f}`));
+  const total = (bufs) => bufs.reduce((n, b) => n + b.length, 0);
+  const gz = (bufs) => bufs.reduce((n, b) => n + gzipSync(b, { level: 9 }).length, 0);
   results.widgetSizes = {
     moduleBytes: widgetJs.length + widgetWorker.length, moduleGzip: gzipSync(widgetJs, { level: 9 }).length + gzipSync(widgetWorker, { level: 9 }).length,
+    workerBytes: widgetWorker.length, workerGzip: gzipSync(widgetWorker, { level: 9 }).length,
+    appWorkerBytes: total(appWorker), exportCodeBytes: total(exportChunks), exportCodeGzip: gz(exportChunks),
     singleFileBytes: single.length, singleFileGzip: gzipSync(single, { level: 9 }).length,
   };
   const dir = join(root, 'dist', 'assets');
@@ -415,6 +425,7 @@ console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toF
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 const ws = results.widgetSizes;
 console.log(`widget: face-warp.js + worker ${ws.moduleBytes} B (${ws.moduleGzip} gzip) + the same wasm; face-warp.single.js ${ws.singleFileBytes} B (${ws.singleFileGzip} gzip)`);
+console.log(`  widget worker ${ws.workerBytes} B (${ws.workerGzip} gzip); the app's worker ${ws.appWorkerBytes} B plus export code loaded on export ${ws.exportCodeBytes} B (${ws.exportCodeGzip} gzip), none of it in the widget's`);
 const fs2 = results.faceSizes;
 console.log(`face model (loaded only by Find face): code ${fs2.codeBytes} B (${fs2.codeGzip} gzip), weights + tfjs wasm ${fs2.modelBytes} B (${fs2.modelGzip} gzip)`);
 console.log(`first load, app JS + wasm: ${((results.sizes.appJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB)`);

@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import fc from 'fast-check';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../web/src/core/node.js';
-import { headerSize, isAnimated, sniff } from '../../web/src/render/photo.ts';
+import { headerSize, isAnimated, sniff } from '../../web/src/photo/decode.ts';
 import { landmarksToAnchors } from '../../web/src/face/anchors.ts';
 import { MIRROR, blend, EXPRESSIONS } from '../../web/src/face/presets.ts';
 import type { Pair } from '../../web/src/editor/document.ts';

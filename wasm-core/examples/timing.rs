@@ -35,7 +35,7 @@ fn raw_sample_loop(img: &RgbaImage) -> f64 {
     for _ in 0..20 {
         for y in 0..img.height {
             for x in 0..img.width {
-                let p = facewarp_core::resample::sample(img, x as f32 + 0.3, y as f32 + 0.6);
+                let p = facewarp_core::internals::sample(img, x as f32 + 0.3, y as f32 + 0.6);
                 let i = ((y * img.width + x) * 4) as usize;
                 out[i..i + 4].copy_from_slice(&p);
             }

@@ -3,7 +3,7 @@
 //! Image size, anchors, sigmas, pins, smoothing, method, poses and a probe point, NaN, ∞
 //! and 1e308 included. Checks: no panic, output of the right size, finite maps, and the
 //! first pose rendered again after the others gives the same frame.
-use facewarp_core::anchors::Pinning;
+use facewarp_core::Pinning;
 use facewarp_core::{Method, RgbaImage, Warper};
 use glam::DVec2;
 

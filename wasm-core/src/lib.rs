@@ -8,22 +8,41 @@
 //! together. Everything here is plain Rust, tested natively; `api` is the only module
 //! that knows about JavaScript.
 
-pub mod anchors;
-pub mod api;
-pub mod error;
-pub mod gif;
-pub mod global;
-pub mod image;
-pub mod linalg;
-pub mod mesh;
-pub mod piecewise;
-pub mod rbf;
-pub mod rbf_grid;
-pub mod recipe;
-pub mod resample;
-pub mod timeline;
-pub mod warp;
+// Private modules; what other crates (the tests, the fuzz targets, the examples) may use
+// is listed below, as spade does. `api` is reached only through wasm-bindgen's exports.
+mod anchors;
+mod api;
+mod error;
+mod gif;
+mod global;
+mod image;
+mod linalg;
+mod mesh;
+mod piecewise;
+mod rbf;
+mod rbf_grid;
+mod recipe;
+mod resample;
+mod timeline;
+mod warp;
 
+pub use anchors::Pinning;
 pub use error::{CoreError, Result};
+pub use gif::{Dither, GifWriter, Palette};
+pub use global::GlobalKind;
 pub use image::RgbaImage;
+pub use mesh::Mesh;
+pub use piecewise::Piecewise;
+pub use rbf::{Form as RbfForm, RbfField};
+pub use recipe::{Recipe, Scale};
+pub use timeline::{Easing, LoopMode};
 pub use warp::{Method, Report, Warper};
+
+/// Internals the behaviour tests and the benchmark example check against (oracles and
+/// reference samplers); not part of the API.
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::anchors::margin;
+    pub use crate::piecewise::cross;
+    pub use crate::resample::{resample_map, sample};
+}

@@ -10,7 +10,7 @@
 use crate::anchors::{self, Pinning, MAX_ANCHORS};
 use crate::error::{CoreError, Result};
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
-use crate::warp::Method;
+use crate::warp::{Method, Warper};
 use glam::DVec2;
 use serde_json::{json, Map, Value};
 
@@ -133,6 +133,28 @@ fn easing(v: &Value, path: &str) -> Result<Easing> {
     Ok(Easing::CubicBezier(x1, y1, x2, y2))
 }
 
+/// Pixel-centre scaling between two sizes of one photo. Pixel i has its centre at i, so a
+/// point maps by `(v + 0.5)·s − 0.5` per axis, and a length (a sigma) by the geometric
+/// mean of the two factors. The one statement of this rule: recipes, editor documents
+/// and half-size previews all scale through it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scale {
+    sx: f64,
+    sy: f64,
+}
+
+impl Scale {
+    pub fn between(from: (u32, u32), to: (u32, u32)) -> Scale {
+        Scale { sx: to.0 as f64 / from.0 as f64, sy: to.1 as f64 / from.1 as f64 }
+    }
+    pub fn point(self, p: DVec2) -> DVec2 {
+        DVec2::new((p.x + 0.5) * self.sx - 0.5, (p.y + 0.5) * self.sy - 0.5)
+    }
+    pub fn length(self, v: f64) -> f64 {
+        v * (self.sx * self.sy).sqrt()
+    }
+}
+
 impl Recipe {
     pub fn parse(text: &str) -> Result<Recipe> {
         if text.len() > MAX_RECIPE_BYTES {
@@ -214,7 +236,7 @@ impl Recipe {
         }
         // The RBF solve is dense: its limit counts the pins too. A recipe that names rbf with
         // more is refused here, not at its first frame.
-        if matches!(method, Method::Rbf | Method::RbfPaper) {
+        if matches!(method, Method::Rbf(_)) {
             let total = src.len() + anchors::pins(width, height, pinning, &src).len();
             if total > anchors::MAX_RBF_ANCHORS {
                 return Err(bad(
@@ -322,23 +344,39 @@ impl Recipe {
 
     /// The same recipe in pixels of a `width`×`height` version of the photo.
     pub fn scaled_to(&self, width: u32, height: u32) -> Recipe {
-        let (sx, sy) = (width as f64 / self.width as f64, height as f64 / self.height as f64);
-        let s = (sx * sy).sqrt();
-        let scale = |p: DVec2| DVec2::new((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
+        let scale = Scale::between((self.width, self.height), (width, height));
         let mut r = self.clone();
         r.width = width;
         r.height = height;
-        r.sigma = self.sigma.map(|v| v * s);
+        r.sigma = self.sigma.map(|v| scale.length(v));
         for a in &mut r.anchors {
-            a.pos = scale(a.pos);
-            a.sigma = a.sigma.map(|v| v * s);
+            a.pos = scale.point(a.pos);
+            a.sigma = a.sigma.map(|v| scale.length(v));
         }
         for k in &mut r.timeline.keyframes {
             for p in &mut k.positions {
-                *p = scale(*p);
+                *p = scale.point(*p);
             }
         }
         r
+    }
+
+    /// Set `warper` up to render this recipe: pinning, method, smoothing, sigma and the
+    /// anchors. The one place a recipe becomes warper settings (the app's worker, the widget
+    /// and the CLI all come here). The warper's photo must have the recipe's size.
+    pub fn configure(&self, warper: &mut Warper) -> Result<()> {
+        let (w, h) = (warper.image().width, warper.image().height);
+        if (w, h) != (self.width, self.height) {
+            return Err(CoreError::BadParameter(format!(
+                "the recipe is for a {}×{} photo but the photo is {w}×{h}: scale the recipe first",
+                self.width, self.height
+            )));
+        }
+        warper.set_pinning(self.pinning);
+        warper.set_method(self.method);
+        warper.set_smoothing(self.smoothing)?;
+        warper.set_sigma_all(self.sigma)?;
+        warper.set_anchors(&self.sources(), &self.sigmas())
     }
 
     pub fn to_value(&self) -> Value {
@@ -412,6 +450,47 @@ impl Recipe {
         v
     }
 
+    /// Scale a recipe document (JSON) to another photo size and keep its shape: only the
+    /// numbers that are pixels change (image size, sigmas, anchors, the poses that are
+    /// written out), so an editor's document stays the document it was. Validated first.
+    pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
+        let r = Recipe::parse(text)?;
+        let mut v: Value = serde_json::from_str(text).map_err(|e| bad("", e.to_string()))?;
+        let scale = Scale::between((r.width, r.height), (width, height));
+        let length = |v: &mut Value| {
+            if let Some(x) = v.as_f64() {
+                *v = json!(scale.length(x));
+            }
+        };
+        let point = |x: &mut Value, y: &mut Value| {
+            if let (Some(px), Some(py)) = (x.as_f64(), y.as_f64()) {
+                let q = scale.point(DVec2::new(px, py));
+                (*x, *y) = (json!(q.x), json!(q.y));
+            }
+        };
+        v["image"]["width"] = json!(width);
+        v["image"]["height"] = json!(height);
+        if let Some(s) = v.get_mut("sigma") {
+            length(s);
+        }
+        for a in v["anchors"].as_array_mut().into_iter().flatten() {
+            let (mut x, mut y) = (a["x"].take(), a["y"].take());
+            point(&mut x, &mut y);
+            (a["x"], a["y"]) = (x, y);
+            if let Some(s) = a.get_mut("sigma") {
+                length(s);
+            }
+        }
+        for k in v["keyframes"].as_array_mut().into_iter().flatten() {
+            for p in k.get_mut("positions").and_then(|p| p.as_array_mut()).into_iter().flatten() {
+                if let Some([x, y]) = p.as_array_mut().map(|a| a.as_mut_slice()) {
+                    point(x, y);
+                }
+            }
+        }
+        Ok(v.to_string())
+    }
+
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(&self.to_value()).expect("a JSON value always serialises")
     }
@@ -472,5 +551,33 @@ mod tests {
         let r = Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160);
         assert!((r.anchors[1].pos.x - 100.5).abs() < 1e-9);
         assert!((r.timeline.keyframes[1].positions[1].y - 90.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn scaling_a_document_keeps_its_shape_and_agrees_with_scaled_to() {
+        let doc = Recipe::scale_document(MINIMAL, 200, 160).unwrap();
+        let v: Value = serde_json::from_str(&doc).unwrap();
+        // The implicit neutral pose stays implicit; pixels follow the pixel-centre rule.
+        assert!(v["keyframes"][0].get("positions").is_none());
+        assert_eq!(v["anchors"][1]["x"], json!(100.5));
+        assert_eq!(Recipe::parse(&doc).unwrap(), Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160));
+        assert_eq!(Recipe::scale_document("{}", 2, 2).unwrap_err().code(), "BAD_RECIPE");
+    }
+
+    #[test]
+    fn configure_sets_the_warper_up_as_the_recipe_says() {
+        let text = MINIMAL.replace("\"image\"", "\"method\":\"rbf\",\"sigma\":7,\"smoothing\":0.5,\"pinning\":{\"corners\":false,\"border\":1},\"image\"");
+        let r = Recipe::parse(&text).unwrap();
+        let img = crate::image::RgbaImage::new(100, 80, vec![128; 100 * 80 * 4]).unwrap();
+        let mut w = Warper::new(img.clone());
+        r.configure(&mut w).unwrap();
+        assert_eq!(w.method().name(), "rbf");
+        assert_eq!(w.user_count(), 2);
+        // Two user anchors plus one border pin per side (no corners).
+        assert_eq!(w.all_sources().len(), 2 + 4);
+        assert!(w.sigmas()[..2].iter().all(|&s| s == 7.0));
+        // A photo of another size is refused, not silently misread.
+        let mut small = Warper::new(crate::image::RgbaImage::new(50, 40, vec![0; 50 * 40 * 4]).unwrap());
+        assert_eq!(r.configure(&mut small).unwrap_err().code(), "BAD_PARAMETER");
     }
 }

@@ -12,19 +12,25 @@ use crate::resample::resample_map;
 use crate::rbf::{Form, RbfField};
 use glam::DVec2;
 
+/// A warp method. The RBF methods carry their form and the global ones their kind, so
+/// the solver each one needs follows from the value (no lookups that could miss).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     Piecewise,
-    Rbf,
-    RbfPaper,
-    Perspective,
-    Bilinear,
-    Polynomial,
+    Rbf(Form),
+    Global(GlobalKind),
 }
 
 impl Method {
-    pub const ALL: [Method; 6] =
-        [Method::Piecewise, Method::Rbf, Method::RbfPaper, Method::Perspective, Method::Bilinear, Method::Polynomial];
+    /// Every method, in menu order: the one list the app, the widget and the CLI read.
+    pub const ALL: [Method; 6] = [
+        Method::Piecewise,
+        Method::Rbf(Form::Displacement),
+        Method::Rbf(Form::Paper),
+        Method::Global(GlobalKind::Perspective),
+        Method::Global(GlobalKind::Bilinear),
+        Method::Global(GlobalKind::Polynomial),
+    ];
 
     pub fn from_name(name: &str) -> Result<Method> {
         Method::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| CoreError::UnknownMethod(name.into()))
@@ -33,33 +39,37 @@ impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::Piecewise => "piecewise",
-            Method::Rbf => "rbf",
-            Method::RbfPaper => "rbf-paper",
-            Method::Perspective => "perspective",
-            Method::Bilinear => "bilinear",
-            Method::Polynomial => "polynomial",
+            Method::Rbf(Form::Displacement) => "rbf",
+            Method::Rbf(Form::Paper) => "rbf-paper",
+            Method::Global(kind) => kind.name(),
         }
     }
 
-    /// The RBF form of an RBF method.
-    fn rbf_form(self) -> Option<Form> {
+    /// The name a person reads in a menu.
+    pub fn label(self) -> &'static str {
         match self {
-            Method::Rbf => Some(Form::Displacement),
-            Method::RbfPaper => Some(Form::Paper),
-            _ => None,
+            Method::Piecewise => "Piecewise affine",
+            Method::Rbf(Form::Displacement) => "Gaussian RBF",
+            Method::Rbf(Form::Paper) => "Gaussian RBF (paper's form)",
+            Method::Global(GlobalKind::Perspective) => "Perspective (global)",
+            Method::Global(GlobalKind::Bilinear) => "Bilinear (global)",
+            Method::Global(GlobalKind::Polynomial) => "Polynomial, 2nd degree (global)",
         }
     }
 
     pub fn is_local(self) -> bool {
-        matches!(self, Method::Piecewise | Method::Rbf | Method::RbfPaper)
+        !matches!(self, Method::Global(_))
     }
 
-    fn global(self) -> Option<GlobalKind> {
+    /// The fewest anchors the method solves with, and whether the pins count towards it
+    /// (a mesh and the global fits use them; the paper's affine part needs three of the
+    /// person's own anchors).
+    pub fn min_anchors(self) -> (usize, bool) {
         match self {
-            Method::Perspective => Some(GlobalKind::Perspective),
-            Method::Bilinear => Some(GlobalKind::Bilinear),
-            Method::Polynomial => Some(GlobalKind::Polynomial),
-            _ => None,
+            Method::Piecewise => (3, true),
+            Method::Rbf(Form::Displacement) => (0, false),
+            Method::Rbf(Form::Paper) => (3, false),
+            Method::Global(kind) => (kind.min_anchors(), true),
         }
     }
 }
@@ -249,24 +259,15 @@ impl Warper {
             return Ok(Report { condition: 1.0, identity: true, ..Default::default() });
         }
         // Method requirements are checked even for the identity, so errors do not depend on the pose.
-        match method {
-            Method::Piecewise if n < 3 => {
-                return Err(CoreError::TooFewAnchors { count: n, min: 3, method: "piecewise" })
-            }
-            Method::Rbf | Method::RbfPaper if n > MAX_RBF_ANCHORS => {
-                return Err(CoreError::TooManyAnchors { count: n, max: MAX_RBF_ANCHORS, method: method.name() })
-            }
-            Method::RbfPaper if n_user < 3 => {
-                return Err(CoreError::TooFewAnchors { count: n_user, min: 3, method: "rbf-paper" })
-            }
-            _ => {}
+        let (min, counts_pins) = method.min_anchors();
+        let counted = if counts_pins { n } else { n_user };
+        if counted < min {
+            return Err(CoreError::TooFewAnchors { count: counted, min, method: method.name() });
         }
-        if let Some(kind) = method.global() {
-            if n < kind.min_anchors() {
-                return Err(CoreError::TooFewAnchors { count: n, min: kind.min_anchors(), method: kind.name() });
-            }
+        if matches!(method, Method::Rbf(_)) && n > MAX_RBF_ANCHORS {
+            return Err(CoreError::TooManyAnchors { count: n, max: MAX_RBF_ANCHORS, method: method.name() });
         }
-        if matches!(method, Method::Rbf | Method::RbfPaper) {
+        if matches!(method, Method::Rbf(_)) {
             // The RBF map is centred on destinations: two anchors there cannot map to two places.
             anchors::check_spacing(&all_dst, "destination")?;
         }
@@ -283,21 +284,20 @@ impl Warper {
         let mut report = Report { condition: 1.0, ..Default::default() };
         match method {
             Method::Piecewise => {
-                let mesh = self.mesh.as_ref().expect("mesh built above");
+                let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h);
                 pw.render(&self.image, &mut self.out);
                 report.folded_triangles = pw.folded;
             }
-            Method::Rbf | Method::RbfPaper => {
-                let form = method.rbf_form().expect("an RBF method");
+            Method::Rbf(form) => {
                 let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
                 report.condition = field.condition;
                 let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask);
                 report.fold_pixels = folds;
                 self.fold_marks = folds > 0;
             }
-            _ => {
-                let g = GlobalMap::fit(method.global().expect("global method"), &self.src, &all_dst)?;
+            Method::Global(kind) => {
+                let g = GlobalMap::fit(kind, &self.src, &all_dst)?;
                 g.fill_map(w, h, &mut self.map);
                 report.fold_pixels = self.finish_map();
                 self.fold_marks = report.fold_pixels > 0;
@@ -341,12 +341,11 @@ impl Warper {
         folds
     }
 
-    /// The backward map at one destination point for the given pose (tests, UI probes).
     /// The RBF steps of `render` run separately, for the benchmark: `stage` 0 = the fit
     /// (system, LU, condition, weights), 1 = fit and field (support box, error-bounded
     /// grid), 2 = the whole frame. Returns the grid step (0 for stage 0).
     pub fn rbf_stage(&mut self, dst: &[DVec2], stage: u8) -> Result<usize> {
-        let Some(form) = self.method.rbf_form().filter(|_| dst.len() == self.user_src.len()) else {
+        let (Method::Rbf(form), true) = (self.method, dst.len() == self.user_src.len()) else {
             return Err(CoreError::BadParameter("rbf_stage needs the rbf method and one position per anchor".into()));
         };
         anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
@@ -358,7 +357,8 @@ impl Warper {
         Ok(if stage == 1 { crate::rbf_grid::field_step(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
     }
 
-    /// Where the warp for pose `dst` takes destination point `p` in the source; None where
+    /// The backward map at one destination point for the given pose (tests, UI probes):
+    /// where the warp for pose `dst` takes destination point `p` in the source; None where
     /// no map is defined there (outside the piecewise mesh, or a global map's pole).
     /// `p` must be finite and within one image size of the image.
     pub fn map_point(&mut self, dst: &[DVec2], p: DVec2) -> Result<Option<DVec2>> {
@@ -375,12 +375,10 @@ impl Warper {
         let q = match self.method {
             Method::Piecewise => {
                 self.ensure_mesh()?;
-                Piecewise::new(self.mesh.as_ref().expect("mesh"), &self.src, &all_dst, self.image.width, self.image.height).map_point(p)
+                self.mesh.as_ref().and_then(|m| Piecewise::new(m, &self.src, &all_dst, self.image.width, self.image.height).map_point(p))
             }
-            m => match m.rbf_form() {
-                Some(form) => Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p)),
-                None => Some(GlobalMap::fit(m.global().expect("global"), &self.src, &all_dst)?.map_point(p)),
-            },
+            Method::Rbf(form) => Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p)),
+            Method::Global(kind) => Some(GlobalMap::fit(kind, &self.src, &all_dst)?.map_point(p)),
         };
         Ok(q.filter(|q| q.x.is_finite() && q.y.is_finite()))
     }

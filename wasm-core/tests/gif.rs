@@ -2,7 +2,7 @@
 
 mod common;
 
-use facewarp_core::gif::{Dither, Palette};
+use facewarp_core::{Dither, Palette};
 
 #[test]
 fn photo_palette_is_at_least_as_good_as_pillows_adaptive_one() {

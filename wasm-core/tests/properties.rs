@@ -1,8 +1,8 @@
 //! Property tests over the core's public entry points, with fixed seeds (reproducible in
 //! the normal test run). Inputs include the hostile values the reliability issue lists:
 //! NaN, ±∞, 1e308, coincident and near-coincident anchors, zero/negative/huge sigmas.
-use facewarp_core::anchors::Pinning;
-use facewarp_core::recipe::Recipe;
+use facewarp_core::Pinning;
+use facewarp_core::Recipe;
 use facewarp_core::{Method, RgbaImage, Warper};
 use glam::DVec2;
 use proptest::prelude::*;
@@ -114,7 +114,7 @@ proptest! {
     #[test]
     fn local_warps_land_every_anchor(n in 3usize..16, jitter in prop::collection::vec(-1.0f64..1.0, 8),
                                      shift in prop::collection::vec((-2.0f64..2.0, -2.0f64..2.0), 16),
-                                     m in prop::sample::select(vec![Method::Piecewise, Method::Rbf])) {
+                                     m in prop::sample::select(vec![Method::Piecewise, Method::Rbf(facewarp_core::RbfForm::Displacement)])) {
         let (w, h) = (64, 64);
         let mut warper = Warper::new(image(w, h));
         warper.set_method(m);

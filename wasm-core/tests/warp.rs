@@ -5,10 +5,10 @@
 mod common;
 
 use common::*;
-use facewarp_core::anchors::Pinning;
-use facewarp_core::mesh::Mesh;
-use facewarp_core::piecewise::{cross, Piecewise};
-use facewarp_core::rbf::{Form, RbfField};
+use facewarp_core::Pinning;
+use facewarp_core::Mesh;
+use facewarp_core::{internals::cross, Piecewise};
+use facewarp_core::{RbfForm as Form, RbfField};
 use facewarp_core::{Method, RgbaImage, Warper};
 use glam::DVec2;
 
@@ -27,7 +27,7 @@ fn moved(rng: &mut Rng, pts: &[DVec2], amount: f64) -> Vec<DVec2> {
 fn every_anchor_lands_on_its_destination() {
     let img = texture(300, 240, 1);
     let mut rng = Rng(7);
-    for method in [Method::Piecewise, Method::Rbf, Method::RbfPaper] {
+    for method in [Method::Piecewise, Method::Rbf(facewarp_core::RbfForm::Displacement), Method::Rbf(facewarp_core::RbfForm::Paper)] {
         for _ in 0..5 {
             let src = random_anchors(&mut rng, 25, 300, 240, 20.0, 15.0);
             let dst = moved(&mut rng, &src, 3.0);
@@ -59,7 +59,7 @@ fn identity_gives_the_photo_back_bit_for_bit() {
     let field = RbfField::fit(Form::Displacement, &all, &all, &vec![6.0; all.len()], 0.0).unwrap();
     let mut map = Vec::new();
     field.fill_map(512, 512, &mut map);
-    facewarp_core::resample::resample_map(&img, &map, &mut out);
+    facewarp_core::internals::resample_map(&img, &map, &mut out);
     assert!(out == img.data, "RBF resampling is not lossless for the identity");
 }
 
@@ -180,7 +180,7 @@ fn rbf_is_local() {
     let dst = vec![DVec2::new(228.0, 126.0)];
     let sigma = 10.0;
     let mut w = Warper::new(img.clone());
-    w.set_method(Method::Rbf);
+    w.set_method(Method::Rbf(facewarp_core::RbfForm::Displacement));
     w.set_anchors(&src, &[Some(sigma)]).unwrap();
     w.render(&dst).unwrap();
     let mut changed_near = 0;
@@ -238,7 +238,7 @@ fn folds_are_reported() {
     assert!(!r.folded_triangles.is_empty());
     let ok = w.render(&src.iter().map(|p| *p + DVec2::new(1.0, 0.0)).collect::<Vec<_>>()).unwrap();
     assert!(ok.folded_triangles.is_empty());
-    w.set_method(Method::Rbf);
+    w.set_method(Method::Rbf(facewarp_core::RbfForm::Displacement));
     w.set_sigma_all(Some(25.0)).unwrap();
     let r = w.render(&dst).unwrap();
     assert!(r.fold_pixels > 0, "RBF fold not reported");
@@ -252,7 +252,7 @@ fn random_input_never_panics_or_produces_nan() {
         let (w, h) = (rng.below(120) as u32 + 1, rng.below(120) as u32 + 1);
         let img = texture(w, h, case);
         let n = rng.below(30);
-        let m = facewarp_core::anchors::margin(w, h);
+        let m = facewarp_core::internals::margin(w, h);
         let src: Vec<DVec2> = (0..n).map(|_| DVec2::new(rng.range(-m, w as f64 + m), rng.range(-m, h as f64 + m))).collect();
         let dst: Vec<DVec2> = (0..n).map(|_| DVec2::new(rng.range(-m, w as f64 + m), rng.range(-m, h as f64 + m))).collect();
         let method = Method::ALL[rng.below(6)];
@@ -277,7 +277,7 @@ fn random_input_never_panics_or_produces_nan() {
 
 #[test]
 fn every_error_code_is_reachable() {
-    use facewarp_core::recipe::Recipe;
+    use facewarp_core::Recipe;
     let img = texture(64, 64, 1);
     let code = |r: facewarp_core::Result<_>| r.map(|_: ()| ()).unwrap_err().code();
     assert_eq!(RgbaImage::new(4, 4, vec![0; 10]).unwrap_err().code(), "BAD_IMAGE");
@@ -299,7 +299,7 @@ fn every_error_code_is_reachable() {
     assert_eq!(w.render(&[DVec2::new(21.0, 20.0), DVec2::new(40.0, 40.0)]).unwrap_err().code(), "TOO_FEW_ANCHORS");
     w.set_anchors(&[DVec2::new(10.0, 10.0), DVec2::new(20.0, 20.0), DVec2::new(30.0, 30.0)], &[]).unwrap();
     assert_eq!(w.render(&[DVec2::new(11.0, 10.0), DVec2::new(20.0, 20.0), DVec2::new(30.0, 30.0)]).unwrap_err().code(), "SINGULAR_SYSTEM");
-    w.set_method(Method::Rbf);
+    w.set_method(Method::Rbf(facewarp_core::RbfForm::Displacement));
     let e = w.render(&[DVec2::new(20.0, 20.0), DVec2::new(20.0, 20.2), DVec2::new(30.0, 30.0)]).unwrap_err();
     assert_eq!(e.code(), "ANCHORS_TOO_CLOSE");
     assert!(e.to_string().contains("destination"));
@@ -319,7 +319,7 @@ fn zero_and_one_anchor() {
     }
     // One anchor with RBF and pins off: a local translation, no NaN, the anchor lands.
     let mut w = Warper::new(img.clone());
-    w.set_method(Method::Rbf);
+    w.set_method(Method::Rbf(facewarp_core::RbfForm::Displacement));
     w.set_pinning(Pinning::NONE);
     w.set_anchors(&[DVec2::new(25.0, 20.0)], &[]).unwrap();
     w.render(&[DVec2::new(27.0, 21.0)]).unwrap();
@@ -338,7 +338,7 @@ fn rbf_grid_render_matches_exact_evaluation() {
     let mut rng = Rng(21);
     let src = random_anchors(&mut rng, 40, 512, 512, 140.0, 14.0);
     let dst = moved(&mut rng, &src, 6.0);
-    let mut w = warper(&img, Method::Rbf, &src);
+    let mut w = warper(&img, Method::Rbf(facewarp_core::RbfForm::Displacement), &src);
     w.render(&dst).unwrap();
     let out = w.output().to_vec();
     let all_src = w.all_sources().to_vec();

@@ -1,7 +1,7 @@
 //! Fuzz the recipe reader and what it feeds: any bytes as recipe text; a recipe that
 //! parses is scaled, timed and interpolated, and must give finite positions.
 #![no_main]
-use facewarp_core::recipe::Recipe;
+use facewarp_core::Recipe;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

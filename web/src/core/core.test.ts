@@ -30,8 +30,8 @@ beforeAll(async () => {
 
 describe('Warper', () => {
   it('renders every method, and each changes the face', () => {
-    expect(core.methodNames()).toEqual(['piecewise', 'rbf', 'rbf-paper', 'perspective', 'bilinear', 'polynomial']);
-    for (const method of core.methodNames()) {
+    expect(core.methodList().map((m: { name: string }) => m.name)).toEqual(['piecewise', 'rbf', 'rbf-paper', 'perspective', 'bilinear', 'polynomial']);
+    for (const { name: method } of core.methodList()) {
       const w = new core.Warper(512, 512, rgba);
       w.setMethod(method);
       w.setAnchors(src, new Float64Array(0));

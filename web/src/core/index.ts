@@ -1,18 +1,16 @@
 // The browser's door to the wasm core: the only TypeScript module that imports the
 // generated package. Everything else imports from here.
-import init, { GifEncoder, Recipe, Warper, gifDelay, methodNames, type RenderInfo } from './pkg/facewarp_core.js';
+import init, { GifEncoder, Recipe, Warper, gifDelay, methodList, scalePositions, type RenderInfo } from './pkg/facewarp_core.js';
+import { FacewarpError } from '../errors.ts';
+import type { MethodInfo } from './methods.ts';
 
-export { GifEncoder, Recipe, Warper, gifDelay, methodNames };
+export { GifEncoder, Recipe, Warper, gifDelay, scalePositions };
 export type { RenderInfo };
+export type { MethodInfo, MethodName } from './methods.ts';
 
-/** An error thrown by the core: a JS Error with a stable `code` (and `field` for recipes). */
-export interface CoreError extends Error {
-  code: string;
-  field?: string;
-}
-
-export function isCoreError(e: unknown): e is CoreError {
-  return e instanceof Error && typeof (e as Partial<CoreError>).code === 'string';
+/** Every warp method the core offers, in menu order (the core owns this list). */
+export function methods(): MethodInfo[] {
+  return methodList() as MethodInfo[];
 }
 
 /** Where the .wasm comes from: its URL, or its bytes (single-file builds carry them inline). */
@@ -35,9 +33,7 @@ export function loadCore(source: WasmSource): Promise<void> {
     (e: unknown) => {
       ready = null;
       const why = e instanceof Error ? e.message : String(e);
-      const err = new Error(`the warp engine (WebAssembly) could not be loaded: ${why}`) as CoreError;
-      err.code = 'WASM_LOAD_FAILED';
-      throw err;
+      throw new FacewarpError('WASM_LOAD_FAILED', `the warp engine (WebAssembly) could not be loaded: ${why}`);
     },
   );
   return ready;

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { screenPoint, ViewTransform } from '../render/view.ts';
-import { addAnchor, deleteAnchors, emptyDoc, guessMirrors, moveAnchors, positionsOf, scaleDoc, setSigma, type RecipeDoc } from './document.ts';
+import { addAnchor, deleteAnchors, emptyDoc, guessMirrors, moveAnchors, positionsOf, setSigma, type RecipeDoc } from './document.ts';
 import { hitTest, inBox } from './hit.ts';
 import { History } from './history.ts';
 
@@ -38,12 +38,10 @@ describe('document edits', () => {
     expect(d.anchors.map((a) => a.mirror)).toEqual([1, 0, undefined, 4, 3]);
   });
 
-  it('sets and clears sigma; scales with the photo', () => {
+  it('sets and clears sigma', () => {
     const d = setSigma(face(), [1], 7);
     expect(d.anchors[1].sigma).toBe(7);
     expect(setSigma(d, [1], undefined).anchors[1].sigma).toBeUndefined();
-    const s = scaleDoc(d, 400, 400);
-    expect(s.anchors[1]).toMatchObject({ x: 240.5, y: 160.5, sigma: 14 });
   });
 
   it('history: undo, redo, and a new edit drops redo', () => {

@@ -1,9 +1,10 @@
 // The editor's document IS a recipe (public/schema/recipe.v1.json) as a plain object:
 // what autosaves, what exports, what the worker renders. Edits return new documents
-// (never mutate), so undo is a stack of references.
+// (never mutate), so undo is a stack of references. Scaling to another photo size is the
+// core's (`scaleDoc` in app/open.ts asks it).
+import type { MethodName } from '../core/methods.ts';
 
 export type Easing = 'linear' | 'ease-in' | 'ease-out' | 'ease-in-out' | { cubicBezier: [number, number, number, number] };
-export type Method = 'piecewise' | 'rbf' | 'rbf-paper' | 'perspective' | 'bilinear' | 'polynomial';
 export type Pair = [number, number];
 
 export interface AnchorDoc {
@@ -30,7 +31,8 @@ export interface RecipeDoc {
   version: 1;
   name?: string;
   image: { src?: string; width: number; height: number };
-  method?: Method;
+  /** A name from the core's method list (`methods()` in core/index.ts). */
+  method?: MethodName;
   pinning?: { corners?: boolean; border?: number };
   sigma?: number;
   smoothing?: number;
@@ -38,15 +40,6 @@ export interface RecipeDoc {
   keyframes: KeyframeDoc[];
   animation?: { fps?: number; frames?: number; loop?: 'once' | 'loop' | 'ping-pong'; loopCount?: number };
 }
-
-export const METHODS: { value: Method; label: string }[] = [
-  { value: 'piecewise', label: 'Piecewise affine' },
-  { value: 'rbf', label: 'Gaussian RBF' },
-  { value: 'rbf-paper', label: "Gaussian RBF (paper's form)" },
-  { value: 'perspective', label: 'Perspective (global)' },
-  { value: 'bilinear', label: 'Bilinear (global)' },
-  { value: 'polynomial', label: 'Polynomial, 2nd degree (global)' },
-];
 
 /** An empty document for a photo: no anchors, a neutral pose and one expression pose. */
 export function emptyDoc(width: number, height: number, name?: string): RecipeDoc {
@@ -208,24 +201,6 @@ export function guessMirrors(doc: RecipeDoc, tolerance?: number): RecipeDoc {
       const ok = !b.onAxis && b.bi >= 0 && b.bd <= tol && best[b.bi].bi === i && !best[b.bi].onAxis;
       return ok ? { ...rest, mirror: b.bi } : rest;
     }),
-  };
-}
-
-/** Scale a document to another photo size (recipes are in pixels of the stated size). */
-export function scaleDoc(doc: RecipeDoc, width: number, height: number): RecipeDoc {
-  const sx = width / doc.image.width;
-  const sy = height / doc.image.height;
-  const s = Math.sqrt(sx * sy);
-  const p = ([x, y]: Pair): Pair => [(x + 0.5) * sx - 0.5, (y + 0.5) * sy - 0.5];
-  return {
-    ...doc,
-    image: { ...doc.image, width, height },
-    sigma: doc.sigma === undefined ? undefined : doc.sigma * s,
-    anchors: doc.anchors.map((a) => {
-      const [x, y] = p([a.x, a.y]);
-      return { ...a, x, y, ...(a.sigma === undefined ? {} : { sigma: a.sigma * s }) };
-    }),
-    keyframes: doc.keyframes.map((kf) => (kf.positions ? { ...kf, positions: kf.positions.map(p) } : kf)),
   };
 }
 

@@ -2,10 +2,12 @@
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
 // visible message, never an uncaught exception or a blank box.
-import { loadPhoto, PhotoError } from '../render/photo.ts';
+import { codeOf, FacewarpError, messageOf } from '../errors.ts';
+import { loadPhoto } from '../photo/decode.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient } from '../worker/client.ts';
-import { boolAttr, methodAttr, playOnAttr, safeImageUrl, safeRecipeUrl, WidgetError, type PlayOn } from './attributes.ts';
+import type { RecipeSummary } from '../worker/protocol.ts';
+import { boolAttr, methodAttr, playOnAttr, safeImageUrl, safeRecipeUrl, type PlayOn } from './attributes.ts';
 import { defaultWasm } from './wasm-source.ts';
 import { createWorker } from './worker-factory.ts';
 
@@ -62,7 +64,7 @@ export class FaceWarpElement extends HTMLElement {
   private playBtn: HTMLButtonElement;
   private scrubber: HTMLInputElement;
   private session = nextSession++;
-  private summary: import('../worker/protocol.ts').RecipeSummary | null = null;
+  private summary: RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
   private loadToken = 0;
@@ -216,8 +218,8 @@ export class FaceWarpElement extends HTMLElement {
   }
 
   private fail(e: unknown): void {
-    const code = (e as { code?: string })?.code ?? 'ERROR';
-    const message = e instanceof Error ? e.message : String(e);
+    const code = codeOf(e) ?? 'ERROR';
+    const message = messageOf(e);
     this.player.pause();
     this.message.textContent = `This animation could not be shown: ${message}`;
     this.message.hidden = false;
@@ -231,23 +233,23 @@ export class FaceWarpElement extends HTMLElement {
     const v = this.recipeValue;
     if (v !== undefined && v !== null) {
       const text = typeof v === 'string' ? v : JSON.stringify(v);
-      if (text.length > MAX_RECIPE_BYTES) throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+      if (text.length > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
       return text;
     }
     const inline = this.querySelector('script[type="application/json"]');
     if (inline?.textContent?.trim()) return inline.textContent;
     const attr = this.getAttribute('recipe');
-    if (!attr) throw new WidgetError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
+    if (!attr) throw new FacewarpError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
     const url = safeRecipeUrl(attr, document.baseURI);
     let res: Response;
     try {
       res = await fetch(url, { credentials: 'same-origin' });
     } catch {
-      throw new WidgetError('RECIPE_LOAD_FAILED', `the recipe ${url} could not be fetched (offline, blocked, or not allowed by CORS)`);
+      throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} could not be fetched (offline, blocked, or not allowed by CORS)`);
     }
-    if (!res.ok) throw new WidgetError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
+    if (!res.ok) throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
     const len = Number(res.headers.get('content-length') ?? 0);
-    if (len > MAX_RECIPE_BYTES) throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+    if (len > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
     // Without a length (chunked, compressed), count while reading and stop at the limit.
     const reader = res.body?.getReader();
     if (!reader) return res.text();
@@ -259,14 +261,14 @@ export class FaceWarpElement extends HTMLElement {
       size += value.length;
       if (size > MAX_RECIPE_BYTES) {
         await reader.cancel();
-        throw new WidgetError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+        throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
       }
       parts.push(value);
     }
     return new TextDecoder().decode(await new Blob(parts as BlobPart[]).arrayBuffer());
   }
 
-  /** The photo's bytes, recognised and decoded as the app does (render/photo.ts): SVG and
+  /** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and
    * non-images refused, header sizes checked before decoding, EXIF orientation applied. */
   private async readPhoto(url: string): Promise<ImageData> {
     let res: Response;
@@ -276,17 +278,17 @@ export class FaceWarpElement extends HTMLElement {
       // Did it fail because of CORS? Then the server answers a no-cors request (opaquely).
       const cross = new URL(url, document.baseURI).origin !== location.origin && !/^(data|blob):/.test(url);
       const reachable = cross && (await fetch(url, { mode: 'no-cors', credentials: 'omit' }).then(() => true, () => false));
-      if (reachable) throw new WidgetError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
-      throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be fetched`);
+      if (reachable) throw new FacewarpError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
+      throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${url} could not be fetched`);
     }
-    if (!res.ok) throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} answered HTTP ${res.status}`);
+    if (!res.ok) throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${url} answered HTTP ${res.status}`);
     const name = decodeURIComponent(new URL(url, document.baseURI).pathname.split('/').pop() || 'photo');
     try {
       const p = await loadPhoto(await res.blob(), name, MAX_SIDE);
       return new ImageData(p.data, p.width, p.height);
     } catch (e) {
-      if (e instanceof PhotoError) throw new WidgetError(e.code, e.message);
-      throw new WidgetError('IMAGE_LOAD_FAILED', `the photo ${url} could not be decoded`);
+      if (codeOf(e)) throw e;
+      throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${url} could not be decoded`);
     }
   }
 
@@ -300,7 +302,7 @@ export class FaceWarpElement extends HTMLElement {
       const [text, photo] = await Promise.all([this.readRecipe(), this.readPhoto(srcUrl), eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
-      const r = await eng.client.loadRecipe(text, method, this.session);
+      const { summary: r } = await eng.client.loadRecipe(text, method, this.session);
       if (token !== this.loadToken) return;
       this.summary = r;
       this.canvas.width = photo.width;
@@ -318,7 +320,7 @@ export class FaceWarpElement extends HTMLElement {
         order: r.order,
         once: this.loop ? false : r.loopMode === 'once',
         render: async (k) => {
-          const f = await eng.client.renderAt(r.times[k] ?? 0, session);
+          const f = await eng.client.render({ t: r.times[k] ?? 0 }, false, session);
           return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
         },
       });
@@ -368,7 +370,7 @@ export class FaceWarpElement extends HTMLElement {
     const { id, startX, startY, origin } = this.dragging;
     this.dragPose[2 * id] = Math.min(this.canvas.width - 1, Math.max(0, origin[0] + x - startX));
     this.dragPose[2 * id + 1] = Math.min(this.canvas.height - 1, Math.max(0, origin[1] + y - startY));
-    void shared.client.renderLatest(new Float64Array(this.dragPose), false, this.session).then((f) => {
+    void shared.client.renderLatest({ positions: new Float64Array(this.dragPose) }, false, this.session).then((f) => {
       if (!f) return;
       this.canvas.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height), 0, 0);
       this.emit('frame', { frame: -1, interactive: true });

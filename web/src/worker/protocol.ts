@@ -1,15 +1,8 @@
-// Messages between the page and the render worker. Pixels travel as transferred ArrayBuffers.
-
-export interface WarpConfig {
-  sources: Float64Array;
-  /** One per anchor, NaN = the default sigma. */
-  sigmas: Float64Array;
-  method: string;
-  pinCorners: boolean;
-  pinBorder: number;
-  sigma: number | undefined;
-  smoothing: number;
-}
+// The one protocol between a page (the app, or the widgets) and the render worker: each
+// request type maps to its payload and to what it answers with, so neither side casts.
+// Pixels travel as transferred ArrayBuffers. Both the app and the widget speak it the same
+// way: a photo, then a recipe (JSON, parsed and set up by the core in the worker), then
+// poses to render, by time along the recipe or by explicit anchor positions.
 
 export type ExportKind = 'gif' | 'webm' | 'frames' | 'sprite';
 
@@ -30,27 +23,14 @@ export interface ExportFile {
   bytes: ArrayBuffer;
 }
 
-/**
- * Every request may name a `session`: each holds its own photo and settings, so several
- * widgets on one page share one worker (the app uses session 0).
- */
-export type Request = { session?: number } & (
-  | { type: 'init'; id: number; wasm: string | ArrayBuffer }
-  | { type: 'photo'; id: number; width: number; height: number; rgba: ArrayBuffer }
-  | { type: 'config'; id: number; config: WarpConfig }
-  | { type: 'render'; id: number; positions: Float64Array; preview: boolean }
-  | { type: 'export'; id: number; job: ExportJob }
-  | { type: 'cancel'; id: number; target: number }
-  | { type: 'close'; id: number }
-  | { type: 'recipe'; id: number; recipe: string; method: string | null }
-  | { type: 'render-t'; id: number; t: number }
-  /** Fault injection for the tests: behave as if the engine had trapped. */
-  | { type: 'inject-crash'; id: number }
-  /** How much memory the engine holds (for the benchmark). */
-  | { type: 'stats'; id: number }
-);
+export interface ExportResult {
+  files: ExportFile[];
+  width: number;
+  height: number;
+  frames: number;
+}
 
-/** What a widget needs to play a recipe the worker parsed (the page itself loads no wasm). */
+/** What a page needs to play a recipe the worker parsed (a widget's page loads no wasm). */
 export interface RecipeSummary {
   width: number;
   height: number;
@@ -68,6 +48,7 @@ export interface MeshInfo {
   /** Every anchor's source position, pins last. */
   allSources: Float64Array;
   triangles: Uint32Array;
+  /** Effective sigma of every anchor (pins last). */
   sigmas: Float64Array;
 }
 
@@ -78,8 +59,42 @@ export interface FrameResult {
   foldedTriangles: Uint32Array;
   foldPixels: number;
   condition: number;
+  /** Whether the RBF system is past the condition the core warns at. */
+  illConditioned: boolean;
+  /** Rendered at half size (a drag preview). */
   preview: boolean;
 }
+
+/** A pose: a time along the session's recipe (t ∈ [0, 1]), or every anchor's position. */
+export type Pose = { t: number } | { positions: Float64Array };
+
+/**
+ * Every request: `req` is its payload (besides `id` and `type`), `res` its answer.
+ * Requests that name a `session` act on that session's photo and recipe, so several
+ * widgets share one worker (the app uses session 0).
+ */
+export interface Api {
+  init: { req: { wasm: string | ArrayBuffer }; res: null };
+  photo: { req: { session: number; width: number; height: number; rgba: ArrayBuffer }; res: null };
+  /** Parse the recipe, scale it to the session's photo and set the warp up from it;
+   * `method` overrides the recipe's (the widget's attribute). */
+  recipe: { req: { session: number; recipe: string; method: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo } };
+  render: { req: { session: number; pose: Pose; preview: boolean }; res: FrameResult };
+  /** Resolves to null when cancelled. Progress messages arrive meanwhile. */
+  export: { req: { session: number; job: ExportJob }; res: ExportResult | null };
+  cancel: { req: { target: number }; res: null };
+  close: { req: { session: number }; res: null };
+  /** How much memory the engine holds (for the benchmark). */
+  stats: { req: Record<string, never>; res: { wasmBytes: number } };
+  /** Fault injection for the tests: behave as if the engine had trapped. */
+  'inject-crash': { req: Record<string, never>; res: null };
+}
+
+export type Kind = keyof Api;
+export type Payload<K extends Kind> = Api[K]['req'];
+export type Answer<K extends Kind> = Api[K]['res'];
+
+export type Request<K extends Kind = Kind> = { [P in K]: { id: number; type: P } & Payload<P> }[K];
 
 export interface WireError {
   code: string;
@@ -87,14 +102,7 @@ export interface WireError {
   field?: string;
 }
 
-export interface ExportResult {
-  files: ExportFile[];
-  width: number;
-  height: number;
-  frames: number;
-}
-
-export type Response =
-  | { id: number; ok: true; mesh?: MeshInfo; frame?: FrameResult; exported?: ExportResult; cancelled?: boolean; recipe?: RecipeSummary; wasmBytes?: number }
+export type Reply<K extends Kind = Kind> =
+  | { id: number; ok: true; value: Answer<K> }
   | { id: number; ok: false; error: WireError }
   | { id: number; progress: number };

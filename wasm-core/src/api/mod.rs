@@ -4,6 +4,7 @@
 //! each frame is rendered into a buffer that wasm owns, read from JS through
 //! `outputView()` (valid until the next call into the module) or copied by `output()`.
 //! Errors arrive as JS `Error` objects with a stable `code` (and `field` for recipes).
+//! The benchmark's and self-test's hooks live apart, in `diagnostics`.
 
 use crate::anchors::Pinning;
 use crate::error::CoreError;
@@ -14,7 +15,9 @@ use crate::warp::{self, Method};
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
 
-fn js_error(e: CoreError) -> JsValue {
+mod diagnostics;
+
+pub(super) fn js_error(e: CoreError) -> JsValue {
     let err = js_sys::Error::new(&e.to_string());
     let _ = js_sys::Reflect::set(&err, &"code".into(), &e.code().into());
     if let Some(f) = e.field() {
@@ -23,7 +26,7 @@ fn js_error(e: CoreError) -> JsValue {
     err.into()
 }
 
-fn points(flat: &[f64], what: &str) -> Result<Vec<DVec2>, JsValue> {
+pub(super) fn points(flat: &[f64], what: &str) -> Result<Vec<DVec2>, JsValue> {
     if flat.len() % 2 != 0 {
         return Err(js_error(CoreError::BadParameter(format!(
             "{what} must hold x, y pairs: got {} numbers",
@@ -63,6 +66,12 @@ impl RenderInfo {
     pub fn condition(&self) -> f64 {
         self.condition
     }
+    /// RBF: whether the condition number is past the point where a person should be told
+    /// (the one threshold the app and the CLI warn at).
+    #[wasm_bindgen(getter, js_name = illConditioned)]
+    pub fn ill_conditioned(&self) -> bool {
+        self.condition > crate::rbf::WARN_CONDITION
+    }
     #[wasm_bindgen(getter)]
     pub fn identity(&self) -> bool {
         self.identity
@@ -72,7 +81,7 @@ impl RenderInfo {
 /// One photo and one anchor set; renders frames for destination poses.
 #[wasm_bindgen]
 pub struct Warper {
-    inner: warp::Warper,
+    pub(super) inner: warp::Warper,
 }
 
 #[wasm_bindgen]
@@ -175,14 +184,6 @@ impl Warper {
     }
 
     /// Where output point (x, y) samples the source for pose `dst`; undefined outside the mesh.
-    /// Benchmark only: run the RBF steps up to `stage` (0 fit, 1 + field, 2 whole frame);
-    /// returns the grid step chosen.
-    #[wasm_bindgen(js_name = rbfStage)]
-    pub fn rbf_stage(&mut self, dst: &[f64], stage: u8) -> Result<usize, JsValue> {
-        let pts = points(dst, "destination positions")?;
-        self.inner.rbf_stage(&pts, stage).map_err(js_error)
-    }
-
     #[wasm_bindgen(js_name = mapPoint)]
     pub fn map_point(&mut self, dst: &[f64], x: f64, y: f64) -> Result<Option<Vec<f64>>, JsValue> {
         let pts = points(dst, "destination positions")?;
@@ -308,20 +309,53 @@ impl Recipe {
     #[wasm_bindgen(js_name = createWarper)]
     pub fn create_warper(&self, rgba: &[u8]) -> Result<Warper, JsValue> {
         let img = RgbaImage::new(self.inner.width, self.inner.height, rgba.to_vec()).map_err(js_error)?;
-        let mut w = warp::Warper::new(img);
-        w.set_pinning(self.inner.pinning);
-        w.set_method(self.inner.method);
-        w.set_smoothing(self.inner.smoothing).map_err(js_error)?;
-        w.set_sigma_all(self.inner.sigma).map_err(js_error)?;
-        w.set_anchors(&self.inner.sources(), &self.inner.sigmas()).map_err(js_error)?;
-        Ok(Warper { inner: w })
+        let mut w = Warper { inner: warp::Warper::new(img) };
+        self.configure(&mut w)?;
+        Ok(w)
+    }
+
+    /// Set an existing `Warper` (a photo of the recipe's size) up to render this recipe.
+    pub fn configure(&self, warper: &mut Warper) -> Result<(), JsValue> {
+        self.inner.configure(&mut warper.inner).map_err(js_error)
+    }
+
+    /// A recipe document (JSON) scaled to another photo size, its shape kept: only the
+    /// pixel numbers change (see `Scale`). Throws `BAD_RECIPE` if it is not a valid recipe.
+    #[wasm_bindgen(js_name = scaleDocument)]
+    pub fn scale_document(json: &str, width: u32, height: u32) -> Result<String, JsValue> {
+        recipe::Recipe::scale_document(json, width, height).map_err(js_error)
     }
 }
 
-/// The names of every warp method, in menu order.
-#[wasm_bindgen(js_name = methodNames)]
-pub fn method_names() -> Vec<String> {
-    Method::ALL.iter().map(|m| m.name().to_string()).collect()
+/// Positions [x0, y0, …] in pixels of a `fromWidth`×`fromHeight` photo, in pixels of a
+/// `toWidth`×`toHeight` version of it (pixel-centre scaling, as recipes scale).
+#[wasm_bindgen(js_name = scalePositions)]
+pub fn scale_positions(flat: &[f64], from_width: u32, from_height: u32, to_width: u32, to_height: u32) -> Result<Vec<f64>, JsValue> {
+    let s = recipe::Scale::between((from_width, from_height), (to_width, to_height));
+    Ok(flatten(&points(flat, "positions")?.into_iter().map(|p| s.point(p)).collect::<Vec<_>>()))
+}
+
+/// Every warp method, in menu order: `{ name, label, local, minAnchors, pinsCount }`, where
+/// `pinsCount` says whether the pinned corners count towards `minAnchors`. The app's menu,
+/// the widget's `method` attribute and the CLI all read this list.
+#[wasm_bindgen(js_name = methodList)]
+pub fn method_list() -> js_sys::Array {
+    Method::ALL
+        .iter()
+        .map(|m| {
+            let o = js_sys::Object::new();
+            let (min, pins) = m.min_anchors();
+            let set = |k: &str, v: JsValue| {
+                let _ = js_sys::Reflect::set(&o, &k.into(), &v);
+            };
+            set("name", m.name().into());
+            set("label", m.label().into());
+            set("local", m.is_local().into());
+            set("minAnchors", (min as u32).into());
+            set("pinsCount", pins.into());
+            JsValue::from(o)
+        })
+        .collect()
 }
 
 /// Streams frames into a GIF with one global palette (see `gif.rs`).
@@ -384,25 +418,4 @@ impl GifEncoder {
 #[wasm_bindgen(js_name = gifDelay)]
 pub fn gif_delay(fps: f64) -> u16 {
     crate::gif::delay_cs(fps)
-}
-
-/// Benchmark floor: copies a `bytes`-long buffer inside wasm `reps` times (the memory-copy
-/// baseline every frame time is read against). Returns a byte of the result so the copies
-/// cannot be optimised away.
-#[wasm_bindgen(js_name = copyBaseline)]
-pub fn copy_baseline(bytes: usize, reps: u32) -> u8 {
-    let src: Vec<u8> = (0..bytes).map(|i| i as u8).collect();
-    let mut dst = vec![0u8; bytes];
-    for r in 0..reps {
-        dst.copy_from_slice(&src);
-        dst[r as usize % bytes.max(1)] ^= 1;
-    }
-    dst[bytes / 2]
-}
-
-/// The bilinear kernel this build runs (`"simd128"` or `"scalar"`) and how many of `samples`
-/// random samples its fast paths get different from the scalar reference (0 expected).
-#[wasm_bindgen(js_name = kernelSelfTest)]
-pub fn kernel_self_test(samples: u32) -> String {
-    format!("{} {}", crate::resample::KERNEL, crate::resample::kernel_mismatches(samples))
 }

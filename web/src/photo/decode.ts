@@ -1,19 +1,12 @@
 // Getting a photo in: recognise the format by its bytes, read its size from the header
 // (refusing absurd sizes before decoding), decode with the browser's codecs honouring EXIF
 // orientation, and downscale to the working size.
+import { FacewarpError } from '../errors.ts';
 
 export interface Rgba {
   width: number;
   height: number;
   data: Uint8ClampedArray<ArrayBuffer>;
-}
-
-export type PhotoErrorCode = 'EMPTY_FILE' | 'NOT_AN_IMAGE' | 'UNSUPPORTED_FORMAT' | 'IMAGE_TOO_LARGE' | 'DECODE_FAILED';
-
-export class PhotoError extends Error {
-  constructor(message: string, readonly code: PhotoErrorCode) {
-    super(message);
-  }
 }
 
 export type Format = 'png' | 'jpeg' | 'gif' | 'webp' | 'avif' | 'heic' | 'bmp' | 'svg' | 'unknown';
@@ -146,14 +139,14 @@ export function isAnimated(b: Uint8Array, format: Format): boolean {
 
 /** Decode `file` to RGBA with its long side at most `workingSize` px. */
 export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE): Promise<LoadedPhoto> {
-  if (file.size === 0) throw new PhotoError(`"${name}" is empty.`, 'EMPTY_FILE');
+  if (file.size === 0) throw new FacewarpError('EMPTY_FILE', `"${name}" is empty.`);
   const head = new Uint8Array(await file.slice(0, 256 * 1024).arrayBuffer());
   const format = sniff(head);
-  if (format === 'svg') throw new PhotoError(`"${name}" is an SVG drawing; facewarp needs a photo (JPEG, PNG, WebP, AVIF or GIF).`, 'UNSUPPORTED_FORMAT');
-  if (format === 'unknown') throw new PhotoError(`"${name}" is not an image this app can read (JPEG, PNG, WebP, AVIF, GIF or BMP).`, 'NOT_AN_IMAGE');
+  if (format === 'svg') throw new FacewarpError('UNSUPPORTED_FORMAT', `"${name}" is an SVG drawing; facewarp needs a photo (JPEG, PNG, WebP, AVIF or GIF).`);
+  if (format === 'unknown') throw new FacewarpError('NOT_AN_IMAGE', `"${name}" is not an image this app can read (JPEG, PNG, WebP, AVIF, GIF or BMP).`);
   const size = headerSize(head, format);
   if (size && (size.width * size.height > MAX_DECODE_PIXELS || size.width > MAX_DECODE_SIDE || size.height > MAX_DECODE_SIDE)) {
-    throw new PhotoError(`"${name}" claims ${size.width}×${size.height} pixels; the limit is ${MAX_DECODE_PIXELS / 1e6} megapixels and ${MAX_DECODE_SIDE} px a side.`, 'IMAGE_TOO_LARGE');
+    throw new FacewarpError('IMAGE_TOO_LARGE', `"${name}" claims ${size.width}×${size.height} pixels; the limit is ${MAX_DECODE_PIXELS / 1e6} megapixels and ${MAX_DECODE_SIDE} px a side.`);
   }
   const blob = file.type ? file : new Blob([file], { type: `image/${format}` });
   // Animation is detected on the whole file for GIF (frames follow each other), else the head.
@@ -170,7 +163,7 @@ export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_
     bitmap = await createImageBitmap(blob, opts);
   } catch {
     const why = format === 'heic' ? 'this browser cannot decode HEIC photos; convert it to JPEG first' : 'the file is damaged or truncated';
-    throw new PhotoError(`"${name}" could not be decoded: ${why}.`, 'DECODE_FAILED');
+    throw new FacewarpError('DECODE_FAILED', `"${name}" could not be decoded: ${why}.`);
   }
   // The size before downscaling: the header's for a big photo (turned if EXIF turned it).
   const turned = big !== null && bitmap.width > bitmap.height !== big.width > big.height;
@@ -186,7 +179,7 @@ export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_
     }
     const canvas = new OffscreenCanvas(width, height);
     const ctx = canvas.getContext('2d', { willReadFrequently: true });
-    if (!ctx) throw new PhotoError('this browser cannot read pixels from a canvas', 'DECODE_FAILED');
+    if (!ctx) throw new FacewarpError('DECODE_FAILED', 'this browser cannot read pixels from a canvas');
     // Transparency is kept: the warp moves alpha with the colour, PNG output keeps it, and
     // GIF and video (no alpha) composite onto white when they are written.
     ctx.drawImage(bitmap, 0, 0, width, height);

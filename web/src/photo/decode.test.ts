@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { headerSize, sniff } from './photo.ts';
+import { headerSize, sniff } from './decode.ts';
 
 const astronaut = new Uint8Array(readFileSync(new URL('../../../tests/fixtures/astronaut.png', import.meta.url)));
 

@@ -1,0 +1,153 @@
+// The autosave policy: a committed change is saved after a short pause (and at once when
+// the tab is hidden or closed); another tab's save pauses saving here until the person
+// chooses; a save that began before "Forget" never writes the forgotten project back.
+// Storage, the photo encoder, the tab channel and what the person is told come in from
+// outside, so the policy is tested without a browser.
+import type { SavedProject } from '../storage/idb.ts';
+import type { NoticeAction } from './messages.ts';
+import type { Photo, Project } from './editor.ts';
+
+export interface AutosaveStore {
+  save(p: SavedProject, known: number | null, force: boolean): Promise<'saved' | 'conflict'>;
+  forgetAll(): Promise<void>;
+  isQuotaError(e: unknown): boolean;
+}
+
+/** What a BroadcastChannel offers (null where there is none). */
+export interface TabChannel {
+  postMessage(m: unknown): void;
+  addEventListener(type: 'message', fn: (e: MessageEvent) => void): void;
+}
+
+export interface AutosaveDeps {
+  store: AutosaveStore;
+  channel: TabChannel | null;
+  /** The project to save now. */
+  project: () => Project;
+  /** The photo as a PNG (cached on the photo). */
+  encode: (p: Photo) => Promise<Blob>;
+  notice: (text: string, actions?: NoticeAction[]) => void;
+  /** "Open the other tab's version". */
+  reload: () => void;
+  /** "Download recipe", offered when saving fails. */
+  download: () => void;
+  delayMs?: number;
+  now?: () => number;
+  tab?: string;
+}
+
+export class Autosave {
+  /** This page load's id in saved records. */
+  readonly tab: string;
+  /** The `savedAt` of the record this tab last read or wrote. */
+  lastSavedAt: number | null = null;
+  /** Another tab saved this project: autosave stops until the person chooses. */
+  conflict = false;
+  /** A committed change not yet stored (what the close warning is about). */
+  unsaved = false;
+  /** Saving failed (told once, until it works again). */
+  broken = false;
+  /** Set while the project is being forgotten: nothing of it may be saved meanwhile. */
+  private forgetting = false;
+  /** Counts "Forget"s: a save that began before one must not write the forgotten project back. */
+  private forgotten = 0;
+  private timer: ReturnType<typeof setTimeout> | undefined;
+  private flushing: Promise<void> | null = null;
+  private readonly now: () => number;
+
+  constructor(private readonly deps: AutosaveDeps) {
+    this.tab = deps.tab ?? Math.random().toString(36).slice(2) + Date.now().toString(36);
+    this.now = deps.now ?? Date.now;
+    deps.channel?.addEventListener('message', (e: MessageEvent) => {
+      const m = e.data as { type?: string; tab?: string; savedAt?: number };
+      if (m?.type === 'saved' && m.tab !== this.tab && typeof m.savedAt === 'number' && m.savedAt > (this.lastSavedAt ?? -1)) this.showConflict();
+      if (m?.type === 'forgotten' && m.tab !== this.tab) {
+        this.conflict = true;
+        deps.notice('This project was forgotten in another tab; this tab no longer saves it.', [{ label: 'Save it here again', run: () => void this.save(true) }]);
+      }
+    });
+  }
+
+  /** A committed change: counts as unsaved from now, saved after a short pause. */
+  schedule(): void {
+    this.unsaved = true;
+    clearTimeout(this.timer);
+    this.timer = setTimeout(() => void this.save(), this.deps.delayMs ?? 300);
+  }
+
+  private showConflict(): void {
+    this.conflict = true;
+    this.deps.notice('This project was changed in another tab. Saving here is paused so neither tab overwrites the other.', [
+      { label: 'Open the other tab’s version', run: () => this.deps.reload() },
+      { label: 'Keep this tab’s version', run: () => void this.save(true) },
+    ]);
+  }
+
+  /** Save now (unless paused by a conflict; `force` overrides it). */
+  async save(force = false): Promise<void> {
+    if ((this.conflict && !force) || this.forgetting) return;
+    const { doc: d, photo } = this.deps.project();
+    const savedAt = Math.max(this.now(), (this.lastSavedAt ?? 0) + 1);
+    const generation = this.forgotten;
+    try {
+      const png = await this.deps.encode(photo);
+      // Encoding the photo takes a while; the project may have been forgotten meanwhile.
+      if (generation !== this.forgotten) return;
+      const outcome = await this.deps.store.save(
+        { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: png, photoName: photo.name, savedAt, tab: this.tab },
+        this.lastSavedAt,
+        force,
+      );
+      if (outcome === 'conflict') {
+        this.showConflict();
+        return;
+      }
+      this.lastSavedAt = savedAt;
+      this.deps.channel?.postMessage({ type: 'saved', tab: this.tab, savedAt });
+      if (this.deps.project().doc === d) this.unsaved = false;
+      if (this.broken || this.conflict) this.deps.notice(this.conflict ? 'Saved this tab’s version.' : 'Saving works again.');
+      this.broken = false;
+      this.conflict = false;
+    } catch (e) {
+      if (!this.broken) {
+        const why = this.deps.store.isQuotaError(e) ? 'the browser’s storage for this site is full' : e instanceof Error ? e.message : String(e);
+        this.deps.notice(`Your work is not being saved in this browser (${why}). Download the recipe to keep it.`, [{ label: 'Download recipe', run: () => this.deps.download() }]);
+      }
+      this.broken = true;
+    }
+  }
+
+  /** Save at once (the tab is hidden or closing); a second call finds the first under way. */
+  flush(): Promise<void> | null {
+    if (!this.unsaved || this.flushing) return this.flushing;
+    clearTimeout(this.timer);
+    this.flushing = this.save().finally(() => (this.flushing = null));
+    return this.flushing;
+  }
+
+  /**
+   * Delete everything stored, then `reopen` (the sample). Nothing of the old project is
+   * saved meanwhile, not even by a save already encoding its photo. Rejects (with nothing
+   * deleted) if storage refuses; a save this dropped is then still owed.
+   */
+  async forget(reopen: () => Promise<void>): Promise<void> {
+    clearTimeout(this.timer);
+    this.forgetting = true;
+    this.forgotten += 1;
+    try {
+      await this.deps.store.forgetAll();
+    } catch (e) {
+      this.forgetting = false;
+      if (this.unsaved) this.schedule();
+      throw e;
+    }
+    this.deps.channel?.postMessage({ type: 'forgotten', tab: this.tab });
+    try {
+      await reopen();
+    } finally {
+      this.forgetting = false;
+    }
+    this.lastSavedAt = null;
+    this.unsaved = false;
+  }
+}

@@ -1,0 +1,295 @@
+// Every command of the app, each written once: its id, label, keys and when it is enabled.
+// Buttons are bound from this list (`data-command="id"` in index.html) and one keydown
+// dispatcher runs the keys, so a shortcut, a button and its disabled state can never
+// disagree. Commands act on the Editor and on the services the panels provide.
+import { addKeyframe, duplicateKeyframe, guessMirrors, moveKeyframe, pairMirror, removeKeyframe, unpairMirror, type Space } from '../editor/document.ts';
+import type { ExportKind } from '../worker/protocol.ts';
+import type { Editor } from './editor.ts';
+
+/** What commands may ask of the rest of the app (provided by the panels and the boot). */
+export interface Services {
+  /** The engine has started and the first project is open. */
+  ready(): boolean;
+  playing(): boolean;
+  togglePlay(): void;
+  zoomBy(factor: number): void;
+  fit(): void;
+  newProject(): Promise<void>;
+  forget(): Promise<void>;
+  exportRecipe(): void;
+  embed(): void;
+  exporting(): boolean;
+  runExport(kind: ExportKind): Promise<void>;
+  cancelExport(): void;
+  findFace(): Promise<void>;
+  finding(): boolean;
+  combineExpression(): void;
+  notice(text: string): void;
+}
+
+export interface CommandContext {
+  editor: Editor;
+  services: Services;
+}
+
+/** The key event a command runs for: its target (a focused anchor handle, say) and modifiers. */
+export interface Trigger {
+  target: EventTarget | null;
+  shift: boolean;
+  alt: boolean;
+}
+
+export interface Command {
+  id: string;
+  label: string;
+  /** "Mod+Z" (Ctrl or ⌘), "Mod+Shift+Z", "Delete", "Space", "ArrowLeft"…; without a Shift
+   * part, Shift is free (a command may read it from the trigger). */
+  keys?: string[];
+  /** Whether the keys also work while typing in a field. */
+  inFields?: boolean;
+  /** Whether the command can run now (buttons are disabled otherwise). */
+  enabled?(ctx: CommandContext, t?: Trigger): boolean;
+  run(ctx: CommandContext, t?: Trigger): void | Promise<void>;
+  /** Keys held down (Space to pan): `run` on press, `release` on release. */
+  release?(ctx: CommandContext): void;
+}
+
+/** The anchor handle a key went to, if it went to one. */
+export function handleOf(target: EventTarget | null): { id: number; view: Space } | null {
+  const el = target as { dataset?: DOMStringMap } | null;
+  const id = el?.dataset?.anchor;
+  const view = el?.dataset?.view;
+  return id !== undefined && (view === 'source' || view === 'destination') ? { id: Number(id), view } : null;
+}
+
+const exportable = ({ services: s }: CommandContext) => s.ready() && !s.exporting();
+
+function nudge(dx: number, dy: number): Pick<Command, 'keys' | 'enabled' | 'run'> {
+  const key = dx < 0 ? 'ArrowLeft' : dx > 0 ? 'ArrowRight' : dy < 0 ? 'ArrowUp' : 'ArrowDown';
+  return {
+    keys: [key],
+    enabled: (_c, t) => !!t && handleOf(t.target) !== null,
+    run: ({ editor }, t) => {
+      const h = handleOf(t?.target ?? null);
+      if (!h) return;
+      const step = t?.shift ? 10 : 1;
+      editor.nudge(h.view, h.id, dx * step, dy * step, !!t?.alt);
+    },
+  };
+}
+
+/** Keyframe actions: each edits the pose being edited and moves the editing to `aim`. */
+function keyframeCommand(id: string, label: string, aim: (k: number) => number, edit: (e: Editor, k: number) => ReturnType<typeof addKeyframe>, enabled?: (e: Editor, k: number) => boolean): Command {
+  return {
+    id,
+    label,
+    enabled: enabled && (({ editor }) => enabled(editor, editor.poseKey(editor.committed))),
+    run: ({ editor }) => {
+      const k = editor.poseKey(editor.committed);
+      editor.aim(aim(k));
+      editor.commit(edit(editor, k));
+    },
+  };
+}
+
+export const COMMANDS: Command[] = [
+  { id: 'undo', label: 'Undo', keys: ['Mod+Z'], enabled: ({ editor }) => editor.canUndo, run: ({ editor }) => void editor.undo() },
+  { id: 'redo', label: 'Redo', keys: ['Mod+Shift+Z', 'Mod+Y'], enabled: ({ editor }) => editor.canRedo, run: ({ editor }) => void editor.redo() },
+  {
+    id: 'delete',
+    label: 'Delete anchor',
+    keys: ['Delete', 'Backspace'],
+    enabled: ({ editor }, t) => editor.selection.size > 0 || (!!t && handleOf(t.target) !== null),
+    run: ({ editor }, t) => {
+      const h = handleOf(t?.target ?? null);
+      editor.deleteAnchors(h && !editor.selection.has(h.id) ? [h.id] : [...editor.selection]);
+    },
+  },
+  { id: 'escape', label: 'Cancel', keys: ['Escape'], inFields: true, run: ({ editor }) => editor.cancel() },
+  {
+    id: 'pan',
+    label: 'Pan (hold)',
+    keys: ['Space'],
+    // On an anchor handle Space selects it (as a button press would); elsewhere it pans.
+    enabled: (_c, t) => !t || (t.target as { tagName?: string } | null)?.tagName !== 'BUTTON',
+    run: ({ editor }) => {
+      editor.panHeld = true;
+    },
+    release: ({ editor }) => {
+      editor.panHeld = false;
+    },
+  },
+  {
+    id: 'select-handle',
+    label: 'Select this anchor',
+    keys: ['Enter', 'Space'],
+    enabled: (_c, t) => !!t && handleOf(t.target) !== null,
+    run: ({ editor }, t) => {
+      const h = handleOf(t?.target ?? null);
+      if (h) editor.select([h.id]);
+    },
+  },
+  { id: 'nudge-left', label: 'Move left', ...nudge(-1, 0) },
+  { id: 'nudge-right', label: 'Move right', ...nudge(1, 0) },
+  { id: 'nudge-up', label: 'Move up', ...nudge(0, -1) },
+  { id: 'nudge-down', label: 'Move down', ...nudge(0, 1) },
+  { id: 'new', label: 'New', run: ({ services }) => services.newProject() },
+  { id: 'forget', label: 'Forget this project', run: ({ services }) => services.forget() },
+  { id: 'export-recipe', label: 'Export recipe', run: ({ services }) => services.exportRecipe() },
+  { id: 'embed', label: 'Embed', run: ({ services }) => services.embed() },
+  { id: 'play', label: 'Play', enabled: ({ services }) => services.ready(), run: ({ services }) => services.togglePlay() },
+  { id: 'zoom-in', label: 'Zoom in', run: ({ services }) => services.zoomBy(1.25) },
+  { id: 'zoom-out', label: 'Zoom out', run: ({ services }) => services.zoomBy(0.8) },
+  { id: 'fit', label: 'Fit', run: ({ services }) => services.fit() },
+  {
+    id: 'add-mode',
+    label: 'Add anchors',
+    run: ({ editor }) => editor.setAddMode(!editor.addMode),
+  },
+  {
+    id: 'pair',
+    label: 'Pair as mirror',
+    enabled: ({ editor }) => {
+      const sel = [...editor.selection];
+      return sel.length === 2 || (sel.length === 1 && editor.doc.anchors[sel[0]]?.mirror !== undefined);
+    },
+    run: ({ editor }) => {
+      const sel = [...editor.selection];
+      if (sel.length === 2) editor.commit(pairMirror(editor.committed, sel[0], sel[1]));
+      else if (sel.length === 1) editor.commit(unpairMirror(editor.committed, sel));
+    },
+  },
+  {
+    id: 'guess-mirrors',
+    label: 'Guess mirror pairs',
+    run: ({ editor, services }) => {
+      const d = guessMirrors(editor.committed);
+      const pairs = d.anchors.filter((a) => a.mirror !== undefined).length / 2;
+      editor.commit(d);
+      services.notice(`Paired ${pairs} anchors as mirror partners (blue). Hold Alt while dragging to move one alone.`);
+    },
+  },
+  keyframeCommand('kf-add', 'Add pose', (k) => k + 1, (e, k) => addKeyframe(e.committed, k)),
+  keyframeCommand('kf-dup', 'Duplicate pose', (k) => k + 1, (e, k) => duplicateKeyframe(e.committed, k)),
+  keyframeCommand('kf-remove', 'Remove pose', (k) => Math.max(0, k - 1), (e, k) => removeKeyframe(e.committed, k), (e) => e.committed.keyframes.length > 1),
+  keyframeCommand('kf-earlier', 'Move earlier', (k) => k - 1, (e, k) => moveKeyframe(e.committed, k, -1), (_e, k) => k > 0),
+  keyframeCommand('kf-later', 'Move later', (k) => k + 1, (e, k) => moveKeyframe(e.committed, k, 1), (e, k) => k < e.committed.keyframes.length - 1),
+  { id: 'export-gif', label: 'Download GIF', enabled: exportable, run: ({ services }) => services.runExport('gif') },
+  { id: 'export-webm', label: 'Download video', enabled: exportable, run: ({ services }) => services.runExport('webm') },
+  { id: 'export-frames', label: 'Download PNG frames', enabled: exportable, run: ({ services }) => services.runExport('frames') },
+  { id: 'export-sprite', label: 'Download sprite sheet', enabled: exportable, run: ({ services }) => services.runExport('sprite') },
+  { id: 'export-cancel', label: 'Cancel', run: ({ services }) => services.cancelExport() },
+  { id: 'find-face', label: 'Find face', enabled: ({ services }) => !services.finding(), run: ({ services }) => services.findFace() },
+  { id: 'combine-expression', label: 'Combine another', enabled: ({ editor }) => !!editor.currentExpression()?.mix.at(-1)?.expression, run: ({ services }) => services.combineExpression() },
+];
+
+interface Combo {
+  mod: boolean;
+  shift?: boolean;
+  key: string;
+}
+
+function parseCombo(combo: string): Combo {
+  const parts = combo.split('+');
+  const key = parts.pop()!;
+  return { mod: parts.includes('Mod'), shift: parts.includes('Shift') ? true : parts.includes('Mod') ? false : undefined, key: key.toLowerCase() };
+}
+
+/** The key's name as combos spell it, lower case ("z", "space", "arrowleft"). */
+function keyName(key: string): string {
+  return key === ' ' ? 'space' : key.toLowerCase();
+}
+
+/** Whether a keyboard event is this combo. */
+export function matches(e: { key: string; ctrlKey: boolean; metaKey: boolean; shiftKey: boolean }, combo: string): boolean {
+  const c = parseCombo(combo);
+  if (keyName(e.key) !== c.key) return false;
+  if ((e.ctrlKey || e.metaKey) !== c.mod) return false;
+  return c.shift === undefined || c.shift === e.shiftKey;
+}
+
+const typing = (t: EventTarget | null) => {
+  const tag = (t as { tagName?: string } | null)?.tagName;
+  return tag === 'INPUT' || tag === 'SELECT' || tag === 'TEXTAREA';
+};
+
+type KeyEvent = { key: string; ctrlKey: boolean; metaKey: boolean; shiftKey: boolean; altKey: boolean; target: EventTarget | null; preventDefault(): void };
+
+/** The registry: commands by id, buttons bound to them, and the key dispatcher. */
+export class Commands {
+  private readonly byId = new Map<string, Command>();
+  private readonly bound: { el: HTMLButtonElement; cmd: Command }[] = [];
+  private readonly held = new Map<string, Command>();
+
+  constructor(readonly ctx: CommandContext, list: Command[] = COMMANDS) {
+    for (const c of list) this.byId.set(c.id, c);
+  }
+
+  get(id: string): Command {
+    const c = this.byId.get(id);
+    if (!c) throw new Error(`no command "${id}"`);
+    return c;
+  }
+
+  isEnabled(id: string, t?: Trigger): boolean {
+    const c = this.get(id);
+    return c.enabled ? c.enabled(this.ctx, t) : true;
+  }
+
+  /** Run a command if it is enabled; resolves when it is done. */
+  async run(id: string, t?: Trigger): Promise<boolean> {
+    if (!this.isEnabled(id, t)) return false;
+    await this.get(id).run(this.ctx, t);
+    return true;
+  }
+
+  /** The command a key event runs, if any: the first enabled one whose keys match. */
+  commandFor(e: KeyEvent): Command | null {
+    const t: Trigger = { target: e.target, shift: e.shiftKey, alt: e.altKey };
+    for (const c of this.byId.values()) {
+      if (!c.keys?.some((k) => matches(e, k))) continue;
+      if (typing(e.target) && !c.inFields) continue;
+      if (c.enabled && !c.enabled(this.ctx, t)) continue;
+      return c;
+    }
+    return null;
+  }
+
+  /** The one keydown handler: runs the matching command and keeps the key from doing more. */
+  keydown(e: KeyEvent): boolean {
+    const c = this.commandFor(e);
+    if (!c) return false;
+    e.preventDefault();
+    if (c.release) this.held.set(keyName(e.key), c);
+    void Promise.resolve(c.run(this.ctx, { target: e.target, shift: e.shiftKey, alt: e.altKey })).finally(() => this.refresh());
+    return true;
+  }
+
+  keyup(e: { key: string }): void {
+    const c = this.held.get(keyName(e.key));
+    if (!c) return;
+    this.held.delete(keyName(e.key));
+    c.release?.(this.ctx);
+  }
+
+  /** Bind every `[data-command]` button under `root` to its command. */
+  bindButtons(root: ParentNode): void {
+    for (const el of root.querySelectorAll<HTMLButtonElement>('button[data-command]')) {
+      const cmd = this.get(el.dataset.command!);
+      this.bound.push({ el, cmd });
+      el.addEventListener('click', () => void this.run(cmd.id).finally(() => this.refresh()));
+    }
+    this.refresh();
+  }
+
+  /** Listen for keys on `target` (the document). */
+  bindKeys(target: { addEventListener(type: 'keydown' | 'keyup', fn: (e: KeyboardEvent) => void): void }): void {
+    target.addEventListener('keydown', (e) => this.keydown(e));
+    target.addEventListener('keyup', (e) => this.keyup(e));
+  }
+
+  /** Bring every bound button's disabled state up to date. */
+  refresh(): void {
+    for (const { el, cmd } of this.bound) el.disabled = cmd.enabled ? !cmd.enabled(this.ctx) : false;
+  }
+}

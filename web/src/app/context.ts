@@ -1,0 +1,26 @@
+// What the boot hands every panel: the Editor, the render session, the command registry,
+// the messages, the services panels provide to commands, and the benchmark's counters.
+import type { Commands, Services } from './commands.ts';
+import type { Editor } from './editor.ts';
+import type { Messages } from './messages.ts';
+import type { RenderSession } from './render-session.ts';
+
+/** Read by `npm run bench` and the tests (first frame time, frames drawn, detection time). */
+export interface Stats {
+  firstFrameMs: number;
+  framesDrawn: number;
+  detectMs: number;
+  injectWorkerCrash: () => Promise<void>;
+  workerWasmBytes: () => Promise<number>;
+}
+
+export interface AppContext {
+  doc: Document;
+  editor: Editor;
+  session: RenderSession;
+  commands: Commands;
+  messages: Messages;
+  /** Filled in by the panels (each provides its own) before the first command runs. */
+  services: Services;
+  stats: Stats;
+}

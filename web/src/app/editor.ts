@@ -1,0 +1,430 @@
+// The Editor: the one owner of the app's state, free of the DOM (tests drive it in Node).
+// It holds the undo history of projects (recipe document + photo), the live document
+// during a drag, the selection, the active pose, the pointer tool, the view transform, the
+// faces offered for picking and the expression being shaped, and says what changed through
+// events. Panels listen to it and call its methods (through commands); it never touches
+// an element, the worker or storage.
+import { addAnchor, addKeyframe, deleteAnchors, moveAnchors, positionsOf, setKeyframe, setPose, setSigma, sources, type Pair, type RecipeDoc, type Space } from '../editor/document.ts';
+import { History } from '../editor/history.ts';
+import { Tool, type Effect } from '../editor/tool.ts';
+import type { DetectedFace } from '../face/detect.ts';
+import { EXPRESSIONS, expressionPose, type MixEntry } from '../face/presets.ts';
+import { ViewTransform, type ScreenPoint } from '../render/view.ts';
+import { Emitter } from './emitter.ts';
+
+export interface Photo {
+  name: string;
+  width: number;
+  height: number;
+  data: Uint8ClampedArray<ArrayBuffer>;
+  /** The photo as a lossless PNG, made once when first needed (autosave, embed). */
+  png?: Promise<Blob>;
+  animated?: boolean;
+  transparent?: boolean;
+}
+
+export interface Project {
+  doc: RecipeDoc;
+  photo: Photo;
+}
+
+/** What the overlays show (the view options a person toggles). */
+export interface Overlays {
+  mesh: boolean;
+  rings: boolean;
+  diff: boolean;
+  folds: boolean;
+}
+
+/** The expression being shaped: which pose, the positions it started from, the mix, and
+ * the positions it produced (hand edits made since are kept as offsets from those). */
+export interface ExpressionSession {
+  key: number;
+  base: Pair[];
+  mix: MixEntry[];
+  applied: Pair[];
+}
+
+export interface EditorEvents {
+  /** A committed change (one undo step, an undo, a redo, a new project). */
+  change: { photoChanged: boolean; via: 'start' | 'commit' | 'open' | 'reset' | 'undo' | 'redo' };
+  /** The live document changed (a drag, a slider); `doc` is not committed yet. */
+  preview: { doc: RecipeDoc };
+  /** The live document was dropped (Escape) without a commit. */
+  revert: Record<string, never>;
+  /** An edit the core's validator refused: nothing changed. */
+  refused: { error: unknown };
+  selection: Record<string, never>;
+  /** Another pose is being edited. */
+  pose: Record<string, never>;
+  /** Add mode or "click where it should go" changed. */
+  mode: Record<string, never>;
+  /** Zoom or pan. */
+  view: Record<string, never>;
+  /** The selection box being dragged. */
+  box: Record<string, never>;
+  overlays: Record<string, never>;
+  faces: Record<string, never>;
+  expression: Record<string, never>;
+}
+
+/** Validates a document the way the core does (throws with a code if it would refuse it). */
+export type Validate = (doc: RecipeDoc) => void;
+
+export class Editor {
+  private history: History<Project>;
+  private readonly events = new Emitter<EditorEvents>();
+  /** The document during a drag (shown, not committed). */
+  live: RecipeDoc | null = null;
+  selection: ReadonlySet<number> = new Set();
+  /** The keyframe whose pose the preview edits (the first expression pose by default). */
+  private activeKey = 1;
+  addMode = false;
+  /** Space held: a drag pans instead of selecting. */
+  panHeld = false;
+  placing: number | null = null;
+  /** Committed changes since the last New, export or open (what "New" asks about). */
+  dirty = false;
+  /** Bumped on every committed change; the preview says which version it shows. */
+  version = 0;
+  readonly view = new ViewTransform();
+  readonly overlays: Overlays = { mesh: false, rings: false, diff: false, folds: true };
+  box: { view: Space; from: ScreenPoint; to: ScreenPoint } | null = null;
+  /** Faces offered for picking (several found), in image pixels. */
+  faces: DetectedFace[] = [];
+  expression: ExpressionSession | null = null;
+  /** Effective sigmas of the anchors as the engine last reported them (rings, hit tests). */
+  engineSigmas: ArrayLike<number> = [];
+  readonly tool: Tool;
+
+  constructor(start: Project, private readonly validate: Validate) {
+    this.history = new History(start);
+    this.tool = new Tool({
+      positions: (v) => (v === 'source' ? sources(this.doc) : positionsOf(this.doc, this.poseKey())),
+      selection: () => this.selection,
+      mirrorOf: (id) => this.doc.anchors[id]?.mirror,
+      addMode: () => this.addMode,
+    });
+  }
+
+  // ------------------------------------------------------------ events
+
+  on<K extends keyof EditorEvents>(type: K, fn: (detail: EditorEvents[K]) => void): () => void {
+    return this.events.on(type, fn);
+  }
+
+  private emit<K extends keyof EditorEvents>(type: K, detail: EditorEvents[K]): void {
+    this.events.emit(type, detail);
+  }
+
+  // ------------------------------------------------------------ reading
+
+  get project(): Project {
+    return this.history.current;
+  }
+  /** The committed document. */
+  get committed(): RecipeDoc {
+    return this.history.current.doc;
+  }
+  /** What is shown: the live document during a drag, else the committed one. */
+  get doc(): RecipeDoc {
+    return this.live ?? this.history.current.doc;
+  }
+  get photo(): Photo {
+    return this.history.current.photo;
+  }
+  get canUndo(): boolean {
+    return this.history.canUndo;
+  }
+  get canRedo(): boolean {
+    return this.history.canRedo;
+  }
+
+  /** The keyframe being edited, within the document's keyframes. */
+  poseKey(d: RecipeDoc = this.doc): number {
+    return Math.max(0, Math.min(d.keyframes.length - 1, this.activeKey));
+  }
+
+  /** Positions of every anchor in one pane: the sources, or the edited pose. */
+  positions(view: Space, d: RecipeDoc = this.doc): Pair[] {
+    return view === 'source' ? sources(d) : positionsOf(d, this.poseKey(d));
+  }
+
+  /** An anchor's sigma: its own, else what the engine uses. */
+  sigmaOf(i: number): number {
+    return this.doc.anchors[i]?.sigma ?? this.engineSigmas[i] ?? 0;
+  }
+
+  // ------------------------------------------------------------ committing
+
+  /** Commit a new state (one undo step). A state the core's validator refuses (two anchors
+   * dropped on one spot, say) is not committed: `refused` says why and nothing changes.
+   * Returns whether it was committed. */
+  commit(next: Project | RecipeDoc): boolean {
+    const p: Project = 'doc' in next ? next : { doc: next, photo: this.photo };
+    try {
+      this.validate(p.doc);
+    } catch (error) {
+      this.live = null;
+      this.emit('refused', { error });
+      return false;
+    }
+    const photoChanged = p.photo !== this.photo;
+    this.live = null;
+    this.history.push(p);
+    this.dirty = true;
+    this.changed(photoChanged, 'commit');
+    return true;
+  }
+
+  /** Take a new photo with its document without the validator: the document was made for
+   * it (empty, or checked by the caller). One undo step. */
+  open(p: Project): void {
+    this.live = null;
+    this.history.push(p);
+    this.dirty = true;
+    this.changed(true, 'open');
+  }
+
+  /** Announce the project the editor opened with, so everyone shows it. */
+  start(): void {
+    this.changed(true, 'start');
+  }
+
+  /** Start over from `p` (after Forget): no undo back past it. */
+  reset(p: Project): void {
+    this.history.reset(p);
+    this.live = null;
+    this.dirty = false;
+    this.changed(true, 'reset');
+  }
+
+  private changed(photoChanged: boolean, via: EditorEvents['change']['via']): void {
+    this.version++;
+    this.selection = new Set([...this.selection].filter((i) => i < this.doc.anchors.length));
+    this.emit('change', { photoChanged, via });
+  }
+
+  undo(): boolean {
+    const before = this.photo;
+    if (!this.history.undo()) return false;
+    this.afterHistoryStep(before, 'undo');
+    return true;
+  }
+
+  redo(): boolean {
+    const before = this.photo;
+    if (!this.history.redo()) return false;
+    this.afterHistoryStep(before, 'redo');
+    return true;
+  }
+
+  private afterHistoryStep(before: Photo, via: 'undo' | 'redo'): void {
+    this.tool.cancel();
+    this.placing = null;
+    this.live = null;
+    this.changed(this.photo !== before, via);
+  }
+
+  /** Show `doc` without committing it (a drag in progress). */
+  preview(doc: RecipeDoc): void {
+    this.live = doc;
+    this.emit('preview', { doc });
+  }
+
+  /** Drop the live document and any pointer gesture (Escape). */
+  cancel(): void {
+    this.applyEffects(this.tool.cancel());
+    this.placing = null;
+    this.live = null;
+    if (this.faces.length) this.setFaces([]);
+    this.emit('revert', {});
+    this.emit('mode', {});
+  }
+
+  // ------------------------------------------------------------ selection, modes, pose
+
+  select(ids: Iterable<number>): void {
+    const n = this.doc.anchors.length;
+    this.selection = new Set([...ids].filter((i) => i >= 0 && i < n));
+    this.emit('selection', {});
+  }
+
+  setAddMode(on: boolean): void {
+    this.addMode = on;
+    this.emit('mode', {});
+  }
+
+  /** Edit pose `k`. */
+  setActivePose(k: number): void {
+    this.activeKey = k;
+    this.emit('pose', {});
+  }
+
+  /** The pose `k` becomes the edited one without an event of its own (a commit follows). */
+  aim(k: number): void {
+    this.activeKey = k;
+  }
+
+  setOverlay(name: keyof Overlays, on: boolean): void {
+    this.overlays[name] = on;
+    this.emit('overlays', {});
+  }
+
+  setFaces(faces: DetectedFace[]): void {
+    this.faces = faces;
+    this.emit('faces', {});
+  }
+
+  viewChanged(): void {
+    this.emit('view', {});
+  }
+
+  // ------------------------------------------------------------ edits
+
+  deleteAnchors(ids: Iterable<number>): void {
+    const list = [...ids];
+    if (!list.length) return;
+    if (this.commit(deleteAnchors(this.committed, list))) this.select([]);
+  }
+
+  /** Nudge anchor `id` by (dx, dy) in one pane; its mirror partner moves mirrored unless `alone`. */
+  nudge(view: Space, id: number, dx: number, dy: number, alone: boolean): void {
+    const d = this.committed;
+    const pos = this.positions(view, d);
+    if (!pos[id]) return;
+    const moves = new Map<number, Pair>([[id, [pos[id][0] + dx, pos[id][1] + dy]]]);
+    const m = d.anchors[id].mirror;
+    if (m !== undefined && !alone) moves.set(m, [pos[m][0] - dx, pos[m][1] + dy]);
+    this.commit(moveAnchors(d, view, moves, this.poseKey(d)));
+  }
+
+  /** Change the sigma of the selected anchors by `factor`, live (commit with `commitLive`). */
+  scaleSigma(factor: number): void {
+    let d = this.live ?? this.committed;
+    for (const i of this.selection) d = setSigma(d, [i], Math.max(0.5, Math.round(this.sigmaOf(i) * factor * 10) / 10));
+    this.preview(d);
+  }
+
+  /** Commit the live document, if there is one. */
+  commitLive(): void {
+    if (this.live) this.commit(this.live);
+  }
+
+  /** Apply what the pointer tool decided. */
+  applyEffects(effects: Effect[]): void {
+    for (const e of effects) {
+      switch (e.type) {
+        case 'select': {
+          const next = e.mode === 'replace' ? new Set(e.ids) : new Set(this.selection);
+          if (e.mode === 'toggle') for (const i of e.ids) next.has(i) ? next.delete(i) : next.add(i);
+          if (e.mode === 'add') for (const i of e.ids) next.add(i);
+          this.select(next);
+          break;
+        }
+        case 'move': {
+          // Anchors stay on the photo.
+          const { width: w, height: h } = this.photo;
+          for (const [id, [x, y]] of e.moves) e.moves.set(id, [Math.min(w - 1, Math.max(0, x)), Math.min(h - 1, Math.max(0, y))]);
+          const next = moveAnchors(this.committed, e.view, e.moves, this.poseKey(this.committed));
+          if (e.final) this.commit(next);
+          else this.preview(next);
+          break;
+        }
+        case 'sigma': {
+          const next = setSigma(this.committed, [e.id], Math.round(e.sigma * 10) / 10);
+          if (e.final) this.commit(next);
+          else this.preview(next);
+          break;
+        }
+        case 'add': {
+          const d = addAnchor(this.committed, e.at.x, e.at.y);
+          if (this.commit(d)) this.select([d.anchors.length - 1]);
+          break;
+        }
+        case 'box':
+          this.box = e.to ? { view: e.view, from: e.from, to: e.to } : null;
+          this.emit('box', {});
+          break;
+        case 'pan':
+          this.view.pan(e.dx, e.dy);
+          this.viewChanged();
+          break;
+        case 'placing':
+          this.placing = e.id;
+          this.emit('mode', {});
+          break;
+      }
+    }
+  }
+
+  // ------------------------------------------------------------ expressions
+
+  /** The expression session for the edited pose, if it still applies (same pose, same anchors). */
+  currentExpression(d: RecipeDoc = this.committed): ExpressionSession | null {
+    const s = this.expression;
+    return s && s.key === this.poseKey(d) && s.applied.length === d.anchors.length && d.keyframes.length > s.key ? s : null;
+  }
+
+  /** Forget the expression session (another pose, or new anchors). */
+  dropExpression(): void {
+    this.expression = null;
+  }
+
+  /**
+   * Apply `chosen` at `intensity` (0…1) to the edited pose. From the neutral pose, a new pose
+   * is made after it, so "neutral → expression → neutral" is one choice. Hand edits made
+   * since the last application are kept, as offsets. `final` false previews without an undo
+   * step (a slider moving). Throws if the presets cannot be applied (no landmark anchors).
+   */
+  applyExpression(chosen: string, intensity: number, final: boolean): void {
+    let d = this.committed;
+    if (!d.anchors.some((a) => a.landmark !== undefined)) return;
+    let session = this.currentExpression(d);
+    let base: Pair[];
+    if (session) {
+      const s = session;
+      const now = positionsOf(d, s.key);
+      base = s.base.map((p, i) => [p[0] + now[i][0] - s.applied[i][0], p[1] + now[i][1] - s.applied[i][1]] as Pair);
+    } else {
+      if (!chosen) return;
+      let k = this.poseKey(d);
+      if (k === 0) {
+        d = addKeyframe(d, 0);
+        k = 1;
+      }
+      base = positionsOf(d, k).map((p) => [p[0], p[1]] as Pair);
+      session = { key: k, base, mix: [], applied: base };
+    }
+    const mix = session.mix.length ? [...session.mix] : [{ expression: chosen, intensity }];
+    mix[mix.length - 1] = { expression: chosen, intensity };
+    const applied = expressionPose(d.anchors, base, mix.filter((m) => m.expression));
+    let next = setPose(d, session.key, applied);
+    const kf = next.keyframes[session.key];
+    const label = mix.filter((m) => m.expression).map((m) => EXPRESSIONS[m.expression].label.toLowerCase()).join(' + ') || 'neutral';
+    const generic = !kf.name || /^(pose \d+|expression|neutral)$/.test(kf.name) || Object.values(EXPRESSIONS).some((e) => kf.name!.startsWith(e.label.toLowerCase()));
+    if (generic) next = setKeyframe(next, session.key, { name: label });
+    this.activeKey = session.key;
+    if (!final) {
+      this.preview(next);
+      return;
+    }
+    this.expression = { key: session.key, base, mix, applied };
+    if (!this.commit(next)) this.expression = null;
+    this.emit('expression', {});
+  }
+
+  /** Keep the mix so far and start a new entry: the next choice adds to it. */
+  combineExpression(): boolean {
+    const s = this.currentExpression();
+    if (!s) return false;
+    this.expression = { ...s, mix: [...s.mix, { expression: '', intensity: 1 }] };
+    this.emit('expression', {});
+    return true;
+  }
+}
+
+/** "Happy 100 % + Surprise 40 %": the mix as a person reads it. */
+export function mixText(mix: MixEntry[]): string {
+  return mix.filter((m) => m.expression).map((m) => `${EXPRESSIONS[m.expression].label} ${Math.round(m.intensity * 100)} %`).join(' + ');
+}

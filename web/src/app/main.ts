@@ -1,0 +1,102 @@
+// The app's boot: start the render worker and the engine, open the saved project (or the
+// sample), make the Editor, start the panels, bind the commands, and play.
+import { loadCore, Recipe } from '../core/index.ts';
+import wasmUrl from '../core/wasm-url.ts';
+import { pngOf } from '../photo/png.ts';
+import { forgetAll, isQuotaError, saveProject } from '../storage/idb.ts';
+import { appWorker } from '../worker/client.ts';
+import { Autosave } from './autosave.ts';
+import { Commands, type Services } from './commands.ts';
+import type { AppContext, Stats } from './context.ts';
+import { Editor, type Project } from './editor.ts';
+import { Messages } from './messages.ts';
+import { openSample, openSaved } from './open.ts';
+import { exportPanel } from './panels/export.ts';
+import { facePanel } from './panels/face.ts';
+import { inspectorPanel } from './panels/inspector.ts';
+import { overlaysPanel } from './panels/overlays.ts';
+import { photoPanel } from './panels/photo.ts';
+import { timelinePanel } from './panels/timeline.ts';
+import { viewportPanel } from './panels/viewport.ts';
+import { RenderSession } from './render-session.ts';
+
+async function main(messages: Messages): Promise<void> {
+  const session = new RenderSession(appWorker, wasmUrl);
+  let ready = false;
+  // Each panel adds the services it provides (zoom, export, Find face…) before any runs.
+  const services = { ready: () => ready, notice: (t: string) => messages.notice(t) } as Services;
+  const autosave: Autosave = new Autosave({
+    store: { save: saveProject, forgetAll, isQuotaError },
+    channel: typeof BroadcastChannel === 'function' ? new BroadcastChannel('facewarp-project') : null,
+    project: (): Project => editor.project,
+    encode: pngOf,
+    notice: (text, actions) => messages.notice(text, actions),
+    reload: () => location.reload(),
+    download: () => services.exportRecipe(),
+  });
+  await Promise.all([loadCore(wasmUrl), session.whenReady()]);
+  const start: Project = (await openSaved(autosave, messages)) ?? (await openSample());
+  const editor: Editor = new Editor(start, (d) => Recipe.parse(JSON.stringify(d)).free());
+  session.follow(editor);
+  const stats: Stats = { firstFrameMs: 0, framesDrawn: 0, detectMs: 0, injectWorkerCrash: () => session.worker.injectCrash(), workerWasmBytes: () => session.worker.wasmBytes() };
+  (window as unknown as { __facewarp: Stats }).__facewarp = stats;
+  const commands = new Commands({ editor, services });
+  const app: AppContext = { doc: document, editor, session, commands, messages, services, stats };
+
+  viewportPanel(app);
+  overlaysPanel(app);
+  photoPanel(app, autosave, openSample);
+  const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app)];
+
+  messages.idle = () => {
+    const r = session.recipe;
+    const p = editor.photo;
+    return r ? `${p.name}: ${p.width}×${p.height} px, ${editor.doc.anchors.length} anchors, ${r.frameCount} frames at ${r.fps} fps (${r.loopMode}). Everything runs in this tab; the photo never leaves it.` : '';
+  };
+  editor.on('change', ({ via }) => {
+    if (via === 'commit' || via === 'open') messages.clearError();
+    if (via !== 'reset' && via !== 'start') autosave.schedule();
+    if (editor.placing === null && !editor.addMode) messages.status();
+  });
+  editor.on('refused', ({ error }) => messages.error(error, 'That edit was not applied: '));
+  for (const type of ['change', 'selection', 'pose', 'mode', 'expression', 'preview', 'revert'] as const) editor.on(type, () => commands.refresh());
+  session.on('error', ({ error, prefix }) => (prefix ? messages.error(error, prefix) : messages.renderFailed(error)));
+  session.on('restarted', () => messages.notice('The render engine stopped and was restarted; your project is intact.'));
+  session.on('frame', ({ kind }) => {
+    if (kind === 'animation' || document.body.dataset.ready) return;
+    stats.firstFrameMs = performance.now();
+    document.body.dataset.ready = 'true';
+  });
+
+  // Warn on close only while something committed is not yet saved; save at once when the
+  // tab is hidden (closing, switching away on a phone) or the page goes.
+  window.addEventListener('beforeunload', (e) => {
+    if (!autosave.unsaved) return;
+    e.preventDefault();
+    e.returnValue = ''; // older browsers need both
+  });
+  window.addEventListener('pagehide', () => void autosave.flush());
+  document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') void autosave.flush(); });
+
+  commands.bindButtons(document);
+  commands.bindKeys(document);
+  editor.start();
+  await session.settled();
+  ready = true;
+  for (const p of panels) p.update();
+  commands.refresh();
+  messages.status();
+  // Open on the animation playing (unless the person prefers less motion).
+  await session.player.seek(0);
+  if (!document.body.dataset.ready) {
+    stats.firstFrameMs = performance.now();
+    document.body.dataset.ready = 'true';
+  }
+  if (!matchMedia('(prefers-reduced-motion: reduce)').matches) session.player.play();
+}
+
+const messages = new Messages(document);
+main(messages).catch((e) => {
+  messages.status('The editor could not start.');
+  messages.error(e);
+});

@@ -1,0 +1,61 @@
+// Opening a project at start: the one saved in this browser, or the sample. The sample's
+// files resolve against this module's URL's site (public/samples/), so nothing is fetched
+// from anywhere else.
+import { Recipe } from '../core/index.ts';
+import type { RecipeDoc } from '../editor/document.ts';
+import { FacewarpError, messageOf } from '../errors.ts';
+import { loadPhoto, MAX_WORKING_SIZE } from '../photo/decode.ts';
+import { loadProject, setAside } from '../storage/idb.ts';
+import type { Autosave } from './autosave.ts';
+import type { Project } from './editor.ts';
+import type { Messages } from './messages.ts';
+
+const SAMPLE_RECIPE = '/samples/astronaut.recipe.json';
+
+/** A recipe document scaled to a photo size, its shape kept (the core's pixel-centre rule). */
+export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc {
+  return JSON.parse(Recipe.scaleDocument(JSON.stringify(d), width, height)) as RecipeDoc;
+}
+
+export async function openSample(): Promise<Project> {
+  const res = await fetch(SAMPLE_RECIPE);
+  if (!res.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
+  const text = await res.text();
+  Recipe.parse(text).free();
+  let d = JSON.parse(text) as RecipeDoc;
+  const name = d.image.src ?? 'sample.png';
+  const img = await fetch(new URL(name, new URL(SAMPLE_RECIPE, location.href)));
+  if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
+  const photo = await loadPhoto(await img.blob(), name, MAX_WORKING_SIZE);
+  if (photo.width !== d.image.width || photo.height !== d.image.height) d = scaleDoc(d, photo.width, photo.height);
+  return { doc: d, photo };
+}
+
+/** The project saved in this browser, or null (none, or unreadable: then set aside, said so). */
+export async function openSaved(autosave: Autosave, messages: Messages): Promise<Project | null> {
+  const unreadable = async () => {
+    await setAside().catch(() => {});
+    messages.notice('A saved project could not be read; it was kept aside (not overwritten). Opening the sample.');
+    return null;
+  };
+  let saved;
+  try {
+    saved = await loadProject();
+  } catch (e) {
+    if (e instanceof Error && /damaged/.test(e.message)) return unreadable();
+    autosave.broken = true;
+    messages.notice(`Your work is not being saved in this browser (${messageOf(e)}). Use Export recipe to keep it.`);
+    return null;
+  }
+  if (!saved) return null;
+  try {
+    Recipe.parse(saved.recipe).free();
+    const d = JSON.parse(saved.recipe) as RecipeDoc;
+    const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
+    if (photo.width !== d.image.width || photo.height !== d.image.height) throw new Error('photo and recipe sizes differ');
+    autosave.lastSavedAt = saved.savedAt;
+    return { doc: d, photo: { ...photo, png: Promise.resolve(saved.photo) } };
+  } catch {
+    return unreadable();
+  }
+}

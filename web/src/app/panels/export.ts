@@ -1,0 +1,182 @@
+// The export panel: the animation's frame rate, loop and frame count; the output size and
+// dithering with a size estimate; GIF, video, PNG frames and sprite sheet made in the
+// worker with progress and Cancel; the recipe download; and the Embed dialog.
+import type { RecipeDoc } from '../../editor/document.ts';
+import { FacewarpError } from '../../errors.ts';
+import { pngOf } from '../../photo/png.ts';
+import type { ExportKind } from '../../worker/protocol.ts';
+import type { AppContext } from '../context.ts';
+import { baseName, download } from '../download.ts';
+import { estimateGif, estimateText } from '../estimate.ts';
+import { PanelDom } from './dom.ts';
+
+const KIND_LABEL: Record<ExportKind, string> = { gif: 'GIF', webm: 'video', frames: 'PNG frames', sprite: 'sprite sheet' };
+
+export function exportPanel(app: AppContext): { update(): void } {
+  const { editor, session, messages } = app;
+  const dom = new PanelDom(app.doc, 'export');
+  const fps = dom.one<HTMLInputElement>('#fps');
+  const loop = dom.one<HTMLSelectElement>('#loop');
+  const loopCount = dom.one<HTMLInputElement>('#loop-count');
+  const frames = dom.one<HTMLInputElement>('#frames');
+  const gifSize = dom.one<HTMLSelectElement>('#gif-size');
+  const dither = dom.one<HTMLSelectElement>('#dither');
+  const webm = dom.one<HTMLButtonElement>('#webm');
+  const progress = dom.one<HTMLProgressElement>('#gif-progress');
+  const cancel = dom.one<HTMLButtonElement>('#gif-cancel');
+  const estimate = dom.one('#gif-estimate');
+  const embedDialog = dom.one<HTMLDialogElement>('#embed-dialog');
+  const embedCode = dom.one<HTMLTextAreaElement>('#embed-code');
+  const embedCopy = dom.one<HTMLButtonElement>('#embed-copy');
+  const embedFiles = dom.one<HTMLButtonElement>('#embed-files');
+  let exporting: { cancel: () => void } | null = null;
+
+  function longSide(): number {
+    const long = Math.max(editor.photo.width, editor.photo.height);
+    const want = Number(gifSize.value);
+    return want > 0 ? Math.min(want, long) : long;
+  }
+
+  function updateEstimate(): void {
+    const r = session.recipe;
+    if (!r) return;
+    estimate.textContent = estimateText(estimateGif(editor.committed, editor.photo, longSide(), r.playbackOrder().length, dither.value as 'none' | 'ordered'));
+  }
+
+  function update(): void {
+    const d = editor.committed;
+    fps.value = String(d.animation?.fps ?? 25);
+    frames.value = d.animation?.frames ? String(d.animation.frames) : '';
+    loop.value = d.animation?.loop ?? 'loop';
+    loopCount.value = d.animation?.loopCount ? String(d.animation.loopCount) : '';
+    loopCount.disabled = loop.value === 'once';
+    updateEstimate();
+  }
+
+  const refuse = (message: string) => {
+    messages.error(new FacewarpError('BAD_INPUT', message));
+    update();
+  };
+  const setAnimation = (patch: NonNullable<RecipeDoc['animation']>) => {
+    const d = editor.committed;
+    editor.commit({ ...d, animation: { ...d.animation, ...patch } });
+  };
+
+  fps.addEventListener('change', () => {
+    const v = Math.round(Number(fps.value));
+    if (!(v >= 1 && v <= 50)) refuse('the frame rate must be between 1 and 50 frames per second (GIF delays below 2 cs are slowed down by browsers)');
+    else setAnimation({ fps: v });
+  });
+  loop.addEventListener('change', () => setAnimation({ loop: loop.value as 'once' | 'loop' | 'ping-pong' }));
+  loopCount.addEventListener('change', () => {
+    const v = loopCount.value.trim() === '' ? 0 : Math.round(Number(loopCount.value));
+    if (!(v >= 0 && v <= 1000)) refuse('the loop count must be between 0 (forever) and 1000');
+    else setAnimation({ loopCount: v });
+  });
+  frames.addEventListener('change', () => {
+    if (frames.value.trim() === '') {
+      const { frames: _f, ...rest } = editor.committed.animation ?? {};
+      editor.commit({ ...editor.committed, animation: rest });
+      return;
+    }
+    const v = Number(frames.value);
+    if (!(v >= 1 && v <= 1000)) refuse('the frame count must be between 1 and 1000');
+    else setAnimation({ frames: Math.round(v) });
+  });
+  gifSize.addEventListener('change', updateEstimate);
+  dither.addEventListener('change', updateEstimate);
+
+  async function runExport(kind: ExportKind): Promise<void> {
+    if (exporting) return;
+    const { doc: d, photo } = editor.project;
+    const job = session.worker.exportAnimation({ kind, recipe: JSON.stringify(d), size: longSide(), dither: dither.value as 'none' | 'ordered', name: baseName(photo.name) }, (v) => {
+      progress.value = v;
+      progress.textContent = `${Math.round(v * 100)} %`;
+    });
+    exporting = job;
+    app.commands.refresh();
+    progress.value = 0;
+    progress.hidden = false;
+    cancel.hidden = false;
+    messages.status(`Making the ${KIND_LABEL[kind]}…`);
+    try {
+      const res = await job.done;
+      if (!res) {
+        messages.status('Export cancelled.');
+        return;
+      }
+      for (const f of res.files) download(f.name, f.type, f.bytes);
+      const size = res.files.reduce((n, f) => n + f.bytes.byteLength, 0);
+      messages.status(`Saved ${res.files.map((f) => f.name).join(' and ')}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(size / 1024)} KB.`);
+    } catch (e) {
+      if (await session.recoverFrom(e)) {
+        messages.notice(`The render engine stopped while making the ${KIND_LABEL[kind]}; it was restarted and your project is intact. Try the export again.`);
+        messages.status('Export stopped.');
+      } else messages.error(e, `The ${KIND_LABEL[kind]} could not be made: `);
+    } finally {
+      exporting = null;
+      app.commands.refresh();
+      progress.hidden = true;
+      cancel.hidden = true;
+    }
+  }
+
+  function exportRecipe(): void {
+    const { doc: d, photo } = editor.project;
+    const text = `${JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }, null, 2)}\n`;
+    download(`${baseName(photo.name)}.recipe.json`, 'application/json', new TextEncoder().encode(text).buffer as ArrayBuffer);
+    editor.dirty = false;
+  }
+
+  // ------------------------------------------------------------ embed
+
+  function embedNames(): { photo: string; recipe: string } {
+    const base = baseName(editor.photo.name).replace(/[^\w.-]+/g, '-') || 'facewarp';
+    return { photo: `${base}.png`, recipe: `${base}.recipe.json` };
+  }
+
+  function embedSnippet(): string {
+    const n = embedNames();
+    const loopAttr = editor.committed.animation?.loop === 'once' ? '' : ' loop';
+    return `<script type="module" src="face-warp.js"></script>\n<face-warp src="${n.photo}" recipe="${n.recipe}" autoplay${loopAttr}></face-warp>`;
+  }
+
+  embedCopy.addEventListener('click', async () => {
+    try {
+      await navigator.clipboard.writeText(embedCode.value);
+      embedCopy.textContent = 'Copied';
+    } catch {
+      // Clipboard permission refused: leave the text selected for Ctrl+C.
+      embedCode.select();
+      embedCopy.textContent = 'Press Ctrl+C to copy';
+    }
+    setTimeout(() => (embedCopy.textContent = 'Copy snippet'), 2000);
+  });
+  embedFiles.addEventListener('click', async () => {
+    const n = embedNames();
+    const { doc: d, photo } = editor.project;
+    const recipeText = `${JSON.stringify({ ...d, image: { ...d.image, src: n.photo } }, null, 2)}\n`;
+    download(n.recipe, 'application/json', new TextEncoder().encode(recipeText).buffer as ArrayBuffer);
+    download(n.photo, 'image/png', await (await pngOf(photo)).arrayBuffer());
+  });
+
+  // Video only where WebCodecs can encode it (feature-detected, hidden otherwise).
+  if (typeof VideoEncoder !== 'undefined') {
+    VideoEncoder.isConfigSupported({ codec: 'vp09.00.10.08', width: 512, height: 512, bitrate: 4e6, framerate: 25 })
+      .then((r) => { webm.hidden = !r.supported; })
+      .catch(() => {});
+  }
+
+  app.services.runExport = runExport;
+  app.services.exporting = () => exporting !== null;
+  app.services.cancelExport = () => exporting?.cancel();
+  app.services.exportRecipe = exportRecipe;
+  app.services.embed = () => {
+    embedCode.value = embedSnippet();
+    embedDialog.showModal();
+    embedCode.select();
+  };
+  editor.on('change', update);
+  session.on('source', updateEstimate);
+  return { update };
+}

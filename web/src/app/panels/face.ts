@@ -1,0 +1,178 @@
+// The face panel: Find face (the face model loads on first use, on this device), the
+// boxes to pick one face of several, the keep-or-replace question, and the expression
+// presets with their intensity and combinations.
+import { landmarksToAnchors } from '../../face/anchors.ts';
+import type { DetectedFace } from '../../face/detect.ts';
+import { EXPRESSIONS } from '../../face/presets.ts';
+import { placeAnchors } from '../../editor/document.ts';
+import { FacewarpError } from '../../errors.ts';
+import type { AppContext } from '../context.ts';
+import { mixText } from '../editor.ts';
+import { PanelDom } from './dom.ts';
+
+export function facePanel(app: AppContext): { update(): void } {
+  const { editor, messages, stats } = app;
+  const dom = new PanelDom(app.doc, 'face');
+  const findButton = dom.one<HTMLButtonElement>('#find-face');
+  const expression = dom.one<HTMLSelectElement>('#expression');
+  const intensity = dom.one<HTMLInputElement>('#intensity');
+  const intensityOut = dom.one<HTMLOutputElement>('#intensity-out');
+  const exprMix = dom.one('#expr-mix');
+  const facesLayer = dom.one('.faces');
+  const choice = dom.one<HTMLDialogElement>('#face-choice');
+  const source = app.doc.getElementById('source') as HTMLCanvasElement;
+  let finding = false;
+  let modelLoaded = false;
+
+  for (const [group, label] of [['expression', 'Expressions'], ['unit', 'Action units (FACS)']] as const) {
+    const g = app.doc.createElement('optgroup');
+    g.label = label;
+    for (const [value, e] of Object.entries(EXPRESSIONS)) if (e.group === group) g.append(new Option(e.label, value));
+    expression.append(g);
+  }
+
+  function layoutFaces(): void {
+    const faces = editor.faces;
+    facesLayer.hidden = faces.length === 0;
+    while (facesLayer.children.length > faces.length) facesLayer.lastElementChild!.remove();
+    faces.forEach((f, i) => {
+      let b = facesLayer.children[i] as HTMLButtonElement | undefined;
+      if (!b) {
+        const button = app.doc.createElement('button');
+        button.type = 'button';
+        button.className = 'face-box';
+        button.append(app.doc.createElement('span'));
+        button.addEventListener('click', () => void useFace(editor.faces[Number(button.dataset.face)]));
+        button.addEventListener('pointerdown', (e) => e.stopPropagation());
+        facesLayer.append(button);
+        b = button;
+      }
+      b.dataset.face = String(i);
+      b.setAttribute('aria-label', `Face ${i + 1} of ${faces.length}`);
+      b.firstElementChild!.textContent = String(i + 1);
+      const a = editor.view.toScreen({ x: f.box.x, y: f.box.y });
+      const c = editor.view.toScreen({ x: f.box.x + f.box.width, y: f.box.y + f.box.height });
+      Object.assign(b.style, { left: `${a.x}px`, top: `${a.y}px`, width: `${c.x - a.x}px`, height: `${c.y - a.y}px` });
+    });
+  }
+
+  async function findFace(): Promise<void> {
+    finding = true;
+    findButton.setAttribute('aria-busy', 'true');
+    app.commands.refresh();
+    editor.setFaces([]);
+    const photoAtStart = editor.photo;
+    messages.status(modelLoaded ? 'Looking for faces…' : 'Loading the face model (once, from this site; the photo stays on this device)…');
+    try {
+      const { detectFaces } = await import('../../face/detect.ts');
+      const t0 = performance.now();
+      const found = await detectFaces(source, (text) => messages.status(text));
+      stats.detectMs = performance.now() - t0;
+      modelLoaded = true;
+      if (editor.photo !== photoAtStart) return; // another photo came in meanwhile
+      if (found.length === 0) {
+        messages.error(new FacewarpError('NO_FACE', 'no face was found in this photo. Place anchors by hand: double-click on the source photo (or try a larger, frontal, well-lit face).'));
+        messages.status();
+        return;
+      }
+      messages.clearError();
+      if (found.length === 1) {
+        await useFace(found[0]);
+        return;
+      }
+      editor.setFaces(found);
+      messages.status(`Found ${found.length} faces: click the one to animate (Esc cancels).`);
+      (facesLayer.firstElementChild as HTMLElement | null)?.focus();
+    } catch (e) {
+      messages.error(e, 'Find face failed: ');
+      messages.status();
+    } finally {
+      finding = false;
+      findButton.removeAttribute('aria-busy');
+      app.commands.refresh();
+    }
+  }
+
+  function askKeepOrReplace(count: number): Promise<'keep' | 'replace' | 'cancel'> {
+    choice.querySelector('p')!.textContent = `This photo already has ${count} anchor${count === 1 ? '' : 's'}. Replace them with the face's anchors, or keep them and add the face's?`;
+    choice.showModal();
+    return new Promise((resolve) => {
+      choice.addEventListener('close', () => resolve((choice.returnValue || 'cancel') as 'keep' | 'replace' | 'cancel'), { once: true });
+    });
+  }
+
+  async function useFace(f: DetectedFace): Promise<void> {
+    editor.setFaces([]);
+    const { width, height } = editor.photo;
+    const placed = landmarksToAnchors(f.landmarks, width, height);
+    const d = editor.committed;
+    let keep = false;
+    if (d.anchors.length > 0) {
+      const answer = await askKeepOrReplace(d.anchors.length);
+      if (answer === 'cancel') {
+        messages.status();
+        return;
+      }
+      keep = answer === 'keep';
+    }
+    editor.dropExpression();
+    const next = placeAnchors(editor.committed, placed, keep);
+    if (!editor.commit(next)) return;
+    if (editor.poseKey(next) === 0 && next.keyframes.length > 1) editor.setActivePose(1);
+    editor.select([]);
+    update();
+    messages.notice(`Placed ${placed.length} anchors on the face (${placed.filter((a) => a.landmark !== undefined).length} on landmarks, the rest hold the hair and background still). Pick an Expression, or drag any anchor.`);
+  }
+
+  function update(): void {
+    const ok = editor.committed.anchors.some((a) => a.landmark !== undefined);
+    expression.disabled = !ok;
+    intensity.disabled = !ok;
+    expression.title = ok ? '' : 'Use Find face first: expressions move the anchors it places';
+    const session = editor.currentExpression();
+    if (!session && editor.expression) {
+      // Another pose (or another anchor set): start over there.
+      editor.dropExpression();
+      expression.value = '';
+    }
+    exprMix.textContent = session && session.mix.filter((m) => m.expression).length > 1 ? mixText(session.mix) : '';
+    app.commands.refresh();
+  }
+
+  function apply(final: boolean): void {
+    intensityOut.value = `${intensity.value} %`;
+    try {
+      editor.applyExpression(expression.value, Number(intensity.value) / 100, final);
+    } catch (e) {
+      messages.error(e, 'The expression was not applied: ');
+    }
+  }
+
+  expression.addEventListener('change', () => apply(true));
+  intensity.addEventListener('input', () => {
+    if (expression.value) apply(false);
+    else intensityOut.value = `${intensity.value} %`;
+  });
+  intensity.addEventListener('change', () => {
+    if (expression.value) apply(true);
+  });
+
+  app.services.findFace = findFace;
+  app.services.finding = () => finding;
+  app.services.combineExpression = () => {
+    if (!editor.combineExpression()) return;
+    expression.value = '';
+    intensity.value = '100';
+    intensityOut.value = '100 %';
+    update();
+    exprMix.textContent = `${mixText(editor.expression!.mix)} + …`;
+    expression.focus();
+  };
+  for (const type of ['change', 'pose', 'expression'] as const) editor.on(type, update);
+  editor.on('faces', () => {
+    layoutFaces();
+    if (!editor.faces.length && !finding) messages.status();
+  });
+  editor.on('view', layoutFaces);
+  return { update };
+}

@@ -1,0 +1,60 @@
+// The inspector: the warp method (the core's list), the sigma of the selected anchors, the
+// anchor count and the edited pose's name, and the anchor buttons' states.
+import { methods } from '../../core/index.ts';
+import { setSigma } from '../../editor/document.ts';
+import { FacewarpError } from '../../errors.ts';
+import type { AppContext } from '../context.ts';
+import { PanelDom } from './dom.ts';
+
+export function inspectorPanel(app: AppContext): { update(): void } {
+  const { editor, messages } = app;
+  const dom = new PanelDom(app.doc, 'inspector');
+  const method = dom.one<HTMLSelectElement>('#method');
+  const sigma = dom.one<HTMLInputElement>('#sigma');
+  const addMode = dom.one<HTMLButtonElement>('#add-mode');
+  const pair = dom.one<HTMLButtonElement>('#pair');
+  const anchorCount = app.doc.getElementById('anchor-count')!;
+  const poseName = app.doc.getElementById('pose-name')!;
+
+  for (const m of methods()) method.add(new Option(m.label, m.name));
+
+  function update(): void {
+    const d = editor.doc;
+    const sel = [...editor.selection];
+    anchorCount.textContent = String(d.anchors.length);
+    const single = sel.length === 1 ? d.anchors[sel[0]] : undefined;
+    pair.textContent = single?.mirror !== undefined ? 'Unpair mirror' : 'Pair as mirror';
+    sigma.disabled = sel.length === 0;
+    const own = sel.map((i) => d.anchors[i]?.sigma);
+    sigma.value = sel.length && own.every((s) => s !== undefined && s === own[0]) ? String(Math.round(own[0]! * 100) / 100) : '';
+    sigma.placeholder = sel.length === 1 && app.session.mesh ? `auto (${(app.session.mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto';
+    method.value = d.method ?? 'piecewise';
+    method.disabled = !app.services.ready();
+    const k = editor.poseKey(d);
+    poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
+    addMode.setAttribute('aria-pressed', String(editor.addMode));
+  }
+
+  method.addEventListener('change', () => {
+    const m = method.value;
+    if (m !== (editor.doc.method ?? 'piecewise')) editor.commit({ ...editor.committed, method: m as typeof editor.committed.method });
+  });
+  sigma.addEventListener('change', () => {
+    const v = sigma.value.trim() === '' ? undefined : Number(sigma.value);
+    const max = Math.max(editor.photo.width, editor.photo.height);
+    if (v !== undefined && !(v >= 0.5 && v <= max)) {
+      messages.error(new FacewarpError('BAD_INPUT', `sigma must be between 0.5 and ${max} px`));
+      update();
+      return;
+    }
+    editor.commit(setSigma(editor.committed, editor.selection, v));
+  });
+  editor.on('mode', () => {
+    if (editor.placing !== null) messages.status(`Click where anchor ${editor.placing + 1} should go (Esc cancels).`);
+    else if (editor.addMode) messages.status('Click on the source photo to add anchors.');
+    else messages.status();
+  });
+  for (const type of ['change', 'preview', 'selection', 'pose', 'revert'] as const) editor.on(type, update);
+  app.session.on('mesh', update);
+  return { update };
+}

@@ -1,0 +1,130 @@
+// The photo panel: bringing a project in and starting over. A photo by the Upload button,
+// by dropping it on the page or by pasting it; a recipe by Import; New (an empty project on
+// the same photo) and Forget (delete what this browser stored, open the sample).
+import { Recipe } from '../../core/index.ts';
+import { emptyDoc, type RecipeDoc } from '../../editor/document.ts';
+import { FacewarpError } from '../../errors.ts';
+import { loadPhoto } from '../../photo/decode.ts';
+import type { Autosave } from '../autosave.ts';
+import type { AppContext } from '../context.ts';
+import type { Photo, Project } from '../editor.ts';
+import { scaleDoc } from '../open.ts';
+import { PanelDom } from './dom.ts';
+
+const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
+
+export function photoPanel(app: AppContext, autosave: Autosave, openSample: () => Promise<Project>): void {
+  const { editor, messages } = app;
+  const dom = new PanelDom(app.doc, 'photo');
+  const upload = dom.one<HTMLInputElement>('#upload');
+  const importInput = dom.one<HTMLInputElement>('#import');
+  const workingSize = dom.one<HTMLSelectElement>('#working-size');
+
+  async function loadFile(file: File | Blob, name: string): Promise<void> {
+    let photo: Photo;
+    try {
+      photo = await loadPhoto(file, name, Number(workingSize.value));
+    } catch (e) {
+      messages.error(e);
+      return;
+    }
+    messages.clearError();
+    const d = editor.committed;
+    let keep = d.anchors.length > 0;
+    let next: RecipeDoc = emptyDoc(photo.width, photo.height, name);
+    if (keep) {
+      try {
+        next = { ...scaleDoc(d, photo.width, photo.height), name };
+        Recipe.parse(JSON.stringify(next)).free();
+      } catch {
+        // On a tiny or very different photo the scaled anchors would collide: start empty.
+        keep = false;
+        next = emptyDoc(photo.width, photo.height, name);
+      }
+    }
+    editor.select([]);
+    editor.open({ doc: next, photo });
+    const extra = [
+      photo.animated ? 'It is animated: facewarp uses its first frame.' : '',
+      photo.transparent ? 'It has transparent areas: they stay transparent in PNG frames and sprite sheets, and become white in GIF and video.' : '',
+    ].filter(Boolean).join(' ');
+    messages.notice(`${keep
+      ? `Loaded "${name}" (${photo.width}×${photo.height}). Your ${d.anchors.length} anchors were kept, scaled to it: drag the source points onto the face, press Find face, or press New to start empty. Undo brings the previous photo back.`
+      : `Loaded "${name}" (${photo.width}×${photo.height}). Double-click the source photo to add anchors, or press Find face.`}${extra ? ` ${extra}` : ''}`);
+  }
+
+  upload.addEventListener('change', () => {
+    const f = upload.files?.[0];
+    upload.value = '';
+    if (f) void loadFile(f, f.name);
+  });
+  window.addEventListener('dragover', (e) => {
+    if (![...(e.dataTransfer?.types ?? [])].includes('Files')) return;
+    e.preventDefault();
+    app.doc.body.classList.add('drop-target');
+  });
+  window.addEventListener('dragleave', (e) => {
+    if (e.relatedTarget === null) app.doc.body.classList.remove('drop-target');
+  });
+  window.addEventListener('drop', (e) => {
+    e.preventDefault();
+    app.doc.body.classList.remove('drop-target');
+    const f = e.dataTransfer?.files?.[0];
+    if (!f) return;
+    if (/\.json$/i.test(f.name) || f.type === 'application/json') {
+      messages.error(new FacewarpError('BAD_INPUT', `"${f.name}" is a recipe: use Import recipe to load it`));
+      return;
+    }
+    void loadFile(f, f.name);
+  });
+  window.addEventListener('paste', (e) => {
+    const item = [...(e.clipboardData?.items ?? [])].find((i) => i.kind === 'file');
+    const f = item?.getAsFile();
+    if (f) {
+      e.preventDefault();
+      void loadFile(f, f.name || 'pasted image.png');
+    }
+  });
+
+  importInput.addEventListener('change', async () => {
+    const f = importInput.files?.[0];
+    importInput.value = '';
+    if (!f) return;
+    try {
+      if (f.size > MAX_RECIPE_BYTES) throw new FacewarpError('FILE_TOO_LARGE', `the file is ${(f.size / 1e6).toFixed(1)} MB; recipes are at most 10 MB`);
+      const text = await f.text();
+      const r = Recipe.parse(text);
+      let d = JSON.parse(r.toJson()) as RecipeDoc;
+      r.free();
+      const p = editor.photo;
+      if (d.image.width !== p.width || d.image.height !== p.height) d = scaleDoc(d, p.width, p.height);
+      messages.clearError();
+      if (!editor.commit(d)) return;
+      editor.select([]);
+      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.`);
+    } catch (e) {
+      messages.error(e, `Could not import "${f.name}": `);
+    }
+  });
+
+  app.services.newProject = async () => {
+    const d = editor.committed;
+    if (d.anchors.length && editor.dirty && !(await messages.confirm(`Discard the ${d.anchors.length} anchors and the poses of this project? (Undo brings them back.)`))) return;
+    const p = editor.photo;
+    if (!editor.commit(emptyDoc(p.width, p.height, p.name))) return;
+    editor.select([]);
+    editor.dirty = false;
+    messages.notice('New project: double-click the source photo to add anchors.');
+  };
+
+  app.services.forget = async () => {
+    if (!(await messages.confirm('Forget this project? The photo and anchors saved in this browser are deleted (nothing else is stored), and the sample opens. Export the recipe first to keep it.', 'Forget'))) return;
+    try {
+      await autosave.forget(async () => editor.reset(await openSample()));
+    } catch (e) {
+      messages.error(e, 'The saved project could not be deleted: ');
+      return;
+    }
+    messages.notice('Forgotten: nothing of that project is stored in this browser any more. This is the sample (it is saved again only when you edit it).');
+  };
+}

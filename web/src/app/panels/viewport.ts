@@ -1,0 +1,269 @@
+// The viewport panel: the two panes (source photo, warped preview) with their anchor
+// handles and overlays, pointer and touch input through the editor's tool, wheel and
+// pinch zoom, the frames the render session sends, and the zoom services.
+import { screenPoint, type ScreenPoint } from '../../render/view.ts';
+import { hitTest, inBox } from '../../editor/hit.ts';
+import { LONG_PRESS_MS } from '../../editor/tool.ts';
+import type { Space } from '../../editor/document.ts';
+import type { AppContext } from '../context.ts';
+import { PanelDom } from './dom.ts';
+import { drawDiff, drawOverlay, warningText } from './overlay-draw.ts';
+
+const VIEWS: Space[] = ['source', 'destination'];
+
+interface Pane {
+  vp: HTMLElement;
+  stage: HTMLElement;
+  overlay: HTMLCanvasElement;
+  handles: HTMLElement;
+}
+
+export function viewportPanel(app: AppContext): void {
+  const { editor, session, messages, stats } = app;
+  const dom = new PanelDom(app.doc, 'viewport');
+  const source = dom.one<HTMLCanvasElement>('#source');
+  const preview = dom.one<HTMLCanvasElement>('#preview');
+  const diff = dom.one<HTMLCanvasElement>('#diff');
+  const warning = dom.one('#warning');
+  const pane = (v: Space): Pane => {
+    const vp = dom.one(`.viewport[data-view="${v}"]`);
+    return { vp, stage: vp.querySelector('.stage')!, overlay: vp.querySelector('.overlay')!, handles: vp.querySelector('.handles')! };
+  };
+  const panes: Record<Space, Pane> = { source: pane('source'), destination: pane('destination') };
+  const view = editor.view;
+
+  // ------------------------------------------------------------ layout
+
+  const screenPositions = (v: Space): ScreenPoint[] => editor.positions(v).map(([x, y]) => view.toScreen({ x, y }));
+
+  function layoutStage(): void {
+    const p = editor.photo;
+    for (const v of VIEWS) {
+      const { stage } = panes[v];
+      stage.style.width = `${p.width}px`;
+      stage.style.height = `${p.height}px`;
+      stage.style.transform = `translate(${view.panX}px, ${view.panY}px) scale(${view.scale})`;
+    }
+    layoutHandles();
+    scheduleOverlay();
+  }
+
+  function fit(): void {
+    const p = editor.photo;
+    const vp = panes.source.vp;
+    for (const v of VIEWS) panes[v].vp.style.height = `${Math.min(window.innerHeight * 0.62, (vp.clientWidth * p.height) / p.width)}px`;
+    view.fit(p.width, p.height, vp.clientWidth, vp.clientHeight);
+    editor.viewChanged();
+  }
+
+  function zoomBy(f: number): void {
+    const vp = panes.source.vp;
+    view.zoomAt(f, { x: vp.clientWidth / 2, y: vp.clientHeight / 2 });
+    editor.viewChanged();
+  }
+
+  function layoutHandles(): void {
+    const d = editor.doc;
+    for (const v of VIEWS) {
+      const layer = panes[v].handles;
+      while (layer.children.length > d.anchors.length) layer.lastElementChild!.remove();
+      while (layer.children.length < d.anchors.length) {
+        const b = app.doc.createElement('button');
+        b.type = 'button';
+        b.className = 'handle';
+        b.dataset.anchor = String(layer.children.length);
+        b.dataset.view = v;
+        layer.appendChild(b);
+      }
+      const pts = screenPositions(v);
+      [...layer.children].forEach((node, i) => {
+        const b = node as HTMLButtonElement;
+        const a = d.anchors[i];
+        const name = v === 'destination' ? `Anchor ${i + 1}` : `Source point ${i + 1}`;
+        if (b.getAttribute('aria-label') !== name) b.setAttribute('aria-label', name);
+        b.title = `${name}${a.label ? ` (${a.label})` : ''}${a.mirror !== undefined ? `, mirrors ${a.mirror + 1}` : ''}`;
+        b.style.left = `${pts[i].x}px`;
+        b.style.top = `${pts[i].y}px`;
+        b.classList.toggle('selected', editor.selection.has(i));
+        b.classList.toggle('mirrored', a.mirror !== undefined);
+        b.classList.toggle('placing', editor.placing === i);
+        b.setAttribute('aria-pressed', String(editor.selection.has(i)));
+      });
+    }
+  }
+
+  let overlayQueued = false;
+  function scheduleOverlay(): void {
+    if (overlayQueued) return;
+    overlayQueued = true;
+    requestAnimationFrame(() => {
+      overlayQueued = false;
+      const poseFrame = session.showing === 'pose' ? session.lastFrame : null;
+      for (const v of VIEWS) drawOverlay(panes[v].overlay, panes[v].vp.clientWidth, panes[v].vp.clientHeight, { editor, view: v, mesh: session.mesh, poseFrame });
+    });
+  }
+
+  function showWarning(): void {
+    const f = session.lastFrame;
+    const text = f ? warningText(f) : '';
+    warning.hidden = !text || !editor.overlays.folds;
+    warning.textContent = text;
+  }
+
+  // ------------------------------------------------------------ what the editor and the renderer say
+
+  editor.on('change', ({ photoChanged }) => {
+    if (photoChanged) {
+      const p = editor.photo;
+      for (const c of [source, preview, diff]) {
+        c.width = p.width;
+        c.height = p.height;
+        c.style.width = `${p.width}px`;
+        c.style.height = `${p.height}px`;
+      }
+      source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
+      fit();
+    }
+    app.doc.body.dataset.version = String(editor.version);
+    layoutHandles();
+    scheduleOverlay();
+  });
+  for (const type of ['preview', 'revert', 'refused', 'selection', 'mode', 'pose'] as const) {
+    editor.on(type, () => {
+      layoutHandles();
+      scheduleOverlay();
+    });
+  }
+  editor.on('view', layoutStage);
+  editor.on('box', scheduleOverlay);
+  editor.on('overlays', () => {
+    diff.hidden = !editor.overlays.diff;
+    scheduleOverlay();
+    showWarning();
+  });
+  session.on('mesh', scheduleOverlay);
+  session.on('playing', ({ playing }) => app.doc.body.classList.toggle('playing', playing));
+  session.on('frame', ({ image, label, kind, result }) => {
+    preview.dataset.frame = label;
+    stats.framesDrawn++;
+    // A half-size drag preview is shown at its own resolution and stretched by CSS: no
+    // rescaling on the main thread. The canvas returns to full size with the next full frame.
+    if (preview.width !== image.width || preview.height !== image.height) {
+      preview.width = image.width;
+      preview.height = image.height;
+    }
+    preview.getContext('2d')!.putImageData(image, 0, 0);
+    if (kind === 'animation' || !result) return;
+    if (kind === 'pose') {
+      diff.hidden = !editor.overlays.diff;
+      if (editor.overlays.diff) drawDiff(diff, result, editor.photo);
+    }
+    const text = warningText(result);
+    warning.hidden = !text || !editor.overlays.folds;
+    warning.textContent = text;
+    scheduleOverlay();
+    messages.rendered();
+  });
+  window.addEventListener('resize', fit);
+
+  app.services.zoomBy = zoomBy;
+  app.services.fit = fit;
+
+  // ------------------------------------------------------------ pointer input
+
+  const pointers = new Map<number, ScreenPoint>();
+  let pinch: { dist: number; mid: ScreenPoint } | null = null;
+  let longPressTimer = 0;
+  let wheelTimer = 0;
+
+  const local = (e: PointerEvent | WheelEvent | MouseEvent, vp: HTMLElement): ScreenPoint => {
+    const r = vp.getBoundingClientRect();
+    return screenPoint(e.clientX - r.left, e.clientY - r.top);
+  };
+
+  function hitAt(v: Space, sp: ScreenPoint, target: EventTarget | null) {
+    const h = (target as HTMLElement | null)?.closest?.('[data-anchor]') as HTMLElement | null;
+    if (h && h.dataset.view === v) return { kind: 'anchor' as const, id: Number(h.dataset.anchor) };
+    const n = editor.doc.anchors.length;
+    const rings = new Set<number>(editor.overlays.rings ? Array.from({ length: n }, (_, i) => i) : editor.selection);
+    const radii = Array.from({ length: n }, (_, i) => editor.sigmaOf(i) * view.scale);
+    return hitTest(sp, screenPositions(v), radii, rings);
+  }
+
+  function pinchState(): { dist: number; mid: ScreenPoint } {
+    const [a, b] = [...pointers.values()];
+    return { dist: Math.hypot(a.x - b.x, a.y - b.y), mid: screenPoint((a.x + b.x) / 2, (a.y + b.y) / 2) };
+  }
+
+  for (const v of VIEWS) {
+    const { vp } = panes[v];
+    vp.addEventListener('pointerdown', (e) => {
+      if (e.button === 2) return;
+      const sp = local(e, vp);
+      pointers.set(e.pointerId, sp);
+      try {
+        vp.setPointerCapture(e.pointerId);
+      } catch {
+        // A synthetic pointer (scripted drag) cannot be captured; events still arrive here.
+      }
+      e.preventDefault();
+      if (pointers.size === 2) {
+        editor.applyEffects(editor.tool.cancel());
+        clearTimeout(longPressTimer);
+        pinch = pinchState();
+        return;
+      }
+      if (pointers.size > 2) return;
+      const hit = hitAt(v, sp, e.target);
+      if (hit.kind === 'anchor') (panes[v].handles.children[hit.id] as HTMLElement | undefined)?.focus({ preventScroll: true });
+      editor.applyEffects(editor.tool.down(v, sp, view.toImage(sp), hit, { shift: e.shiftKey, alt: e.altKey, pan: editor.panHeld || e.button === 1 }, e.pointerType === 'touch'));
+      if (editor.tool.longPressArmed) longPressTimer = window.setTimeout(() => editor.applyEffects(editor.tool.longPress()), LONG_PRESS_MS);
+    });
+    vp.addEventListener('pointermove', (e) => {
+      if (!pointers.has(e.pointerId)) return;
+      const sp = local(e, vp);
+      pointers.set(e.pointerId, sp);
+      if (pinch && pointers.size === 2) {
+        const now = pinchState();
+        view.zoomAt(now.dist / pinch.dist, now.mid);
+        view.pan(now.mid.x - pinch.mid.x, now.mid.y - pinch.mid.y);
+        pinch = now;
+        editor.viewChanged();
+        return;
+      }
+      editor.applyEffects(editor.tool.move(sp, view.toImage(sp)));
+    });
+    const end = (e: PointerEvent) => {
+      if (!pointers.has(e.pointerId)) return;
+      pointers.delete(e.pointerId);
+      clearTimeout(longPressTimer);
+      if (pinch) {
+        if (pointers.size < 2) pinch = null;
+        return;
+      }
+      const sp = local(e, vp);
+      if (e.type === 'pointercancel') editor.applyEffects(editor.tool.cancel());
+      else editor.applyEffects(editor.tool.up(sp, view.toImage(sp), () => (editor.box ? inBox(editor.box.from, editor.box.to, screenPositions(v)) : [])));
+    };
+    vp.addEventListener('pointerup', end);
+    vp.addEventListener('pointercancel', end);
+    vp.addEventListener('dblclick', (e) => {
+      if (v !== 'source' || (e.target as HTMLElement).closest('[data-anchor]')) return;
+      editor.applyEffects([{ type: 'add', at: view.toImage(local(e, vp)) }]);
+    });
+    vp.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      const sp = local(e, vp);
+      const hit = hitAt(v, sp, e.target);
+      if (hit.kind === 'anchor' && editor.selection.has(hit.id)) {
+        // The wheel over a selected anchor changes its sigma; one undo step when it rests.
+        editor.scaleSigma(e.deltaY < 0 ? 1.1 : 1 / 1.1);
+        clearTimeout(wheelTimer);
+        wheelTimer = window.setTimeout(() => editor.commitLive(), 350);
+        return;
+      }
+      view.zoomAt(Math.exp(-e.deltaY * 0.0015), sp);
+      editor.viewChanged();
+    }, { passive: false });
+  }
+}

@@ -1,0 +1,243 @@
+// The page's side of rendering: follows the Editor and keeps the render worker in step
+// with it (the photo, the recipe, the pose being edited, latest wins while dragging), plays
+// the animation through the Player, and starts a new worker when one dies, from the
+// project the page holds. It draws nothing: frames go out as `frame` events.
+import { Recipe } from '../core/index.ts';
+import { codeOf } from '../errors.ts';
+import { positionsOf, sources, type RecipeDoc } from '../editor/document.ts';
+import { Player } from '../render/player.ts';
+import { RenderClient, type WorkerLike } from '../worker/client.ts';
+import type { FrameResult, MeshInfo } from '../worker/protocol.ts';
+import type { Editor, Photo } from './editor.ts';
+import { Emitter } from './emitter.ts';
+
+export interface SessionEvents {
+  /** A frame to show: the edited pose (`pose`, or `preview` while dragging), or an animation frame. */
+  frame: { image: ImageData; label: string; kind: 'pose' | 'preview' | 'animation'; result?: FrameResult; k?: number };
+  /** The engine's mesh and sigmas for the current anchors. */
+  mesh: Record<string, never>;
+  playing: { playing: boolean };
+  /** A new animation (frame count, timing) after a committed change. */
+  source: Record<string, never>;
+  /** The engine was restarted after it stopped. */
+  restarted: Record<string, never>;
+  /** Rendering failed (and was not a crash the session recovered from). */
+  error: { error: unknown; prefix?: string };
+  /** A good frame arrived (render errors shown before can go). */
+  rendered: Record<string, never>;
+}
+
+const frameImage = (f: FrameResult) => new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
+
+/** The settings that shape the warp (not the poses): a new recipe goes to the worker when
+ * these change; poses travel as positions. */
+function settingsKey(d: RecipeDoc, photo: Photo | null): string {
+  return JSON.stringify([sources(d), d.anchors.map((a) => a.sigma ?? null), d.method ?? null, d.pinning ?? null, d.sigma ?? null, d.smoothing ?? null, photo?.width, photo?.height]);
+}
+
+export class RenderSession {
+  private client: RenderClient;
+  private readonly events = new Emitter<SessionEvents>();
+  private appliedKey = '';
+  private playerKey = '';
+  /** The photo the worker holds (cached frames belong to it). */
+  private photoShown: Photo | null = null;
+  private recovering: Promise<boolean> | null = null;
+  /** The committed document parsed by the core (timing, positions of each frame). */
+  recipe: Recipe | null = null;
+  mesh: MeshInfo | null = null;
+  /** The last full-size frame of the edited pose (folds, the difference overlay). */
+  lastFrame: FrameResult | null = null;
+  /** Whether the preview shows the edited pose or an animation frame. */
+  showing: 'pose' | 'frame' = 'frame';
+  readonly player: Player;
+  private editor!: Editor;
+  /** The latest catch-up with a committed change (what `settled` waits for). */
+  private catchingUp: Promise<void> = Promise.resolve();
+
+  /** The worker starts at once (it loads the engine while the project opens). */
+  constructor(
+    private readonly makeWorker: () => WorkerLike,
+    private readonly wasm: string | ArrayBuffer,
+  ) {
+    this.client = new RenderClient(makeWorker(), wasm);
+    this.player = new Player(
+      (image, k) => {
+        this.showing = 'frame';
+        this.emit('frame', { image, label: `${k}@${this.editor.version}`, kind: 'animation', k });
+      },
+      (playing) => this.emit('playing', { playing }),
+      (e) => void this.recoverFrom(e).then((ok) => { if (!ok) this.emit('error', { error: e }); }),
+    );
+  }
+
+  /** Follow `editor` from now on: its changes go to the worker and the player. */
+  follow(editor: Editor): void {
+    this.editor = editor;
+    editor.on('change', ({ photoChanged }) => {
+      this.catchingUp = this.afterChange(photoChanged);
+    });
+    editor.on('preview', () => {
+      this.player.pause();
+      void this.refreshPose(true);
+    });
+    editor.on('revert', () => void this.refreshPose());
+    editor.on('refused', () => void this.refreshPose());
+    editor.on('pose', () => {
+      this.player.pause();
+      void this.refreshPose();
+    });
+  }
+
+  /** Resolves when the last committed change has reached the worker and been rendered. */
+  settled(): Promise<void> {
+    return this.catchingUp;
+  }
+
+  on<K extends keyof SessionEvents>(type: K, fn: (d: SessionEvents[K]) => void): () => void {
+    return this.events.on(type, fn);
+  }
+
+  private emit<K extends keyof SessionEvents>(type: K, d: SessionEvents[K]): void {
+    this.events.emit(type, d);
+  }
+
+  /** Resolves once the worker has loaded the engine. */
+  whenReady(): Promise<unknown> {
+    return this.client.whenReady();
+  }
+
+  /** The worker, for exports and the benchmark's hooks. */
+  get worker(): RenderClient {
+    return this.client;
+  }
+
+  /** Send the photo to the worker (cached frames and settings belong to the old one). */
+  async showPhoto(): Promise<void> {
+    const p = this.editor.photo;
+    this.photoShown = p;
+    this.appliedKey = '';
+    await this.client.setPhoto(p.width, p.height, p.data);
+  }
+
+  /** The worker's recipe follows `d` when the warp settings changed. */
+  private async ensureRecipe(d: RecipeDoc): Promise<void> {
+    const key = settingsKey(d, this.photoShown);
+    if (key === this.appliedKey) return;
+    this.appliedKey = key;
+    try {
+      const { mesh } = await this.client.loadRecipe(JSON.stringify(d), null);
+      this.mesh = mesh;
+      this.editor.engineSigmas = mesh.sigmas;
+      this.emit('mesh', {});
+    } catch (e) {
+      this.appliedKey = '';
+      throw e;
+    }
+  }
+
+  /** Render the edited pose (latest wins); `preview` = half size, while dragging. */
+  async refreshPose(preview = false): Promise<void> {
+    const d = this.editor.doc;
+    const v = this.editor.version;
+    try {
+      await this.ensureRecipe(d);
+      const f = await this.client.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()) }, preview);
+      if (!f) return;
+      this.showing = 'pose';
+      if (!f.preview) this.lastFrame = f;
+      // Labelled with the version this pose was asked for, so a slower, older render never
+      // passes for the current one.
+      this.emit('frame', { image: frameImage(f), label: f.preview ? `preview@${v}` : `pose@${v}`, kind: f.preview ? 'preview' : 'pose', result: f });
+      this.emit('rendered', {});
+    } catch (e) {
+      if (await this.recoverFrom(e)) return;
+      this.emit('error', { error: e });
+    }
+  }
+
+  /**
+   * If the worker died or its engine trapped, start a new one from the project the page
+   * holds (photo and recipe), say what happened, and render again. Nothing is lost: the
+   * document never lived only in the worker. Resolves to whether it recovered.
+   */
+  recoverFrom(e: unknown): Promise<boolean> {
+    const code = codeOf(e);
+    if (code !== 'ENGINE_CRASHED' && code !== 'WORKER_FAILED') return Promise.resolve(false);
+    this.recovering ??= (async () => {
+      this.client.terminate();
+      this.client = new RenderClient(this.makeWorker(), this.wasm);
+      this.appliedKey = '';
+      await this.client.whenReady();
+      await this.showPhoto();
+      this.emit('restarted', {});
+      this.newPlayerSource();
+      this.recovering = null;
+      void this.refreshPose();
+      return true;
+    })().catch((error) => {
+      this.recovering = null;
+      this.emit('error', { error, prefix: 'The render engine could not be restarted: ' });
+      return false;
+    });
+    return this.recovering;
+  }
+
+  /** After a committed change: the photo if it changed, a new animation, the pose. */
+  private async afterChange(photoChanged: boolean): Promise<void> {
+    if (photoChanged) await this.showPhoto();
+    this.newPlayerSource();
+    this.player.pause();
+    await this.refreshPose();
+  }
+
+  /** Parse the committed document for playback; frames whose anchor positions did not
+   * change, under the same warp settings and photo, keep their cached pixels. */
+  newPlayerSource(): void {
+    const d = this.editor.committed;
+    const old = this.recipe;
+    const oldKey = this.playerKey;
+    let r: Recipe;
+    try {
+      r = Recipe.parse(JSON.stringify(d));
+    } catch (e) {
+      this.recipe = null;
+      this.emit('error', { error: e });
+      return;
+    }
+    this.recipe = r;
+    const times = Array.from(r.frameTimes());
+    this.playerKey = settingsKey(d, this.editor.photo);
+    const sameSettings = old !== null && oldKey === this.playerKey && this.photoShown === this.editor.photo;
+    const oldTimes = old ? Array.from(old.frameTimes()) : [];
+    const unchanged = (k: number) => {
+      if (!sameSettings || !old || oldTimes.length !== times.length) return false;
+      const a = old.positionsAt(oldTimes[k]);
+      const b = r.positionsAt(times[k]);
+      return a.length === b.length && a.every((v, i) => v === b[i]);
+    };
+    this.player.setSource({
+      frameCount: r.frameCount,
+      fps: r.fps,
+      order: Array.from(r.playbackOrder()),
+      once: r.loopMode === 'once',
+      render: async (k) => {
+        // Positions first: `r` is freed when the next edit replaces it.
+        const positions = r.positionsAt(times[k] ?? 0);
+        await this.ensureRecipe(this.editor.committed);
+        return frameImage(await this.client.render({ positions }));
+      },
+    }, unchanged);
+    old?.free();
+    this.emit('source', {});
+  }
+
+  /** Play, or pause; from the edited pose, playback starts at the current frame. */
+  togglePlay(): void {
+    if (this.player.playing) this.player.pause();
+    else {
+      if (this.showing === 'pose') void this.player.seek(this.player.frame);
+      this.player.play();
+    }
+  }
+}

@@ -1,0 +1,17 @@
+// The shape of the core's method list (`methodList()` in wasm-core/src/api): the list itself
+// lives in the core; this file only types it.
+
+/** A method's name as recipes spell it; the core's list says which exist. */
+export type MethodName = string;
+
+export interface MethodInfo {
+  name: MethodName;
+  /** What a person reads in a menu. */
+  label: string;
+  /** Local warps move only near the anchors that move (the paper's point). */
+  local: boolean;
+  /** The fewest anchors the method solves with… */
+  minAnchors: number;
+  /** …counting the pinned corners and border points (true) or only the person's own (false). */
+  pinsCount: boolean;
+}

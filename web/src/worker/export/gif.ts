@@ -1,0 +1,34 @@
+// GIF: one global palette from the photo, frames streamed into the core's encoder (gif.rs).
+import { GifEncoder, gifDelay } from '../../core/index.ts';
+import { gifLoops } from './layout.js';
+import { onWhite, opaque } from './pixels.ts';
+import type { Sink, SinkInput } from './sink.ts';
+
+export function gifSink(input: SinkInput): Sink {
+  const img = input.image;
+  const clear = opaque(img.rgba);
+  const gif = new GifEncoder(img.width, img.height, clear ? img.rgba : onWhite(img.rgba), input.dither, gifLoops(input.loopMode, input.loopCount));
+  const delay = gifDelay(input.fps);
+  // The file leaves wasm memory frame by frame (a long export would otherwise keep its
+  // whole file, and wasm memory never shrinks).
+  const parts: Uint8Array[] = [];
+  return {
+    add: async (frame) => {
+      // An opaque photo's frames go to the encoder without leaving wasm memory.
+      if (clear) gif.addWarperFrame(frame.warper, delay);
+      else gif.addFrame(onWhite(frame.rgba()), delay);
+      parts.push(gif.takeBytes());
+    },
+    finish: async () => {
+      parts.push(gif.finish());
+      const file = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
+      let at = 0;
+      for (const p of parts) {
+        file.set(p, at);
+        at += p.length;
+      }
+      return [{ name: `${input.name}.gif`, type: 'image/gif', bytes: file.buffer as ArrayBuffer }];
+    },
+    close: () => gif.free(),
+  };
+}

@@ -1,0 +1,86 @@
+// An export: render every frame of the recipe at the output size and stream it into one
+// format's sink, reporting progress, stopping on cancel. Loaded by `import()` when an export
+// starts, and each sink only for its own format, so the widget's worker carries none of this.
+import { Recipe } from '../../core/index.ts';
+import { FacewarpError } from '../../errors.ts';
+import type { Job } from '../serve.ts';
+import type { SessionPhoto } from '../session.ts';
+import type { ExportJob, ExportResult } from '../protocol.ts';
+import { exportOrder } from './layout.js';
+import type { ExportImage, Sink, SinkInput } from './sink.ts';
+
+/** The photo resized (high-quality, by the browser) so its long side is `size`. */
+async function photoAt(photo: SessionPhoto, size: number): Promise<ExportImage> {
+  const k = Math.min(1, size / Math.max(photo.width, photo.height));
+  if (k === 1) return photo;
+  const width = Math.max(1, Math.round(photo.width * k));
+  const height = Math.max(1, Math.round(photo.height * k));
+  const bitmap = await createImageBitmap(new ImageData(new Uint8ClampedArray(photo.rgba), photo.width, photo.height), {
+    resizeWidth: width, resizeHeight: height, resizeQuality: 'high',
+  });
+  const c = new OffscreenCanvas(width, height);
+  const ctx = c.getContext('2d')!;
+  ctx.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  return { width, height, rgba: new Uint8Array(ctx.getImageData(0, 0, width, height).data.buffer) };
+}
+
+async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink> {
+  switch (kind) {
+    case 'gif': return (await import('./gif.ts')).gifSink(input);
+    case 'webm': return (await import('./webm.ts')).webmSink(input);
+    case 'frames': return (await import('./frames.ts')).framesSink(input);
+    case 'sprite': return (await import('./sprite.ts')).spriteSink(input);
+  }
+}
+
+/** Render `job` from the session's photo. Resolves to null if cancelled. */
+export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
+  if (!photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
+  let img = await photoAt(photo, job.size);
+  if (job.kind === 'webm' && (img.width % 2 || img.height % 2)) {
+    // VP9 in WebCodecs wants even sides.
+    img = await photoAt(photo, job.size - 1);
+  }
+  let recipe = Recipe.parse(job.recipe);
+  if (recipe.width !== img.width || recipe.height !== img.height) {
+    const scaled = recipe.scaledTo(img.width, img.height);
+    recipe.free();
+    recipe = scaled;
+  }
+  let warper;
+  try {
+    warper = recipe.createWarper(img.rgba);
+  } catch (e) {
+    recipe.free();
+    throw e;
+  }
+  const times = recipe.frameTimes();
+  const playback = Array.from(recipe.playbackOrder());
+  const order = exportOrder(job.kind, times.length, playback);
+  let sink: Sink | null = null;
+  // Frames stream into the sink one at a time (nothing is held per frame), so memory stays
+  // flat however long the animation; ping-pong renders the way back again.
+  try {
+    sink = await sinkFor(job.kind, {
+      name: job.name, dither: job.dither, fps: recipe.fps, loopMode: recipe.loopMode, loopCount: recipe.loopCount,
+      frameCount: times.length, playbackOrder: playback, image: img,
+    });
+    for (let i = 0; i < order.length; i++) {
+      await ctl.yield();
+      if (ctl.cancelled()) return null;
+      ctl.checkEngine();
+      const k = order[i];
+      warper.render(recipe.positionsAt(times[k])).free();
+      let copy: Uint8Array | null = null;
+      await sink.add({ rgba: () => (copy ??= warper.output()), warper }, i, k);
+      ctl.progress((i + 1) / (order.length + 1));
+    }
+    const files = await sink.finish();
+    return { files, width: img.width, height: img.height, frames: order.length };
+  } finally {
+    sink?.close();
+    warper.free();
+    recipe.free();
+  }
+}

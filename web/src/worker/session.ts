@@ -1,0 +1,187 @@
+// Render sessions inside the worker: each holds a photo (full size, and half size for
+// previews while dragging) and the recipe that sets its warp up. The app uses session 0;
+// each widget has its own. The recipe → warper settings and the scaling are the core's
+// (`Recipe.configure`, `Recipe.scaledTo`, `scalePositions`); nothing here restates them.
+import { Recipe, scalePositions, Warper } from '../core/index.ts';
+import { FacewarpError } from '../errors.ts';
+import type { Handlers } from './serve.ts';
+import type { FrameResult, MeshInfo, Pose, RecipeSummary } from './protocol.ts';
+
+export interface SessionPhoto {
+  width: number;
+  height: number;
+  rgba: Uint8Array;
+}
+
+interface Session {
+  photo: SessionPhoto | null;
+  full: Warper | null;
+  half: Warper | null;
+  /** The recipe in pixels of the full-size photo, and its method override. */
+  recipe: Recipe | null;
+  method: string | null;
+  /** Whether the half-size warper holds the recipe (anchors 0.5–1 px apart at full size
+   * collide at half size; previews then render at full size). */
+  halfOk: boolean;
+}
+
+const sessions = new Map<number, Session>();
+
+export function sessionOf(n: number): Session {
+  let s = sessions.get(n);
+  if (!s) {
+    s = { photo: null, full: null, half: null, recipe: null, method: null, halfOk: false };
+    sessions.set(n, s);
+  }
+  return s;
+}
+
+/** Box-filter halving, for the drag preview. */
+function halve(src: Uint8Array, w: number, h: number): { w: number; h: number; data: Uint8Array } {
+  const hw = Math.max(1, w >> 1);
+  const hh = Math.max(1, h >> 1);
+  const out = new Uint8Array(hw * hh * 4);
+  for (let y = 0; y < hh; y++) {
+    const y0 = Math.min(h - 1, 2 * y);
+    const y1 = Math.min(h - 1, 2 * y + 1);
+    for (let x = 0; x < hw; x++) {
+      const x0 = Math.min(w - 1, 2 * x);
+      const x1 = Math.min(w - 1, 2 * x + 1);
+      for (let c = 0; c < 4; c++) {
+        out[(y * hw + x) * 4 + c] = (src[(y0 * w + x0) * 4 + c] + src[(y0 * w + x1) * 4 + c] + src[(y1 * w + x0) * 4 + c] + src[(y1 * w + x1) * 4 + c] + 2) >> 2;
+      }
+    }
+  }
+  return { w: hw, h: hh, data: out };
+}
+
+/** Set `w` up from `r` (scaled to `w`'s size when it differs), with the method override. */
+function configure(w: Warper, r: Recipe, method: string | null): void {
+  if (r.width === w.width && r.height === w.height) r.configure(w);
+  else {
+    const scaled = r.scaledTo(w.width, w.height);
+    try {
+      scaled.configure(w);
+    } finally {
+      scaled.free();
+    }
+  }
+  if (method !== null) w.setMethod(method);
+}
+
+/** The recipe on the half-size warper, if it fits there (see `Session.halfOk`). */
+function configureHalf(s: Session): void {
+  s.halfOk = false;
+  if (!s.half || !s.recipe) return;
+  try {
+    configure(s.half, s.recipe, s.method);
+    s.halfOk = true;
+  } catch {
+    // Full size only, for this recipe.
+  }
+}
+
+function meshOf(w: Warper): MeshInfo {
+  return { allSources: w.allSources(), triangles: w.triangles(), sigmas: w.sigmas() };
+}
+
+function summaryOf(r: Recipe): RecipeSummary {
+  const doc = JSON.parse(r.toJson()) as { name?: string };
+  return {
+    width: r.width, height: r.height, name: doc.name ?? null, frameCount: r.frameCount, fps: r.fps,
+    loopMode: r.loopMode as RecipeSummary['loopMode'], order: Array.from(r.playbackOrder()),
+    times: Array.from(r.frameTimes()), pose: r.positionsAt(1),
+  };
+}
+
+/** Render one pose on `w` and package the pixels (transferred) with what the render found. */
+function frameOf(w: Warper, positions: Float64Array, preview: boolean): FrameResult {
+  const info = w.render(positions);
+  const frame = {
+    width: w.width,
+    height: w.height,
+    pixels: w.output().buffer as ArrayBuffer,
+    foldedTriangles: preview ? new Uint32Array(0) : info.foldedTriangles,
+    foldPixels: info.foldPixels,
+    condition: info.condition,
+    illConditioned: info.illConditioned,
+    preview,
+  };
+  info.free();
+  return frame;
+}
+
+function positionsOf(s: Session, pose: Pose): Float64Array {
+  if ('positions' in pose) return pose.positions;
+  if (!s.recipe) throw new FacewarpError('NO_RECIPE', 'no recipe loaded');
+  return s.recipe.positionsAt(pose.t);
+}
+
+export const sessionHandlers: Handlers = {
+  photo: (req) => {
+    const s = sessionOf(req.session);
+    s.full?.free();
+    s.half?.free();
+    const rgba = new Uint8Array(req.rgba);
+    s.photo = { width: req.width, height: req.height, rgba };
+    s.full = new Warper(req.width, req.height, rgba);
+    const small = halve(rgba, req.width, req.height);
+    s.half = new Warper(small.w, small.h, small.data);
+    // Anchors placed for another photo are not this one's: the page sends the new recipe.
+    if (s.recipe && (s.recipe.width !== req.width || s.recipe.height !== req.height)) {
+      s.recipe.free();
+      s.recipe = null;
+    }
+    if (s.recipe) {
+      configure(s.full, s.recipe, s.method);
+      configureHalf(s);
+    }
+    return null;
+  },
+  recipe: (req) => {
+    const s = sessionOf(req.session);
+    if (!s.full || !s.photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
+    // Parse in the worker (a widget's page needs no wasm of its own), scaled to the photo.
+    let r = Recipe.parse(req.recipe);
+    if (r.width !== s.photo.width || r.height !== s.photo.height) {
+      const scaled = r.scaledTo(s.photo.width, s.photo.height);
+      r.free();
+      r = scaled;
+    }
+    // Set up on the full-size warper first; on error put the last good recipe back.
+    try {
+      configure(s.full, r, req.method);
+    } catch (e) {
+      r.free();
+      if (s.recipe) configure(s.full, s.recipe, s.method);
+      throw e;
+    }
+    s.recipe?.free();
+    s.recipe = r;
+    s.method = req.method;
+    configureHalf(s);
+    return { summary: summaryOf(r), mesh: meshOf(s.full) };
+  },
+  render: (req) => {
+    const s = sessionOf(req.session);
+    if (!s.full || !s.photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
+    const positions = positionsOf(s, req.pose);
+    if (req.preview && s.half && s.halfOk) {
+      try {
+        return frameOf(s.half, scalePositions(positions, s.full.width, s.full.height, s.half.width, s.half.height), true);
+      } catch (e) {
+        // A pose that only fails at half size (two destinations within 1 px): full size.
+        if (e instanceof WebAssembly.RuntimeError) throw e;
+      }
+    }
+    return frameOf(s.full, positions, req.preview);
+  },
+  close: (req) => {
+    const s = sessions.get(req.session);
+    s?.recipe?.free();
+    s?.full?.free();
+    s?.half?.free();
+    sessions.delete(req.session);
+    return null;
+  },
+};
