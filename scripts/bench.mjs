@@ -271,7 +271,7 @@ function sizes() {
   // must carry none of it.
   const assets = readdirSync(join(root, 'dist/assets'));
   const appWorker = assets.filter((f) => f.startsWith('render.worker') && f.endsWith('.js')).map((f) => file(`dist/assets/${f}`));
-  const exportChunks = assets.filter((f) => /^(run|gif|webm|frames|sprite|layout|pixels)-.*\.js$/.test(f)).map((f) => file(`dist/assets/${f}`));
+  const exportChunks = assets.filter((f) => /^(run|gif|webm|frames|sprite|layout|pixels|browser)-.*\.js$/.test(f)).map((f) => file(`dist/assets/${f}`));
   const total = (bufs) => bufs.reduce((n, b) => n + b.length, 0);
   const gz = (bufs) => bufs.reduce((n, b) => n + gzipSync(b, { level: 9 }).length, 0);
   results.widgetSizes = {

@@ -4,7 +4,6 @@ import { loadCore, Recipe } from '../core/index.ts';
 import wasmUrl from '../core/wasm-url.ts';
 import { pngOf } from '../photo/png.ts';
 import { forgetAll, isQuotaError, saveProject } from '../storage/idb.ts';
-import { appWorker } from '../worker/client.ts';
 import { Autosave } from './autosave.ts';
 import { Commands, type Services } from './commands.ts';
 import type { AppContext, Stats } from './context.ts';
@@ -19,6 +18,11 @@ import { photoPanel } from './panels/photo.ts';
 import { timelinePanel } from './panels/timeline.ts';
 import { viewportPanel } from './panels/viewport.ts';
 import { RenderSession } from './render-session.ts';
+
+/** The app's worker, bundled beside the app by Vite (its export code loads on export).
+ * Only the app names it: a module the widget imports must not, or the widget's bundle
+ * would carry it. */
+const appWorker = () => new Worker(new URL('../worker/render.worker.ts', import.meta.url), { type: 'module' });
 
 async function main(messages: Messages): Promise<void> {
   const session = new RenderSession(appWorker, wasmUrl);

@@ -14,11 +14,6 @@ export interface WorkerLike {
   onerror: ((ev: ErrorEvent) => void) | null;
 }
 
-/** The app's worker: bundled beside the app by Vite (with the export sinks, loaded lazily). */
-export function appWorker(): Worker {
-  return new Worker(new URL('./render.worker.ts', import.meta.url), { type: 'module' });
-}
-
 const failed = (message: string): Reply => ({ id: 0, ok: false, error: { code: 'WORKER_FAILED', message } });
 
 export class RenderClient {
