@@ -4,13 +4,15 @@
 // faces offered for picking and the expression being shaped, and says what changed through
 // events. Panels listen to it and call its methods (through commands); it never touches
 // an element, the worker or storage.
-import { addAnchor, addKeyframe, deleteAnchors, moveAnchors, positionsOf, setKeyframe, setPose, setSigma, sources, type Pair, type RecipeDoc, type Space } from '../editor/document.ts';
+import { addAnchor, deleteAnchors, moveAnchors, positionsOf, setSigma, sources, type Pair, type RecipeDoc, type Space } from '../editor/document.ts';
 import { History } from '../editor/history.ts';
 import { Tool, type Effect } from '../editor/tool.ts';
 import type { DetectedFace } from '../face/detect.ts';
-import { EXPRESSIONS, expressionPose, type MixEntry } from '../face/presets.ts';
+import { shapeExpression, type ExpressionSession } from '../face/shaping.ts';
 import { ViewTransform, type ScreenPoint } from '../render/view.ts';
 import { Emitter } from './emitter.ts';
+
+export type { ExpressionSession };
 
 export interface Photo {
   name: string;
@@ -34,15 +36,6 @@ export interface Overlays {
   rings: boolean;
   diff: boolean;
   folds: boolean;
-}
-
-/** The expression being shaped: which pose, the positions it started from, the mix, and
- * the positions it produced (hand edits made since are kept as offsets from those). */
-export interface ExpressionSession {
-  key: number;
-  base: Pair[];
-  mix: MixEntry[];
-  applied: Pair[];
 }
 
 export interface EditorEvents {
@@ -372,45 +365,20 @@ export class Editor {
   }
 
   /**
-   * Apply `chosen` at `intensity` (0…1) to the edited pose. From the neutral pose, a new pose
-   * is made after it, so "neutral → expression → neutral" is one choice. Hand edits made
-   * since the last application are kept, as offsets. `final` false previews without an undo
-   * step (a slider moving). Throws if the presets cannot be applied (no landmark anchors).
+   * Apply `chosen` at `intensity` (0…1) to the edited pose (face/shaping.ts says how).
+   * `final` false previews without an undo step (a slider moving). Throws if the presets
+   * cannot be applied.
    */
   applyExpression(chosen: string, intensity: number, final: boolean): void {
-    let d = this.committed;
-    if (!d.anchors.some((a) => a.landmark !== undefined)) return;
-    let session = this.currentExpression(d);
-    let base: Pair[];
-    if (session) {
-      const s = session;
-      const now = positionsOf(d, s.key);
-      base = s.base.map((p, i) => [p[0] + now[i][0] - s.applied[i][0], p[1] + now[i][1] - s.applied[i][1]] as Pair);
-    } else {
-      if (!chosen) return;
-      let k = this.poseKey(d);
-      if (k === 0) {
-        d = addKeyframe(d, 0);
-        k = 1;
-      }
-      base = positionsOf(d, k).map((p) => [p[0], p[1]] as Pair);
-      session = { key: k, base, mix: [], applied: base };
-    }
-    const mix = session.mix.length ? [...session.mix] : [{ expression: chosen, intensity }];
-    mix[mix.length - 1] = { expression: chosen, intensity };
-    const applied = expressionPose(d.anchors, base, mix.filter((m) => m.expression));
-    let next = setPose(d, session.key, applied);
-    const kf = next.keyframes[session.key];
-    const label = mix.filter((m) => m.expression).map((m) => EXPRESSIONS[m.expression].label.toLowerCase()).join(' + ') || 'neutral';
-    const generic = !kf.name || /^(pose \d+|expression|neutral)$/.test(kf.name) || Object.values(EXPRESSIONS).some((e) => kf.name!.startsWith(e.label.toLowerCase()));
-    if (generic) next = setKeyframe(next, session.key, { name: label });
-    this.activeKey = session.key;
+    const step = shapeExpression(this.committed, this.poseKey(this.committed), this.currentExpression(), chosen, intensity);
+    if (!step) return;
+    this.activeKey = step.session.key;
     if (!final) {
-      this.preview(next);
+      this.preview(step.doc);
       return;
     }
-    this.expression = { key: session.key, base, mix, applied };
-    if (!this.commit(next)) this.expression = null;
+    this.expression = step.session;
+    if (!this.commit(step.doc)) this.expression = null;
     this.emit('expression', {});
   }
 
@@ -422,9 +390,4 @@ export class Editor {
     this.emit('expression', {});
     return true;
   }
-}
-
-/** "Happy 100 % + Surprise 40 %": the mix as a person reads it. */
-export function mixText(mix: MixEntry[]): string {
-  return mix.filter((m) => m.expression).map((m) => `${EXPRESSIONS[m.expression].label} ${Math.round(m.intensity * 100)} %`).join(' + ');
 }

@@ -65,7 +65,8 @@ export class RenderClient {
   exportAnimation(job: ExportJob, progress: (p: number) => void, session = 0): { done: Promise<ExportResult | null>; cancel: () => void } {
     const id = this.nextId++;
     const done = this.call('export', { job, session }, [], progress, id);
-    return { done, cancel: () => void this.call('cancel', { target: id }) };
+    // A cancel that finds the worker gone has nothing left to stop.
+    return { done, cancel: () => void this.call('cancel', { target: id }).catch(() => {}) };
   }
 
   /** Resolves once the worker has the wasm module (rejects if it could not load it). */

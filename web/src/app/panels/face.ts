@@ -4,10 +4,10 @@
 import { landmarksToAnchors } from '../../face/anchors.ts';
 import type { DetectedFace } from '../../face/detect.ts';
 import { EXPRESSIONS } from '../../face/presets.ts';
+import { mixText } from '../../face/shaping.ts';
 import { placeAnchors } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
 import type { AppContext } from '../context.ts';
-import { mixText } from '../editor.ts';
 import { PanelDom } from './dom.ts';
 
 export function facePanel(app: AppContext): { update(): void } {

@@ -16,7 +16,12 @@ export function inspectorPanel(app: AppContext): { update(): void } {
   const anchorCount = app.doc.getElementById('anchor-count')!;
   const poseName = app.doc.getElementById('pose-name')!;
 
-  for (const m of methods()) method.add(new Option(m.label, m.name));
+  for (const m of methods()) {
+    const o = new Option(m.label, m.name);
+    // The core's minimum, as a hint: the engine says the same if it is not met.
+    if (m.minAnchors > 0) o.title = `Needs at least ${m.minAnchors} anchors${m.pinsCount ? ' (the pinned corners count)' : ' of your own'}`;
+    method.add(o);
+  }
 
   function update(): void {
     const d = editor.doc;

@@ -1,0 +1,152 @@
+import { readFileSync } from 'node:fs';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCoreNode } from '../core/node.js';
+import { addAnchor, emptyDoc, moveAnchors, placeAnchors, positionsOf, type Pair, type RecipeDoc } from '../editor/document.ts';
+import { landmarksToAnchors } from '../face/anchors.ts';
+import { imagePoint, screenPoint } from '../render/view.ts';
+import { Editor, type EditorEvents, type Photo } from './editor.ts';
+
+let validate: (d: RecipeDoc) => void;
+beforeAll(async () => {
+  const core = await loadCoreNode();
+  validate = (d) => core.Recipe.parse(JSON.stringify(d)).free();
+});
+
+const photo = (w = 200, h = 200): Photo => ({ name: 'p.png', width: w, height: h, data: new Uint8ClampedArray(w * h * 4) });
+
+function withAnchors(): RecipeDoc {
+  let d = emptyDoc(200, 200, 'p.png');
+  for (const [x, y] of [[80, 80], [120, 80], [100, 100], [85, 130], [116, 131]]) d = addAnchor(d, x, y);
+  return d;
+}
+
+function editorOn(doc: RecipeDoc = withAnchors()) {
+  const e = new Editor({ doc, photo: photo() }, validate);
+  const seen: (keyof EditorEvents)[] = [];
+  for (const t of ['change', 'preview', 'revert', 'refused', 'selection', 'pose', 'expression'] as const) e.on(t, () => seen.push(t));
+  return { e, seen };
+}
+
+describe('Editor', () => {
+  it('commits one undo step per edit; undo and redo restore the documents exactly', () => {
+    const { e, seen } = editorOn();
+    const before = e.committed;
+    e.nudge('destination', 2, 3, -1, false);
+    const moved = e.committed;
+    expect(positionsOf(moved, 1)[2]).toEqual([103, 99]);
+    expect(e.canUndo).toBe(true);
+    expect(e.undo()).toBe(true);
+    expect(e.committed).toBe(before);
+    expect(e.canRedo).toBe(true);
+    expect(e.redo()).toBe(true);
+    expect(e.committed).toBe(moved);
+    expect(seen.filter((t) => t === 'change')).toHaveLength(3);
+    // A new edit after an undo drops redo.
+    e.undo();
+    e.nudge('destination', 0, 1, 0, false);
+    expect(e.canRedo).toBe(false);
+  });
+
+  it('a drag previews without an undo step; the final move commits once', () => {
+    const { e, seen } = editorOn();
+    const moves = (x: number) => new Map<number, Pair>([[1, [x, 80]]]);
+    e.applyEffects([{ type: 'move', view: 'destination', moves: moves(125), final: false }]);
+    e.applyEffects([{ type: 'move', view: 'destination', moves: moves(130), final: false }]);
+    expect(positionsOf(e.doc, 1)[1]).toEqual([130, 80]);
+    expect(positionsOf(e.committed, 1)[1]).toEqual([120, 80]);
+    expect(e.canUndo).toBe(false);
+    expect(seen).toEqual(['preview', 'preview']);
+    e.applyEffects([{ type: 'move', view: 'destination', moves: moves(131), final: true }]);
+    expect(e.live).toBeNull();
+    expect(positionsOf(e.committed, 1)[1]).toEqual([131, 80]);
+    e.undo();
+    expect(positionsOf(e.committed, 1)[1]).toEqual([120, 80]);
+  });
+
+  it('keeps a dragged anchor on the photo, and Escape drops a drag without a trace', () => {
+    const { e, seen } = editorOn();
+    e.applyEffects([{ type: 'move', view: 'destination', moves: new Map([[0, [-40, 500]]]), final: false }]);
+    expect(positionsOf(e.doc, 1)[0]).toEqual([0, 199]);
+    e.cancel();
+    expect(e.doc).toBe(e.committed);
+    expect(seen).toContain('revert');
+    expect(e.canUndo).toBe(false);
+  });
+
+  it('refuses what the core refuses (two anchors on one spot) and changes nothing', () => {
+    const { e, seen } = editorOn();
+    const before = e.committed;
+    let refused: unknown = null;
+    e.on('refused', ({ error }) => (refused = error));
+    const ok = e.commit(moveAnchors(before, 'source', new Map([[1, [80, 80]]])));
+    expect(ok).toBe(false);
+    expect(e.committed).toBe(before);
+    expect((refused as { code?: string }).code).toBe('BAD_RECIPE');
+    expect(seen).toEqual(['refused']);
+  });
+
+  it('selection: only anchors that exist, and deleted anchors leave it', () => {
+    const { e } = editorOn();
+    e.select([1, 4, 9, -1]);
+    expect([...e.selection]).toEqual([1, 4]);
+    e.deleteAnchors([4]);
+    expect(e.committed.anchors).toHaveLength(4);
+    expect([...e.selection]).toEqual([]);
+    e.select([3]);
+    e.applyEffects([{ type: 'select', ids: [0, 3], mode: 'toggle' }]);
+    expect([...e.selection].sort()).toEqual([0]);
+  });
+
+  it('adds an anchor where the tool says and selects it; Delete on a handle removes that one', () => {
+    const { e } = editorOn();
+    e.applyEffects([{ type: 'add', at: imagePoint(40, 150) }]);
+    expect(e.committed.anchors.at(-1)).toMatchObject({ x: 40, y: 150 });
+    expect([...e.selection]).toEqual([5]);
+    e.applyEffects([{ type: 'box', view: 'source', from: screenPoint(0, 0), to: screenPoint(5, 5) }]);
+    expect(e.box).not.toBeNull();
+  });
+
+  it('keeps hand edits made after an expression when its intensity changes (re-based as offsets)', () => {
+    const lm: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/astronaut-landmarks.json', import.meta.url), 'utf8'));
+    const doc = placeAnchors(emptyDoc(512, 512, 'a.png'), landmarksToAnchors(lm, 512, 512), false);
+    const e = new Editor({ doc, photo: photo(512, 512) }, validate);
+    e.setActivePose(1);
+    const mouthCorner = doc.anchors.findIndex((a) => a.landmark === 48);
+    const brow = doc.anchors.findIndex((a) => a.landmark === 19);
+    e.applyExpression('happy', 1, true);
+    const happy = positionsOf(e.committed, 1);
+    expect(e.committed.keyframes[1].name).toBe('happy');
+    expect(happy[mouthCorner]).not.toEqual(positionsOf(doc, 1)[mouthCorner]);
+    // A hand edit: the brow 6 px up.
+    e.nudge('destination', brow, 0, -6, true);
+    const edited = positionsOf(e.committed, 1)[brow];
+    // The slider moves (a preview), then rests at 50 %.
+    e.applyExpression('happy', 0.5, false);
+    expect(e.committed).not.toBe(e.doc);
+    e.applyExpression('happy', 0.5, true);
+    const half = positionsOf(e.committed, 1);
+    // The mouth follows the intensity; the brow keeps its hand edit on top of the preset.
+    expect(half[mouthCorner][1]).not.toBeCloseTo(happy[mouthCorner][1], 3);
+    const presetHalf = e.expression!.applied[brow];
+    expect(half[brow]).toEqual(presetHalf);
+    const browNow = half[brow];
+    expect(browNow[1]).toBeLessThan(happy[brow][1] - 3);
+    expect(Math.abs(browNow[1] - edited[1])).toBeLessThan(3);
+    // Combining starts a second entry; the mix names both.
+    expect(e.combineExpression()).toBe(true);
+    e.applyExpression('surprise', 1, true);
+    expect(e.committed.keyframes[1].name).toBe('happy + surprise');
+    expect(e.expression!.mix.map((m) => m.expression)).toEqual(['happy', 'surprise']);
+  });
+
+  it('an expression from the neutral pose makes a new pose after it', () => {
+    const lm: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/astronaut-landmarks.json', import.meta.url), 'utf8'));
+    const doc = placeAnchors(emptyDoc(512, 512, 'a.png'), landmarksToAnchors(lm, 512, 512), false);
+    const e = new Editor({ doc, photo: photo(512, 512) }, validate);
+    e.setActivePose(0);
+    e.applyExpression('sad', 1, true);
+    expect(e.committed.keyframes).toHaveLength(3);
+    expect(e.poseKey()).toBe(1);
+    expect(e.committed.keyframes[1].name).toBe('sad');
+  });
+});

@@ -1,0 +1,104 @@
+import { unzipSync, strFromU8 } from 'fflate';
+import { GifReader } from 'omggif';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCoreNode } from '../../core/node.js';
+import { exportOrder, frameFileName, gifLoops, spriteGrid } from './layout.js';
+import { framesSink } from './frames.ts';
+import { gifSink } from './gif.ts';
+import { spriteSink } from './sprite.ts';
+import type { Frame, SinkInput } from './sink.ts';
+
+let core: Awaited<ReturnType<typeof loadCoreNode>>;
+beforeAll(async () => {
+  core = await loadCoreNode();
+});
+
+const W = 24;
+const H = 16;
+/** A frame of one grey level `v` (alpha `a`). */
+const solid = (v: number, a = 255) => {
+  const px = new Uint8Array(W * H * 4);
+  for (let i = 0; i < px.length; i += 4) px.set([v, v, v, a], i);
+  return px;
+};
+const input = (over: Partial<SinkInput> = {}): SinkInput => ({
+  name: 'face', dither: 'none', fps: 20, loopMode: 'ping-pong', loopCount: 3, frameCount: 5, playbackOrder: [0, 1, 2, 3, 4, 3, 2, 1],
+  image: { width: W, height: H, rgba: solid(128) }, ...over,
+});
+
+describe('export layout rules (shared with the CLI)', () => {
+  it('orders, names and lays out frames', () => {
+    expect(exportOrder('gif', 3, [0, 1, 2, 1])).toEqual([0, 1, 2, 1]);
+    expect(exportOrder('sprite', 3, [0, 1, 2, 1])).toEqual([0, 1, 2]);
+    expect(frameFileName(7)).toBe('frame-0007.png');
+    expect(gifLoops('once', 5)).toBe(1);
+    expect(gifLoops('loop', 0)).toBe(0);
+    const g = spriteGrid(5, 10, 20);
+    expect([g.columns, g.rows, g.sheetWidth, g.sheetHeight]).toEqual([3, 2, 30, 40]);
+    expect(g.at(4)).toEqual({ x: 10, y: 20 });
+  });
+});
+
+describe('export sinks', () => {
+  it('GIF: every frame in playback order, played loopCount times, straight from the warper', async () => {
+    const order = [0, 1, 2, 3, 4, 3, 2, 1];
+    const sink = gifSink(input());
+    const warper = new core.Warper(W, H, solid(128));
+    for (let i = 0; i < order.length; i++) {
+      warper.render(new Float64Array(0)).free();
+      await sink.add({ rgba: () => warper.output(), warper } as unknown as Frame, i, order[i]);
+    }
+    const [file] = await sink.finish();
+    sink.close();
+    expect(file).toMatchObject({ name: 'face.gif', type: 'image/gif' });
+    const gif = new GifReader(new Uint8Array(file.bytes));
+    // Played 3 times: the file says "repeat twice" (NETSCAPE2.0 counts repeats).
+    expect([gif.width, gif.height, gif.numFrames(), gif.loopCount()]).toEqual([W, H, order.length, 2]);
+    const px = new Uint8Array(W * H * 4);
+    gif.decodeAndBlitFrameRGBA(0, px);
+    expect(Math.abs(px[0] - 128)).toBeLessThan(4);
+  });
+
+  it('GIF of a transparent photo: composited onto white', async () => {
+    const clear = solid(0, 0);
+    const sink = gifSink(input({ loopMode: 'once', image: { width: W, height: H, rgba: clear } }));
+    await sink.add({ rgba: () => clear, warper: null } as unknown as Frame, 0, 0);
+    const [file] = await sink.finish();
+    sink.close();
+    const gif = new GifReader(new Uint8Array(file.bytes));
+    expect(gif.loopCount()).toBe(null);
+    const px = new Uint8Array(W * H * 4);
+    gif.decodeAndBlitFrameRGBA(0, px);
+    expect(px[0]).toBeGreaterThan(250);
+  });
+
+  it('PNG frames: each animation frame once, named by its index, with a manifest', async () => {
+    const sink = framesSink(input(), async (rgba) => new Uint8Array([rgba[0]]));
+    for (const [i, k] of [0, 1, 2, 3, 4, 3, 2].entries()) await sink.add({ rgba: () => solid(10 * k), warper: null } as unknown as Frame, i, k);
+    const [file] = await sink.finish();
+    expect(file.name).toBe('face-frames.zip');
+    const zip = unzipSync(new Uint8Array(file.bytes));
+    expect(Object.keys(zip).sort()).toEqual(['frame-0000.png', 'frame-0001.png', 'frame-0002.png', 'frame-0003.png', 'frame-0004.png', 'frames.json']);
+    expect(zip['frame-0003.png'][0]).toBe(30);
+    expect(JSON.parse(strFromU8(zip['frames.json']))).toEqual({ frames: 5, width: W, height: H, pattern: 'frame-NNNN.png' });
+  });
+
+  it('sprite sheet: frame k at its grid cell, alpha kept, and the layout beside it', async () => {
+    let sheet: { rgba: Uint8Array; w: number; h: number } | null = null;
+    const sink = spriteSink(input(), async (rgba, w, h) => {
+      sheet = { rgba: rgba.slice(), w, h };
+      return new Uint8Array([1]);
+    });
+    for (let k = 0; k < 5; k++) await sink.add({ rgba: () => solid(40 * k, 200), warper: null } as unknown as Frame, k, k);
+    const [png, json] = await sink.finish();
+    expect([png.name, json.name]).toEqual(['face-sprites.png', 'face-sprites.json']);
+    const s = sheet!;
+    expect([s.w, s.h]).toEqual([3 * W, 2 * H]);
+    const at = (x: number, y: number) => Array.from(s.rgba.subarray((y * s.w + x) * 4, (y * s.w + x) * 4 + 4));
+    expect(at(W + 3, H + 2)).toEqual([160, 160, 160, 200]); // frame 4: column 1, row 1
+    expect(at(2 * W + 1, H + 1)).toEqual([0, 0, 0, 0]); // the empty cell
+    const layout = JSON.parse(new TextDecoder().decode(json.bytes));
+    expect(layout).toMatchObject({ image: 'face-sprites.png', frameWidth: W, frameHeight: H, columns: 3, rows: 2, fps: 20, loop: 'ping-pong' });
+    expect(layout.frames[4]).toEqual({ x: W, y: H, w: W, h: H });
+  });
+});
