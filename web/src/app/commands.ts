@@ -4,6 +4,8 @@
 // disagree. Commands act on the Editor and on the services the panels provide.
 import { addKeyframe, duplicateKeyframe, guessMirrors, moveKeyframe, pairMirror, removeKeyframe, unpairMirror, type Space } from '../editor/document.ts';
 import type { ExportKind } from '../worker/protocol.ts';
+
+export type { ExportKind };
 import type { Editor } from './editor.ts';
 
 /** What commands may ask of the rest of the app (provided by the panels and the boot). */

@@ -8,6 +8,8 @@ import { positionsOf, sources, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient, type WorkerLike } from '../worker/client.ts';
 import type { FrameResult, MeshInfo } from '../worker/protocol.ts';
+
+export type { FrameResult, MeshInfo };
 import type { Editor, Photo } from './editor.ts';
 import { Emitter } from './emitter.ts';
 

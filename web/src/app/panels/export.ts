@@ -4,7 +4,7 @@
 import type { RecipeDoc } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
 import { pngOf } from '../../photo/png.ts';
-import type { ExportKind } from '../../worker/protocol.ts';
+import type { ExportKind } from '../commands.ts';
 import type { AppContext } from '../context.ts';
 import { baseName, download } from '../download.ts';
 import { estimateGif, estimateText } from '../estimate.ts';

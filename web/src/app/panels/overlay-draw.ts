@@ -2,8 +2,8 @@
 // mirror links, the sigma rings and the selection box; and the difference heat map. Pure
 // drawing from what it is given: the viewport panel decides when.
 import { positionsOf, sources, type Pair, type Space } from '../../editor/document.ts';
-import type { FrameResult, MeshInfo } from '../../worker/protocol.ts';
 import type { Editor } from '../editor.ts';
+import type { FrameResult, MeshInfo } from '../render-session.ts';
 
 export interface OverlayInput {
   editor: Editor;
