@@ -6,6 +6,7 @@ import { closeSync, mkdirSync, openSync, readFileSync, renameSync, rmSync, write
 import { basename, dirname, join, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
+import { CliError } from './errors.js';
 import { readImage, writePng } from './image-io.js';
 import { exportOrder, frameFileName, gifLoops, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
@@ -35,16 +36,16 @@ function readJson(path, what) {
   try {
     return JSON.parse(text);
   } catch (e) {
-    throw Object.assign(new Error(`${path} is not valid JSON (${e.message})`), { code: 'BAD_JSON' });
+    throw new CliError('BAD_JSON', `${path} is not valid JSON (${e.message})`);
   }
 }
 
 function pointList(value, path) {
-  if (!Array.isArray(value)) throw Object.assign(new Error(`${path} must be an array of [x, y] pairs`), { code: 'BAD_JSON' });
+  if (!Array.isArray(value)) throw new CliError('BAD_JSON', `${path} must be an array of [x, y] pairs`);
   const flat = new Float64Array(value.length * 2);
   value.forEach((p, i) => {
     if (!Array.isArray(p) || p.length !== 2 || typeof p[0] !== 'number' || typeof p[1] !== 'number') {
-      throw Object.assign(new Error(`${path}: entry ${i} must be an [x, y] pair of numbers`), { code: 'BAD_JSON' });
+      throw new CliError('BAD_JSON', `${path}: entry ${i} must be an [x, y] pair of numbers`);
     }
     flat[2 * i] = p[0];
     flat[2 * i + 1] = p[1];
@@ -72,7 +73,7 @@ async function warpCommand(argv) {
   const src = pointList(readJson(values.from, '--from'), values.from);
   const dst = pointList(readJson(values.to, '--to'), values.to);
   if (src.length !== dst.length) {
-    throw Object.assign(new Error(`${values.from} has ${src.length / 2} points but ${values.to} has ${dst.length / 2}`), { code: 'ANCHOR_COUNT_MISMATCH' });
+    throw new CliError('ANCHOR_COUNT_MISMATCH', `${values.from} has ${src.length / 2} points but ${values.to} has ${dst.length / 2}`);
   }
   const core = await loadCoreNode();
   const warper = new core.Warper(img.width, img.height, img.data);

@@ -3,13 +3,8 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import jpeg from 'jpeg-js';
 import { PNG } from 'pngjs';
+import { CliError } from './errors.js';
 
-export class ImageError extends Error {
-  constructor(message, code = 'BAD_IMAGE') {
-    super(message);
-    this.code = code;
-  }
-}
 
 const MAX_PIXELS = 64 * 1024 * 1024;
 
@@ -19,9 +14,9 @@ export function readImage(path) {
   try {
     buf = readFileSync(path);
   } catch (e) {
-    throw new ImageError(`cannot read ${path}: ${e.code === 'ENOENT' ? 'no such file' : e.message}`, 'FILE_NOT_FOUND');
+    throw new CliError('FILE_NOT_FOUND', `cannot read ${path}: ${e.code === 'ENOENT' ? 'no such file' : e.message}`);
   }
-  if (buf.length === 0) throw new ImageError(`${path} is empty`);
+  if (buf.length === 0) throw new CliError('BAD_IMAGE', `${path} is empty`);
   const isPng = buf.length > 8 && buf.readUInt32BE(0) === 0x89504e47;
   const isJpeg = buf.length > 3 && buf[0] === 0xff && buf[1] === 0xd8 && buf[2] === 0xff;
   try {
@@ -29,7 +24,7 @@ export function readImage(path) {
       if (buf.length >= 24) {
         const w = buf.readUInt32BE(16);
         const h = buf.readUInt32BE(20);
-        if (w * h > MAX_PIXELS) throw new ImageError(`${path} claims ${w}×${h} pixels; the limit is 64 Mpix`);
+        if (w * h > MAX_PIXELS) throw new CliError('BAD_IMAGE', `${path} claims ${w}×${h} pixels; the limit is 64 Mpix`);
       }
       const png = PNG.sync.read(buf);
       return { width: png.width, height: png.height, data: new Uint8Array(png.data.buffer, png.data.byteOffset, png.data.length) };
@@ -39,10 +34,10 @@ export function readImage(path) {
       return { width: img.width, height: img.height, data: img.data };
     }
   } catch (e) {
-    if (e instanceof ImageError) throw e;
-    throw new ImageError(`${path} could not be decoded (${String(e.message ?? e).split('\n')[0]})`);
+    if (e instanceof CliError) throw e;
+    throw new CliError('BAD_IMAGE', `${path} could not be decoded (${String(e.message ?? e).split('\n')[0]})`);
   }
-  throw new ImageError(`${path} is neither PNG nor JPEG`);
+  throw new CliError('BAD_IMAGE', `${path} is neither PNG nor JPEG`);
 }
 
 export function writePng(path, width, height, rgba) {

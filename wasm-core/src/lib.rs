@@ -23,6 +23,7 @@ mod rbf;
 mod rbf_grid;
 mod recipe;
 mod resample;
+mod scale;
 mod timeline;
 mod warp;
 
@@ -34,7 +35,8 @@ pub use image::RgbaImage;
 pub use mesh::Mesh;
 pub use piecewise::Piecewise;
 pub use rbf::{Form as RbfForm, RbfField};
-pub use recipe::{Recipe, Scale};
+pub use recipe::Recipe;
+pub use scale::{scale_document, Scale};
 pub use timeline::{Easing, LoopMode};
 pub use warp::{Method, Report, Warper};
 

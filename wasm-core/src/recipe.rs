@@ -6,9 +6,13 @@
 //! Validation is all-or-nothing and names the bad field by its JSON path
 //! (`keyframes[2].positions[5]`). Unknown fields are refused, so a typo is not silently
 //! ignored. Coordinates are pixels of `image.width × image.height`.
+//!
+//! About 500 lines with its tests, on purpose: the format is read, checked field by field
+//! and written in one place, so the reader and the writer cannot drift apart.
 
 use crate::anchors::{self, Pinning, MAX_ANCHORS};
 use crate::error::{CoreError, Result};
+use crate::scale::Scale;
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
 use crate::warp::{Method, Warper};
 use glam::DVec2;
@@ -131,28 +135,6 @@ fn easing(v: &Value, path: &str) -> Result<Easing> {
     let x2 = number(&a[2], &format!("{p}[2]"), 0.0, 1.0)?;
     let y2 = number(&a[3], &format!("{p}[3]"), -2.0, 3.0)?;
     Ok(Easing::CubicBezier(x1, y1, x2, y2))
-}
-
-/// Pixel-centre scaling between two sizes of one photo. Pixel i has its centre at i, so a
-/// point maps by `(v + 0.5)·s − 0.5` per axis, and a length (a sigma) by the geometric
-/// mean of the two factors. The one statement of this rule: recipes, editor documents
-/// and half-size previews all scale through it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Scale {
-    sx: f64,
-    sy: f64,
-}
-
-impl Scale {
-    pub fn between(from: (u32, u32), to: (u32, u32)) -> Scale {
-        Scale { sx: to.0 as f64 / from.0 as f64, sy: to.1 as f64 / from.1 as f64 }
-    }
-    pub fn point(self, p: DVec2) -> DVec2 {
-        DVec2::new((p.x + 0.5) * self.sx - 0.5, (p.y + 0.5) * self.sy - 0.5)
-    }
-    pub fn length(self, v: f64) -> f64 {
-        v * (self.sx * self.sy).sqrt()
-    }
 }
 
 impl Recipe {
@@ -450,47 +432,6 @@ impl Recipe {
         v
     }
 
-    /// Scale a recipe document (JSON) to another photo size and keep its shape: only the
-    /// numbers that are pixels change (image size, sigmas, anchors, the poses that are
-    /// written out), so an editor's document stays the document it was. Validated first.
-    pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
-        let r = Recipe::parse(text)?;
-        let mut v: Value = serde_json::from_str(text).map_err(|e| bad("", e.to_string()))?;
-        let scale = Scale::between((r.width, r.height), (width, height));
-        let length = |v: &mut Value| {
-            if let Some(x) = v.as_f64() {
-                *v = json!(scale.length(x));
-            }
-        };
-        let point = |x: &mut Value, y: &mut Value| {
-            if let (Some(px), Some(py)) = (x.as_f64(), y.as_f64()) {
-                let q = scale.point(DVec2::new(px, py));
-                (*x, *y) = (json!(q.x), json!(q.y));
-            }
-        };
-        v["image"]["width"] = json!(width);
-        v["image"]["height"] = json!(height);
-        if let Some(s) = v.get_mut("sigma") {
-            length(s);
-        }
-        for a in v["anchors"].as_array_mut().into_iter().flatten() {
-            let (mut x, mut y) = (a["x"].take(), a["y"].take());
-            point(&mut x, &mut y);
-            (a["x"], a["y"]) = (x, y);
-            if let Some(s) = a.get_mut("sigma") {
-                length(s);
-            }
-        }
-        for k in v["keyframes"].as_array_mut().into_iter().flatten() {
-            for p in k.get_mut("positions").and_then(|p| p.as_array_mut()).into_iter().flatten() {
-                if let Some([x, y]) = p.as_array_mut().map(|a| a.as_mut_slice()) {
-                    point(x, y);
-                }
-            }
-        }
-        Ok(v.to_string())
-    }
-
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(&self.to_value()).expect("a JSON value always serialises")
     }
@@ -551,17 +492,6 @@ mod tests {
         let r = Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160);
         assert!((r.anchors[1].pos.x - 100.5).abs() < 1e-9);
         assert!((r.timeline.keyframes[1].positions[1].y - 90.5).abs() < 1e-9);
-    }
-
-    #[test]
-    fn scaling_a_document_keeps_its_shape_and_agrees_with_scaled_to() {
-        let doc = Recipe::scale_document(MINIMAL, 200, 160).unwrap();
-        let v: Value = serde_json::from_str(&doc).unwrap();
-        // The implicit neutral pose stays implicit; pixels follow the pixel-centre rule.
-        assert!(v["keyframes"][0].get("positions").is_none());
-        assert_eq!(v["anchors"][1]["x"], json!(100.5));
-        assert_eq!(Recipe::parse(&doc).unwrap(), Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160));
-        assert_eq!(Recipe::scale_document("{}", 2, 2).unwrap_err().code(), "BAD_RECIPE");
     }
 
     #[test]

@@ -16,6 +16,7 @@ use glam::DVec2;
 use wasm_bindgen::prelude::*;
 
 mod diagnostics;
+mod gif;
 
 pub(super) fn js_error(e: CoreError) -> JsValue {
     let err = js_sys::Error::new(&e.to_string());
@@ -323,7 +324,7 @@ impl Recipe {
     /// pixel numbers change (see `Scale`). Throws `BAD_RECIPE` if it is not a valid recipe.
     #[wasm_bindgen(js_name = scaleDocument)]
     pub fn scale_document(json: &str, width: u32, height: u32) -> Result<String, JsValue> {
-        recipe::Recipe::scale_document(json, width, height).map_err(js_error)
+        crate::scale::scale_document(json, width, height).map_err(js_error)
     }
 }
 
@@ -331,7 +332,7 @@ impl Recipe {
 /// `toWidth`×`toHeight` version of it (pixel-centre scaling, as recipes scale).
 #[wasm_bindgen(js_name = scalePositions)]
 pub fn scale_positions(flat: &[f64], from_width: u32, from_height: u32, to_width: u32, to_height: u32) -> Result<Vec<f64>, JsValue> {
-    let s = recipe::Scale::between((from_width, from_height), (to_width, to_height));
+    let s = crate::scale::Scale::between((from_width, from_height), (to_width, to_height));
     Ok(flatten(&points(flat, "positions")?.into_iter().map(|p| s.point(p)).collect::<Vec<_>>()))
 }
 
@@ -356,66 +357,4 @@ pub fn method_list() -> js_sys::Array {
             JsValue::from(o)
         })
         .collect()
-}
-
-/// Streams frames into a GIF with one global palette (see `gif.rs`).
-#[wasm_bindgen]
-pub struct GifEncoder {
-    inner: crate::gif::GifWriter,
-}
-
-#[wasm_bindgen]
-impl GifEncoder {
-    /// `paletteSource`: RGBA pixels the palette is built from (the photo at the GIF's size);
-    /// `dither`: "none" | "ordered"; `loopCount`: 0 = forever.
-    #[wasm_bindgen(constructor)]
-    pub fn new(width: u32, height: u32, palette_source: &[u8], dither: &str, loop_count: u16) -> Result<GifEncoder, JsValue> {
-        let dither = crate::gif::Dither::from_name(dither).map_err(js_error)?;
-        let palette = crate::gif::Palette::from_rgba(palette_source, 256);
-        Ok(GifEncoder { inner: crate::gif::GifWriter::new(width, height, palette, dither, loop_count).map_err(js_error)? })
-    }
-
-    /// Add one RGBA frame shown for `delayCs` centiseconds (raised to at least 2).
-    #[wasm_bindgen(js_name = addFrame)]
-    pub fn add_frame(&mut self, rgba: &[u8], delay_cs: u16) -> Result<(), JsValue> {
-        self.inner.add_frame(rgba, delay_cs).map_err(js_error)
-    }
-
-    /// Add the last frame `warper` rendered, straight from wasm memory (no copy out to JS
-    /// and back in); the same file as `addFrame(warper.output(), delayCs)`. Alpha is
-    /// ignored, as in `addFrame`: composite a transparent photo first and use `addFrame`.
-    #[wasm_bindgen(js_name = addWarperFrame)]
-    pub fn add_warper_frame(&mut self, warper: &Warper, delay_cs: u16) -> Result<(), JsValue> {
-        self.inner.add_frame(warper.inner.output(), delay_cs).map_err(js_error)
-    }
-
-    /// The bytes written since the last call (the file is every `takeBytes()` and then
-    /// `finish()`, concatenated): call it after each frame so long exports do not
-    /// accumulate in wasm memory.
-    #[wasm_bindgen(js_name = takeBytes)]
-    pub fn take_bytes(&mut self) -> Vec<u8> {
-        self.inner.take_bytes()
-    }
-
-    /// Bytes written so far.
-    #[wasm_bindgen(getter, js_name = byteLength)]
-    pub fn byte_length(&self) -> usize {
-        self.inner.len()
-    }
-
-    #[wasm_bindgen(getter, js_name = frameCount)]
-    pub fn frame_count(&self) -> u32 {
-        self.inner.frames()
-    }
-
-    /// Close the file and return its bytes.
-    pub fn finish(&mut self) -> Result<Vec<u8>, JsValue> {
-        self.inner.finish().map_err(js_error)
-    }
-}
-
-/// GIF frame delay (centiseconds, at least 2) for a frame rate.
-#[wasm_bindgen(js_name = gifDelay)]
-pub fn gif_delay(fps: f64) -> u16 {
-    crate::gif::delay_cs(fps)
 }
