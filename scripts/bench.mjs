@@ -298,7 +298,19 @@ function sizes() {
     model += b.length; modelGz += gzipSync(b, { level: 9 }).length;
   }
   results.faceSizes = { codeBytes: face, codeGzip: faceGz, modelBytes: model, modelGzip: modelGz };
-  results.sizes = { appJsBytes: js, appJsGzip: jsGz, wasmBytes: wasm, wasmGzip: wasmGz };
+  // What the app's first load really fetches: the scripts index.html names (and preloads),
+  // the app's worker and the wasm; exports, Find face and the example page's widget load
+  // their own chunks later or elsewhere.
+  const html = readFileSync(join(root, 'dist', 'index.html'), 'utf8');
+  const first = [...html.matchAll(/(?:src|href)="\/assets\/([^"]+\.js)"/g)].map((m) => m[1]);
+  first.push(...readdirSync(dir).filter((f) => f.startsWith('render.worker') && f.endsWith('.js')));
+  let firstJs = 0, firstJsGz = 0;
+  for (const f of first) {
+    const b = readFileSync(join(dir, f));
+    firstJs += b.length;
+    firstJsGz += gzipSync(b, { level: 9 }).length;
+  }
+  results.sizes = { appJsBytes: js, appJsGzip: jsGz, wasmBytes: wasm, wasmGzip: wasmGz, firstJsBytes: firstJs, firstJsGzip: firstJsGz };
 }
 
 async function browserBench() {
@@ -422,13 +434,13 @@ const pil = results.gifPillow;
 console.log(pil ? `Pillow (adaptive palette, per frame) on the same frames: ${pil.ms.toFixed(0)} ms, ${pil.bytes} bytes, PSNR ${pil.psnr.toFixed(2)} dB` : 'Pillow baseline: not run (python3 with Pillow not found)');
 console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); † a wave over a 12×12 grid covering the frame: no region near the identity, every pixel on the general path; the other rows move every anchor of a face-like grid.');
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
-console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), app JS ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
+console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), all app JS chunks ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 const ws = results.widgetSizes;
 console.log(`widget: face-warp.js + worker ${ws.moduleBytes} B (${ws.moduleGzip} gzip) + the same wasm; face-warp.single.js ${ws.singleFileBytes} B (${ws.singleFileGzip} gzip)`);
 console.log(`  widget worker ${ws.workerBytes} B (${ws.workerGzip} gzip); the app's worker ${ws.appWorkerBytes} B plus export code loaded on export ${ws.exportCodeBytes} B (${ws.exportCodeGzip} gzip), none of it in the widget's`);
 const fs2 = results.faceSizes;
 console.log(`face model (loaded only by Find face): code ${fs2.codeBytes} B (${fs2.codeGzip} gzip), weights + tfjs wasm ${fs2.modelBytes} B (${fs2.modelGzip} gzip)`);
-console.log(`first load, app JS + wasm: ${((results.sizes.appJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB)`);
+console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB; the page's scripts, its worker and the wasm: ${results.sizes.firstJsBytes} B of JS)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
 console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);

@@ -61,6 +61,10 @@ describe('recipe schema', () => {
     expect(err.field).toBe(field);
   });
 
+  it('names the same methods as the core, in its order (the core owns the list)', () => {
+    expect(schema.properties.method.enum).toEqual(core.methodList().map((m: { name: string }) => m.name));
+  });
+
   it('the core also checks what the schema cannot', () => {
     const r = structuredClone(sample);
     r.keyframes[1].positions.pop();

@@ -279,6 +279,8 @@ export class Commands {
     for (const el of root.querySelectorAll<HTMLButtonElement>('button[data-command]')) {
       const cmd = this.get(el.dataset.command!);
       this.bound.push({ el, cmd });
+      // The shortcut, for assistive technology, from the same list the dispatcher reads.
+      if (cmd.keys && !el.hasAttribute('aria-keyshortcuts')) el.setAttribute('aria-keyshortcuts', cmd.keys.map((k) => k.replace('Mod', 'Control')).join(' '));
       el.addEventListener('click', () => void this.run(cmd.id).finally(() => this.refresh()));
     }
     this.refresh();

@@ -3,6 +3,7 @@ import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from './node.js';
+import { MAX_RECIPE_BYTES } from './limits.ts';
 
 type Core = Awaited<ReturnType<typeof loadCoreNode>>;
 let core: Core;
@@ -153,6 +154,13 @@ describe('GifEncoder', () => {
 
 describe('Recipe', () => {
   const sample = readFileSync(new URL('../../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8');
+
+  it('refuses recipes past the limit the page checks first (core/limits.ts)', () => {
+    const justOver = `${' '.repeat(MAX_RECIPE_BYTES - sample.length + 1)}${sample}`;
+    expect(() => core.Recipe.parse(justOver)).toThrow(expect.objectContaining({ code: 'BAD_RECIPE', message: expect.stringContaining(`limit is ${MAX_RECIPE_BYTES}`) }));
+    const atLimit = `${' '.repeat(MAX_RECIPE_BYTES - sample.length)}${sample}`;
+    expect(() => core.Recipe.parse(atLimit).free()).not.toThrow();
+  });
 
   it('reads the sample and interpolates between keyframes', () => {
     const r = core.Recipe.parse(sample);

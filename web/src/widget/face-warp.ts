@@ -2,6 +2,7 @@
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
 // visible message, never an uncaught exception or a blank box.
+import { MAX_RECIPE_BYTES } from '../core/limits.ts';
 import { codeOf, FacewarpError, messageOf } from '../errors.ts';
 import { loadPhoto } from '../photo/decode.ts';
 import { Player } from '../render/player.ts';
@@ -13,7 +14,6 @@ import { createWorker } from './worker-factory.ts';
 
 /** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
 const MAX_SIDE = 1024;
-const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
 
 let shared: { client: RenderClient } | null = null;
 let nextSession = 1;

@@ -2,6 +2,7 @@
 // by dropping it on the page or by pasting it; a recipe by Import; New (an empty project on
 // the same photo) and Forget (delete what this browser stored, open the sample).
 import { Recipe } from '../../core/index.ts';
+import { MAX_RECIPE_BYTES } from '../../core/limits.ts';
 import { emptyDoc, type RecipeDoc } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
 import { loadPhoto } from '../../photo/decode.ts';
@@ -10,8 +11,6 @@ import type { AppContext } from '../context.ts';
 import type { Photo, Project } from '../editor.ts';
 import { scaleDoc } from '../open.ts';
 import { PanelDom } from './dom.ts';
-
-const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
 
 export function photoPanel(app: AppContext, autosave: Autosave, openSample: () => Promise<Project>): void {
   const { editor, messages } = app;

@@ -1,0 +1,6 @@
+// Limits the page checks before the core sees a value (so a widget can stop reading a
+// recipe at the limit, without wasm on its page). The core enforces the same numbers;
+// `core.test.ts` checks that they agree.
+
+/** Recipes larger than this are refused (wasm-core/src/recipe.rs `MAX_RECIPE_BYTES`). */
+export const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
