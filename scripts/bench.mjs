@@ -313,6 +313,22 @@ function sizes() {
   results.sizes = { appJsBytes: js, appJsGzip: jsGz, wasmBytes: wasm, wasmGzip: wasmGz, firstJsBytes: firstJs, firstJsGzip: firstJsGz };
 }
 
+/** Resident memory (MB) of the headless Chromium's renderer processes: the tab and its workers. */
+function rendererMB() {
+  let kb = 0;
+  for (const pid of readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmd = readFileSync(`/proc/${pid}/cmdline`, 'utf8');
+      if (!cmd.includes('--type=renderer') || !cmd.includes('playwright')) continue;
+      const m = /VmRSS:\s+(\d+) kB/.exec(readFileSync(`/proc/${pid}/status`, 'utf8'));
+      if (m) kb += Number(m[1]);
+    } catch {
+      // The process ended meanwhile.
+    }
+  }
+  return kb / 1024;
+}
+
 async function browserBench() {
   const server = spawn(join(root, 'node_modules', '.bin', 'vite'), ['preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
   try {
@@ -377,6 +393,27 @@ async function browserBench() {
     await dl;
     results.browser.export300Ms = Date.now() - exportStart;
     results.browser.exportWasmMB = (await page.evaluate(() => window.__facewarp.workerWasmBytes())) / 2 ** 20;
+    // Playing 1000 frames at 1024²: the tab's memory (its renderer process, the worker
+    // included) every 4 s, and the frames shown per second. Frames past the player's budget
+    // are rendered again when due, so memory stays flat once the budget is full.
+    {
+      await page.locator('#frames').fill('1000');
+      await page.locator('#frames').press('Enter');
+      await page.waitForFunction(() => document.getElementById('frame-label').textContent.endsWith('/ 1000'));
+      await page.locator('#loop').selectOption('loop');
+      const base = rendererMB();
+      const shown0 = await page.evaluate(() => window.__facewarp.framesDrawn);
+      const t0 = Date.now();
+      await page.getByRole('button', { name: 'Play' }).click();
+      const samples = [];
+      for (let i = 1; i <= 6; i++) {
+        await page.waitForTimeout(4000);
+        samples.push({ s: (Date.now() - t0) / 1000, mb: rendererMB(), cacheMB: (await page.evaluate(() => window.__facewarp.cacheBytes())) / 2 ** 20 });
+      }
+      const shown = (await page.evaluate(() => window.__facewarp.framesDrawn)) - shown0;
+      await page.getByRole('button', { name: 'Pause' }).click();
+      results.browser.play1000 = { baseMB: base, samples, fps: shown / ((Date.now() - t0) / 1000) };
+    }
     // Face detection on the 512² astronaut (the sample): the first press loads the model,
     // later ones only detect. Medians of 5 detections after that.
     {
@@ -443,6 +480,10 @@ console.log(`face model (loaded only by Find face): code ${fs2.codeBytes} B (${f
 console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB; the page's scripts, its worker and the wasm: ${results.sizes.firstJsBytes} B of JS)`);
 console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
+{
+  const p = results.browser.play1000;
+  if (p) console.log(`  playing 1000 frames at 1024²: tab memory ${p.baseMB.toFixed(0)} MB before, then ${p.samples.map((x) => `${x.s.toFixed(0)} s: ${x.mb.toFixed(0)} MB (cache ${x.cacheMB.toFixed(0)})`).join(', ')}; ${p.fps.toFixed(1)} frames/s shown (the recipe's 25)`);
+}
 console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);
 console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² astronaut: ${results.browser.faceDetectMs?.toFixed(0)} ms per detection (first press, model load included: ${results.browser.faceFirstMs?.toFixed(0)} ms)`);
 console.log(`memory copy of a 1024² RGBA frame inside wasm: ${results.memcpyMs.toFixed(2)} ms`);

@@ -11,7 +11,11 @@ export interface Stats {
   framesDrawn: number;
   detectMs: number;
   injectWorkerCrash: () => Promise<void>;
+  /** Tests: the worker closes itself without a word. */
+  injectWorkerClose: () => void;
   workerWasmBytes: () => Promise<number>;
+  /** Bytes of frames the player holds now (within its budget). */
+  cacheBytes: () => number;
 }
 
 export interface AppContext {

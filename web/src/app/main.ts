@@ -42,7 +42,13 @@ async function main(messages: Messages): Promise<void> {
   const start: Project = (await openSaved(autosave, messages)) ?? (await openSample());
   const editor: Editor = new Editor(start, (d) => Recipe.parse(JSON.stringify(d)).free());
   session.follow(editor);
-  const stats: Stats = { firstFrameMs: 0, framesDrawn: 0, detectMs: 0, injectWorkerCrash: () => session.worker.injectCrash(), workerWasmBytes: () => session.worker.wasmBytes() };
+  const stats: Stats = {
+    firstFrameMs: 0, framesDrawn: 0, detectMs: 0,
+    injectWorkerCrash: () => session.worker.injectCrash(),
+    injectWorkerClose: () => session.worker.injectClose(),
+    workerWasmBytes: () => session.worker.wasmBytes(),
+    cacheBytes: () => session.player.cacheBytes,
+  };
   (window as unknown as { __facewarp: Stats }).__facewarp = stats;
   const commands = new Commands({ editor, services });
   const app: AppContext = { doc: document, editor, session, commands, messages, services, stats };

@@ -62,7 +62,7 @@ export class RenderSession {
     private readonly makeWorker: () => WorkerLike,
     private readonly wasm: string | ArrayBuffer,
   ) {
-    this.client = new RenderClient(makeWorker(), wasm);
+    this.client = this.connect();
     this.player = new Player(
       (image, k) => {
         this.showing = 'frame';
@@ -71,6 +71,11 @@ export class RenderSession {
       (playing) => this.emit('playing', { playing }),
       (e) => void this.recoverFrom(e).then((ok) => { if (!ok) this.emit('error', { error: e }); }),
     );
+  }
+
+  /** A new worker, watched: one found dead (closed without a word) is replaced. */
+  private connect(): RenderClient {
+    return new RenderClient(this.makeWorker(), this.wasm, { onDead: (e) => void this.recoverFrom(e) });
   }
 
   /** Follow `editor` from now on: its changes go to the worker and the player. */
@@ -168,7 +173,7 @@ export class RenderSession {
     if (code !== 'ENGINE_CRASHED' && code !== 'WORKER_FAILED') return Promise.resolve(false);
     this.recovering ??= (async () => {
       this.client.terminate();
-      this.client = new RenderClient(this.makeWorker(), this.wasm);
+      this.client = this.connect();
       this.appliedKey = '';
       await this.client.whenReady();
       await this.showPhoto();

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { Player, type PlayerSource } from './player.ts';
+import { cacheBudget, Player, type PlayerSource } from './player.ts';
 
 function source(calls: number[], tag: number): PlayerSource {
   return {
@@ -31,5 +31,43 @@ describe('Player cache', () => {
     expect(calls2).toEqual([1]); // frame 0 kept, frame 1 re-rendered
     expect(shown.at(-2)).toEqual([1, 0, 0, 255]);
     expect(shown.at(-1)).toEqual([2, 1, 0, 255]);
+  });
+});
+
+describe('Player memory', () => {
+  const MB = 1024 * 1024;
+  /** Frames of 1 MB each (as a 512² RGBA frame is). */
+  function big(calls: number[], frameCount: number): PlayerSource {
+    return {
+      frameCount, fps: 25, order: Array.from({ length: frameCount }, (_, k) => k), once: false,
+      render: async (k) => {
+        calls.push(k);
+        return { width: 512, height: 512, data: new Uint8ClampedArray(MB) } as unknown as ImageData;
+      },
+    };
+  }
+
+  it('keeps the cache within its budget however many frames are shown, and renders again what fell out', async () => {
+    const p = new Player(() => {}, () => {}, (e) => { throw e; }, () => {}, 10 * MB);
+    const calls: number[] = [];
+    p.setSource(big(calls, 200));
+    let peak = 0;
+    for (let k = 0; k < 200; k++) {
+      await p.seek(k);
+      peak = Math.max(peak, p.cacheBytes);
+    }
+    expect(peak).toBeLessThanOrEqual(10 * MB);
+    expect(p.cacheBytes).toBeGreaterThanOrEqual(9 * MB); // it does cache, up to the budget
+    await p.seek(199);
+    expect(calls.filter((k) => k === 199)).toHaveLength(1); // recent: still cached
+    await p.seek(0);
+    expect(calls.filter((k) => k === 0)).toHaveLength(2); // fell out: rendered again
+  });
+
+  it('the budget follows the device memory, between 64 and 256 MB', () => {
+    expect(cacheBudget(8)).toBe(256 * MB);
+    expect(cacheBudget(4)).toBe(128 * MB);
+    expect(cacheBudget(0.5)).toBe(64 * MB);
+    expect(cacheBudget(undefined)).toBe(128 * MB);
   });
 });

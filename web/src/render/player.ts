@@ -1,5 +1,22 @@
 // Plays an animation in real time from frames rendered elsewhere (the worker): caches
-// them, prefetches the next ones, and drops the cache when the document changes.
+// them within a memory budget (the least recently shown go first, and are rendered again
+// when due), prefetches the next ones, and drops the cache when the document changes.
+
+const MB = 1024 * 1024;
+
+/**
+ * The frame cache's budget: 1/32 of the device's memory as the browser reports it
+ * (`navigator.deviceMemory`, in GB, 4 where unknown), between 64 and 256 MB. A 1000-frame
+ * animation at 1024² would need 4 GB; past the budget, frames are rendered again when due
+ * (a few ms each in the worker), so the frame rate holds and memory stays flat.
+ */
+export function cacheBudget(deviceMemoryGb = (globalThis.navigator as { deviceMemory?: number } | undefined)?.deviceMemory): number {
+  const gb = typeof deviceMemoryGb === 'number' && deviceMemoryGb > 0 ? deviceMemoryGb : 4;
+  return Math.round(Math.min(256 * MB, Math.max(64 * MB, (gb * 1024 * MB) / 32)));
+}
+
+/** How many frames ahead playback prefetches (kept in the cache whatever the budget). */
+const AHEAD = 3;
 
 export interface PlayerSource {
   frameCount: number;
@@ -12,7 +29,9 @@ export interface PlayerSource {
 }
 
 export class Player {
+  /** Frames by index, least recently used first (Map order). */
   private cache = new Map<number, ImageData>();
+  private bytes = 0;
   private inflight = new Map<number, Promise<ImageData>>();
   private source: PlayerSource | null = null;
   private generation = 0;
@@ -27,7 +46,46 @@ export class Player {
     private readonly onState: (playing: boolean) => void,
     private readonly onError: (e: unknown) => void,
     private readonly onEnded: () => void = () => {},
+    readonly budgetBytes: number = cacheBudget(),
   ) {}
+
+  /** Bytes of the frames cached now (at most the budget, but for the frames due next). */
+  get cacheBytes(): number {
+    return this.bytes;
+  }
+
+  private forget(k: number): void {
+    const img = this.cache.get(k);
+    if (!img) return;
+    this.bytes -= img.data.byteLength;
+    this.cache.delete(k);
+  }
+
+  /** Cache frame k as the most recent, then drop the least recent past the budget; the
+   * frames due next (and k) stay. */
+  private keep(k: number, img: ImageData): void {
+    this.forget(k);
+    this.cache.set(k, img);
+    this.bytes += img.data.byteLength;
+    if (this.bytes <= this.budgetBytes) return;
+    const due = new Set<number>([k]);
+    const order = this.source?.order ?? [];
+    for (let i = 1; i <= AHEAD && order.length; i++) due.add(order[(this.step + i) % order.length]);
+    for (const old of [...this.cache.keys()]) {
+      if (this.bytes <= this.budgetBytes) break;
+      if (!due.has(old)) this.forget(old);
+    }
+  }
+
+  private cached(k: number): ImageData | undefined {
+    const img = this.cache.get(k);
+    if (img) {
+      // Most recently used now.
+      this.cache.delete(k);
+      this.cache.set(k, img);
+    }
+    return img;
+  }
 
   /**
    * New frames (after an edit). `unchanged(k)` says which cached frames the edit did not
@@ -36,7 +94,7 @@ export class Player {
   setSource(src: PlayerSource, unchanged: (k: number) => boolean = () => false): void {
     this.source = src;
     this.generation++;
-    for (const k of [...this.cache.keys()]) if (k >= src.frameCount || !unchanged(k)) this.cache.delete(k);
+    for (const k of [...this.cache.keys()]) if (k >= src.frameCount || !unchanged(k)) this.forget(k);
     this.inflight.clear();
     if (this.frame >= src.frameCount) this.frame = 0;
     this.step = Math.max(0, src.order.indexOf(this.frame));
@@ -47,16 +105,23 @@ export class Player {
   }
 
   private get(k: number): Promise<ImageData> {
-    const hit = this.cache.get(k);
+    const hit = this.cached(k);
     if (hit) return Promise.resolve(hit);
     let p = this.inflight.get(k);
     if (!p && this.source) {
       const gen = this.generation;
-      p = this.source.render(k).then((img) => {
-        if (gen === this.generation) this.cache.set(k, img);
-        this.inflight.delete(k);
-        return img;
-      });
+      p = this.source.render(k).then(
+        (img) => {
+          if (gen === this.generation) this.keep(k, img);
+          this.inflight.delete(k);
+          return img;
+        },
+        (e: unknown) => {
+          // A failed frame is asked for again next time, not failed forever.
+          if (gen === this.generation) this.inflight.delete(k);
+          throw e;
+        },
+      );
       this.inflight.set(k, p);
     }
     return p ?? Promise.reject(new Error('nothing to play'));
@@ -87,7 +152,7 @@ export class Player {
       const src = this.source;
       const period = 1000 / src.fps;
       const next = src.order[(this.step + 1) % src.order.length];
-      const ready = this.cache.get(next);
+      const ready = this.cached(next);
       if (!ready) {
         this.get(next).catch((e) => {
           this.pause();

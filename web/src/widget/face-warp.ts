@@ -2,32 +2,14 @@
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
 // visible message, never an uncaught exception or a blank box.
-import { MAX_RECIPE_BYTES } from '../core/limits.ts';
-import { codeOf, FacewarpError, messageOf } from '../errors.ts';
-import { loadPhoto } from '../photo/decode.ts';
-import { Player } from '../render/player.ts';
-import { RenderClient } from '../worker/client.ts';
+import { codeOf, messageOf } from '../errors.ts';
+import { cacheBudget, Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
-import { boolAttr, methodAttr, playOnAttr, safeImageUrl, safeRecipeUrl, type PlayOn } from './attributes.ts';
-import { defaultWasm } from './wasm-source.ts';
-import { createWorker } from './worker-factory.ts';
+import { boolAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
+import { readPhoto, readRecipe } from './fetch.ts';
+import { currentEngine, engine, nextSession, register, withEngine } from './engine.ts';
 
-/** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
-const MAX_SIDE = 1024;
 
-let shared: { client: RenderClient } | null = null;
-let nextSession = 1;
-
-function engine(wasmOverride: string | null): NonNullable<typeof shared> {
-  if (!shared) {
-    const cfg = (globalThis as { FaceWarpConfig?: { wasmUrl?: string } }).FaceWarpConfig;
-    const wasm = wasmOverride ?? cfg?.wasmUrl ?? defaultWasm();
-    const resolved = typeof wasm === 'string' ? new URL(wasm, document.baseURI).href : wasm;
-    // The wasm module is loaded once, in the one worker all widgets share.
-    shared = { client: new RenderClient(createWorker(), resolved) };
-  }
-  return shared;
-}
 
 const css = `
 :host { display: inline-block; position: relative; max-width: 100%; line-height: 0; contain: content; }
@@ -55,6 +37,11 @@ function styles(): CSSStyleSheet {
 const BOOLEAN_PROPS = ['autoplay', 'loop', 'controls', 'interactive'] as const;
 
 export class FaceWarpElement extends HTMLElement {
+  /** Tests only: the page's render worker closes itself without a word. */
+  static injectWorkerClose(): void {
+    currentEngine()?.client.injectClose();
+  }
+
   static observedAttributes = ['src', 'recipe', 'method', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
 
   private root: ShadowRoot;
@@ -63,7 +50,7 @@ export class FaceWarpElement extends HTMLElement {
   private controlsEl: HTMLElement;
   private playBtn: HTMLButtonElement;
   private scrubber: HTMLInputElement;
-  private session = nextSession++;
+  private session = nextSession();
   private summary: RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
@@ -97,8 +84,16 @@ export class FaceWarpElement extends HTMLElement {
         this.playBtn.textContent = playing ? 'Pause' : 'Play';
         this.emit(playing ? 'play' : 'pause', {});
       },
-      (e) => this.fail(e),
+      (e) => {
+        // The worker went away: a new one takes over and the animation carries on.
+        if (codeOf(e) !== 'ENGINE_RESTARTED') this.fail(e);
+        // The new worker has (or will have) this widget's session: play on.
+        else if (this.wantPlaying && !this.userPaused && this.visible) queueMicrotask(() => this.player.play());
+      },
       () => this.emit('ended', {}),
+      // Each widget caches within an eighth of the app's budget (16–32 MB), so a page
+      // of many widgets stays within a few hundred MB.
+      Math.max(16 * 2 ** 20, cacheBudget() / 8),
     );
     this.playBtn.addEventListener('click', () => (this.player.playing ? this.pause() : this.play()));
     this.scrubber.addEventListener('input', () => {
@@ -179,14 +174,16 @@ export class FaceWarpElement extends HTMLElement {
       else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.summary) this.play();
     });
     this.observer.observe(this);
+    register(this, true);
     this.queueLoad();
   }
 
   disconnectedCallback(): void {
+    register(this, false);
     this.player.pause();
     this.observer?.disconnect();
     this.observer = null;
-    if (shared) void shared.client.close(this.session).catch(() => {});
+    void currentEngine()?.client.close(this.session).catch(() => {});
     this.loadToken++;
   }
 
@@ -229,67 +226,42 @@ export class FaceWarpElement extends HTMLElement {
 
   // ------------------------------------------------------------ loading
 
-  private async readRecipe(): Promise<string> {
-    const v = this.recipeValue;
-    if (v !== undefined && v !== null) {
-      const text = typeof v === 'string' ? v : JSON.stringify(v);
-      if (text.length > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-      return text;
-    }
-    const inline = this.querySelector('script[type="application/json"]');
-    if (inline?.textContent?.trim()) return inline.textContent;
-    const attr = this.getAttribute('recipe');
-    if (!attr) throw new FacewarpError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
-    const url = safeRecipeUrl(attr, document.baseURI);
-    let res: Response;
-    try {
-      res = await fetch(url, { credentials: 'same-origin' });
-    } catch {
-      throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} could not be fetched (offline, blocked, or not allowed by CORS)`);
-    }
-    if (!res.ok) throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
-    const len = Number(res.headers.get('content-length') ?? 0);
-    if (len > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-    // Without a length (chunked, compressed), count while reading and stop at the limit.
-    const reader = res.body?.getReader();
-    if (!reader) return res.text();
-    const parts: Uint8Array[] = [];
-    let size = 0;
-    for (;;) {
-      const { done, value } = await reader.read();
-      if (done) break;
-      size += value.length;
-      if (size > MAX_RECIPE_BYTES) {
-        await reader.cancel();
-        throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-      }
-      parts.push(value);
-    }
-    return new TextDecoder().decode(await new Blob(parts as BlobPart[]).arrayBuffer());
+  /** What this widget sent its worker: sent again to a new one after a restart. */
+  private loaded: { text: string; photo: ImageData; method: string | null } | null = null;
+
+  /** The last sending of this widget's session (renders wait for it). */
+  private sent: Promise<unknown> = Promise.resolve();
+
+  /** Give the (current) worker this widget's photo and recipe. */
+  private sendSession(): Promise<RecipeSummary> {
+    const { text, photo, method } = this.loaded!;
+    const eng = engine(this.getAttribute('wasm-url'));
+    const sending = (async () => {
+      await eng.client.whenReady();
+      await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
+      return (await eng.client.loadRecipe(text, method, this.session)).summary;
+    })();
+    this.sent = sending;
+    return sending;
   }
 
-  /** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and
-   * non-images refused, header sizes checked before decoding, EXIF orientation applied. */
-  private async readPhoto(url: string): Promise<ImageData> {
-    let res: Response;
-    try {
-      res = await fetch(url, { credentials: 'same-origin' });
-    } catch {
-      // Did it fail because of CORS? Then the server answers a no-cors request (opaquely).
-      const cross = new URL(url, document.baseURI).origin !== location.origin && !/^(data|blob):/.test(url);
-      const reachable = cross && (await fetch(url, { mode: 'no-cors', credentials: 'omit' }).then(() => true, () => false));
-      if (reachable) throw new FacewarpError('CORS_BLOCKED', `the photo ${url} is on another site that does not allow reading it (no CORS header)`);
-      throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${url} could not be fetched`);
+  /** The page's worker was replaced: send the session again and carry on where it was
+   * (frames already shown stay cached; they are the same). Says so with a `restart` event. */
+  resume(): void {
+    if (!this.loaded) {
+      this.queueLoad();
+      return;
     }
-    if (!res.ok) throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${url} answered HTTP ${res.status}`);
-    const name = decodeURIComponent(new URL(url, document.baseURI).pathname.split('/').pop() || 'photo');
-    try {
-      const p = await loadPhoto(await res.blob(), name, MAX_SIDE);
-      return new ImageData(p.data, p.width, p.height);
-    } catch (e) {
-      if (codeOf(e)) throw e;
-      throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${url} could not be decoded`);
-    }
+    const token = this.loadToken;
+    const playing = this.wantPlaying && !this.userPaused;
+    this.sendSession().then(
+      () => {
+        if (token !== this.loadToken) return;
+        this.emit('restart', { code: 'WORKER_FAILED', message: 'the render worker stopped; a new one took over' });
+        if (playing && this.visible) this.player.play();
+      },
+      (e) => { if (token === this.loadToken) this.fail(e); },
+    );
   }
 
   private async load(): Promise<void> {
@@ -299,10 +271,10 @@ export class FaceWarpElement extends HTMLElement {
       const eng = engine(this.getAttribute('wasm-url'));
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
-      const [text, photo] = await Promise.all([this.readRecipe(), this.readPhoto(srcUrl), eng.client.whenReady()]);
+      const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), readPhoto(srcUrl), eng.client.whenReady()]);
       if (token !== this.loadToken) return;
-      await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
-      const { summary: r } = await eng.client.loadRecipe(text, method, this.session);
+      this.loaded = { text, photo, method };
+      const r = await this.sendSession();
       if (token !== this.loadToken) return;
       this.summary = r;
       this.canvas.width = photo.width;
@@ -320,7 +292,10 @@ export class FaceWarpElement extends HTMLElement {
         order: r.order,
         once: this.loop ? false : r.loopMode === 'once',
         render: async (k) => {
-          const f = await eng.client.render({ t: r.times[k] ?? 0 }, false, session);
+          // Whichever worker is the page's now (a new one after a restart).
+          // After this widget's session has reached the worker (again, after a restart).
+          await this.sent.catch(() => {});
+          const f = await withEngine(this.getAttribute('wasm-url'), (c) => c.render({ t: r.times[k] ?? 0 }, false, session));
           return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
         },
       });
@@ -365,16 +340,19 @@ export class FaceWarpElement extends HTMLElement {
   }
 
   private dragMove(e: PointerEvent): void {
-    if (!this.dragging || !this.dragPose || !shared) return;
+    if (!this.dragging || !this.dragPose || !currentEngine()) return;
     const [x, y] = this.toImage(e);
     const { id, startX, startY, origin } = this.dragging;
     this.dragPose[2 * id] = Math.min(this.canvas.width - 1, Math.max(0, origin[0] + x - startX));
     this.dragPose[2 * id + 1] = Math.min(this.canvas.height - 1, Math.max(0, origin[1] + y - startY));
-    void shared.client.renderLatest({ positions: new Float64Array(this.dragPose) }, false, this.session).then((f) => {
+    const positions = new Float64Array(this.dragPose);
+    void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions }, false, this.session)).then((f) => {
       if (!f) return;
       this.canvas.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height), 0, 0);
       this.emit('frame', { frame: -1, interactive: true });
-    }, (err) => this.fail(err));
+    }, (err) => {
+      if (codeOf(err) !== 'ENGINE_RESTARTED') this.fail(err);
+    });
   }
 
   private dragEnd(): void {

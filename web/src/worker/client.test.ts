@@ -1,4 +1,4 @@
-import { describe, expect, it } from 'vitest';
+import { afterEach, describe, expect, it, vi } from 'vitest';
 import { RenderClient, type WorkerLike } from './client.ts';
 import type { Reply, Request } from './protocol.ts';
 
@@ -76,5 +76,58 @@ describe('RenderClient', () => {
     w.onerror?.({ message: '' } as ErrorEvent);
     await expect(job.done).rejects.toMatchObject({ code: 'WORKER_FAILED' });
     await expect(c.whenReady()).rejects.toMatchObject({ code: 'WORKER_FAILED' });
+  });
+});
+
+describe('RenderClient watchdog', () => {
+  afterEach(() => vi.useRealTimers());
+
+  it('pings an idle worker and, when it does not answer, fails what waits and says the worker is dead', async () => {
+    vi.useFakeTimers();
+    const w = new FakeWorker();
+    let dead: unknown = null;
+    const c = new RenderClient(w, 'x.wasm', { onDead: (e) => (dead = e) });
+    w.answer('init');
+    await vi.advanceTimersByTimeAsync(3_600);
+    expect(w.sent.filter((r) => r.type === 'ping')).toHaveLength(1);
+    w.answer('ping');
+    await vi.advanceTimersByTimeAsync(3_600);
+    expect(w.sent.filter((r) => r.type === 'ping')).toHaveLength(2);
+    // This one goes unanswered: the worker closed.
+    await vi.advanceTimersByTimeAsync(2_600);
+    expect(dead).toMatchObject({ code: 'WORKER_FAILED' });
+    await expect(c.render({ t: 0 })).rejects.toMatchObject({ code: 'WORKER_FAILED' });
+  });
+
+  it('work that keeps reporting progress is alive however long it takes; silence is not', async () => {
+    vi.useFakeTimers();
+    const w = new FakeWorker();
+    let dead = false;
+    const c = new RenderClient(w, 'x.wasm', { onDead: () => (dead = true) });
+    w.answer('init');
+    const job = c.exportAnimation({ kind: 'gif', recipe: '{}', size: 64, dither: 'none', name: 'x' }, () => {});
+    const outcome = job.done.catch((e: unknown) => e);
+    const req = w.sent.find((r) => r.type === 'export')!;
+    for (let s = 0; s < 30; s++) {
+      await vi.advanceTimersByTimeAsync(1_000);
+      w.reply({ id: req.id, progress: s / 30 });
+    }
+    expect(dead).toBe(false);
+    expect(w.sent.some((r) => r.type === 'ping')).toBe(false);
+    await vi.advanceTimersByTimeAsync(10_600);
+    expect(dead).toBe(true);
+    expect(await outcome).toMatchObject({ code: 'WORKER_FAILED' });
+  });
+
+  it('a page too busy to listen does not take the worker for dead', async () => {
+    vi.useFakeTimers();
+    const w = new FakeWorker();
+    let dead = false;
+    new RenderClient(w, 'x.wasm', { onDead: () => (dead = true) });
+    // The main thread blocked for 12 s: one late tick, with the worker's answer still queued.
+    vi.setSystemTime(Date.now() + 12_000);
+    await vi.advanceTimersByTimeAsync(500);
+    expect(dead).toBe(false);
+    w.answer('init');
   });
 });

@@ -1,9 +1,28 @@
 // The page's side of the render worker: a promise per request, in order, and
 // latest-wins rendering (while a drag streams poses, stale ones are dropped, never queued).
+// A watchdog notices a worker that stopped without a word (closed, or killed): work that
+// hears nothing for `silenceMs` fails, and an idle worker is pinged every `idlePingMs`
+// and must answer within `pingMs`. Either way every pending request fails with
+// WORKER_FAILED and `onDead` is told, so the page can start a new worker.
 import { FacewarpError } from '../errors.ts';
 import type { Answer, ExportJob, ExportResult, FrameResult, Kind, MeshInfo, Payload, Pose, RecipeSummary, Reply } from './protocol.ts';
 
-type Pending = { resolve: (r: Reply) => void; progress?: (p: number) => void };
+type Pending = { resolve: (r: Reply) => void; progress?: (p: number) => void; ping?: boolean; sentAt: number };
+
+export interface Watchdog {
+  /** How long work may go without any message from the worker (exports report progress
+   * every frame; the slowest single frame takes well under a second). */
+  silenceMs: number;
+  /** How long the worker may be idle before it is pinged. */
+  idlePingMs: number;
+  /** How long an idle worker may take to answer a ping. */
+  pingMs: number;
+  /** Told once, when the worker is found dead. */
+  onDead?: (e: FacewarpError) => void;
+}
+
+const WATCHDOG: Watchdog = { silenceMs: 10_000, idlePingMs: 3_000, pingMs: 2_000 };
+const TICK_MS = 500;
 type Job = { pose: Pose; preview: boolean; resolve: (f: FrameResult | null) => void; reject: (e: unknown) => void };
 
 /** What `postMessage` needs of a worker (a real one, or a test double). */
@@ -22,15 +41,26 @@ export class RenderClient {
   private busy = new Set<number>();
   private queued = new Map<number, Job>();
   private ready: Promise<unknown>;
+  private lastHeard = Date.now();
+  private lastTick = Date.now();
+  private timer: ReturnType<typeof setInterval> | undefined;
+  private readonly watch: Watchdog;
+  /** Found dead (or stopped): every call fails at once. */
+  dead = false;
 
   /** `wasm`: the .wasm URL or bytes, handed to the worker once. */
-  constructor(private readonly worker: WorkerLike, wasm: string | ArrayBuffer) {
+  constructor(private readonly worker: WorkerLike, wasm: string | ArrayBuffer, watch: Partial<Watchdog> | false = {}) {
+    this.watch = { ...WATCHDOG, ...(watch || {}) };
+    if (watch !== false) this.timer = setInterval(() => this.check(), TICK_MS);
     this.ready = this.call('init', { wasm });
+    // Whoever waits on `whenReady()` hears of a failure; nobody else needs to.
+    this.ready.catch(() => {});
     this.worker.onerror = (ev) => {
       // A worker that fails to start (or dies) fails every pending call with a clear error.
       this.failAll(`the render worker stopped: ${ev.message || 'it could not be started'}`);
     };
     this.worker.onmessage = (ev: MessageEvent<Reply>) => {
+      this.lastHeard = Date.now();
       const p = this.pending.get(ev.data.id);
       if ('progress' in ev.data) {
         p?.progress?.(ev.data.progress);
@@ -46,10 +76,45 @@ export class RenderClient {
     this.pending.clear();
   }
 
+  /** The watchdog's look, twice a second. */
+  private check(): void {
+    const now = Date.now();
+    // A late tick means this page was busy, not the worker: its answers may be waiting in
+    // the queue. Start counting again.
+    if (now - this.lastTick > 4 * TICK_MS) this.lastHeard = now;
+    this.lastTick = now;
+    if (this.dead) return;
+    const waiting = [...this.pending.values()];
+    const work = waiting.filter((p) => !p.ping);
+    if (work.length) {
+      if (now - this.lastHeard > this.watch.silenceMs) this.die('the render worker stopped answering');
+      return;
+    }
+    if (waiting.length) {
+      if (waiting.some((p) => now - p.sentAt > this.watch.pingMs) && now - this.lastHeard > this.watch.pingMs) this.die('the render worker stopped answering');
+      return;
+    }
+    if (now - this.lastHeard > this.watch.idlePingMs) void this.call('ping', {}, [], undefined, this.nextId++, true).catch(() => {});
+  }
+
+  private die(message: string): void {
+    if (this.dead) return;
+    this.dead = true;
+    clearInterval(this.timer);
+    this.failAll(message);
+    this.watch.onDead?.(new FacewarpError('WORKER_FAILED', message));
+  }
+
   /** One request, typed by its kind: resolves to its answer, rejects with a FacewarpError. */
-  call<K extends Kind>(type: K, payload: Payload<K>, transfer: Transferable[] = [], progress?: (p: number) => void, id = this.nextId++): Promise<Answer<K>> {
+  call<K extends Kind>(type: K, payload: Payload<K>, transfer: Transferable[] = [], progress?: (p: number) => void, id = this.nextId++, ping = false): Promise<Answer<K>> {
     return new Promise<Reply>((resolve) => {
-      this.pending.set(id, { resolve, progress });
+      if (this.dead) {
+        resolve(failed('the render worker stopped'));
+        return;
+      }
+      // Counting starts when the worker gets something to do.
+      if (!this.pending.size) this.lastHeard = Date.now();
+      this.pending.set(id, { resolve, progress, ping, sentAt: Date.now() });
       this.worker.postMessage({ ...payload, type, id }, transfer);
     }).then((res) => {
       if ('progress' in res) throw new FacewarpError('WORKER_ERROR', 'the render worker answered with progress only');
@@ -99,8 +164,16 @@ export class RenderClient {
     await this.call('inject-crash', {}).catch(() => {});
   }
 
+  /** Tests only: make the worker close itself without a word (nothing answers again). */
+  injectClose(): void {
+    // Sent as a ping would be: an idle worker that does not answer it is found dead soon.
+    void this.call('inject-close', {}, [], undefined, this.nextId++, true).catch(() => {});
+  }
+
   /** Stop the worker (after a crash, before starting a new one). */
   terminate(): void {
+    this.dead = true;
+    clearInterval(this.timer);
     this.worker.terminate();
     this.failAll('the render worker was stopped');
   }

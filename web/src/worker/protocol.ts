@@ -86,8 +86,12 @@ export interface Api {
   close: { req: { session: number }; res: null };
   /** How much memory the engine holds (for the benchmark). */
   stats: { req: Record<string, never>; res: { wasmBytes: number } };
+  /** Answered at once by an idle worker: the page's heartbeat. */
+  ping: { req: Record<string, never>; res: null };
   /** Fault injection for the tests: behave as if the engine had trapped. */
   'inject-crash': { req: Record<string, never>; res: null };
+  /** Fault injection for the tests: the worker closes itself without a word. */
+  'inject-close': { req: Record<string, never>; res: null };
 }
 
 export type Kind = keyof Api;

@@ -61,6 +61,11 @@ const base: Handlers = {
     return null;
   },
   stats: () => ({ wasmBytes: wasmMemoryBytes() }),
+  ping: () => null,
+  'inject-close': () => {
+    self.close();
+    return new Promise<never>(() => {});
+  },
   'inject-crash': () => {
     throw new WebAssembly.RuntimeError('injected fault');
   },
@@ -85,7 +90,7 @@ export function serve(handlers: Handlers): void {
       if (crashed) throw new FacewarpError('ENGINE_CRASHED', 'the warp engine stopped earlier; start a new worker');
       const handler = all[req.type] as ((r: Request, j: Job) => unknown) | undefined;
       if (!handler) throw new FacewarpError('WORKER_ERROR', `this worker does not handle "${req.type}" requests`);
-      if (req.type !== 'init' && req.type !== 'cancel') {
+      if (req.type !== 'init' && req.type !== 'cancel' && req.type !== 'ping') {
         if (!core) throw new FacewarpError('NOT_INITIALISED', 'the worker was not initialised');
         await core;
       }

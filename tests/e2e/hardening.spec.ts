@@ -1,0 +1,128 @@
+// Hard to break: memory that stays bounded while playing, a render worker that stops
+// without a word (the app and the widget notice, start another and carry on), recipes
+// the widget cannot read, photos the host page's CSP blocks.
+import { expect, test, type Page } from '@playwright/test';
+import { changedCount, grey, openApp, waitShown } from './helpers.ts';
+
+const BUILD = 'http://127.0.0.1:4174';
+const devPage = (name: string) => `http://127.0.0.1:5173/@fs${new URL(`./pages/${name}`, import.meta.url).pathname}`;
+const solvay = new URL('../fixtures/solvay1927.png', import.meta.url).pathname;
+
+type Hooks = { __facewarp: { cacheBytes(): number; framesDrawn: number; injectWorkerClose(): void } };
+
+test('playing a long animation of a big photo keeps its frames within the budget, at the recipe’s rate', async ({ page }) => {
+  test.setTimeout(90_000);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // 1024×698 at the working size: 2.9 MB a frame; 1000 frames would be 2.9 GB.
+  await page.getByLabel('Upload photo').setInputFiles(solvay);
+  await expect(page.locator('#notice')).toContainText('Loaded "solvay1927.png" (1024×698)');
+  await page.locator('#frames').fill('1000');
+  await page.locator('#frames').press('Enter');
+  await expect(page.locator('#frame-label')).toHaveText(/\/ 1000$/);
+  await page.getByLabel('Loop mode').selectOption('loop');
+  const shown0 = await page.evaluate(() => (window as unknown as Hooks).__facewarp.framesDrawn);
+  await page.getByRole('button', { name: 'Play' }).click();
+  let peak = 0;
+  for (let i = 0; i < 14; i++) {
+    await page.waitForTimeout(1000);
+    peak = Math.max(peak, await page.evaluate(() => (window as unknown as Hooks).__facewarp.cacheBytes()));
+  }
+  const shown = (await page.evaluate(() => (window as unknown as Hooks).__facewarp.framesDrawn)) - shown0;
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // More frames went by than fit the budget (256 MB at most), so frames were dropped and
+  // rendered again, and playback kept going.
+  expect(shown * 1024 * 698 * 4).toBeGreaterThan(256 * 2 ** 20);
+  expect(peak).toBeLessThanOrEqual(256 * 2 ** 20);
+  expect(peak).toBeGreaterThan(32 * 2 ** 20);
+  expect(shown / 14).toBeGreaterThan(10);
+});
+
+test('a render worker that closes without a word is replaced: the app says so and edits render again', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.evaluate(() => (window as unknown as Hooks).__facewarp.injectWorkerClose());
+  // Noticed while idle (a ping goes unanswered), within seconds.
+  await expect(page.locator('#notice')).toContainText('The render engine stopped and was restarted', { timeout: 15_000 });
+  await page.getByRole('button', { name: 'Keyframe 2: surprised smile' }).click();
+  await waitShown(page, 'pose');
+  const before = await grey(page);
+  const handle = page.getByRole('button', { name: 'Anchor 21', exact: true });
+  await handle.focus();
+  await page.keyboard.press('Shift+ArrowDown');
+  await waitShown(page, 'pose');
+  expect(changedCount(before, await grey(page))).toBeGreaterThan(20);
+});
+
+test('an export whose worker closes mid-way fails with a message, not a spinner, and the next one works', async ({ page }) => {
+  test.setTimeout(90_000);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.locator('#frames').fill('1000');
+  await page.locator('#frames').press('Enter');
+  await page.getByLabel('Export size').selectOption('0');
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  await expect(page.locator('#gif-progress')).toBeVisible();
+  await page.waitForTimeout(500);
+  await page.evaluate(() => (window as unknown as Hooks).__facewarp.injectWorkerClose());
+  await expect(page.locator('#notice')).toContainText('stopped while making the GIF', { timeout: 30_000 });
+  await expect(page.locator('#status')).toHaveText('Export stopped.');
+  await expect(page.locator('#gif-progress')).toBeHidden();
+  await page.locator('#frames').fill('10');
+  await page.locator('#frames').press('Enter');
+  const dl = page.waitForEvent('download');
+  await page.getByRole('button', { name: 'Download GIF' }).click();
+  expect((await dl).suggestedFilename()).toBe('astronaut.gif');
+});
+
+async function widgetPixels(page: Page, id: string): Promise<number[]> {
+  return page.evaluate((wid) => {
+    const c = document.getElementById(wid)!.shadowRoot!.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    return Array.from({ length: d.length / 16 }, (_, i) => d[16 * i] + d[16 * i + 1] + d[16 * i + 2]);
+  }, id);
+}
+const events = (page: Page) => page.evaluate(() => (window as unknown as { events: string[] }).events.slice().sort());
+
+test('widgets whose worker closes get a new one, send their sessions again and play on; a widget added later works', async ({ page }) => {
+  await page.goto(devPage('widget-recovery.html'));
+  await expect.poll(() => events(page), { timeout: 30_000 }).toEqual(['a:ready', 'b:ready']);
+  await page.evaluate(() => (customElements.get('face-warp') as unknown as { injectWorkerClose(): void }).injectWorkerClose());
+  await expect.poll(() => events(page), { timeout: 20_000 }).toEqual(['a:ready', 'a:restart', 'b:ready', 'b:restart']);
+  for (const id of ['a', 'b']) {
+    const x = await widgetPixels(page, id);
+    await expect.poll(async () => changedCount(x, await widgetPixels(page, id)) > 0, { timeout: 10_000 }).toBe(true);
+  }
+  await page.evaluate(() => {
+    const w = document.createElement('face-warp');
+    w.id = 'c';
+    w.setAttribute('src', '/samples/astronaut.png');
+    w.setAttribute('recipe', '/samples/astronaut.recipe.json');
+    document.body.append(w);
+  });
+  await expect.poll(() => events(page), { timeout: 20_000 }).toContain('c:ready');
+});
+
+test('a recipe property that cannot be JSON, and a data: photo the host’s CSP blocks, say so with their codes', async ({ page }) => {
+  await page.goto(`${BUILD}/embed.html`);
+  const codes = await page.evaluate(async () => {
+    const make = (setup: (w: HTMLElement & { recipe: unknown }) => void) => new Promise<{ code: string; message: string }>((resolve) => {
+      const w = document.createElement('face-warp') as HTMLElement & { recipe: unknown };
+      w.addEventListener('error', (e) => resolve((e as unknown as CustomEvent).detail));
+      w.addEventListener('ready', () => resolve({ code: 'ready', message: '' }));
+      setup(w);
+      document.body.append(w);
+    });
+    const circular: Record<string, unknown> = { format: 'facewarp-recipe' };
+    circular.self = circular;
+    const png = 'data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNk+M9QDwADhgGAWjR9awAAAABJRU5ErkJggg==';
+    return [
+      await make((w) => { w.setAttribute('src', '/samples/astronaut.png'); w.recipe = circular; }),
+      await make((w) => { w.setAttribute('src', '/samples/astronaut.png'); w.recipe = { toJSON() { throw new Error('no'); } }; }),
+      await make((w) => { w.setAttribute('src', png); w.setAttribute('recipe', '/samples/astronaut.recipe.json'); }),
+    ];
+  });
+  expect(codes[0]).toMatchObject({ code: 'BAD_RECIPE', message: expect.stringContaining('refers to itself') });
+  expect(codes[1]).toMatchObject({ code: 'BAD_RECIPE', message: expect.stringContaining('toJSON') });
+  expect(codes[2]).toMatchObject({ code: 'CSP_BLOCKED', message: expect.stringMatching(/Content-Security-Policy: its connect-src directive must allow data:/) });
+});

@@ -1,0 +1,110 @@
+// Reading what a widget shows: the recipe (property, inline script or URL, bounded by the
+// size limit while it is read) and the photo (recognised and decoded as the app does).
+// Every failure is a FacewarpError with a code.
+import { MAX_RECIPE_BYTES } from '../core/limits.ts';
+import { codeOf, FacewarpError } from '../errors.ts';
+import { loadPhoto } from '../photo/decode.ts';
+import { safeRecipeUrl } from './attributes.ts';
+
+/** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
+const MAX_SIDE = 1024;
+
+const short = (u: string) => (u.length > 80 ? `${u.slice(0, 77)}…` : u);
+
+/**
+ * `fetch`, telling a refusal by the host page's Content-Security-Policy apart from other
+ * failures: the browser reports the violation (and its directive) as an event, which is
+ * turned into a CSP_BLOCKED error naming the directive to allow.
+ */
+async function fetchWatched(url: string, what: 'photo' | 'recipe'): Promise<Response> {
+  const seen: SecurityPolicyViolationEvent[] = [];
+  const onViolation = (e: SecurityPolicyViolationEvent) => seen.push(e);
+  document.addEventListener('securitypolicyviolation', onViolation);
+  try {
+    return await fetch(url, { credentials: 'same-origin' });
+  } catch (e) {
+    // The violation event is queued as a task of its own: give it a moment to arrive.
+    await new Promise((r) => setTimeout(r, 50));
+    const v = seen.find((x) => x.blockedURI === 'data' ? url.startsWith('data:') : url.startsWith(x.blockedURI) || x.blockedURI === new URL(url, document.baseURI).origin);
+    if (v) {
+      const directive = v.effectiveDirective || v.violatedDirective;
+      const source = url.startsWith('data:') ? 'data:' : new URL(url, document.baseURI).origin;
+      throw new FacewarpError('CSP_BLOCKED', `the ${what} ${short(url)} is blocked by this page's Content-Security-Policy: its ${directive} directive must allow ${source}`);
+    }
+    throw e;
+  } finally {
+    document.removeEventListener('securitypolicyviolation', onViolation);
+  }
+}
+
+/** The recipe's text: the `.recipe` property, an inline `<script type="application/json">`,
+ * or the `recipe` attribute's URL (read up to the size limit). */
+export async function readRecipe(host: Element, v: unknown): Promise<string> {
+  if (v !== undefined && v !== null) {
+    let text: string | undefined;
+    try {
+      text = typeof v === 'string' ? v : JSON.stringify(v);
+    } catch (e) {
+      throw new FacewarpError('BAD_RECIPE', `the recipe property cannot be written as JSON (${e instanceof TypeError && /circular/i.test(e.message) ? 'it refers to itself' : 'its toJSON failed'}): give an object of plain values, or JSON text`);
+    }
+    if (typeof text !== 'string') throw new FacewarpError('BAD_RECIPE', `the recipe property is a ${typeof v}, not a recipe object or JSON text`);
+    if (text.length > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+    return text;
+  }
+  const inline = host.querySelector('script[type="application/json"]');
+  if (inline?.textContent?.trim()) return inline.textContent;
+  const attr = host.getAttribute('recipe');
+  if (!attr) throw new FacewarpError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
+  const url = safeRecipeUrl(attr, document.baseURI);
+  let res: Response;
+  try {
+    res = await fetchWatched(url, 'recipe');
+  } catch (e) {
+    if (codeOf(e)) throw e;
+    throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} could not be fetched (offline, blocked, or not allowed by CORS)`);
+  }
+  if (!res.ok) throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
+  const len = Number(res.headers.get('content-length') ?? 0);
+  if (len > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+  // Without a length (chunked, compressed), count while reading and stop at the limit.
+  const reader = res.body?.getReader();
+  if (!reader) return res.text();
+  const parts: Uint8Array[] = [];
+  let size = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    size += value.length;
+    if (size > MAX_RECIPE_BYTES) {
+      await reader.cancel();
+      throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+    }
+    parts.push(value);
+  }
+  return new TextDecoder().decode(await new Blob(parts as BlobPart[]).arrayBuffer());
+}
+
+/** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and
+ * non-images refused, header sizes checked before decoding, EXIF orientation applied. */
+export async function readPhoto(url: string): Promise<ImageData> {
+  let res: Response;
+  try {
+    res = await fetchWatched(url, 'photo');
+  } catch (e) {
+    if (codeOf(e)) throw e;
+    // Did it fail because of CORS? Then the server answers a no-cors request (opaquely).
+    const cross = new URL(url, document.baseURI).origin !== location.origin && !/^(data|blob):/.test(url);
+    const reachable = cross && (await fetch(url, { mode: 'no-cors', credentials: 'omit' }).then(() => true, () => false));
+    if (reachable) throw new FacewarpError('CORS_BLOCKED', `the photo ${short(url)} is on another site that does not allow reading it (no CORS header)`);
+    throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} could not be fetched`);
+  }
+  if (!res.ok) throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} answered HTTP ${res.status}`);
+  const name = decodeURIComponent(new URL(url, document.baseURI).pathname.split('/').pop() || 'photo');
+  try {
+    const p = await loadPhoto(await res.blob(), name, MAX_SIDE);
+    return new ImageData(p.data, p.width, p.height);
+  } catch (e) {
+    if (codeOf(e)) throw e;
+    throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} could not be decoded`);
+  }
+}
