@@ -168,3 +168,76 @@ test('Forget this project deletes what the browser stored and opens the sample',
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   await expect(page.locator('#anchor-count')).toHaveText('37');
 });
+
+/** Make IndexedDB refuse its next `n` opens in this page (storage failing at start-up). */
+async function failOpens(page: Page, n: number): Promise<void> {
+  await page.addInitScript((count) => {
+    let left = count;
+    const open = indexedDB.open.bind(indexedDB);
+    indexedDB.open = ((...args: Parameters<typeof open>) => {
+      if (left-- > 0) {
+        (window as unknown as { __failedOpens?: number }).__failedOpens = ((window as unknown as { __failedOpens?: number }).__failedOpens ?? 0) + 1;
+        throw new DOMException('injected failure', 'UnknownError');
+      }
+      return open(...args);
+    }) as typeof indexedDB.open;
+  }, n);
+}
+
+test('storage failing for a moment at start-up: the saved project still opens', async ({ browser }) => {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await nudge(page);
+  await expect.poll(() => savedX(page)).not.toBeNull();
+  const handleLeft = (p: Page) => p.evaluate(() => document.querySelector<HTMLElement>('[data-view="destination"] [data-anchor="0"]')!.style.left);
+  const edited = await handleLeft(page);
+  const next = await context.newPage();
+  await failOpens(next, 1);
+  await page.close();
+  await next.goto('/');
+  await expect(next.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  expect(await next.evaluate(() => (window as unknown as { __failedOpens?: number }).__failedOpens)).toBe(1);
+  // Tried again: the edited project, not the sample, and no word of failure.
+  expect(await handleLeft(next)).toBe(edited);
+  await expect(next.locator('#notice')).toBeHidden();
+  await context.close();
+});
+
+test('storage failing at every try at start-up: the sample opens and never overwrites the saved project', async ({ browser }) => {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await nudge(page);
+  await nudge(page);
+  await expect.poll(() => savedX(page)).not.toBeNull();
+  const mine = await savedX(page);
+  await page.close();
+  const next = await context.newPage();
+  await failOpens(next, 3);
+  await next.goto('/');
+  await expect(next.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(next.locator('#notice')).toContainText('will not save over it');
+  // An edit here (on the sample) must not go over the project it could not read, nor be
+  // taken for another tab's.
+  await next.getByRole('button', { name: 'Pause' }).click();
+  await nudge(next, 'ArrowLeft');
+  await expect(next.locator('#notice')).toContainText('does not save over it');
+  await expect(next.locator('#notice')).not.toContainText('another tab');
+  await next.waitForTimeout(800);
+  expect(await savedX(next)).toBe(mine);
+  // Choosing to keep this tab's work sets the saved project aside (kept), then saves.
+  await next.locator('#notice').getByRole('button', { name: /Keep this one/ }).click();
+  await expect.poll(() => savedX(next)).not.toBe(mine);
+  const aside = await next.evaluate(() => new Promise<number>((resolve) => {
+    const r = indexedDB.open('facewarp', 1);
+    r.onsuccess = () => {
+      const k = r.result.transaction('projects').objectStore('projects').getAllKeys();
+      k.onsuccess = () => resolve((k.result as string[]).filter((key) => String(key).startsWith('aside-')).length);
+    };
+  }));
+  expect(aside).toBe(1);
+  await context.close();
+});

@@ -6,7 +6,7 @@ import type { Project } from './editor.ts';
 
 function setup(opts: { outcome?: 'saved' | 'conflict'; encode?: () => Promise<Blob> } = {}) {
   const saved: SavedProject[] = [];
-  const notices: { text: string; actions: string[] }[] = [];
+  const notices: { text: string; actions: string[]; run: Record<string, () => void> }[] = [];
   let listener: ((e: MessageEvent) => void) | null = null;
   const posted: unknown[] = [];
   const channel: TabChannel = { postMessage: (m) => posted.push(m), addEventListener: (_t, fn) => (listener = fn) };
@@ -18,12 +18,14 @@ function setup(opts: { outcome?: 'saved' | 'conflict'; encode?: () => Promise<Bl
       return outcome;
     }),
     forgetAll: vi.fn(async () => {}),
+    load: vi.fn(async (): Promise<SavedProject | null> => null),
+    setAside: vi.fn(async () => {}),
     isQuotaError: () => false,
   };
   const deps: AutosaveDeps = {
     store, channel, project: () => project,
     encode: opts.encode ?? (async () => new Blob(['png'])),
-    notice: (text, actions = []) => notices.push({ text, actions: actions.map((a) => a.label) }),
+    notice: (text, actions = []) => notices.push({ text, actions: actions.map((a) => a.label), run: Object.fromEntries(actions.map((a) => [a.label, a.run])) }),
     reload: vi.fn(), download: vi.fn(), delayMs: 5, now: () => 1000, tab: 'me',
   };
   const a = new Autosave(deps);
@@ -103,5 +105,47 @@ describe('Autosave', () => {
     expect(s.notices[0]).toMatchObject({ text: expect.stringContaining('disk on fire'), actions: ['Download recipe'] });
     await s.a.save();
     expect(s.notices.at(-1)!.text).toBe('Saving works again.');
+  });
+
+  it('after a failed first read, saves nothing over a project it could not read; the person chooses', async () => {
+    const s = setup();
+    s.a.unread = true;
+    const theirs = { recipe: '{}', photo: new Blob(), photoName: 'old.png', savedAt: 5, tab: 'earlier' };
+    s.store.load.mockRejectedValueOnce(new Error('still failing')).mockResolvedValue(theirs);
+    await s.a.save();
+    await s.a.save();
+    await s.a.save();
+    expect(s.store.save).not.toHaveBeenCalled();
+    // Not a conflict with another tab: the question is about the project it could not read.
+    expect(s.a.conflict).toBe(false);
+    const ask = s.notices.at(-1)!;
+    expect(ask.text).toContain('does not save over it');
+    expect(ask.actions).toEqual(['Open the saved project', 'Keep this one (the saved project is kept aside)']);
+    expect(s.notices.filter((n) => n.actions.includes('Open the saved project'))).toHaveLength(1);
+  });
+
+  it('keeping this tab’s project sets the saved one aside first, then saves', async () => {
+    const s = setup();
+    s.a.unread = true;
+    s.store.load.mockResolvedValue({ recipe: '{}', photo: new Blob(), photoName: 'old.png', savedAt: 5, tab: 'earlier' });
+    await s.a.save();
+    const order: string[] = [];
+    s.store.setAside.mockImplementation(async () => void order.push('aside'));
+    s.store.save.mockImplementation(async (p: SavedProject) => {
+      order.push('save');
+      s.saved.push(p);
+      return 'saved' as const;
+    });
+    s.notices.at(-1)!.run['Keep this one (the saved project is kept aside)']();
+    await vi.waitFor(() => expect(order).toEqual(['aside', 'save']));
+    expect(s.a.unread).toBe(false);
+  });
+
+  it('after a failed first read, an empty storage is saved into as usual', async () => {
+    const s = setup();
+    s.a.unread = true;
+    await s.a.save();
+    expect(s.saved).toHaveLength(1);
+    expect(s.a.unread).toBe(false);
   });
 });

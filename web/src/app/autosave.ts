@@ -9,6 +9,10 @@ import type { Photo, Project } from './editor.ts';
 
 export interface AutosaveStore {
   save(p: SavedProject, known: number | null, force: boolean): Promise<'saved' | 'conflict'>;
+  /** The saved project, or null when there is none (throws when storage cannot be read). */
+  load(): Promise<SavedProject | null>;
+  /** Keep the saved project aside (never overwritten) and free its place. */
+  setAside(): Promise<void>;
   forgetAll(): Promise<void>;
   isQuotaError(e: unknown): boolean;
 }
@@ -47,6 +51,14 @@ export class Autosave {
   unsaved = false;
   /** Saving failed (told once, until it works again). */
   broken = false;
+  /**
+   * The saved project could not be read at start (storage failed), so this tab does not
+   * know what it would overwrite: nothing is saved until storage has been read and either
+   * holds no project or the person has chosen what to do with the one it holds.
+   */
+  unread = false;
+  /** The saved project turned up after all; saving waits for the person's choice. */
+  private holding = false;
   /** Set while the project is being forgotten: nothing of it may be saved meanwhile. */
   private forgetting = false;
   /** Counts "Forget"s: a save that began before one must not write the forgotten project back. */
@@ -83,9 +95,50 @@ export class Autosave {
     ]);
   }
 
+  /**
+   * Storage could not be read at start: read it now. True when saving may go ahead (it holds
+   * no project); otherwise the saved project is kept, and the person asked what to do.
+   */
+  private async readFirst(): Promise<boolean> {
+    if (this.holding) return false;
+    let saved: SavedProject | null;
+    try {
+      saved = await this.deps.store.load();
+    } catch (e) {
+      this.failed(e);
+      return false;
+    }
+    if (!saved) {
+      this.unread = false;
+      return true;
+    }
+    this.holding = true;
+    this.deps.notice('A project saved in this browser earlier can be read again. This tab opened the sample instead, and does not save over it.', [
+      { label: 'Open the saved project', run: () => this.deps.reload() },
+      {
+        label: 'Keep this one (the saved project is kept aside)',
+        run: () => void this.deps.store.setAside().then(() => {
+          this.holding = false;
+          this.unread = false;
+          return this.save(true);
+        }, (e: unknown) => this.failed(e)),
+      },
+    ]);
+    return false;
+  }
+
+  private failed(e: unknown): void {
+    if (!this.broken) {
+      const why = this.deps.store.isQuotaError(e) ? 'the browser’s storage for this site is full' : e instanceof Error ? e.message : String(e);
+      this.deps.notice(`Your work is not being saved in this browser (${why}). Download the recipe to keep it.`, [{ label: 'Download recipe', run: () => this.deps.download() }]);
+    }
+    this.broken = true;
+  }
+
   /** Save now (unless paused by a conflict; `force` overrides it). */
   async save(force = false): Promise<void> {
     if ((this.conflict && !force) || this.forgetting) return;
+    if (this.unread && !(await this.readFirst())) return;
     const { doc: d, photo } = this.deps.project();
     const savedAt = Math.max(this.now(), (this.lastSavedAt ?? 0) + 1);
     const generation = this.forgotten;
@@ -109,11 +162,7 @@ export class Autosave {
       this.broken = false;
       this.conflict = false;
     } catch (e) {
-      if (!this.broken) {
-        const why = this.deps.store.isQuotaError(e) ? 'the browser’s storage for this site is full' : e instanceof Error ? e.message : String(e);
-        this.deps.notice(`Your work is not being saved in this browser (${why}). Download the recipe to keep it.`, [{ label: 'Download recipe', run: () => this.deps.download() }]);
-      }
-      this.broken = true;
+      this.failed(e);
     }
   }
 
@@ -149,5 +198,7 @@ export class Autosave {
     }
     this.lastSavedAt = null;
     this.unsaved = false;
+    this.unread = false;
+    this.holding = false;
   }
 }

@@ -3,7 +3,7 @@
 import { loadCore, Recipe } from '../core/index.ts';
 import wasmUrl from '../core/wasm-url.ts';
 import { pngOf } from '../photo/png.ts';
-import { forgetAll, isQuotaError, saveProject } from '../storage/idb.ts';
+import { forgetAll, isQuotaError, loadProject, saveProject, setAside } from '../storage/idb.ts';
 import { Autosave } from './autosave.ts';
 import { Commands, type Services } from './commands.ts';
 import type { AppContext, Stats } from './context.ts';
@@ -30,7 +30,7 @@ async function main(messages: Messages): Promise<void> {
   // Each panel adds the services it provides (zoom, export, Find face…) before any runs.
   const services = { ready: () => ready, notice: (t: string) => messages.notice(t) } as Services;
   const autosave: Autosave = new Autosave({
-    store: { save: saveProject, forgetAll, isQuotaError },
+    store: { save: saveProject, load: loadProject, setAside, forgetAll, isQuotaError },
     channel: typeof BroadcastChannel === 'function' ? new BroadcastChannel('facewarp-project') : null,
     project: (): Project => editor.project,
     encode: pngOf,

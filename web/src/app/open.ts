@@ -38,14 +38,28 @@ export async function openSaved(autosave: Autosave, messages: Messages): Promise
     messages.notice('A saved project could not be read; it was kept aside (not overwritten). Opening the sample.');
     return null;
   };
-  let saved;
-  try {
-    saved = await loadProject();
-  } catch (e) {
-    if (e instanceof Error && /damaged/.test(e.message)) return unreadable();
+  if (typeof indexedDB === 'undefined') {
     autosave.broken = true;
-    messages.notice(`Your work is not being saved in this browser (${messageOf(e)}). Use Export recipe to keep it.`);
+    messages.notice('Your work is not being saved in this browser (it offers no IndexedDB). Use Export recipe to keep it.');
     return null;
+  }
+  let saved;
+  // Storage can fail for a moment at start (another tab upgrading, a busy disk): try again
+  // before giving up, and never save over a project that could not be read.
+  for (let attempt = 0; ; attempt++) {
+    try {
+      saved = await loadProject();
+      break;
+    } catch (e) {
+      if (e instanceof Error && /damaged/.test(e.message)) return unreadable();
+      if (attempt < 2) {
+        await new Promise((r) => setTimeout(r, 150 * 3 ** attempt));
+        continue;
+      }
+      autosave.unread = true;
+      messages.notice(`Your work is not being saved in this browser: what it saved could not be read (${messageOf(e)}), so this tab opened the sample and will not save over it. Use Export recipe to keep what you make here.`);
+      return null;
+    }
   }
   if (!saved) return null;
   try {
