@@ -8,7 +8,7 @@ import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
 import { CliError } from './errors.js';
 import { readImage, writePng } from './image-io.js';
-import { exportOrder, frameFileName, gifLoops, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
+import { exportOrder, frameFileName, gifLoops, sheetName, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
 const usage = (methods) => `usage:
   facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
@@ -115,20 +115,33 @@ async function renderCommand(argv) {
   const warper = recipe.createWarper(img.data);
   const times = recipe.frameTimes();
   if (kind === 'png' && values.sprite) {
+    // Sheets of at most MAX_SHEET_SIDE a side (layout.js), each written when it is full.
     const n = times.length;
     const grid = spriteGrid(n, img.width, img.height);
-    const sheet = new Uint8Array(grid.sheetWidth * grid.sheetHeight * 4);
+    const base = values.out.replace(/\.png$/i, '');
+    let sheet = null;
+    let current = -1;
+    const flush = () => {
+      if (sheet) writePng(sheetName(base, current, grid.sheets), grid.sheetWidth, grid.sheetHeight, sheet);
+      sheet = null;
+    };
     for (const k of exportOrder('sprite', n, recipe.playbackOrder())) {
       warper.render(recipe.positionsAt(times[k])).free();
       const f = warper.output();
-      const { x, y } = grid.at(k);
+      const { sheet: s, x, y } = grid.at(k);
+      if (s !== current) {
+        flush();
+        current = s;
+        sheet = new Uint8Array(grid.sheetWidth * grid.sheetHeight * 4);
+      }
       for (let row = 0; row < img.height; row++) sheet.set(f.subarray(row * img.width * 4, (row + 1) * img.width * 4), ((y + row) * grid.sheetWidth + x) * 4);
     }
-    writePng(values.out, grid.sheetWidth, grid.sheetHeight, sheet);
-    const layout = spriteLayout({ image: basename(values.out), frameCount: n, width: img.width, height: img.height, fps: recipe.fps, loop: recipe.loopMode, playbackOrder: recipe.playbackOrder() });
-    const jsonPath = values.out.replace(/\.png$/i, '.json');
+    flush();
+    const layout = spriteLayout({ base: basename(base), frameCount: n, width: img.width, height: img.height, fps: recipe.fps, loop: recipe.loopMode, playbackOrder: recipe.playbackOrder() });
+    const jsonPath = `${base}.json`;
     writeFileSync(jsonPath, `${JSON.stringify(layout, null, 2)}\n`);
-    process.stderr.write(`facewarp: wrote ${values.out} (${n} frames, ${grid.columns}×${grid.rows}) and ${jsonPath}\n`);
+    const sheets = grid.sheets === 1 ? values.out : `${grid.sheets} sheets ${sheetName(base, 0, grid.sheets)} …`;
+    process.stderr.write(`facewarp: wrote ${sheets} (${n} frames, ${grid.columns}×${grid.rows} a sheet) and ${jsonPath}\n`);
     return;
   }
   if (kind === 'png') {

@@ -34,32 +34,68 @@ export function gifLoops(loopMode, loopCount) {
 }
 
 /**
- * Where each frame sits in a sprite sheet: a near-square grid, frame k at column k mod
- * columns, row k div columns.
+ * The largest sprite sheet written, per side and in pixels: 4096 × 4096 (16 Mpix, 64 MB
+ * of RGBA) is within every browser's canvas limits (Safari's 16.7 Mpix is the smallest),
+ * and keeps what an export holds at once bounded. More frames go into further sheets.
+ */
+export const MAX_SHEET_SIDE = 4096;
+
+/**
+ * Where each frame sits: a near-square grid per sheet, as many sheets as needed (each at
+ * most MAX_SHEET_SIDE a side; a single frame larger than that gets a sheet of its own).
+ * Frame k is on sheet floor(k / perSheet), at column (k mod perSheet) mod columns.
  * @param {number} frameCount
  * @param {number} width frame width in px
  * @param {number} height frame height in px
  */
 export function spriteGrid(frameCount, width, height) {
-  const columns = Math.ceil(Math.sqrt(frameCount));
-  const rows = Math.ceil(frameCount / columns);
-  const at = (/** @type {number} */ k) => ({ x: (k % columns) * width, y: Math.floor(k / columns) * height });
-  return { columns, rows, sheetWidth: columns * width, sheetHeight: rows * height, at };
+  const maxColumns = Math.max(1, Math.floor(MAX_SHEET_SIDE / width));
+  const maxRows = Math.max(1, Math.floor(MAX_SHEET_SIDE / height));
+  const onOne = Math.min(frameCount, maxColumns * maxRows);
+  let columns = Math.min(maxColumns, Math.ceil(Math.sqrt(onOne)));
+  let rows = Math.ceil(onOne / columns);
+  if (rows > maxRows) {
+    rows = maxRows;
+    columns = Math.ceil(onOne / rows);
+  }
+  const perSheet = columns * rows;
+  const sheets = Math.max(1, Math.ceil(frameCount / perSheet));
+  const at = (/** @type {number} */ k) => {
+    const i = k % perSheet;
+    return { sheet: Math.floor(k / perSheet), x: (i % columns) * width, y: Math.floor(i / columns) * height };
+  };
+  return { columns, rows, perSheet, sheets, sheetWidth: columns * width, sheetHeight: rows * height, at };
 }
 
 /**
- * The JSON that travels beside a sprite sheet.
- * @param {{ image: string, frameCount: number, width: number, height: number, fps: number, loop: string, playbackOrder: ArrayLike<number> }} o
+ * The file name of sheet `i` of `sheets`: `base.png` when there is one, else `base-1.png`, …
+ * @param {string} base the name without `.png`
+ * @param {number} i
+ * @param {number} sheets
+ */
+export function sheetName(base, i, sheets) {
+  return sheets === 1 ? `${base}.png` : `${base}-${i + 1}.png`;
+}
+
+/**
+ * The JSON that travels beside the sprite sheets: the grid, each sheet's file, and for each
+ * frame its sheet and place (`image`, `columns`, `rows` name the first sheet).
+ * @param {{ base: string, frameCount: number, width: number, height: number, fps: number, loop: string, playbackOrder: ArrayLike<number> }} o
  */
 export function spriteLayout(o) {
   const g = spriteGrid(o.frameCount, o.width, o.height);
+  const sheets = Array.from({ length: g.sheets }, (_, i) => sheetName(o.base, i, g.sheets));
   return {
-    image: o.image,
+    image: sheets[0],
+    sheets,
     frameWidth: o.width,
     frameHeight: o.height,
     columns: g.columns,
     rows: g.rows,
-    frames: Array.from({ length: o.frameCount }, (_, k) => ({ ...g.at(k), w: o.width, h: o.height })),
+    frames: Array.from({ length: o.frameCount }, (_, k) => {
+      const { sheet, x, y } = g.at(k);
+      return { sheet, x, y, w: o.width, h: o.height };
+    }),
     fps: o.fps,
     loop: o.loop,
     playbackOrder: Array.from(o.playbackOrder),

@@ -34,8 +34,17 @@ describe('export layout rules (shared with the CLI)', () => {
     expect(gifLoops('once', 5)).toBe(1);
     expect(gifLoops('loop', 0)).toBe(0);
     const g = spriteGrid(5, 10, 20);
-    expect([g.columns, g.rows, g.sheetWidth, g.sheetHeight]).toEqual([3, 2, 30, 40]);
-    expect(g.at(4)).toEqual({ x: 10, y: 20 });
+    expect([g.columns, g.rows, g.sheetWidth, g.sheetHeight, g.sheets]).toEqual([3, 2, 30, 40, 1]);
+    expect(g.at(4)).toEqual({ sheet: 0, x: 10, y: 20 });
+    // 1000 frames of 1024²: 16 a sheet (4096² at most), 63 sheets, frame 999 on the last.
+    const big = spriteGrid(1000, 1024, 1024);
+    expect([big.columns, big.rows, big.perSheet, big.sheets, big.sheetWidth]).toEqual([4, 4, 16, 63, 4096]);
+    expect(big.at(999)).toEqual({ sheet: 62, x: 3 * 1024, y: 1 * 1024 });
+    // Tall frames: the rows are what runs out.
+    const tall = spriteGrid(40, 100, 1500);
+    expect(tall.sheetHeight).toBeLessThanOrEqual(4096);
+    expect(tall.sheetWidth).toBeLessThanOrEqual(4096);
+    expect(tall.perSheet * tall.sheets).toBeGreaterThanOrEqual(40);
   });
 });
 
@@ -98,7 +107,29 @@ describe('export sinks', () => {
     expect(at(W + 3, H + 2)).toEqual([160, 160, 160, 200]); // frame 4: column 1, row 1
     expect(at(2 * W + 1, H + 1)).toEqual([0, 0, 0, 0]); // the empty cell
     const layout = JSON.parse(new TextDecoder().decode(json.bytes));
-    expect(layout).toMatchObject({ image: 'face-sprites.png', frameWidth: W, frameHeight: H, columns: 3, rows: 2, fps: 20, loop: 'ping-pong' });
-    expect(layout.frames[4]).toEqual({ x: W, y: H, w: W, h: H });
+    expect(layout).toMatchObject({ image: 'face-sprites.png', sheets: ['face-sprites.png'], frameWidth: W, frameHeight: H, columns: 3, rows: 2, fps: 20, loop: 'ping-pong' });
+    expect(layout.frames[4]).toEqual({ sheet: 0, x: W, y: H, w: W, h: H });
+  });
+
+  it('sprite sheets past the size limit: several sheets, each let go once full, and the layout says where each frame is', async () => {
+    // 300 frames of 512×300: 8 × 13 = 104 a sheet (4096 × 3900), so 3 sheets.
+    const w = 512, h = 300;
+    const encoded: { w: number; h: number; first: number }[] = [];
+    const sink = spriteSink(input({ frameCount: 300, image: { width: w, height: h, rgba: new Uint8Array(w * h * 4) } }), async (rgba, sw, sh) => {
+      encoded.push({ w: sw, h: sh, first: rgba[0] });
+      return new Uint8Array([encoded.length]);
+    });
+    const frame = (k: number) => { const px = new Uint8Array(w * h * 4); px.fill(k % 251); return px; };
+    for (let k = 0; k < 300; k++) {
+      await sink.add({ rgba: () => frame(k), warper: null } as unknown as Frame, k, k);
+      // A sheet is encoded as soon as the next begins: never more than one held.
+      expect(encoded.length).toBe(Math.floor(k / 104));
+    }
+    const files = await sink.finish();
+    expect(files.map((f) => f.name)).toEqual(['face-sprites-1.png', 'face-sprites-2.png', 'face-sprites-3.png', 'face-sprites.json']);
+    expect(encoded.map((e) => [e.w, e.h, e.first])).toEqual([[4096, 3900, 0], [4096, 3900, 104], [4096, 3900, 208 % 251]]);
+    const layout = JSON.parse(new TextDecoder().decode(files[3].bytes));
+    expect(layout.sheets).toEqual(['face-sprites-1.png', 'face-sprites-2.png', 'face-sprites-3.png']);
+    expect(layout.frames[250]).toEqual({ sheet: 2, x: (250 - 208) % 8 * w, y: Math.floor((250 - 208) / 8) * h, w, h });
   });
 });
