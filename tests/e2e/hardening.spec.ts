@@ -126,3 +126,29 @@ test('a recipe property that cannot be JSON, and a data: photo the host’s CSP 
   expect(codes[1]).toMatchObject({ code: 'BAD_RECIPE', message: expect.stringContaining('toJSON') });
   expect(codes[2]).toMatchObject({ code: 'CSP_BLOCKED', message: expect.stringMatching(/Content-Security-Policy: its connect-src directive must allow data:/) });
 });
+
+test('a JPEG whose frame header comes late is measured before it is decoded: too big is refused at once', async ({ page }) => {
+  const jpeg = (await import('jpeg-js')).default;
+  const small = jpeg.encode({ data: Buffer.alloc(64 * 48 * 4, 200), width: 64, height: 48 }, 80).data;
+  // 400 KB of APP1 segments after SOI, then the frames header says 20000×20000.
+  const app: Buffer[] = [];
+  for (let left = 400 * 1024; left > 0; left -= 60_000) {
+    const n = Math.min(left, 60_000);
+    const seg = Buffer.alloc(4 + n, 0x41);
+    seg.writeUInt16BE(0xffe1, 0);
+    seg.writeUInt16BE(n + 2, 2);
+    app.push(seg);
+  }
+  const body = Buffer.from(small.subarray(2));
+  const sof = body.indexOf(Buffer.from([0xff, 0xc0]));
+  body.writeUInt16BE(20000, sof + 5);
+  body.writeUInt16BE(20000, sof + 7);
+  const file = Buffer.concat([Buffer.from([0xff, 0xd8]), ...app, body]);
+  await openApp(page, { fresh: true });
+  const t0 = Date.now();
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'late.jpg', mimeType: 'image/jpeg', buffer: file });
+  await expect(page.getByRole('alert')).toContainText('claims 20000×20000 pixels');
+  await expect(page.getByRole('alert')).toContainText('IMAGE_TOO_LARGE');
+  expect(Date.now() - t0).toBeLessThan(3000);
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+});

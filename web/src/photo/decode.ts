@@ -62,6 +62,7 @@ export function headerSize(b: Uint8Array, format: Format): { width: number; heig
           if (b[i] !== 0xff) return null;
           const marker = b[i + 1];
           if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { i += 2; continue; }
+          if (marker === 0xda || marker === 0xd9) return null; // a frame header comes before the scan
           const len = dv.getUint16(i + 2);
           const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
           if (sof) return { width: dv.getUint16(i + 7), height: dv.getUint16(i + 5) };
@@ -75,6 +76,105 @@ export function headerSize(b: Uint8Array, format: Format): { width: number; heig
   } catch {
     return null;
   }
+}
+
+/** Bytes `at`…`at + n` of a file (fewer at its end). */
+async function bytesAt(file: Blob, at: number, n: number): Promise<Uint8Array> {
+  return new Uint8Array(await file.slice(at, at + n).arrayBuffer());
+}
+
+/** A JPEG's size from its frame header wherever it is: the segments are walked from the
+ * start, a window at a time, up to the first SOF (or null at the scan or the end). */
+async function jpegSize(file: Blob): Promise<{ width: number; height: number } | null> {
+  const WINDOW = 256 * 1024;
+  let at = 2;
+  let buf: Uint8Array = new Uint8Array(0);
+  let base = 0;
+  const need = async (n: number) => {
+    if (at >= base && at + n <= base + buf.length) return true;
+    base = at;
+    buf = await bytesAt(file, at, Math.max(n, WINDOW));
+    return buf.length >= n;
+  };
+  while (at < file.size) {
+    if (!(await need(4))) return null;
+    const i = at - base;
+    if (buf[i] !== 0xff) return null;
+    const marker = buf[i + 1];
+    if (marker === 0xff) { at += 1; continue; } // fill byte
+    if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { at += 2; continue; }
+    if (marker === 0xda || marker === 0xd9) return null; // the scan (or the end) before any frame header
+    const len = (buf[i + 2] << 8) | buf[i + 3];
+    const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
+    if (sof) {
+      if (!(await need(9))) return null;
+      const j = at - base;
+      return { width: (buf[j + 7] << 8) | buf[j + 8], height: (buf[j + 5] << 8) | buf[j + 6] };
+    }
+    if (len < 2) return null;
+    at += 2 + len;
+  }
+  return null;
+}
+
+/** AVIF / HEIC: the largest `ispe` (image spatial extent) in the `meta` box, wherever the
+ * box is in the file (top-level boxes are walked; `meta` is read, up to 4 MB). */
+async function isoSize(file: Blob): Promise<{ width: number; height: number } | null> {
+  let at = 0;
+  for (let boxes = 0; at + 8 <= file.size && boxes < 10_000; boxes++) {
+    const h = await bytesAt(file, at, 16);
+    const dv = new DataView(h.buffer, h.byteOffset, h.byteLength);
+    let size = dv.getUint32(0);
+    const type = ascii(h, 4, 4);
+    let header = 8;
+    if (size === 1) {
+      if (h.length < 16) return null;
+      size = Number(dv.getBigUint64(8));
+      header = 16;
+    } else if (size === 0) size = file.size - at;
+    if (size < header) return null;
+    if (type === 'meta') {
+      if (size > 4 * 1024 * 1024) return null;
+      return ispeIn(await bytesAt(file, at + header + 4, size - header - 4));
+    }
+    at += size;
+  }
+  return null;
+}
+
+/** The largest `ispe` inside a box's children (`iprp` → `ipco` → `ispe`). */
+function ispeIn(b: Uint8Array): { width: number; height: number } | null {
+  const dv = new DataView(b.buffer, b.byteOffset, b.byteLength);
+  let best: { width: number; height: number } | null = null;
+  const walk = (from: number, to: number, depth: number) => {
+    let i = from;
+    while (i + 8 <= to && depth < 8) {
+      const size = dv.getUint32(i);
+      const type = ascii(b, i + 4, 4);
+      if (size < 8 || i + size > to) return;
+      if (type === 'iprp' || type === 'ipco') walk(i + 8, i + size, depth + 1);
+      if (type === 'ispe' && size >= 20) {
+        const s = { width: dv.getUint32(i + 12), height: dv.getUint32(i + 16) };
+        if (!best || s.width * s.height > best.width * best.height) best = s;
+      }
+      i += size;
+    }
+  };
+  walk(0, b.length, 0);
+  return best;
+}
+
+/**
+ * The photo's size, read from its header before anything is decoded: from the first bytes
+ * where the format puts it there (PNG, GIF, BMP, WebP), by walking a JPEG's segments or an
+ * AVIF's boxes wherever they put it. Null when the file does not say.
+ */
+export async function readSize(file: Blob, head: Uint8Array, format: Format): Promise<{ width: number; height: number } | null> {
+  const quick = headerSize(head, format);
+  if (quick) return quick;
+  if (format === 'jpeg') return jpegSize(file);
+  if (format === 'avif' || format === 'heic') return isoSize(file);
+  return null;
 }
 
 export interface LoadedPhoto extends Rgba {
@@ -144,8 +244,10 @@ export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_
   const format = sniff(head);
   if (format === 'svg') throw new FacewarpError('UNSUPPORTED_FORMAT', `"${name}" is an SVG drawing; facewarp needs a photo (JPEG, PNG, WebP, AVIF or GIF).`);
   if (format === 'unknown') throw new FacewarpError('NOT_AN_IMAGE', `"${name}" is not an image this app can read (JPEG, PNG, WebP, AVIF, GIF or BMP).`);
-  const size = headerSize(head, format);
-  if (size && (size.width * size.height > MAX_DECODE_PIXELS || size.width > MAX_DECODE_SIDE || size.height > MAX_DECODE_SIDE)) {
+  const size = await readSize(file, head, format);
+  // A file that does not say how big it is would be decoded blind (and may be huge).
+  if (!size) throw new FacewarpError('DECODE_FAILED', `"${name}" could not be read: its ${format.toUpperCase()} header does not give the image's size (the file is damaged or truncated).`);
+  if (size.width * size.height > MAX_DECODE_PIXELS || size.width > MAX_DECODE_SIDE || size.height > MAX_DECODE_SIDE) {
     throw new FacewarpError('IMAGE_TOO_LARGE', `"${name}" claims ${size.width}×${size.height} pixels; the limit is ${MAX_DECODE_PIXELS / 1e6} megapixels and ${MAX_DECODE_SIDE} px a side.`);
   }
   const blob = file.type ? file : new Blob([file], { type: `image/${format}` });
