@@ -2,12 +2,13 @@
 // facewarp command line: the same wasm core as the app, run by Node.
 //   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
 //   facewarp render recipe.json --out frame.png --t 0.5
-import { closeSync, mkdirSync, openSync, readFileSync, renameSync, rmSync, writeFileSync, writeSync } from 'node:fs';
-import { basename, dirname, join, resolve } from 'node:path';
+import { mkdirSync } from 'node:fs';
+import { basename, join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
 import { CliError } from './errors.js';
-import { readImage, writePng } from './image-io.js';
+import { readImage, writeAtomic, writePng } from './image-io.js';
+import { decodeText, LIMITS, photoBesideRecipe, printable, readBounded } from './input.js';
 import { exportOrder, frameFileName, gifLoops, sheetName, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
 const usage = (methods) => `usage:
@@ -15,24 +16,41 @@ const usage = (methods) => `usage:
   facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png       one frame at time T (0…1)
   facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
   facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
-  facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in one PNG + SHEET.json layout
+  facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in PNG sheets + SHEET.json layout
+  (render: --quiet silences the progress of long renders; - reads the recipe from stdin)
 methods: ${methods}
 SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
 
 class UsageError extends Error {}
 
 function fail(message, status = 1) {
-  process.stderr.write(`facewarp: ${message}\n`);
+  process.stderr.write(`facewarp: ${printable(message)}\n`);
   process.exit(status);
 }
 
+/** `--quiet` silences progress; errors are always said. */
+let quiet = false;
+
+/** "frame 120 of 1000" on stderr, at most once a second (a long render shows it is alive). */
+function progress(total) {
+  const start = Date.now();
+  let last = start;
+  const tty = process.stderr.isTTY;
+  return {
+    step(done) {
+      const now = Date.now();
+      if (quiet || now - last < 1000) return;
+      last = now;
+      process.stderr.write(`${tty ? '\r' : ''}facewarp: frame ${done} of ${total} (${((now - start) / 1000).toFixed(0)} s)${tty ? '' : '\n'}`);
+    },
+    end() {
+      if (tty && last !== start && !quiet) process.stderr.write('\n');
+    },
+  };
+}
+
 function readJson(path, what) {
-  let text;
-  try {
-    text = readFileSync(path, 'utf8');
-  } catch {
-    throw new UsageError(`cannot read ${what} file ${path}`);
-  }
+  const text = decodeText(readBounded(path, what, LIMITS.anchors), what, path);
   try {
     return JSON.parse(text);
   } catch (e) {
@@ -70,8 +88,8 @@ async function warpCommand(argv) {
   });
   for (const k of ['image', 'from', 'to', 'out']) if (!values[k]) throw new UsageError(`missing --${k}`);
   const img = readImage(values.image);
-  const src = pointList(readJson(values.from, '--from'), values.from);
-  const dst = pointList(readJson(values.to, '--to'), values.to);
+  const src = pointList(readJson(values.from, '--from file'), values.from);
+  const dst = pointList(readJson(values.to, '--to file'), values.to);
   if (src.length !== dst.length) {
     throw new CliError('ANCHOR_COUNT_MISMATCH', `${values.from} has ${src.length / 2} points but ${values.to} has ${dst.length / 2}`);
   }
@@ -91,8 +109,9 @@ async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false } },
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false } },
   });
+  quiet = values.quiet;
   if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
   if (!values.out) throw new UsageError('missing --out');
   const t = number(values.t, 't');
@@ -100,19 +119,24 @@ async function renderCommand(argv) {
   const kind = /\.gif$/i.test(values.out) ? 'gif' : /\.png$/i.test(values.out) ? 'png' : values.out.endsWith('/') ? 'frames' : null;
   if (!kind) throw new UsageError('--out must end in .png (one frame), .gif (the animation) or / (a folder of PNG frames)');
   const recipePath = positionals[0];
-  let text;
-  try {
-    text = readFileSync(recipePath, 'utf8');
-  } catch {
-    throw new UsageError(`cannot read recipe ${recipePath}`);
-  }
+  const text = decodeText(readBounded(recipePath, 'recipe', LIMITS.recipe), 'recipe', recipePath);
   const core = await loadCoreNode();
   let recipe = core.Recipe.parse(text);
-  const imagePath = values.image ?? (recipe.imageSrc ? resolve(dirname(recipePath), recipe.imageSrc) : null);
+  const imagePath = values.image ?? (recipe.imageSrc ? photoBesideRecipe(recipe.imageSrc, recipePath) : null);
   if (!imagePath) throw new UsageError('the recipe names no image.src: give --image');
   const img = readImage(imagePath);
+  const stated = `${recipe.width}×${recipe.height}`;
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
-  const warper = recipe.createWarper(img.data);
+  let warper;
+  try {
+    warper = recipe.createWarper(img.data);
+  } catch (e) {
+    // Say when it was the scaling to this photo that brought two anchors together.
+    if (stated !== `${img.width}×${img.height}` && (e?.code === 'ANCHORS_TOO_CLOSE' || e?.code === 'BAD_RECIPE')) {
+      throw new CliError(e.code, `${e.message}, after scaling the recipe from ${stated} to the photo's ${img.width}×${img.height}: use a larger photo, or a recipe made for this size`);
+    }
+    throw e;
+  }
   const times = recipe.frameTimes();
   if (kind === 'png' && values.sprite) {
     // Sheets of at most MAX_SHEET_SIDE a side (layout.js), each written when it is full.
@@ -125,7 +149,9 @@ async function renderCommand(argv) {
       if (sheet) writePng(sheetName(base, current, grid.sheets), grid.sheetWidth, grid.sheetHeight, sheet);
       sheet = null;
     };
+    const bar = progress(n);
     for (const k of exportOrder('sprite', n, recipe.playbackOrder())) {
+      bar.step(k);
       warper.render(recipe.positionsAt(times[k])).free();
       const f = warper.output();
       const { sheet: s, x, y } = grid.at(k);
@@ -137,9 +163,11 @@ async function renderCommand(argv) {
       for (let row = 0; row < img.height; row++) sheet.set(f.subarray(row * img.width * 4, (row + 1) * img.width * 4), ((y + row) * grid.sheetWidth + x) * 4);
     }
     flush();
+    bar.end();
     const layout = spriteLayout({ base: basename(base), frameCount: n, width: img.width, height: img.height, fps: recipe.fps, loop: recipe.loopMode, playbackOrder: recipe.playbackOrder() });
     const jsonPath = `${base}.json`;
-    writeFileSync(jsonPath, `${JSON.stringify(layout, null, 2)}\n`);
+    const json = new TextEncoder().encode(`${JSON.stringify(layout, null, 2)}\n`);
+    writeAtomic(jsonPath, (write) => write(json));
     const sheets = grid.sheets === 1 ? values.out : `${grid.sheets} sheets ${sheetName(base, 0, grid.sheets)} …`;
     process.stderr.write(`facewarp: wrote ${sheets} (${n} frames, ${grid.columns}×${grid.rows} a sheet) and ${jsonPath}\n`);
     return;
@@ -152,46 +180,40 @@ async function renderCommand(argv) {
   }
   if (kind === 'frames') {
     mkdirSync(values.out, { recursive: true });
+    const bar = progress(times.length);
     for (const k of exportOrder('frames', times.length, recipe.playbackOrder())) {
+      bar.step(k);
       warper.render(recipe.positionsAt(times[k])).free();
       writePng(join(values.out, frameFileName(k)), img.width, img.height, warper.output());
     }
+    bar.end();
     process.stderr.write(`facewarp: wrote ${times.length} frames to ${values.out}\n`);
     return;
   }
   // GIF: frames in playback order (ping-pong comes back down), one global palette. Each
   // frame is rendered when it is due (ping-pong renders the way back again) and its bytes go
-  // straight to the file, so memory stays flat however many frames there are. The file is
-  // written beside the output and renamed at the end: a failure leaves no half GIF.
+  // straight to the file, so memory stays flat however many frames there are. Like every
+  // output, it is written beside its name and renamed at the end: a failure leaves no half
+  // file, and never breaks the one that was there.
   const order = exportOrder('gif', times.length, recipe.playbackOrder());
   const gif = new core.GifEncoder(img.width, img.height, img.data, values.dither, gifLoops(recipe.loopMode, recipe.loopCount));
   const delay = core.gifDelay(recipe.fps);
-  const partial = `${values.out}.partial`;
-  let fd;
-  try {
-    fd = openSync(partial, 'w');
-  } catch (e) {
-    throw new Error(`cannot write ${values.out}: ${e.code === 'ENOENT' ? 'no such folder' : e.message}`);
-  }
   let size = 0;
-  const write = (bytes) => {
-    writeSync(fd, bytes);
-    size += bytes.length;
-  };
-  try {
-    for (const k of order) {
+  const bar = progress(order.length);
+  writeAtomic(values.out, (write) => {
+    const put = (bytes) => {
+      write(bytes);
+      size += bytes.length;
+    };
+    order.forEach((k, i) => {
+      bar.step(i);
       warper.render(recipe.positionsAt(times[k])).free();
       gif.addWarperFrame(warper, delay);
-      write(gif.takeBytes());
-    }
-    write(gif.finish());
-    closeSync(fd);
-    renameSync(partial, values.out);
-  } catch (e) {
-    try { closeSync(fd); } catch { /* already closed */ }
-    rmSync(partial, { force: true });
-    throw e;
-  }
+      put(gif.takeBytes());
+    });
+    put(gif.finish());
+  });
+  bar.end();
   process.stderr.write(`facewarp: wrote ${values.out}: ${order.length} frames, ${img.width}×${img.height}, ${size} bytes\n`);
 }
 

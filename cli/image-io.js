@@ -1,47 +1,92 @@
 // PNG and JPEG in, PNG out, for the CLI. The browser decodes with its own codecs; Node has
 // none, so the CLI uses pngjs (MIT) and jpeg-js (BSD-3-Clause), both pure JavaScript.
-import { readFileSync, writeFileSync } from 'node:fs';
+// A photo's size is read from its header and checked against the core's limits before
+// anything is decoded; every file is written beside its target and renamed into place, so a
+// failure (a full disk) never leaves a broken file where a good one was.
+import { closeSync, openSync, renameSync, rmSync, writeSync } from 'node:fs';
 import jpeg from 'jpeg-js';
 import { PNG } from 'pngjs';
 import { CliError } from './errors.js';
+import { LIMITS, readBounded } from './input.js';
 
-
+/** The core's limits (wasm-core/src/image.rs). */
+const MAX_SIDE = 8192;
 const MAX_PIXELS = 64 * 1024 * 1024;
+
+/** A JPEG's size from its frame header (the segments walked from the start), or null. */
+function jpegSize(buf) {
+  let i = 2;
+  while (i + 4 <= buf.length) {
+    if (buf[i] !== 0xff) return null;
+    const marker = buf[i + 1];
+    if (marker === 0xff) { i += 1; continue; }
+    if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { i += 2; continue; }
+    if (marker === 0xda || marker === 0xd9) return null;
+    const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
+    if (sof) return i + 9 <= buf.length ? { width: buf.readUInt16BE(i + 7), height: buf.readUInt16BE(i + 5) } : null;
+    const len = buf.readUInt16BE(i + 2);
+    if (len < 2) return null;
+    i += 2 + len;
+  }
+  return null;
+}
 
 /** Read a PNG or JPEG (by its bytes, not its name) as { width, height, data: RGBA }. */
 export function readImage(path) {
-  let buf;
-  try {
-    buf = readFileSync(path);
-  } catch (e) {
-    throw new CliError('FILE_NOT_FOUND', `cannot read ${path}: ${e.code === 'ENOENT' ? 'no such file' : e.message}`);
-  }
+  const buf = readBounded(path, 'photo', LIMITS.photo);
   if (buf.length === 0) throw new CliError('BAD_IMAGE', `${path} is empty`);
   const isPng = buf.length > 8 && buf.readUInt32BE(0) === 0x89504e47;
   const isJpeg = buf.length > 3 && buf[0] === 0xff && buf[1] === 0xd8 && buf[2] === 0xff;
+  if (!isPng && !isJpeg) throw new CliError('BAD_IMAGE', `${path} is neither PNG nor JPEG`);
+  const size = isPng ? (buf.length >= 24 ? { width: buf.readUInt32BE(16), height: buf.readUInt32BE(20) } : null) : jpegSize(buf);
+  if (!size) throw new CliError('BAD_IMAGE', `${path} does not say how big it is (its ${isPng ? 'PNG' : 'JPEG'} header is damaged or missing)`);
+  if (size.width > MAX_SIDE || size.height > MAX_SIDE || size.width * size.height > MAX_PIXELS) {
+    throw new CliError('BAD_IMAGE', `${path} claims ${size.width}×${size.height} pixels; the limit is ${MAX_SIDE} px a side and 64 Mpix (checked before decoding)`);
+  }
   try {
     if (isPng) {
-      if (buf.length >= 24) {
-        const w = buf.readUInt32BE(16);
-        const h = buf.readUInt32BE(20);
-        if (w * h > MAX_PIXELS) throw new CliError('BAD_IMAGE', `${path} claims ${w}×${h} pixels; the limit is 64 Mpix`);
-      }
       const png = PNG.sync.read(buf);
       return { width: png.width, height: png.height, data: new Uint8Array(png.data.buffer, png.data.byteOffset, png.data.length) };
     }
-    if (isJpeg) {
-      const img = jpeg.decode(buf, { useTArray: true, formatAsRGBA: true, maxMemoryUsageInMB: 1024 });
-      return { width: img.width, height: img.height, data: img.data };
-    }
+    const img = jpeg.decode(buf, { useTArray: true, formatAsRGBA: true, maxResolutionInMP: MAX_PIXELS / 1e6 + 1, maxMemoryUsageInMB: 1024 });
+    return { width: img.width, height: img.height, data: img.data };
   } catch (e) {
-    if (e instanceof CliError) throw e;
     throw new CliError('BAD_IMAGE', `${path} could not be decoded (${String(e.message ?? e).split('\n')[0]})`);
   }
-  throw new CliError('BAD_IMAGE', `${path} is neither PNG nor JPEG`);
+}
+
+/**
+ * Write `bytes` to `path` whole or not at all: into `path.partial`, then renamed.
+ * @param {string} path
+ * @param {(write: (bytes: Uint8Array) => void) => void} produce calls `write` with each part
+ */
+export function writeAtomic(path, produce) {
+  const partial = `${path}.partial`;
+  let fd;
+  try {
+    fd = openSync(partial, 'w');
+  } catch (e) {
+    throw new CliError('WRITE_FAILED', `cannot write ${path}: ${e.code === 'ENOENT' ? 'no such folder' : e.code === 'EACCES' ? 'permission denied' : e.message}`);
+  }
+  try {
+    produce((bytes) => {
+      let at = 0;
+      while (at < bytes.length) at += writeSync(fd, bytes, at, bytes.length - at);
+    });
+    closeSync(fd);
+    fd = undefined;
+    renameSync(partial, path);
+  } catch (e) {
+    if (fd !== undefined) try { closeSync(fd); } catch { /* already closed */ }
+    rmSync(partial, { force: true });
+    if (e instanceof CliError) throw e;
+    throw new CliError('WRITE_FAILED', `cannot write ${path}: ${e.code === 'ENOSPC' ? 'the disk is full' : e.message}`);
+  }
 }
 
 export function writePng(path, width, height, rgba) {
   const png = new PNG({ width, height });
   png.data = Buffer.from(rgba.buffer, rgba.byteOffset, rgba.length);
-  writeFileSync(path, PNG.sync.write(png));
+  const bytes = PNG.sync.write(png);
+  writeAtomic(path, (write) => write(bytes));
 }

@@ -132,6 +132,19 @@ async function coreBench() {
     w.free();
   }
   results.kernel = core.kernelSelfTest(10_000);
+  // The CLI's PNG encoding (pngjs) of a warped 1024² frame: what a frame folder or a sprite
+  // sheet spends per frame besides the warp.
+  {
+    const r = core.Recipe.parse(readFileSync(join(root, 'public/samples/astronaut.recipe.json'), 'utf8')).scaledTo(1024, 1024);
+    const w = r.createWarper(photo(1024));
+    w.render(r.positionsAt(1)).free();
+    const png = new PNG({ width: 1024, height: 1024 });
+    png.data = Buffer.from(w.output());
+    results.pngEncodeMs = time(() => PNG.sync.write(png), { warm: 1, runs: 5, warmMs: 0, minMs: 0 });
+    results.pngWarpMs = time(() => w.render(r.positionsAt(0.7)).free(), { warm: 2, runs: 9 });
+    w.free();
+    r.free();
+  }
   const mem = core.memory.buffer.byteLength / 2 ** 20;
   results.core.peakWasmMemoryMB = mem;
   // How time grows with the work: image side, anchor count.
@@ -466,6 +479,7 @@ console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anch
 const steps = (s) => (s ? `${s.fitMs.toFixed(2)} / ${s.fieldMs.toFixed(2)} / ${s.resampleMs.toFixed(2)} (${s.gridStep})` : '');
 for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${pad(r.mpixPerS.toFixed(0), 8)}${pad(r.wasmMemoryMB?.toFixed(1) ?? '', 9)}${steps(r.steps)}`);
 console.log(`bilinear kernel in the wasm: ${results.kernel}`);
+console.log(`CLI PNG encoding (pngjs) of a warped 1024² frame: ${results.pngEncodeMs.toFixed(0)} ms (the warp itself ${results.pngWarpMs.toFixed(1)} ms): a 1000-frame folder at 1024² spends about ${(results.pngEncodeMs).toFixed(0)} s encoding`);
 for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes, PSNR ${g.psnr.toFixed(2)} dB against the frames`);
 const pil = results.gifPillow;
 console.log(pil ? `Pillow (adaptive palette, per frame) on the same frames: ${pil.ms.toFixed(0)} ms, ${pil.bytes} bytes, PSNR ${pil.psnr.toFixed(2)} dB` : 'Pillow baseline: not run (python3 with Pillow not found)');

@@ -177,13 +177,12 @@ describe('facewarp render', () => {
     const dir = mkdtempSync(join(tmpdir(), 'fw-cli-gif-'));
     const r = cli('render', recipe, '--out', join(dir, 'no-such-folder', 'anim.gif'));
     expect(r.status).toBe(1);
-    expect(r.stderr.trim()).toMatch(/^facewarp: error: cannot write .*no-such-folder\/anim\.gif: no such folder$/);
+    expect(r.stderr.trim()).toMatch(/^facewarp: error: cannot write .*no-such-folder\/anim\.gif: no such folder \[WRITE_FAILED\]$/);
     // A finished export leaves just the GIF (it is written as anim.gif.partial, then renamed).
     const bad = join(dir, 'copy.recipe.json');
     const rec = JSON.parse(readFileSync(recipe, 'utf8'));
-    rec.image.src = join(root, 'public', 'samples', 'astronaut.png');
     writeFileSync(bad, JSON.stringify(rec));
-    const ok = cli('render', bad, '--out', join(dir, 'anim.gif'));
+    const ok = cli('render', bad, '--image', join(root, 'public', 'samples', 'astronaut.png'), '--out', join(dir, 'anim.gif'));
     expect(ok.status, ok.stderr).toBe(0);
     expect(readdirSync(dir).sort()).toEqual(['anim.gif', 'copy.recipe.json']);
   });

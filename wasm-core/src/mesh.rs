@@ -28,15 +28,19 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    /// Triangulate `points` (already validated: finite, no two closer than 0.5 px).
+    /// Triangulate `points` (already validated: finite, within the image's margin, no two
+    /// closer than 0.5 px).
     pub fn delaunay(points: &[DVec2]) -> Result<Mesh> {
+        // spade refuses coordinates closer to zero than about 1.8e-43 (it could not compute
+        // with them exactly); such a coordinate is 0 for every pixel, so it is taken as 0.
+        let snap = |v: f64| if v.abs() < 1e-30 { 0.0 } else { v };
         let vertices: Vec<Vertex> = points
             .iter()
             .enumerate()
-            .map(|(i, p)| Vertex { pos: Point2::new(p.x, p.y), anchor: i as u32 })
+            .map(|(i, p)| Vertex { pos: Point2::new(snap(p.x), snap(p.y)), anchor: i as u32 })
             .collect();
         let tri = DelaunayTriangulation::<Vertex>::bulk_load(vertices)
-            .map_err(|e| CoreError::SingularSystem(format!("triangulation failed: {e:?}")))?;
+            .map_err(|_| CoreError::SingularSystem("the anchors' source positions cannot be triangulated (a coordinate is out of the range the mesh can compute with)".into()))?;
         if tri.num_vertices() != points.len() {
             // Cannot happen after validation; spade merges duplicates silently, so say so loudly.
             return Err(CoreError::SingularSystem(format!(
@@ -87,5 +91,12 @@ mod tests {
     fn collinear_points_give_no_triangles() {
         let pts = [DVec2::new(0.0, 0.0), DVec2::new(1.0, 1.0), DVec2::new(2.0, 2.0)];
         assert!(Mesh::delaunay(&pts).unwrap().triangles.is_empty());
+    }
+
+    #[test]
+    fn coordinates_next_to_zero_are_zero_not_an_error() {
+        let pts = [DVec2::new(1e-320, 0.0), DVec2::new(10.0, -1e-310), DVec2::new(0.0, 10.0), DVec2::new(10.0, 10.0)];
+        let m = Mesh::delaunay(&pts).unwrap();
+        assert_eq!(m.triangles.len(), 2);
     }
 }

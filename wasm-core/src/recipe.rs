@@ -139,6 +139,8 @@ fn easing(v: &Value, path: &str) -> Result<Easing> {
 
 impl Recipe {
     pub fn parse(text: &str) -> Result<Recipe> {
+        // A byte-order mark (Windows editors write one) is not part of the JSON.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         if text.len() > MAX_RECIPE_BYTES {
             return Err(bad("", format!("the recipe is {} bytes; the limit is {MAX_RECIPE_BYTES}", text.len())));
         }
@@ -492,6 +494,11 @@ mod tests {
         let r = Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160);
         assert!((r.anchors[1].pos.x - 100.5).abs() < 1e-9);
         assert!((r.timeline.keyframes[1].positions[1].y - 90.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_json() {
+        assert_eq!(Recipe::parse(&format!("\u{feff}{MINIMAL}")).unwrap(), Recipe::parse(MINIMAL).unwrap());
     }
 
     #[test]
