@@ -152,3 +152,32 @@ test('a JPEG whose frame header comes late is measured before it is decoded: too
   expect(Date.now() - t0).toBeLessThan(3000);
   await expect(page.locator('#anchor-count')).toHaveText('37');
 });
+
+test('importing: a recipe valid in the CLI is valid here to the last digit; one that collides once scaled says so, once', async ({ page }) => {
+  const { readFileSync } = await import('node:fs');
+  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // Two anchors 0.5003 px apart: over the 0.5 px minimum, and under it once each coordinate
+  // is rounded to 1/1000 px (as the core writes recipes).
+  const near = structuredClone(sample);
+  near.anchors[1] = { x: near.anchors[0].x + 0.2904, y: near.anchors[0].y + 0.4074 };
+  near.keyframes[1].positions[1] = [near.keyframes[1].positions[0][0] + 0.6, near.keyframes[1].positions[0][1] + 3];
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'near.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(near)) });
+  await expect(page.locator('#notice')).toContainText('Imported "near.recipe.json": 37 anchors');
+  await expect(page.getByRole('alert')).toBeHidden();
+
+  // On a 24×24 photo the sample's anchors collide: the import says why, and nothing else.
+  const { PNG } = await import('pngjs');
+  const tiny = new PNG({ width: 24, height: 24 });
+  tiny.data.fill(128);
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'tiny.png', mimeType: 'image/png', buffer: PNG.sync.write(tiny) });
+  await expect(page.locator('#notice')).toContainText('Loaded "tiny.png" (24×24)');
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'sample.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(sample)) });
+  const alert = page.getByRole('alert');
+  await expect(alert).toContainText('Could not import "sample.recipe.json"');
+  await expect(alert).toContainText("after scaling the recipe from 512×512 to this photo's 24×24");
+  await expect(alert).not.toContainText('That edit was not applied');
+  await expect(page.locator('#notice')).not.toContainText('Imported');
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+});

@@ -4,7 +4,7 @@
 import { Recipe } from '../../core/index.ts';
 import { MAX_RECIPE_BYTES } from '../../core/limits.ts';
 import { emptyDoc, type RecipeDoc } from '../../editor/document.ts';
-import { FacewarpError } from '../../errors.ts';
+import { codeOf, FacewarpError, messageOf } from '../../errors.ts';
 import { loadPhoto } from '../../photo/decode.ts';
 import type { Autosave } from '../autosave.ts';
 import type { AppContext } from '../context.ts';
@@ -92,11 +92,20 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
     try {
       if (f.size > MAX_RECIPE_BYTES) throw new FacewarpError('FILE_TOO_LARGE', `the file is ${(f.size / 1e6).toFixed(1)} MB; recipes are at most 10 MB`);
       const text = await f.text();
-      const r = Recipe.parse(text);
-      let d = JSON.parse(r.toJson()) as RecipeDoc;
-      r.free();
+      Recipe.parse(text).free();
+      // The document is the file as written (not the core's rounded re-serialisation), so a
+      // recipe valid in the CLI is valid here: same numbers, same checks.
+      let d = JSON.parse(text) as RecipeDoc;
       const p = editor.photo;
-      if (d.image.width !== p.width || d.image.height !== p.height) d = scaleDoc(d, p.width, p.height);
+      if (d.image.width !== p.width || d.image.height !== p.height) {
+        const from = `${d.image.width}×${d.image.height}`;
+        d = scaleDoc(d, p.width, p.height);
+        try {
+          Recipe.parse(JSON.stringify(d)).free();
+        } catch (e) {
+          throw new FacewarpError(codeOf(e) ?? 'BAD_RECIPE', `${messageOf(e)}, after scaling the recipe from ${from} to this photo's ${p.width}×${p.height}: use a larger photo, or a recipe made for this size`);
+        }
+      }
       messages.clearError();
       if (!editor.commit(d)) return;
       editor.select([]);
