@@ -50,8 +50,9 @@ export function readImage(path) {
     }
     const img = jpeg.decode(buf, { useTArray: true, formatAsRGBA: true, maxResolutionInMP: MAX_PIXELS / 1e6 + 1, maxMemoryUsageInMB: 1024 });
     return { width: img.width, height: img.height, data: img.data };
-  } catch (e) {
-    throw new CliError('BAD_IMAGE', `${path} could not be decoded (${String(e.message ?? e).split('\n')[0]})`);
+  } catch {
+    // The decoders' own words name their internals; the person needs to know what to do.
+    throw new CliError('BAD_IMAGE', `${path} could not be decoded: the ${isPng ? 'PNG' : 'JPEG'} is damaged or truncated`);
   }
 }
 

@@ -440,10 +440,11 @@ impl Recipe {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    const MINIMAL: &str = r#"{"format":"facewarp-recipe","version":1,"image":{"width":100,"height":80},
+    /// A small valid recipe the tests of other modules start from too.
+    pub(crate) const MINIMAL: &str = r#"{"format":"facewarp-recipe","version":1,"image":{"width":100,"height":80},
         "anchors":[{"x":10,"y":10},{"x":50,"y":40}],
         "keyframes":[{},{"positions":[[12,10],[50,45]],"duration":2,"easing":"ease-in-out"}]}"#;
 

@@ -74,9 +74,7 @@ pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
 mod tests {
     use super::*;
 
-    const MINIMAL: &str = r#"{"format":"facewarp-recipe","version":1,"image":{"width":100,"height":80},
-        "anchors":[{"x":10,"y":10},{"x":50,"y":40}],
-        "keyframes":[{},{"positions":[[12,10],[50,45]],"duration":2,"easing":"ease-in-out"}]}"#;
+    use crate::recipe::tests::MINIMAL;
 
     #[test]
     fn scaling_a_document_keeps_its_shape_and_agrees_with_scaled_to() {
