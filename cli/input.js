@@ -5,6 +5,7 @@
 // terminal's control characters.
 import { closeSync, constants, fstatSync, openSync, readSync, realpathSync } from 'node:fs';
 import { dirname, isAbsolute, relative, resolve, sep } from 'node:path';
+import { decodeText as decodeBytes } from '../web/src/text.js';
 import { CliError } from './errors.js';
 
 /** Limits before reading: a recipe as in the app, anchor files, photos (their pixels are
@@ -70,29 +71,16 @@ function readStdin(what, limit) {
 }
 
 /**
- * Text from bytes, as browsers read it: a UTF-8 byte-order mark is dropped, a UTF-16 one
- * (either byte order) decodes the rest as UTF-16; without one, UTF-8, and bytes that are not
- * UTF-8 are refused with the encoding named.
+ * Text from bytes, as the app reads it (web/src/text.js: byte-order marks, UTF-16).
  * @param {Buffer} buf
  * @param {string} what
  * @param {string} path
  */
 export function decodeText(buf, what, path) {
-  if (buf[0] === 0xef && buf[1] === 0xbb && buf[2] === 0xbf) return decode('utf-8', buf.subarray(3), what, path);
-  if (buf[0] === 0xff && buf[1] === 0xfe) return decode('utf-16le', buf.subarray(2), what, path);
-  if (buf[0] === 0xfe && buf[1] === 0xff) return decode('utf-16be', buf.subarray(2), what, path);
-  return decode('utf-8', buf, what, path);
-}
-
-function decode(encoding, bytes, what, path) {
-  // UTF-16 without a mark decodes as "valid" UTF-8 full of NULs, which no JSON holds.
-  if (encoding === 'utf-8' && bytes.length > 1 && (bytes[0] === 0 || bytes[1] === 0)) {
-    throw new CliError('BAD_TEXT', `the ${what} ${path} is not valid UTF-8 text (it looks like UTF-16 without a byte-order mark: save it as UTF-8)`);
-  }
   try {
-    return new TextDecoder(encoding, { fatal: true }).decode(bytes);
-  } catch {
-    throw new CliError('BAD_TEXT', `the ${what} ${path} is not valid ${encoding.toUpperCase()} text`);
+    return decodeBytes(buf, `the ${what} ${path}`);
+  } catch (e) {
+    throw new CliError('BAD_TEXT', e.message);
   }
 }
 

@@ -186,3 +186,19 @@ describe('Recipe', () => {
     expect(r.sources()[0]).toBeCloseTo((src[0] + 0.5) * 2 - 0.5, 9);
   });
 });
+
+describe('recipe text (web/src/text.js, shared by the app, the widget and the CLI)', () => {
+  it('reads UTF-8 with or without a mark and UTF-16 with one; refuses UTF-16 without one, naming it', async () => {
+    const { decodeText } = await import('../text.js');
+    const text = '{"a":"é"}';
+    const utf16le = new Uint8Array([0xff, 0xfe, ...new Uint8Array(new Uint16Array([...text].map((c) => c.charCodeAt(0))).buffer)]);
+    const be = new Uint8Array(utf16le.length);
+    be.set([0xfe, 0xff]);
+    for (let i = 2; i < utf16le.length; i += 2) [be[i], be[i + 1]] = [utf16le[i + 1], utf16le[i]];
+    for (const bytes of [new TextEncoder().encode(text), new Uint8Array([0xef, 0xbb, 0xbf, ...new TextEncoder().encode(text)]), utf16le, be]) {
+      expect(decodeText(bytes, 'the recipe')).toBe(text);
+    }
+    expect(() => decodeText(utf16le.subarray(2), 'the recipe r.json')).toThrow(expect.objectContaining({ code: 'BAD_TEXT', message: expect.stringContaining('UTF-16 without a byte-order mark') }));
+    expect(() => decodeText(new Uint8Array([0x7b, 0xc3, 0x28]), 'the recipe')).toThrow(/not valid UTF-8 text/);
+  });
+});

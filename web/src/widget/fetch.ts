@@ -4,6 +4,7 @@
 import { MAX_RECIPE_BYTES } from '../core/limits.ts';
 import { codeOf, FacewarpError } from '../errors.ts';
 import { loadPhoto } from '../photo/decode.ts';
+import { decodeText } from '../text.js';
 import { safeRecipeUrl } from './attributes.ts';
 
 /** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
@@ -68,7 +69,7 @@ export async function readRecipe(host: Element, v: unknown): Promise<string> {
   if (len > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
   // Without a length (chunked, compressed), count while reading and stop at the limit.
   const reader = res.body?.getReader();
-  if (!reader) return res.text();
+  if (!reader) return decodeText(new Uint8Array(await res.arrayBuffer()), `the recipe ${short(url)}`);
   const parts: Uint8Array[] = [];
   let size = 0;
   for (;;) {
@@ -81,7 +82,7 @@ export async function readRecipe(host: Element, v: unknown): Promise<string> {
     }
     parts.push(value);
   }
-  return new TextDecoder().decode(await new Blob(parts as BlobPart[]).arrayBuffer());
+  return decodeText(new Uint8Array(await new Blob(parts as BlobPart[]).arrayBuffer()), `the recipe ${short(url)}`);
 }
 
 /** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and

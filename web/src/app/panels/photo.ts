@@ -6,6 +6,7 @@ import { MAX_RECIPE_BYTES } from '../../core/limits.ts';
 import { emptyDoc, type RecipeDoc } from '../../editor/document.ts';
 import { codeOf, FacewarpError, messageOf } from '../../errors.ts';
 import { loadPhoto } from '../../photo/decode.ts';
+import { decodeText } from '../../text.js';
 import type { Autosave } from '../autosave.ts';
 import type { AppContext } from '../context.ts';
 import type { Photo, Project } from '../editor.ts';
@@ -91,7 +92,7 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
     if (!f) return;
     try {
       if (f.size > MAX_RECIPE_BYTES) throw new FacewarpError('FILE_TOO_LARGE', `the file is ${(f.size / 1e6).toFixed(1)} MB; recipes are at most 10 MB`);
-      const text = await f.text();
+      const text = decodeText(new Uint8Array(await f.arrayBuffer()), `"${f.name}"`);
       Recipe.parse(text).free();
       // The document is the file as written (not the core's rounded re-serialisation), so a
       // recipe valid in the CLI is valid here: same numbers, same checks.
