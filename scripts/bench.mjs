@@ -276,8 +276,7 @@ function sizes() {
   execFileSync('npm', ['run', '--silent', 'build:web'], { cwd: root, stdio: 'ignore' });
   const file = (p) => readFileSync(join(root, p));
   const widgetJs = file('dist/widget/face-warp.js');
-  const workerFile = readdirSync(join(root, 'dist/widget/assets')).find((f) => f.startsWith('widget.worker'));
-  const widgetWorker = file(`dist/widget/assets/${workerFile}`);
+  const widgetWorker = file('dist/widget/face-warp.worker.js');
   const single = file('dist/widget/face-warp.single.js');
   // The app's worker and the export code it loads only when an export starts (the chunks
   // under worker/export/ and the muxer, zip and sinks they import): the widget's worker

@@ -146,3 +146,40 @@ test('a recipe over 10 MB is refused while it is read, with an error event and a
   const text = await page.evaluate(() => document.getElementById('w')!.shadowRoot!.querySelector('[part=message]')!.textContent);
   expect(text).toContain('larger than 10 MB');
 });
+
+test('Embed → Download all: the zip’s files work from a nested folder of another site, under the strict CSP', async ({ page }) => {
+  const { unzipSync } = await import('fflate');
+  await page.goto(`${BUILD}/`);
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.getByRole('button', { name: 'Embed' }).click();
+  await expect(page.locator('#embed-dialog')).toContainText('face-warp.worker.js');
+  const dl = page.waitForEvent('download');
+  await page.getByRole('button', { name: 'Download all (zip)' }).click();
+  const zip = unzipSync(new Uint8Array(readFileSync((await (await dl).path())!)));
+  expect(Object.keys(zip).sort()).toEqual(['astronaut.png', 'astronaut.recipe.json', 'face-warp.js', 'face-warp.worker.js', 'facewarp_core_bg.wasm', 'index.html']);
+  await expect(page.locator('#embed-zip-status')).toContainText('unzip it into any folder');
+
+  // Hosted in /host/a/b/ of a site with the strict policy: every file from that folder.
+  const types: Record<string, string> = { js: 'text/javascript', wasm: 'application/wasm', png: 'image/png', json: 'application/json', html: 'text/html' };
+  const requested: string[] = [];
+  await page.route(`${BUILD}/host/**`, (route) => {
+    const path = new URL(route.request().url()).pathname;
+    requested.push(path);
+    const name = path.replace('/host/a/b/', '');
+    const body = zip[name];
+    if (!body) return route.fulfill({ status: 404, body: 'not here' });
+    return route.fulfill({ status: 200, body: Buffer.from(body), headers: { 'content-type': types[name.split('.').pop()!], 'content-security-policy': CSP } });
+  });
+  const problems = watchConsole(page);
+  await page.goto(`${BUILD}/host/a/b/index.html`);
+  await expect.poll(() => page.evaluate(() => (document.querySelector('face-warp') as unknown as { frameCount: number } | null)?.frameCount ?? 0), { timeout: 30_000 }).toBeGreaterThan(1);
+  const frame = () => page.evaluate(() => {
+    const c = document.querySelector('face-warp')!.shadowRoot!.querySelector('canvas')!;
+    return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 64 === 0));
+  });
+  const a = await frame();
+  await expect.poll(async () => differs(a, await frame()), { timeout: 10_000 }).toBe(true);
+  expect(requested.every((p) => p.startsWith('/host/a/b/'))).toBe(true);
+  expect(requested).toContain('/host/a/b/face-warp.worker.js');
+  expect(problems).toEqual([]);
+});

@@ -29,6 +29,8 @@ export function exportPanel(app: AppContext): { update(): void } {
   const embedCode = dom.one<HTMLTextAreaElement>('#embed-code');
   const embedCopy = dom.one<HTMLButtonElement>('#embed-copy');
   const embedFiles = dom.one<HTMLButtonElement>('#embed-files');
+  const embedZip = dom.one<HTMLButtonElement>('#embed-zip');
+  const embedZipStatus = dom.one('#embed-zip-status');
   let exporting: { cancel: () => void } | null = null;
 
   function longSide(): number {
@@ -152,6 +154,44 @@ export function exportPanel(app: AppContext): { update(): void } {
     }
     setTimeout(() => (embedCopy.textContent = 'Copy snippet'), 2000);
   });
+  /** The widget's files, as this site serves them beside the app (dist/widget/). */
+  const WIDGET_FILES: [string, string][] = [['face-warp.js', 'javascript'], ['face-warp.worker.js', 'javascript'], ['facewarp_core_bg.wasm', 'wasm']];
+
+  embedZip.addEventListener('click', async () => {
+    const n = embedNames();
+    const { doc: d, photo } = editor.project;
+    embedZip.disabled = true;
+    embedZipStatus.textContent = 'Making the zip…';
+    try {
+      const { strToU8, zipSync } = await import('fflate');
+      const recipeText = `${JSON.stringify({ ...d, image: { ...d.image, src: n.photo } }, null, 2)}\n`;
+      const page = `<!doctype html>\n<meta charset="utf-8" />\n<title>${n.photo}</title>\n${embedSnippet()}\n`;
+      const files: Record<string, Uint8Array> = {
+        [n.photo]: new Uint8Array(await (await pngOf(photo)).arrayBuffer()),
+        [n.recipe]: strToU8(recipeText),
+        'index.html': strToU8(page),
+      };
+      const widget: Record<string, Uint8Array> = {};
+      for (const [name, kind] of WIDGET_FILES) {
+        const res = await fetch(new URL(`widget/${name}`, document.baseURI)).catch(() => null);
+        // A development server answers unknown paths with the app's page: not the file.
+        if (!res?.ok || !(res.headers.get('content-type') ?? '').includes(kind)) break;
+        widget[name] = new Uint8Array(await res.arrayBuffer());
+      }
+      const complete = Object.keys(widget).length === WIDGET_FILES.length;
+      if (complete) Object.assign(files, widget);
+      download(`${n.photo.replace(/\.png$/, '')}-embed.zip`, 'application/zip', zipSync(files, { level: 6 }).buffer as ArrayBuffer);
+      embedZipStatus.textContent = complete
+        ? 'Saved: unzip it into any folder of your site; index.html shows the widget.'
+        : 'Saved the photo, the recipe and a page. This server does not serve the widget’s files (npm run build makes them, in dist/widget/): add face-warp.js, face-warp.worker.js and facewarp_core_bg.wasm beside them.';
+    } catch (e) {
+      embedZipStatus.textContent = '';
+      messages.error(e, 'The zip could not be made: ');
+    } finally {
+      embedZip.disabled = false;
+    }
+  });
+
   embedFiles.addEventListener('click', async () => {
     const n = embedNames();
     const { doc: d, photo } = editor.project;
@@ -172,6 +212,10 @@ export function exportPanel(app: AppContext): { update(): void } {
   app.services.cancelExport = () => exporting?.cancel();
   app.services.exportRecipe = exportRecipe;
   app.services.embed = () => {
+    const n = embedNames();
+    dom.one('#embed-photo-name').textContent = n.photo;
+    dom.one('#embed-recipe-name').textContent = n.recipe;
+    embedZipStatus.textContent = '';
     embedCode.value = embedSnippet();
     embedDialog.showModal();
     embedCode.select();
