@@ -212,3 +212,65 @@ test('the built app finds the face under the strict Content-Security-Policy, fro
   expect(errors).toEqual([]);
   expectSameOrigin(page, urls);
 });
+
+test('Find face runs off the page’s thread: on the group photo no task blocks the page over 100 ms; it says which part it is on', async ({ page }) => {
+  test.setTimeout(120_000);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
+  await expect(page.locator('#notice')).toContainText('Loaded "solvay1927.png"');
+  await page.evaluate(() => {
+    const w = window as unknown as { longTasks: number[] };
+    w.longTasks = [];
+    new PerformanceObserver((list) => { for (const e of list.getEntries()) w.longTasks.push(e.duration); }).observe({ type: 'longtask' });
+  });
+  const parts: string[] = [];
+  const watch = setInterval(() => void page.locator('#status').textContent().then((t) => t && /part \d+ of \d+/.test(t) && parts.push(t)).catch(() => {}), 150);
+  await page.getByRole('button', { name: 'Find face' }).click();
+  await expect(page.locator('#status')).toContainText(/Found \d+ faces/, { timeout: 90_000 });
+  clearInterval(watch);
+  const longest = await page.evaluate(() => Math.max(0, ...(window as unknown as { longTasks: number[] }).longTasks));
+  expect(longest).toBeLessThan(100);
+  expect(parts.length).toBeGreaterThan(0);
+});
+
+test('Find face can be cancelled while it looks, and nothing changes', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
+  await expect(page.locator('#notice')).toContainText('Loaded "solvay1927.png"');
+  await page.getByRole('button', { name: 'Find face' }).click();
+  await expect(page.locator('#find-cancel')).toBeVisible();
+  await page.locator('#find-cancel').click();
+  await expect(page.locator('#status')).toHaveText('Find face cancelled.');
+  await expect(page.locator('#find-cancel')).toBeHidden();
+  await expect(page.locator('.faces .face-box')).toHaveCount(0);
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  // And it works again afterwards.
+  await page.getByRole('button', { name: 'Find face' }).click();
+  await expect(page.locator('#status')).toContainText(/Found \d+ faces/, { timeout: 90_000 });
+});
+
+test('a face that fills the frame, its chin and hair cut by the edges, is found (looked at again with a margin)', async ({ page }) => {
+  // The astronaut cropped tight around her landmarks.
+  const lm: [number, number][] = JSON.parse(readFileSync(fixture('astronaut-landmarks.json'), 'utf8'));
+  const src = PNG.sync.read(readFileSync(fixture('astronaut.png')));
+  const x0 = Math.round(Math.min(...lm.map((p) => p[0]))) + 4, x1 = Math.round(Math.max(...lm.map((p) => p[0]))) - 4;
+  const y0 = Math.round(Math.min(...lm.map((p) => p[1]))) - 2, y1 = Math.round(Math.max(...lm.map((p) => p[1]))) - 6;
+  const crop = new PNG({ width: x1 - x0, height: y1 - y0 });
+  for (let y = 0; y < crop.height; y++) src.data.copy(crop.data, y * crop.width * 4, ((y + y0) * 512 + x0) * 4, ((y + y0) * 512 + x1) * 4);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'tight.png', mimeType: 'image/png', buffer: PNG.sync.write(crop) });
+  await expect(page.locator('#notice')).toContainText('Loaded "tight.png"');
+  // Seen as it is, the detector misses it; the retry with a margin is what finds it.
+  const said: string[] = [];
+  await page.exposeFunction('sayStatus', (t: string) => said.push(t));
+  await page.evaluate(() => new MutationObserver(() => (window as unknown as { sayStatus(t: string): void }).sayStatus(document.getElementById('status')!.textContent ?? '')).observe(document.getElementById('status')!, { childList: true, characterData: true, subtree: true }));
+  await page.getByRole('button', { name: 'Find face' }).click();
+  const replace = page.getByRole('button', { name: 'Replace anchors' });
+  await replace.click({ timeout: 60_000 });
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 30_000 });
+  await expect(page.getByRole('alert')).toBeHidden();
+  expect(said.some((t) => t.includes('with a margin around the photo'))).toBe(true);
+});

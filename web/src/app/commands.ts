@@ -25,6 +25,7 @@ export interface Services {
   cancelExport(): void;
   findFace(): Promise<void>;
   finding(): boolean;
+  cancelFind(): void;
   combineExpression(): void;
   notice(text: string): void;
 }
@@ -182,6 +183,7 @@ export const COMMANDS: Command[] = [
   { id: 'export-sprite', label: 'Download sprite sheet', enabled: exportable, run: ({ services }) => services.runExport('sprite') },
   { id: 'export-cancel', label: 'Cancel', run: ({ services }) => services.cancelExport() },
   { id: 'find-face', label: 'Find face', enabled: ({ services }) => !services.finding(), run: ({ services }) => services.findFace() },
+  { id: 'find-cancel', label: 'Cancel', enabled: ({ services }) => services.finding(), run: ({ services }) => services.cancelFind() },
   { id: 'combine-expression', label: 'Combine another', enabled: ({ editor }) => !!editor.currentExpression()?.mix.at(-1)?.expression, run: ({ services }) => services.combineExpression() },
 ];
 

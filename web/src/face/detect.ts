@@ -1,7 +1,8 @@
 // Face and 68-landmark detection, on the device: @vladmandic/face-api's tiny face detector
-// and 68-point landmark net on the tfjs wasm backend. The model code is a separate chunk,
-// loaded only when someone asks for it; weights and wasm binaries are served from this
-// origin (public/face/, copied from node_modules by scripts/copy-models.mjs).
+// and 68-point landmark net on the tfjs wasm backend. This runs in a worker of its own
+// (detect.worker.ts), so the page never waits on it; its input is RGBA pixels made into a
+// tensor (no canvas). Weights and wasm binaries are served from this origin (public/face/,
+// copied from node_modules by scripts/copy-models.mjs).
 
 import type { Pair } from '../editor/document.ts';
 
@@ -24,15 +25,28 @@ interface TfExtras {
 
 let loading: Promise<FaceApi> | null = null;
 
-/** Where the model files are served: `face/` beside the page. */
-export function modelBase(): string {
-  return new URL('face/', document.baseURI).href;
+/** Pixels to look in. */
+export interface Pixels {
+  width: number;
+  height: number;
+  data: Uint8ClampedArray | Uint8Array;
 }
 
-/** Load (once) the model code, the wasm backend and both nets. */
-export function loadDetector(base = modelBase()): Promise<FaceApi> {
+/** Load (once) the model code, the wasm backend and both nets, from `base` (a URL). */
+export function loadDetector(base: string): Promise<FaceApi> {
   loading ??= (async () => {
     const faceapi = await import('@vladmandic/face-api');
+    // A worker has no DOM: face-api is told it runs where canvases are OffscreenCanvases
+    // (its inputs here are tensors, so it never draws).
+    const env = faceapi.env as unknown as { setEnv(e: Record<string, unknown>): void };
+    if (typeof document === 'undefined') {
+      env.setEnv({
+        Canvas: OffscreenCanvas, CanvasRenderingContext2D: OffscreenCanvasRenderingContext2D, Image: class {}, ImageData, Video: class {},
+        createCanvasElement: () => new OffscreenCanvas(1, 1), createImageElement: () => ({}), createVideoElement: () => ({}),
+        fetch: (url: string, init?: RequestInit) => fetch(url, init),
+        readFile: () => Promise.reject(new Error('the face model reads its weights by fetch only')),
+      });
+    }
     const tf = faceapi.tf as unknown as TfExtras;
     tf.setWasmPaths(base);
     if (!(await tf.setBackend('wasm'))) throw new Error('the WebAssembly backend for the face model could not start');
@@ -81,37 +95,123 @@ const STEP = 384;
  * finds nothing, or only small faces, in a photo wider than one tile, it is searched again
  * in overlapping tiles, enlarged, so faces of 30–120 px in a group photo are found too.
  */
-export async function detectFaces(image: HTMLCanvasElement, onProgress?: (text: string) => void, base?: string): Promise<DetectedFace[]> {
+/** A way the photo is looked at again when nothing is found at first. */
+export type Retry = 'margin' | 'left' | 'right';
+
+export async function detectFaces(image: Pixels, base: string, onProgress?: (done: number, total: number) => void, onRetry?: (r: Retry) => void): Promise<DetectedFace[]> {
   const faceapi = await loadDetector(base);
-  const whole = await faceapi.detectAllFaces(image, new faceapi.TinyFaceDetectorOptions({ inputSize: 416, scoreThreshold: 0.35 })).withFaceLandmarks();
-  let faces = whole.map((f) => fromDetection(f));
-  const big = faces.some((f) => f.box.width > 0.15 * Math.min(image.width, image.height));
-  if (!big && Math.max(image.width, image.height) > TILE * 1.2) {
-    const xs: number[] = [];
-    const ys: number[] = [];
-    for (let x = 0; ; x += STEP) { xs.push(Math.min(x, Math.max(0, image.width - TILE))); if (x + TILE >= image.width) break; }
-    for (let y = 0; ; y += STEP) { ys.push(Math.min(y, Math.max(0, image.height - TILE))); if (y + TILE >= image.height) break; }
-    const tile = document.createElement('canvas');
-    let done = 0;
-    const total = xs.length * ys.length;
-    const tileOptions = new faceapi.TinyFaceDetectorOptions({ inputSize: 608, scoreThreshold: 0.35 });
-    for (const y of ys) for (const x of xs) {
-      onProgress?.(`Looking for small faces: part ${++done} of ${total}…`);
-      tile.width = Math.min(TILE, image.width - x);
-      tile.height = Math.min(TILE, image.height - y);
-      tile.getContext('2d')!.drawImage(image, x, y, tile.width, tile.height, 0, 0, tile.width, tile.height);
-      const found = await faceapi.detectAllFaces(tile, tileOptions).withFaceLandmarks();
-      for (const f of found) {
-        const b = f.detection.box;
-        // A face cut by an inner tile edge is seen whole from the neighbouring tile.
-        const cut = (b.x < 2 && x > 0) || (b.y < 2 && y > 0) || (b.x + b.width > tile.width - 2 && x + tile.width < image.width) || (b.y + b.height > tile.height - 2 && y + tile.height < image.height);
-        // A face filling most of a tile would have been found in the whole photo: in a
-        // tile, such boxes are texture (captions, clothing), not faces.
-        const huge = b.width > 0.5 * TILE || b.height > 0.5 * TILE;
-        if (!cut && !huge) faces.push(fromDetection(f, x, y));
-      }
-    }
-    faces = suppress(faces);
+  // RGB, no alpha: the nets take 3 channels.
+  const { width: w, height: h } = image;
+  const rgb = new Uint8Array(w * h * 3);
+  for (let i = 0, j = 0; i < image.data.length; i += 4, j += 3) {
+    rgb[j] = image.data[i];
+    rgb[j + 1] = image.data[i + 1];
+    rgb[j + 2] = image.data[i + 2];
   }
-  return faces.sort((a, b) => b.box.width * b.box.height - a.box.width * a.box.height);
+  const found = await search(faceapi, rgb, w, h, onProgress);
+  if (found.length) return found;
+  // A face that fills the frame (its chin or hair cut by the edges) is not seen by the
+  // detector: with a margin around it, it is.
+  onRetry?.('margin');
+  const m = Math.round(0.3 * Math.max(w, h));
+  const padded = pad(rgb, w, h, m);
+  const inMargin = await search(faceapi, padded, w + 2 * m, h + 2 * m);
+  if (inMargin.length) return inMargin.map((f) => moved(f, (x, y) => [x - m, y - m]));
+  // A photo lying on its side (a phone's, without its orientation): a quarter turn each way.
+  for (const turn of ['left', 'right'] as const) {
+    onRetry?.(turn);
+    const turned = rotate(rgb, w, h, turn);
+    const faces = await search(faceapi, turned, h, w);
+    // Back from the turned photo (h wide, w high) to this one.
+    if (faces.length) return faces.map((f) => moved(f, turn === 'right' ? (x, y) => [y, h - 1 - x] : (x, y) => [w - 1 - y, x]));
+  }
+  return [];
+}
+
+/** `rgb` with a border of `m` px in the photo's mean colour. */
+function pad(rgb: Uint8Array, w: number, h: number, m: number): Uint8Array {
+  const W = w + 2 * m;
+  const out = new Uint8Array(W * (h + 2 * m) * 3);
+  const mean = [0, 1, 2].map((c) => {
+    let s = 0;
+    for (let i = c; i < rgb.length; i += 3 * 97) s += rgb[i];
+    return Math.round(s / Math.max(1, Math.ceil(rgb.length / (3 * 97))));
+  });
+  for (let i = 0; i < out.length; i += 3) out.set(mean, i);
+  for (let y = 0; y < h; y++) out.set(rgb.subarray(y * w * 3, (y + 1) * w * 3), ((y + m) * W + m) * 3);
+  return out;
+}
+
+/** `rgb` turned a quarter: 'right' is clockwise (the result is h wide, w high). */
+function rotate(rgb: Uint8Array, w: number, h: number, turn: 'left' | 'right'): Uint8Array {
+  const out = new Uint8Array(rgb.length);
+  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+    // Clockwise: (x, y) goes to (h − 1 − y, x); counter-clockwise: to (y, w − 1 − x).
+    const [nx, ny] = turn === 'right' ? [h - 1 - y, x] : [y, w - 1 - x];
+    const a = (y * w + x) * 3;
+    const b = (ny * h + nx) * 3;
+    out[b] = rgb[a];
+    out[b + 1] = rgb[a + 1];
+    out[b + 2] = rgb[a + 2];
+  }
+  return out;
+}
+
+/** A face with every point mapped by `f` (its box re-made around the mapped corners). */
+function moved(face: DetectedFace, f: (x: number, y: number) => [number, number]): DetectedFace {
+  const b = face.box;
+  const corners = [f(b.x, b.y), f(b.x + b.width, b.y + b.height)];
+  const xs = corners.map((c) => c[0]);
+  const ys = corners.map((c) => c[1]);
+  return {
+    ...face,
+    box: { x: Math.min(...xs), y: Math.min(...ys), width: Math.abs(xs[1] - xs[0]), height: Math.abs(ys[1] - ys[0]) },
+    landmarks: face.landmarks.map(([x, y]) => f(x, y)),
+  };
+}
+
+/** The whole photo, then (for small faces) in overlapping tiles, enlarged. */
+async function search(faceapi: FaceApi, rgb: Uint8Array, width: number, height: number, onProgress?: (done: number, total: number) => void): Promise<DetectedFace[]> {
+  const image = { width, height };
+  const tf = faceapi.tf as unknown as {
+    tensor3d(values: Uint8Array, shape: [number, number, number], dtype: 'int32'): { slice(begin: number[], size: number[]): unknown; dispose(): void };
+  };
+  const all = tf.tensor3d(rgb, [height, width, 3], 'int32');
+  type Input = Parameters<typeof faceapi.detectAllFaces>[0];
+  try {
+    onProgress?.(0, 1);
+    const whole = await faceapi.detectAllFaces(all as unknown as Input, new faceapi.TinyFaceDetectorOptions({ inputSize: 416, scoreThreshold: 0.35 })).withFaceLandmarks();
+    let faces = whole.map((f) => fromDetection(f));
+    const big = faces.some((f) => f.box.width > 0.15 * Math.min(image.width, image.height));
+    if (!big && Math.max(image.width, image.height) > TILE * 1.2) {
+      const xs: number[] = [];
+      const ys: number[] = [];
+      for (let x = 0; ; x += STEP) { xs.push(Math.min(x, Math.max(0, image.width - TILE))); if (x + TILE >= image.width) break; }
+      for (let y = 0; ; y += STEP) { ys.push(Math.min(y, Math.max(0, image.height - TILE))); if (y + TILE >= image.height) break; }
+      let done = 0;
+      const total = xs.length * ys.length;
+      const tileOptions = new faceapi.TinyFaceDetectorOptions({ inputSize: 608, scoreThreshold: 0.35 });
+      for (const y of ys) for (const x of xs) {
+        onProgress?.(++done, total);
+        const tw = Math.min(TILE, image.width - x);
+        const th = Math.min(TILE, image.height - y);
+        const tile = all.slice([y, x, 0], [th, tw, 3]) as { dispose(): void };
+        const found = await faceapi.detectAllFaces(tile as unknown as Input, tileOptions).withFaceLandmarks();
+        tile.dispose();
+        for (const f of found) {
+          const b = f.detection.box;
+          // A face cut by an inner tile edge is seen whole from the neighbouring tile.
+          const cut = (b.x < 2 && x > 0) || (b.y < 2 && y > 0) || (b.x + b.width > tw - 2 && x + tw < image.width) || (b.y + b.height > th - 2 && y + th < image.height);
+          // A face filling most of a tile would have been found in the whole photo: in a
+          // tile, such boxes are texture (captions, clothing), not faces.
+          const huge = b.width > 0.5 * TILE || b.height > 0.5 * TILE;
+          if (!cut && !huge) faces.push(fromDetection(f, x, y));
+        }
+      }
+      faces = suppress(faces);
+    }
+    return faces.sort((a, b) => b.box.width * b.box.height - a.box.width * a.box.height);
+  } finally {
+    all.dispose();
+  }
 }

@@ -3,6 +3,7 @@
 // presets with their intensity and combinations.
 import { landmarksToAnchors } from '../../face/anchors.ts';
 import type { DetectedFace } from '../../face/detect.ts';
+import { findFaces, type FindJob } from '../../face/finder.ts';
 import { EXPRESSIONS } from '../../face/presets.ts';
 import { mixText } from '../../face/shaping.ts';
 import { placeAnchors } from '../../editor/document.ts';
@@ -14,13 +15,13 @@ export function facePanel(app: AppContext): { update(): void } {
   const { editor, messages, stats } = app;
   const dom = new PanelDom(app.doc, 'face');
   const findButton = dom.one<HTMLButtonElement>('#find-face');
+  const cancelButton = dom.one<HTMLButtonElement>('#find-cancel');
   const expression = dom.one<HTMLSelectElement>('#expression');
   const intensity = dom.one<HTMLInputElement>('#intensity');
   const intensityOut = dom.one<HTMLOutputElement>('#intensity-out');
   const exprMix = dom.one('#expr-mix');
   const facesLayer = dom.one('.faces');
   const choice = dom.one<HTMLDialogElement>('#face-choice');
-  const source = app.doc.getElementById('source') as HTMLCanvasElement;
   let finding = false;
   let modelLoaded = false;
 
@@ -56,22 +57,33 @@ export function facePanel(app: AppContext): { update(): void } {
     });
   }
 
+  let job: FindJob | null = null;
+
   async function findFace(): Promise<void> {
     finding = true;
     findButton.setAttribute('aria-busy', 'true');
+    cancelButton.hidden = false;
     app.commands.refresh();
     editor.setFaces([]);
     const photoAtStart = editor.photo;
     messages.status(modelLoaded ? 'Looking for faces…' : 'Loading the face model (once, from this site; the photo stays on this device)…');
     try {
-      const { detectFaces } = await import('../../face/detect.ts');
       const t0 = performance.now();
-      const found = await detectFaces(source, (text) => messages.status(text));
+      // In a worker of its own: the page stays responsive, and Cancel ends it.
+      job = findFaces(editor.photo, (done, total) => {
+        modelLoaded = true;
+        messages.status(total > 1 ? `Looking for small faces: part ${done} of ${total}…` : 'Looking for faces…');
+      }, (retry) => messages.status(retry === 'margin' ? 'No face yet: looking again with a margin around the photo…' : `Looking again with the photo turned a quarter ${retry === 'left' ? 'left' : 'right'}…`));
+      const found = await job.done;
       stats.detectMs = performance.now() - t0;
+      if (found === null) {
+        messages.status('Find face cancelled.');
+        return;
+      }
       modelLoaded = true;
       if (editor.photo !== photoAtStart) return; // another photo came in meanwhile
       if (found.length === 0) {
-        messages.error(new FacewarpError('NO_FACE', 'no face was found in this photo. Place anchors by hand: double-click on the source photo (or try a larger, frontal, well-lit face).'));
+        messages.error(new FacewarpError('NO_FACE', 'no face was found in this photo, looked at as it is, with a margin around it, and turned a quarter each way. Place anchors by hand: double-click on the source photo (a frontal, well-lit face is found most easily).'));
         messages.status();
         return;
       }
@@ -87,8 +99,10 @@ export function facePanel(app: AppContext): { update(): void } {
       messages.error(e, 'Find face failed: ');
       messages.status();
     } finally {
+      job = null;
       finding = false;
       findButton.removeAttribute('aria-busy');
+      cancelButton.hidden = true;
       app.commands.refresh();
     }
   }
@@ -159,6 +173,9 @@ export function facePanel(app: AppContext): { update(): void } {
 
   app.services.findFace = findFace;
   app.services.finding = () => finding;
+  app.services.cancelFind = () => job?.cancel();
+  // Escape cancels a search under way too.
+  editor.on('revert', () => job?.cancel());
   app.services.combineExpression = () => {
     if (!editor.combineExpression()) return;
     expression.value = '';
