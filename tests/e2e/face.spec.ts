@@ -274,3 +274,15 @@ test('a face that fills the frame, its chin and hair cut by the edges, is found 
   await expect(page.getByRole('alert')).toBeHidden();
   expect(said.some((t) => t.includes('with a margin around the photo'))).toBe(true);
 });
+
+test('after Replace, names follow the expressions: no stale "surprised smile" pose or project name', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await findFaceReplacing(page);
+  await expect(page.getByRole('button', { name: 'Keyframe 2: pose 1' })).toBeVisible();
+  await page.getByLabel('Expression').selectOption('anger');
+  await expect(page.getByRole('button', { name: 'Keyframe 2: anger' })).toBeVisible();
+  const r = await exportRecipe(page) as Recipe & { name?: string };
+  expect(r.name).toBe('astronaut: anger');
+  expect(r.keyframes[1].name).toBe('anger');
+});

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { screenPoint, ViewTransform } from '../render/view.ts';
-import { addAnchor, deleteAnchors, emptyDoc, guessMirrors, moveAnchors, positionsOf, setSigma, type RecipeDoc } from './document.ts';
+import { addAnchor, deleteAnchors, emptyDoc, guessMirrors, moveAnchors, placeAnchors, positionsOf, renameAfterPose, setSigma, type RecipeDoc } from './document.ts';
 import { hitTest, inBox } from './hit.ts';
 import { History } from './history.ts';
 
@@ -77,5 +77,20 @@ describe('hit testing and the view', () => {
     const back = v.toImage(s);
     expect(back.x).toBeCloseTo(50, 9);
     expect(back.y).toBeCloseTo(25, 9);
+  });
+});
+
+describe('names that follow what poses do', () => {
+  it('replacing the anchors renames the poses that no longer do what their names say, and a project named after one', () => {
+    let d = { ...face(), name: 'astronaut: surprised smile' };
+    d = { ...d, keyframes: d.keyframes.map((k, i) => (i === 1 ? { ...k, name: 'surprised smile' } : k)) };
+    const replaced = placeAnchors(d, [{ x: 10, y: 10 }, { x: 50, y: 10 }, { x: 30, y: 40 }], false);
+    expect(replaced.keyframes.map((k) => k.name)).toEqual(['neutral', 'pose 1']);
+    expect(replaced.name).toBe('astronaut: pose 1');
+    // Keeping both keeps the poses as they were, names too.
+    expect(placeAnchors(d, [{ x: 10, y: 10 }], true).keyframes[1].name).toBe('surprised smile');
+    // A project named otherwise keeps its name.
+    expect(renameAfterPose({ ...d, name: 'my project' }, ['neutral', 'anger']).name).toBe('my project');
+    expect(renameAfterPose(d, ['neutral', 'anger']).name).toBe('astronaut: anger');
   });
 });

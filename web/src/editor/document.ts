@@ -267,7 +267,10 @@ export function keyframeTimes(doc: RecipeDoc): { starts: number[]; total: number
  * pose of the new anchors starts at the neutral position; the timing is kept.
  */
 export function placeAnchors(doc: RecipeDoc, placed: AnchorDoc[], keep: boolean): RecipeDoc {
-  const base = keep ? explicitPositions(doc) : { ...doc, anchors: [] as AnchorDoc[], keyframes: doc.keyframes.map((kf, k) => (k === 0 ? { ...kf, positions: undefined } : { ...kf, positions: [] as Pair[] })) };
+  // Replaced, every pose is neutral again: names that said what a pose did no longer do
+  // (a pose named after an expression, a project named after its pose).
+  const renamed = (kf: KeyframeDoc, k: number): KeyframeDoc => (k === 0 ? { ...kf, positions: undefined } : { ...kf, name: `pose ${k}`, positions: [] as Pair[] });
+  const base = keep ? explicitPositions(doc) : { ...renameAfterPose(doc, doc.keyframes.map((kf, k) => renamed(kf, k).name)), anchors: [] as AnchorDoc[], keyframes: doc.keyframes.map(renamed) };
   const offset = base.anchors.length;
   const added = placed.map((a) => (a.mirror !== undefined ? { ...a, mirror: a.mirror + offset } : { ...a }));
   const neutral = added.map((a) => [a.x, a.y] as Pair);
@@ -276,6 +279,19 @@ export function placeAnchors(doc: RecipeDoc, placed: AnchorDoc[], keep: boolean)
     anchors: [...base.anchors, ...added],
     keyframes: base.keyframes.map((kf) => (kf.positions ? { ...kf, positions: [...kf.positions, ...neutral.map((p) => [p[0], p[1]] as Pair)] } : kf)),
   };
+}
+
+/**
+ * A project named after one of its poses ("astronaut: surprised smile") follows that pose's
+ * new name; `names[k]` is pose k's new name.
+ */
+export function renameAfterPose(doc: RecipeDoc, names: (string | undefined)[]): RecipeDoc {
+  const name = doc.name;
+  if (!name) return doc;
+  for (const [k, kf] of doc.keyframes.entries()) {
+    if (kf.name && names[k] && names[k] !== kf.name && name.endsWith(`: ${kf.name}`)) return { ...doc, name: `${name.slice(0, -kf.name.length)}${names[k]}` };
+  }
+  return doc;
 }
 
 /** Set every anchor's position in pose `k` at once. */

@@ -2,7 +2,7 @@
 // document, the pose being edited and the session so far (which pose, the positions it
 // started from, the mix, the positions it produced) to the next document and session.
 // Hand edits made since the last step are kept, as offsets from what it produced.
-import { addKeyframe, positionsOf, setKeyframe, setPose, type Pair, type RecipeDoc } from '../editor/document.ts';
+import { addKeyframe, positionsOf, renameAfterPose, setKeyframe, setPose, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { EXPRESSIONS, expressionPose, type MixEntry } from './presets.ts';
 
 export interface ExpressionSession {
@@ -45,7 +45,10 @@ export function shapeExpression(doc: RecipeDoc, poseKey: number, current: Expres
   const kf = next.keyframes[session.key];
   const label = mix.filter((m) => m.expression).map((m) => EXPRESSIONS[m.expression].label.toLowerCase()).join(' + ') || 'neutral';
   const generic = !kf.name || /^(pose \d+|expression|neutral)$/.test(kf.name) || Object.values(EXPRESSIONS).some((e) => kf.name!.startsWith(e.label.toLowerCase()));
-  if (generic) next = setKeyframe(next, session.key, { name: label });
+  if (generic) {
+    next = renameAfterPose(next, next.keyframes.map((k, i) => (i === session!.key ? label : k.name)));
+    next = setKeyframe(next, session.key, { name: label });
+  }
   return { doc: next, session: { key: session.key, base, mix, applied } };
 }
 
