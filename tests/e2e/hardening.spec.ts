@@ -181,3 +181,45 @@ test('importing: a recipe valid in the CLI is valid here to the last digit; one 
   await expect(page.locator('#notice')).not.toContainText('Imported');
   await expect(page.locator('#anchor-count')).toHaveText('0');
 });
+
+test('a new working size applies to the photo in hand (anchors scaled, undoable), or says it is for the next one', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // The sample is 512×512: no working size makes it larger.
+  await page.locator('#working-size').selectOption('2048');
+  await expect(page.locator('#notice')).toContainText('stays 512×512: that is its full size');
+  await page.locator('#working-size').selectOption('1024');
+  await page.getByLabel('Upload photo').setInputFiles(solvay);
+  await expect(page.locator('#notice')).toContainText('(1024×698)');
+  const before = await page.evaluate(() => document.querySelector<HTMLElement>('[data-view="source"] [data-anchor="0"]')!.title);
+  await page.locator('#working-size').selectOption('512');
+  await expect(page.locator('#notice')).toContainText('at 512×349 (was 1024×698); the anchors were scaled');
+  expect(await page.evaluate(() => (document.getElementById('source') as HTMLCanvasElement).width)).toBe(512);
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  await page.getByRole('button', { name: 'Undo' }).click();
+  await expect.poll(() => page.evaluate(() => (document.getElementById('source') as HTMLCanvasElement).width)).toBe(1024);
+  expect(await page.evaluate(() => document.querySelector<HTMLElement>('[data-view="source"] [data-anchor="0"]')!.title)).toBe(before);
+});
+
+test('after a reload, New asks before discarding the saved project, as it does before one', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('ArrowRight');
+  // Saved: the record is in IndexedDB.
+  await expect.poll(() => page.evaluate(() => new Promise<boolean>((resolve) => {
+    const r = indexedDB.open('facewarp', 1);
+    r.onupgradeneeded = () => r.result.createObjectStore('projects');
+    r.onsuccess = () => {
+      const g = r.result.transaction('projects').objectStore('projects').get('current');
+      g.onsuccess = () => { r.result.close(); resolve(g.result !== undefined); };
+    };
+  })), { timeout: 10_000 }).toBe(true);
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.getByRole('button', { name: 'New' }).click();
+  await expect(page.locator('#confirm')).toBeVisible();
+  await expect(page.locator('#confirm-text')).toContainText('Discard the 37 anchors');
+  await page.locator('#confirm').getByRole('button', { name: 'Cancel' }).click();
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+});

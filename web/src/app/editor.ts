@@ -23,6 +23,8 @@ export interface Photo {
   png?: Promise<Blob>;
   animated?: boolean;
   transparent?: boolean;
+  /** The file it was decoded from, while this page has it (another working size re-decodes it). */
+  file?: Blob;
 }
 
 export interface Project {

@@ -39,8 +39,12 @@ async function main(messages: Messages): Promise<void> {
     download: () => services.exportRecipe(),
   });
   await Promise.all([loadCore(wasmUrl), session.whenReady()]);
-  const start: Project = (await openSaved(autosave, messages)) ?? (await openSample());
+  const saved = await openSaved(autosave, messages);
+  const start: Project = saved ?? (await openSample());
   const editor: Editor = new Editor(start, (d) => Recipe.parse(JSON.stringify(d)).free());
+  // A saved project was saved because it was edited: New asks before discarding it, after a
+  // reload as before one.
+  editor.dirty = saved !== null;
   session.follow(editor);
   const stats: Stats = {
     firstFrameMs: 0, framesDrawn: 0, detectMs: 0,

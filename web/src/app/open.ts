@@ -26,9 +26,10 @@ export async function openSample(): Promise<Project> {
   const name = d.image.src ?? 'sample.png';
   const img = await fetch(new URL(name, new URL(SAMPLE_RECIPE, location.href)));
   if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
-  const photo = await loadPhoto(await img.blob(), name, MAX_WORKING_SIZE);
+  const file = await img.blob();
+  const photo = await loadPhoto(file, name, MAX_WORKING_SIZE);
   if (photo.width !== d.image.width || photo.height !== d.image.height) d = scaleDoc(d, photo.width, photo.height);
-  return { doc: d, photo };
+  return { doc: d, photo: { ...photo, file } };
 }
 
 /** The project saved in this browser, or null (none, or unreadable: then set aside, said so). */

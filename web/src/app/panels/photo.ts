@@ -23,7 +23,7 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
   async function loadFile(file: File | Blob, name: string): Promise<void> {
     let photo: Photo;
     try {
-      photo = await loadPhoto(file, name, Number(workingSize.value));
+      photo = { ...(await loadPhoto(file, name, Number(workingSize.value))), file };
     } catch (e) {
       messages.error(e);
       return;
@@ -52,6 +52,38 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
       ? `Loaded "${name}" (${photo.width}×${photo.height}). Your ${d.anchors.length} anchors were kept, scaled to it: drag the source points onto the face, press Find face, or press New to start empty. Undo brings the previous photo back.`
       : `Loaded "${name}" (${photo.width}×${photo.height}). Double-click the source photo to add anchors, or press Find face.`}${extra ? ` ${extra}` : ''}`);
   }
+
+  // Another working size: the photo in hand is decoded again at it (anchors scaled, one undo
+  // step); one this page has only at its working size says the size is for the next photo.
+  workingSize.addEventListener('change', async () => {
+    const p = editor.photo;
+    const want = Number(workingSize.value);
+    if (!p.file) {
+      messages.notice(`The working size applies to the next photo you open: this one is kept at ${p.width}×${p.height}, all this browser has of it.`);
+      return;
+    }
+    let photo: Photo;
+    try {
+      photo = { ...(await loadPhoto(p.file, p.name, want)), file: p.file };
+    } catch (e) {
+      messages.error(e);
+      return;
+    }
+    if (photo.width === p.width && photo.height === p.height) {
+      messages.notice(`"${p.name}" stays ${p.width}×${p.height}: that is ${Math.max(p.width, p.height) < want ? 'its full size' : 'this working size already'}.`);
+      return;
+    }
+    let doc: RecipeDoc;
+    try {
+      doc = scaleDoc(editor.committed, photo.width, photo.height);
+      Recipe.parse(JSON.stringify(doc)).free();
+    } catch (e) {
+      messages.error(e, `The anchors do not fit a ${photo.width}×${photo.height} copy: `);
+      return;
+    }
+    editor.open({ doc, photo });
+    messages.notice(`Now working on "${p.name}" at ${photo.width}×${photo.height} (was ${p.width}×${p.height}); the anchors were scaled to it. Undo goes back.`);
+  });
 
   upload.addEventListener('change', () => {
     const f = upload.files?.[0];
