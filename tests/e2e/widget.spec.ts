@@ -183,3 +183,22 @@ test('Embed → Download all: the zip’s files work from a nested folder of ano
   expect(requested).toContain('/host/a/b/face-warp.worker.js');
   expect(problems).toEqual([]);
 });
+
+test('an interactive widget shows the points a visitor can drag when hovered (none when not)', async ({ page }) => {
+  await page.goto(`${BUILD}/embed.html`);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['hover:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  const shown = () => page.evaluate(() => {
+    const h = document.getElementById('hover')!.shadowRoot!.querySelector<HTMLElement>('[part=handles]')!;
+    return { opacity: Number(getComputedStyle(h).opacity), dots: [...h.children].map((d) => [parseFloat((d as HTMLElement).style.left), parseFloat((d as HTMLElement).style.top)]) };
+  });
+  await page.mouse.move(5, 5);
+  await expect.poll(async () => (await shown()).opacity).toBe(0);
+  await page.locator('#hover').hover();
+  await expect.poll(async () => (await shown()).opacity).toBe(1);
+  const { dots } = await shown();
+  // The sample moves 21 of its 37 anchors; the lower lip centre (220, 158 of 512) is one.
+  expect(dots.length).toBe(21);
+  expect(dots.some(([x, y]) => Math.abs(x - (220.5 / 512) * 100) < 0.5 && Math.abs(y - (158.5 / 512) * 100) < 0.5)).toBe(true);
+  // The auto-playing widget is not interactive: no points.
+  expect(await page.evaluate(() => document.getElementById('auto')!.shadowRoot!.querySelector<HTMLElement>('[part=handles]')!.hidden)).toBe(true);
+});

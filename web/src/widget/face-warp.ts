@@ -8,21 +8,11 @@ import type { RecipeSummary } from '../worker/protocol.ts';
 import { boolAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
 import { readPhoto, readRecipe } from './fetch.ts';
 import { currentEngine, engine, nextSession, register, withEngine } from './engine.ts';
+import { css } from './style.ts';
 
 
 
-const css = `
-:host { display: inline-block; position: relative; max-width: 100%; line-height: 0; contain: content; }
-:host([hidden]) { display: none; }
-[part=frame] { position: relative; width: 100%; }
-canvas { display: block; width: 100%; height: auto; border-radius: inherit; touch-action: none; }
-:host([interactive]) canvas { cursor: grab; }
-[part=message] { line-height: 1.35; font: 13px/1.35 system-ui, sans-serif; color: #7f1d1d; background: #fee2e2; border: 1px solid #fca5a5; padding: 0.6em 0.8em; border-radius: 6px; min-width: 12em; }
-[part=controls] { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; align-items: center; padding: 6px; background: linear-gradient(transparent, rgb(0 0 0 / 0.45)); line-height: 1; }
-[part=play-button] { font: 600 12px system-ui, sans-serif; padding: 4px 10px; border-radius: 999px; border: 0; background: #fff; color: #111; cursor: pointer; }
-[part=scrubber] { flex: 1; min-width: 0; }
-[hidden] { display: none !important; }
-`;
+
 
 let sheet: CSSStyleSheet | null = null;
 function styles(): CSSStyleSheet {
@@ -46,6 +36,9 @@ export class FaceWarpElement extends HTMLElement {
 
   private root: ShadowRoot;
   private canvas: HTMLCanvasElement;
+  /** The points a visitor may drag, shown on hover or focus (interactive widgets). */
+  private handles: HTMLElement;
+  private moving: number[] = [];
   private message: HTMLElement;
   private controlsEl: HTMLElement;
   private playBtn: HTMLButtonElement;
@@ -67,8 +60,9 @@ export class FaceWarpElement extends HTMLElement {
     super();
     this.root = this.attachShadow({ mode: 'open' });
     this.root.adoptedStyleSheets = [styles()];
-    this.root.innerHTML = `<div part="frame"><canvas part="canvas" role="img"></canvas><div part="controls" hidden><button part="play-button" type="button">Play</button><input part="scrubber" type="range" min="0" max="0" value="0" aria-label="Frame"></div></div><div part="message" role="alert" hidden></div>`;
+    this.root.innerHTML = `<div part="frame"><canvas part="canvas" role="img"></canvas><div part="handles" hidden></div><div part="controls" hidden><button part="play-button" type="button">Play</button><input part="scrubber" type="range" min="0" max="0" value="0" aria-label="Frame"></div></div><div part="message" role="alert" hidden></div>`;
     this.canvas = this.root.querySelector('canvas')!;
+    this.handles = this.root.querySelector('[part=handles]')!;
     this.message = this.root.querySelector('[part=message]')!;
     this.controlsEl = this.root.querySelector('[part=controls]')!;
     this.playBtn = this.root.querySelector('[part=play-button]')!;
@@ -190,7 +184,10 @@ export class FaceWarpElement extends HTMLElement {
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
     if (old === value) return;
     if (name === 'controls') this.controlsEl.hidden = !this.showControls();
-    else if (name === 'interactive' || name === 'play-on' || name === 'autoplay') this.controlsEl.hidden = !this.showControls();
+    else if (name === 'interactive' || name === 'play-on' || name === 'autoplay') {
+      this.controlsEl.hidden = !this.showControls();
+      this.layoutHandles();
+    }
     else this.queueLoad();
   }
 
@@ -285,6 +282,8 @@ export class FaceWarpElement extends HTMLElement {
       this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
       this.pose = r.pose;
       this.dragPose = null;
+      this.moving = r.moving;
+      this.layoutHandles();
       const session = this.session;
       this.player.setSource({
         frameCount: r.frameCount,
@@ -318,13 +317,34 @@ export class FaceWarpElement extends HTMLElement {
     return [((e.clientX - r.left) / r.width) * this.canvas.width - 0.5, ((e.clientY - r.top) / r.height) * this.canvas.height - 0.5];
   }
 
+  /** Dots where the draggable points are (in % of the frame, so they follow its size). */
+  private layoutHandles(): void {
+    const pose = this.dragPose ?? this.pose;
+    this.handles.hidden = !this.interactive || !pose;
+    this.canvas.tabIndex = this.interactive ? 0 : -1;
+    if (!pose) return;
+    while (this.handles.children.length > this.moving.length) this.handles.lastElementChild!.remove();
+    while (this.handles.children.length < this.moving.length) {
+      const dot = document.createElement('span');
+      dot.setAttribute('part', 'handle');
+      this.handles.append(dot);
+    }
+    this.moving.forEach((i, n) => {
+      const dot = this.handles.children[n] as HTMLElement;
+      dot.style.left = `${((pose[2 * i] + 0.5) / this.canvas.width) * 100}%`;
+      dot.style.top = `${((pose[2 * i + 1] + 0.5) / this.canvas.height) * 100}%`;
+      dot.classList.toggle('active', this.dragging?.id === i);
+    });
+  }
+
   private dragStart(e: PointerEvent): void {
     if (!this.interactive || !this.pose) return;
     const [x, y] = this.toImage(e);
     const pose = this.dragPose ?? this.pose;
     let best = -1;
     let bestD = (24 * this.canvas.width) / Math.max(1, this.canvas.getBoundingClientRect().width);
-    for (let i = 0; i < pose.length / 2; i++) {
+    // Only the points that move in the animation can be dragged: those the dots show.
+    for (const i of this.moving) {
       const d = Math.hypot(pose[2 * i] - x, pose[2 * i + 1] - y);
       if (d < bestD) {
         bestD = d;
@@ -337,6 +357,8 @@ export class FaceWarpElement extends HTMLElement {
     this.player.pause();
     this.dragPose = new Float64Array(pose);
     this.dragging = { id: best, startX: x, startY: y, origin: [pose[2 * best], pose[2 * best + 1]] };
+    this.handles.classList.add('dragging');
+    this.layoutHandles();
   }
 
   private dragMove(e: PointerEvent): void {
@@ -346,6 +368,7 @@ export class FaceWarpElement extends HTMLElement {
     this.dragPose[2 * id] = Math.min(this.canvas.width - 1, Math.max(0, origin[0] + x - startX));
     this.dragPose[2 * id + 1] = Math.min(this.canvas.height - 1, Math.max(0, origin[1] + y - startY));
     const positions = new Float64Array(this.dragPose);
+    this.layoutHandles();
     void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions }, false, this.session)).then((f) => {
       if (!f) return;
       this.canvas.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height), 0, 0);
@@ -357,6 +380,8 @@ export class FaceWarpElement extends HTMLElement {
 
   private dragEnd(): void {
     this.dragging = null;
+    this.handles.classList.remove('dragging');
+    this.layoutHandles();
   }
 }
 

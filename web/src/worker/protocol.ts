@@ -42,6 +42,8 @@ export interface RecipeSummary {
   times: number[];
   /** Destinations of the last keyframe (the pose an interactive visitor starts from). */
   pose: Float64Array;
+  /** The anchors that move in the animation (those a visitor may drag). */
+  moving: number[];
 }
 
 export interface MeshInfo {
