@@ -202,3 +202,58 @@ test('on a phone nothing sticks out sideways: no horizontal scrolling, every con
     expect(scroll, `horizontal overflow at ${width} px`).toBeLessThanOrEqual(0);
   }
 });
+
+test('seeing the result: anchors hide (A, or the box) and while playing; holding C or the button shows the original', async ({ page }) => {
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  const handles = page.locator('[data-view="destination"] .handles');
+  // Playing: out of the way.
+  await expect(handles).toBeHidden();
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await expect(handles).toBeVisible();
+  await page.keyboard.press('a');
+  await expect(handles).toBeHidden();
+  await expect(page.locator('#show-anchors')).not.toBeChecked();
+  await page.locator('#show-anchors').check();
+  await expect(handles).toBeVisible();
+  const original = page.locator('#original');
+  await expect(original).toBeHidden();
+  await page.keyboard.down('c');
+  await expect(original).toBeVisible();
+  await expect(handles).toBeHidden();
+  await page.keyboard.up('c');
+  await expect(original).toBeHidden();
+  const button = page.getByRole('button', { name: 'Hold to compare' });
+  await button.hover();
+  await page.mouse.down();
+  await expect(original).toBeVisible();
+  // What shows is the photo itself.
+  const same = await page.evaluate(() => {
+    const o = document.getElementById('original') as HTMLCanvasElement;
+    const s = document.getElementById('source') as HTMLCanvasElement;
+    const a = o.getContext('2d')!.getImageData(0, 0, o.width, o.height).data;
+    const b = s.getContext('2d')!.getImageData(0, 0, s.width, s.height).data;
+    return a.length === b.length && a.every((v, i) => v === b[i]);
+  });
+  expect(same).toBe(true);
+  await page.mouse.up();
+  await expect(original).toBeHidden();
+});
+
+test('methods a person can trust: the local ones first, the rest for comparison, each said in a line; smoothing for RBF', async ({ page }) => {
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  const groups = await page.locator('#method optgroup').evaluateAll((gs) => gs.map((g) => [(g as HTMLOptGroupElement).label, [...g.querySelectorAll('option')].map((o) => o.value)]));
+  expect(groups).toEqual([['For faces', ['piecewise', 'rbf']], ['For comparison', ['rbf-paper', 'perspective', 'bilinear', 'polynomial']]]);
+  await expect(page.locator('#method-about')).toContainText('Triangles between the anchors');
+  await expect(page.getByLabel('Smoothing')).toBeHidden();
+  await page.getByLabel('Warp method').selectOption('rbf');
+  await expect(page.locator('#method-about')).toContainText('Gaussian');
+  await page.getByLabel('Smoothing').fill('0.5');
+  await page.getByLabel('Smoothing').press('Enter');
+  const download = page.waitForEvent('download');
+  await page.getByRole('button', { name: 'Export recipe' }).click();
+  const { readFileSync } = await import('node:fs');
+  const r = JSON.parse(readFileSync((await (await download).path())!, 'utf8'));
+  expect([r.method, r.smoothing]).toEqual(['rbf', 0.5]);
+});

@@ -61,6 +61,25 @@ impl Method {
         !matches!(self, Method::Global(_))
     }
 
+    /// Whether the method is offered for comparison rather than for faces: the paper's RBF
+    /// form (its affine part moves the whole frame with the first anchors) and the global
+    /// baselines.
+    pub fn for_comparison(self) -> bool {
+        !matches!(self, Method::Piecewise | Method::Rbf(Form::Displacement))
+    }
+
+    /// One line a person reads to choose.
+    pub fn description(self) -> &'static str {
+        match self {
+            Method::Piecewise => "Triangles between the anchors, each moved on its own: only the face's moving parts change.",
+            Method::Rbf(Form::Displacement) => "Smooth Gaussian bumps around each moving anchor; sigma sets how far each reaches.",
+            Method::Rbf(Form::Paper) => "The paper's RBF with an affine part from the first anchors: it can move the whole frame.",
+            Method::Global(GlobalKind::Perspective) => "One perspective map for the whole photo: everything moves (a baseline).",
+            Method::Global(GlobalKind::Bilinear) => "One bilinear map for the whole photo: everything moves (a baseline).",
+            Method::Global(GlobalKind::Polynomial) => "One quadratic map for the whole photo: everything moves (a baseline).",
+        }
+    }
+
     /// The fewest anchors the method solves with, and whether the pins count towards it
     /// (a mesh and the global fits use them; the paper's affine part needs three of the
     /// person's own anchors).

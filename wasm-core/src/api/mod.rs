@@ -336,7 +336,8 @@ pub fn scale_positions(flat: &[f64], from_width: u32, from_height: u32, to_width
     Ok(flatten(&points(flat, "positions")?.into_iter().map(|p| s.point(p)).collect::<Vec<_>>()))
 }
 
-/// Every warp method, in menu order: `{ name, label, local, minAnchors, pinsCount }`, where
+/// Every warp method, in menu order: `{ name, label, local, minAnchors, pinsCount,
+/// description, comparison }`, where
 /// `pinsCount` says whether the pinned corners count towards `minAnchors`. The app's menu,
 /// the widget's `method` attribute and the CLI all read this list.
 #[wasm_bindgen(js_name = methodList)]
@@ -354,6 +355,8 @@ pub fn method_list() -> js_sys::Array {
             set("local", m.is_local().into());
             set("minAnchors", (min as u32).into());
             set("pinsCount", pins.into());
+            set("description", m.description().into());
+            set("comparison", m.for_comparison().into());
             JsValue::from(o)
         })
         .collect()

@@ -141,6 +141,14 @@ export const COMMANDS: Command[] = [
   { id: 'export-recipe', label: 'Export recipe', run: ({ services }) => services.exportRecipe() },
   { id: 'embed', label: 'Embed', run: ({ services }) => services.embed() },
   { id: 'play', label: 'Play', enabled: ({ services }) => services.ready(), run: ({ services }) => services.togglePlay() },
+  { id: 'toggle-anchors', label: 'Anchors', keys: ['A'], run: ({ editor }) => editor.setOverlay('anchors', !editor.overlays.anchors) },
+  {
+    id: 'compare',
+    label: 'Hold to compare',
+    keys: ['C'],
+    run: ({ editor }) => editor.setOverlay('compare', true),
+    release: ({ editor }) => editor.setOverlay('compare', false),
+  },
   { id: 'zoom-in', label: 'Zoom in', run: ({ services }) => services.zoomBy(1.25) },
   { id: 'zoom-out', label: 'Zoom out', run: ({ services }) => services.zoomBy(0.8) },
   { id: 'fit', label: 'Fit', run: ({ services }) => services.fit() },
@@ -212,9 +220,13 @@ export function matches(e: { key: string; ctrlKey: boolean; metaKey: boolean; sh
   return c.shift === undefined || c.shift === e.shiftKey;
 }
 
+/** Inputs that take no typed text: shortcuts work while one has focus. */
+const NOT_TYPED = new Set(['checkbox', 'radio', 'button', 'submit', 'reset', 'file', 'color']);
+
 const typing = (t: EventTarget | null) => {
-  const tag = (t as { tagName?: string } | null)?.tagName;
-  return tag === 'INPUT' || tag === 'SELECT' || tag === 'TEXTAREA';
+  const el = t as { tagName?: string; type?: string } | null;
+  const tag = el?.tagName;
+  return (tag === 'INPUT' && !NOT_TYPED.has(el?.type ?? '')) || tag === 'SELECT' || tag === 'TEXTAREA';
 };
 
 type KeyEvent = { key: string; ctrlKey: boolean; metaKey: boolean; shiftKey: boolean; altKey: boolean; target: EventTarget | null; preventDefault(): void };

@@ -38,6 +38,10 @@ export interface Overlays {
   rings: boolean;
   diff: boolean;
   folds: boolean;
+  /** The anchors (handles, rings, mesh) drawn at all. */
+  anchors: boolean;
+  /** The original photo in the preview, while held. */
+  compare: boolean;
 }
 
 export interface EditorEvents {
@@ -83,7 +87,7 @@ export class Editor {
   /** Bumped on every committed change; the preview says which version it shows. */
   version = 0;
   readonly view = new ViewTransform();
-  readonly overlays: Overlays = { mesh: false, rings: false, diff: false, folds: true };
+  readonly overlays: Overlays = { mesh: false, rings: false, diff: false, folds: true, anchors: true, compare: false };
   box: { view: Space; from: ScreenPoint; to: ScreenPoint } | null = null;
   /** Faces offered for picking (several found), in image pixels. */
   faces: DetectedFace[] = [];

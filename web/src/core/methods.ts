@@ -14,4 +14,8 @@ export interface MethodInfo {
   minAnchors: number;
   /** …counting the pinned corners and border points (true) or only the person's own (false). */
   pinsCount: boolean;
+  /** One line a person reads to choose. */
+  description: string;
+  /** Offered for comparison (the paper's form, the global baselines), not for faces. */
+  comparison: boolean;
 }

@@ -16,12 +16,22 @@ export function inspectorPanel(app: AppContext): { update(): void } {
   const anchorCount = app.doc.getElementById('anchor-count')!;
   const poseName = app.doc.getElementById('pose-name')!;
 
-  for (const m of methods()) {
-    const o = new Option(m.label, m.name);
-    // The core's minimum, as a hint: the engine says the same if it is not met.
-    if (m.minAnchors > 0) o.title = `Needs at least ${m.minAnchors} anchors${m.pinsCount ? ' (the pinned corners count)' : ' of your own'}`;
-    method.add(o);
+  // Local methods first; the paper's form and the global baselines under "For comparison".
+  const list = methods();
+  for (const [label, comparison] of [['For faces', false], ['For comparison', true]] as const) {
+    const group = app.doc.createElement('optgroup');
+    group.label = label;
+    for (const m of list.filter((x) => x.comparison === comparison)) {
+      const o = new Option(m.label, m.name);
+      // The core's minimum, as a hint: the engine says the same if it is not met.
+      o.title = `${m.description}${m.minAnchors > 0 ? ` Needs at least ${m.minAnchors} anchors${m.pinsCount ? ' (the pinned corners count).' : ' of your own.'}` : ''}`;
+      group.append(o);
+    }
+    method.append(group);
   }
+  const about = dom.one('#method-about');
+  const smoothing = dom.one<HTMLInputElement>('#smoothing');
+  const smoothingLabel = dom.one('#smoothing-label');
 
   function update(): void {
     const d = editor.doc;
@@ -35,6 +45,11 @@ export function inspectorPanel(app: AppContext): { update(): void } {
     sigma.placeholder = sel.length === 1 && app.session.mesh ? `auto (${(app.session.mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto';
     method.value = d.method ?? 'piecewise';
     method.disabled = !app.services.ready();
+    const m = list.find((x) => x.name === method.value);
+    about.textContent = m?.description ?? '';
+    // Smoothing is the RBF's: shown where RBF folds are reported.
+    smoothingLabel.hidden = !method.value.startsWith('rbf');
+    if (app.doc.activeElement !== smoothing) smoothing.value = d.smoothing ? String(d.smoothing) : '';
     const k = editor.poseKey(d);
     poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
     addMode.setAttribute('aria-pressed', String(editor.addMode));
@@ -53,6 +68,15 @@ export function inspectorPanel(app: AppContext): { update(): void } {
       return;
     }
     editor.commit(setSigma(editor.committed, editor.selection, v));
+  });
+  smoothing.addEventListener('change', () => {
+    const v = smoothing.value.trim() === '' ? 0 : Number(smoothing.value);
+    if (!(v >= 0 && v <= 1000)) {
+      messages.error(new FacewarpError('BAD_INPUT', 'smoothing must be between 0 and 1000'));
+      update();
+      return;
+    }
+    editor.commit({ ...editor.committed, smoothing: v });
   });
   editor.on('mode', () => {
     if (editor.placing !== null) messages.status(`Click where anchor ${editor.placing + 1} should go (Esc cancels).`);

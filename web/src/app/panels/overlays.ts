@@ -4,7 +4,7 @@ import type { AppContext } from '../context.ts';
 import type { Overlays } from '../editor.ts';
 import { PanelDom } from './dom.ts';
 
-const TOGGLES: [string, keyof Overlays][] = [['#show-mesh', 'mesh'], ['#show-rings', 'rings'], ['#show-diff', 'diff'], ['#show-folds', 'folds']];
+const TOGGLES: [string, keyof Overlays][] = [['#show-mesh', 'mesh'], ['#show-rings', 'rings'], ['#show-diff', 'diff'], ['#show-folds', 'folds'], ['#show-anchors', 'anchors']];
 
 export function overlaysPanel(app: AppContext): void {
   const dom = new PanelDom(app.doc, 'overlays');
@@ -15,6 +15,10 @@ export function overlaysPanel(app: AppContext): void {
       app.editor.setOverlay(name, box.checked);
       // The difference is drawn from a full frame of the pose: render one.
       if (name === 'diff') void app.session.refreshPose();
+    });
+    // The same toggles from their keys (commands): the boxes follow.
+    app.editor.on('overlays', () => {
+      box.checked = app.editor.overlays[name];
     });
   }
 }

@@ -24,6 +24,8 @@ export function viewportPanel(app: AppContext): void {
   const source = dom.one<HTMLCanvasElement>('#source');
   const preview = dom.one<HTMLCanvasElement>('#preview');
   const diff = dom.one<HTMLCanvasElement>('#diff');
+  const original = dom.one<HTMLCanvasElement>('#original');
+  const compare = dom.one<HTMLButtonElement>('#compare');
   const warning = dom.one('#warning');
   const pane = (v: Space): Pane => {
     const vp = dom.one(`.viewport[data-view="${v}"]`);
@@ -115,13 +117,14 @@ export function viewportPanel(app: AppContext): void {
   editor.on('change', ({ photoChanged }) => {
     if (photoChanged) {
       const p = editor.photo;
-      for (const c of [source, preview, diff]) {
+      for (const c of [source, preview, diff, original]) {
         c.width = p.width;
         c.height = p.height;
         c.style.width = `${p.width}px`;
         c.style.height = `${p.height}px`;
       }
       source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
+      original.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
       fit();
     }
     app.doc.body.dataset.version = String(editor.version);
@@ -137,7 +140,10 @@ export function viewportPanel(app: AppContext): void {
   editor.on('view', layoutStage);
   editor.on('box', scheduleOverlay);
   editor.on('overlays', () => {
-    diff.hidden = !editor.overlays.diff;
+    diff.hidden = !editor.overlays.diff || editor.overlays.compare;
+    original.hidden = !editor.overlays.compare;
+    compare.setAttribute('aria-pressed', String(editor.overlays.compare));
+    app.doc.body.classList.toggle('anchors-hidden', !editor.overlays.anchors || editor.overlays.compare);
     scheduleOverlay();
     showWarning();
   });
@@ -165,6 +171,15 @@ export function viewportPanel(app: AppContext): void {
     messages.rendered();
   });
   window.addEventListener('resize', fit);
+  // Press and hold (mouse, touch or pen) to see the original photo in the preview.
+  const hold = (on: boolean) => (e: Event) => {
+    e.preventDefault();
+    if (editor.overlays.compare !== on) editor.setOverlay('compare', on);
+  };
+  compare.addEventListener('pointerdown', hold(true));
+  for (const type of ['pointerup', 'pointerleave', 'pointercancel'] as const) compare.addEventListener(type, hold(false));
+  compare.addEventListener('keydown', (e) => { if (e.key === ' ' || e.key === 'Enter') hold(true)(e); });
+  compare.addEventListener('keyup', (e) => { if (e.key === ' ' || e.key === 'Enter') hold(false)(e); });
 
   app.services.zoomBy = zoomBy;
   app.services.fit = fit;
