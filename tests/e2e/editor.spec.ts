@@ -257,3 +257,21 @@ test('methods a person can trust: the local ones first, the rest for comparison,
   const r = JSON.parse(readFileSync((await (await download).path())!, 'utf8'));
   expect([r.method, r.smoothing]).toEqual(['rbf', 0.5]);
 });
+
+for (const [name, viewport] of [['desktop', { width: 1400, height: 900 }], ['phone', { width: 390, height: 844 }]] as const) {
+  test(`the downloads are in view without scrolling (${name}); Help opens from the top or with ?`, async ({ page }) => {
+    await page.setViewportSize(viewport);
+    await page.goto('/');
+    await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+    for (const y of [0, 300, 10_000]) {
+      await page.evaluate((to) => window.scrollTo(0, to), y);
+      const box = (await page.getByRole('button', { name: 'Download GIF' }).boundingBox())!;
+      expect(box.y).toBeGreaterThanOrEqual(0);
+      expect(box.y + box.height).toBeLessThanOrEqual(viewport.height);
+    }
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.keyboard.press('?');
+    await expect(page.locator('#help-text')).toHaveAttribute('open', '');
+    await expect(page.locator('#help-text summary')).toBeFocused();
+  });
+}

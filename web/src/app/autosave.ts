@@ -174,6 +174,18 @@ export class Autosave {
     return this.flushing;
   }
 
+  /** Warn on close only while something committed is not yet saved; save at once when the
+   * tab is hidden (closing, switching away on a phone) or the page goes. */
+  watch(win: Window, doc: Document): void {
+    win.addEventListener('beforeunload', (e) => {
+      if (!this.unsaved) return;
+      e.preventDefault();
+      e.returnValue = ''; // older browsers need both
+    });
+    win.addEventListener('pagehide', () => void this.flush());
+    doc.addEventListener('visibilitychange', () => { if (doc.visibilityState === 'hidden') void this.flush(); });
+  }
+
   /**
    * Delete everything stored, then `reopen` (the sample). Nothing of the old project is
    * saved meanwhile, not even by a save already encoding its photo. Rejects (with nothing

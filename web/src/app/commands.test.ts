@@ -17,7 +17,7 @@ function setup() {
   let exporting = false;
   const services = {
     ready: () => true, playing: () => false, togglePlay: vi.fn(), zoomBy: vi.fn(), fit: vi.fn(), newProject: vi.fn(), forget: vi.fn(),
-    exportRecipe: vi.fn(), embed: vi.fn(), exporting: () => exporting, runExport: vi.fn(async () => {}), cancelExport: vi.fn(),
+    exportRecipe: vi.fn(), embed: vi.fn(), help: vi.fn(), exporting: () => exporting, runExport: vi.fn(async () => {}), cancelExport: vi.fn(),
     findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
   } satisfies Services;
   const commands = new Commands({ editor, services });

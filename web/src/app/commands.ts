@@ -20,6 +20,8 @@ export interface Services {
   forget(): Promise<void>;
   exportRecipe(): void;
   embed(): void;
+  /** Open the help and bring it into view. */
+  help(): void;
   exporting(): boolean;
   runExport(kind: ExportKind): Promise<void>;
   cancelExport(): void;
@@ -140,6 +142,7 @@ export const COMMANDS: Command[] = [
   { id: 'forget', label: 'Forget this project', run: ({ services }) => services.forget() },
   { id: 'export-recipe', label: 'Export recipe', run: ({ services }) => services.exportRecipe() },
   { id: 'embed', label: 'Embed', run: ({ services }) => services.embed() },
+  { id: 'help', label: 'Help', keys: ['?'], run: ({ services }) => services.help() },
   { id: 'play', label: 'Play', enabled: ({ services }) => services.ready(), run: ({ services }) => services.togglePlay() },
   { id: 'toggle-anchors', label: 'Anchors', keys: ['A'], run: ({ editor }) => editor.setOverlay('anchors', !editor.overlays.anchors) },
   {

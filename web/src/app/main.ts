@@ -82,15 +82,7 @@ async function main(messages: Messages): Promise<void> {
     document.body.dataset.ready = 'true';
   });
 
-  // Warn on close only while something committed is not yet saved; save at once when the
-  // tab is hidden (closing, switching away on a phone) or the page goes.
-  window.addEventListener('beforeunload', (e) => {
-    if (!autosave.unsaved) return;
-    e.preventDefault();
-    e.returnValue = ''; // older browsers need both
-  });
-  window.addEventListener('pagehide', () => void autosave.flush());
-  document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') void autosave.flush(); });
+  autosave.watch(window, document);
 
   commands.bindButtons(document);
   commands.bindKeys(document);

@@ -32,6 +32,14 @@ export function exportPanel(app: AppContext): { update(): void } {
   const embedZip = dom.one<HTMLButtonElement>('#embed-zip');
   const embedZipStatus = dom.one('#embed-zip-status');
   let exporting: { cancel: () => void } | null = null;
+  const share = dom.one<HTMLButtonElement>('#share');
+  /** The last export's files, offered to the system's share sheet where there is one (phones). */
+  let lastFiles: File[] = [];
+  share.addEventListener('click', () => {
+    void navigator.share({ files: lastFiles, title: lastFiles[0]?.name }).catch((e: unknown) => {
+      if ((e as { name?: string }).name !== 'AbortError') messages.error(e, 'Sharing failed: ');
+    });
+  });
 
   function longSide(): number {
     const long = Math.max(editor.photo.width, editor.photo.height);
@@ -108,6 +116,8 @@ export function exportPanel(app: AppContext): { update(): void } {
         return;
       }
       for (const f of res.files) download(f.name, f.type, f.bytes);
+      lastFiles = res.files.map((f) => new File([f.bytes], f.name, { type: f.type }));
+      share.hidden = !(typeof navigator.canShare === 'function' && navigator.canShare({ files: lastFiles }));
       const size = res.files.reduce((n, f) => n + f.bytes.byteLength, 0);
       messages.status(`Saved ${res.files.map((f) => f.name).join(' and ')}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(size / 1024)} KB.`);
     } catch (e) {

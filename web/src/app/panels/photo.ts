@@ -148,6 +148,13 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
     }
   });
 
+  app.services.help = () => {
+    const help = app.doc.getElementById('help-text') as HTMLDetailsElement;
+    help.open = true;
+    help.scrollIntoView({ block: 'center' });
+    help.querySelector('summary')!.focus();
+  };
+
   app.services.newProject = async () => {
     const d = editor.committed;
     if (d.anchors.length && editor.dirty && !(await messages.confirm(`Discard the ${d.anchors.length} anchors and the poses of this project? (Undo brings them back.)`))) return;
