@@ -286,3 +286,24 @@ test('after Replace, names follow the expressions: no stale "surprised smile" po
   expect(r.name).toBe('astronaut: anger');
   expect(r.keyframes[1].name).toBe('anger');
 });
+
+test('expression chips: this face making each expression; one press applies it and plays', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // No chips before the face has its landmark anchors.
+  await expect(page.locator('.chips')).toBeHidden();
+  await findFaceReplacing(page);
+  await expect(page.locator('.chips')).toBeVisible();
+  const chip = (key: string) => page.locator(`.chip[data-expression="${key}"]`);
+  await expect(page.locator('.chip[data-expression]')).toHaveCount(9);
+  // The thumbnails are this face, and differ from one expression to another.
+  const thumb = (key: string) => chip(key).locator('canvas').evaluate((c: HTMLCanvasElement) => Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 4 === 0)));
+  await expect.poll(async () => (await thumb('disgust')).some((v) => v > 0), { timeout: 15_000 }).toBe(true);
+  const [happy, surprise] = [await thumb('happy'), await thumb('surprise')];
+  expect(happy.some((v) => v > 0)).toBe(true);
+  expect(happy.filter((v, i) => Math.abs(v - surprise[i]) > 8).length).toBeGreaterThan(100);
+  await chip('happy').click();
+  await expect(page.getByRole('button', { name: 'Keyframe 2: happy' })).toBeVisible();
+  await expect(chip('happy')).toHaveAttribute('aria-pressed', 'true');
+  await expect(page.getByRole('button', { name: 'Pause' })).toBeVisible();
+});

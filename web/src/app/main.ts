@@ -10,6 +10,7 @@ import type { AppContext, Stats } from './context.ts';
 import { Editor, type Project } from './editor.ts';
 import { Messages } from './messages.ts';
 import { openSample, openSaved } from './open.ts';
+import { chipsPanel } from './panels/chips.ts';
 import { exportPanel } from './panels/export.ts';
 import { facePanel } from './panels/face.ts';
 import { inspectorPanel } from './panels/inspector.ts';
@@ -59,6 +60,7 @@ async function main(messages: Messages): Promise<void> {
 
   viewportPanel(app);
   overlaysPanel(app);
+  chipsPanel(app);
   photoPanel(app, autosave, openSample);
   const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app)];
 

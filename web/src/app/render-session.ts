@@ -4,7 +4,7 @@
 // project the page holds. It draws nothing: frames go out as `frame` events.
 import { Recipe } from '../core/index.ts';
 import { codeOf } from '../errors.ts';
-import { positionsOf, sources, type RecipeDoc } from '../editor/document.ts';
+import { positionsOf, sources, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient, type WorkerLike } from '../worker/client.ts';
 import type { FrameResult, MeshInfo } from '../worker/protocol.ts';
@@ -237,6 +237,13 @@ export class RenderSession {
     }, unchanged);
     old?.free();
     this.emit('source', {});
+  }
+
+  /** A frame of anchors at `positions` (half size where it can), outside the latest-wins
+   * pose rendering: for thumbnails. The worker's recipe is the committed document's. */
+  async renderStill(positions: Pair[]): Promise<ImageData> {
+    await this.ensureRecipe(this.editor.committed);
+    return frameImage(await this.client.render({ positions: new Float64Array(positions.flat()) }, true));
   }
 
   /** Play, or pause; from the edited pose, playback starts at the current frame. */
