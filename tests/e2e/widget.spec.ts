@@ -202,3 +202,29 @@ test('an interactive widget shows the points a visitor can drag when hovered (no
   // The auto-playing widget is not interactive: no points.
   expect(await page.evaluate(() => document.getElementById('auto')!.shadowRoot!.querySelector<HTMLElement>('[part=handles]')!.hidden)).toBe(true);
 });
+
+test('pressing and holding a widget shows the original photo until released', async ({ page }) => {
+  await page.goto(`${BUILD}/embed.html`);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['auto:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  const photo = await page.evaluate(async () => {
+    const bmp = await createImageBitmap(await (await fetch('/samples/astronaut.png')).blob());
+    const c = new OffscreenCanvas(bmp.width, bmp.height);
+    c.getContext('2d')!.drawImage(bmp, 0, 0);
+    return Array.from(c.getContext('2d')!.getImageData(0, 0, bmp.width, bmp.height).data.filter((_, i) => i % 64 === 0));
+  });
+  const pixels = () => page.evaluate(() => {
+    const c = document.getElementById('auto')!.shadowRoot!.querySelector('canvas')!;
+    return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 64 === 0));
+  });
+  const box = (await page.locator('#auto').boundingBox())!;
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.waitForTimeout(900);
+  const held = await pixels();
+  expect(held.filter((v, i) => Math.abs(v - photo[i]) > 2).length).toBe(0);
+  await expect(page.locator('#auto')).toHaveAttribute('comparing', '');
+  await page.mouse.up();
+  await expect(page.locator('#auto')).not.toHaveAttribute('comparing', '');
+  // Playing again: the frames move on from the photo.
+  await expect.poll(async () => differs(held, await pixels()), { timeout: 10_000 }).toBe(true);
+});

@@ -8,6 +8,7 @@ import type { RecipeSummary } from '../worker/protocol.ts';
 import { boolAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
 import { readPhoto, readRecipe } from './fetch.ts';
 import { currentEngine, engine, nextSession, register, withEngine } from './engine.ts';
+import { holdToCompare } from './compare.ts';
 import { css } from './style.ts';
 
 
@@ -47,6 +48,9 @@ export class FaceWarpElement extends HTMLElement {
   private summary: RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
+  /** The last frame drawn (drawn again after a compare), and whether the original shows. */
+  private shown: ImageData | null = null;
+  private comparing: () => boolean;
   private loadToken = 0;
   private loadQueued = false;
   private visible = true;
@@ -69,8 +73,8 @@ export class FaceWarpElement extends HTMLElement {
     this.scrubber = this.root.querySelector('[part=scrubber]')!;
     this.player = new Player(
       (img, k) => {
-        const ctx = this.canvas.getContext('2d')!;
-        ctx.putImageData(img, 0, 0);
+        this.shown = img;
+        if (!this.comparing()) this.canvas.getContext('2d')!.putImageData(img, 0, 0);
         this.scrubber.value = String(k);
         this.emit('frame', { frame: k });
       },
@@ -99,6 +103,7 @@ export class FaceWarpElement extends HTMLElement {
     this.canvas.addEventListener('click', () => {
       if (this.playOn === 'click' && !this.interactive) this.player.playing ? this.pause() : this.play();
     });
+    this.comparing = holdToCompare(this, this.canvas, () => this.loaded?.photo ?? null, () => this.shown, () => this.dragging !== null);
     this.canvas.addEventListener('pointerdown', (e) => this.dragStart(e));
     this.canvas.addEventListener('pointermove', (e) => this.dragMove(e));
     this.canvas.addEventListener('pointerup', () => this.dragEnd());
@@ -371,7 +376,8 @@ export class FaceWarpElement extends HTMLElement {
     this.layoutHandles();
     void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions }, false, this.session)).then((f) => {
       if (!f) return;
-      this.canvas.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height), 0, 0);
+      this.shown = new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
+      this.canvas.getContext('2d')!.putImageData(this.shown, 0, 0);
       this.emit('frame', { frame: -1, interactive: true });
     }, (err) => {
       if (codeOf(err) !== 'ENGINE_RESTARTED') this.fail(err);
