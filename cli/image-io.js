@@ -7,29 +7,18 @@ import { closeSync, openSync, renameSync, rmSync, writeSync } from 'node:fs';
 import jpeg from 'jpeg-js';
 import { PNG } from 'pngjs';
 import { CliError } from './errors.js';
+import { walkJpeg } from '../web/src/photo/jpeg.js';
 import { LIMITS, readBounded } from './input.js';
+
+/** A JPEG's size from its frame header, the whole file in hand. */
+function jpegSizeIn(buf) {
+  const r = walkJpeg(buf);
+  return r && 'width' in r ? r : null;
+}
 
 /** The core's limits (wasm-core/src/image.rs). */
 const MAX_SIDE = 8192;
 const MAX_PIXELS = 64 * 1024 * 1024;
-
-/** A JPEG's size from its frame header (the segments walked from the start), or null. */
-function jpegSize(buf) {
-  let i = 2;
-  while (i + 4 <= buf.length) {
-    if (buf[i] !== 0xff) return null;
-    const marker = buf[i + 1];
-    if (marker === 0xff) { i += 1; continue; }
-    if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { i += 2; continue; }
-    if (marker === 0xda || marker === 0xd9) return null;
-    const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
-    if (sof) return i + 9 <= buf.length ? { width: buf.readUInt16BE(i + 7), height: buf.readUInt16BE(i + 5) } : null;
-    const len = buf.readUInt16BE(i + 2);
-    if (len < 2) return null;
-    i += 2 + len;
-  }
-  return null;
-}
 
 /** Read a PNG or JPEG (by its bytes, not its name) as { width, height, data: RGBA }. */
 export function readImage(path) {
@@ -38,7 +27,7 @@ export function readImage(path) {
   const isPng = buf.length > 8 && buf.readUInt32BE(0) === 0x89504e47;
   const isJpeg = buf.length > 3 && buf[0] === 0xff && buf[1] === 0xd8 && buf[2] === 0xff;
   if (!isPng && !isJpeg) throw new CliError('BAD_IMAGE', `${path} is neither PNG nor JPEG`);
-  const size = isPng ? (buf.length >= 24 ? { width: buf.readUInt32BE(16), height: buf.readUInt32BE(20) } : null) : jpegSize(buf);
+  const size = isPng ? (buf.length >= 24 ? { width: buf.readUInt32BE(16), height: buf.readUInt32BE(20) } : null) : jpegSizeIn(buf);
   if (!size) throw new CliError('BAD_IMAGE', `${path} does not say how big it is (its ${isPng ? 'PNG' : 'JPEG'} header is damaged or missing)`);
   if (size.width > MAX_SIDE || size.height > MAX_SIDE || size.width * size.height > MAX_PIXELS) {
     throw new CliError('BAD_IMAGE', `${path} claims ${size.width}×${size.height} pixels; the limit is ${MAX_SIDE} px a side and 64 Mpix (checked before decoding)`);

@@ -18,6 +18,7 @@ mod global;
 mod image;
 mod linalg;
 mod mesh;
+mod method;
 mod piecewise;
 mod rbf;
 mod rbf_grid;
@@ -38,7 +39,8 @@ pub use rbf::{Form as RbfForm, RbfField};
 pub use recipe::Recipe;
 pub use scale::{scale_document, Scale};
 pub use timeline::{Easing, LoopMode};
-pub use warp::{Method, Report, Warper};
+pub use method::Method;
+pub use warp::{Report, Warper};
 
 /// Internals the behaviour tests and the benchmark example check against (oracles and
 /// reference samplers); not part of the API.

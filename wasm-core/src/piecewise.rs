@@ -1,8 +1,6 @@
-//! Piecewise affine warp (the paper's "linear piecewise polynomial").
-//!
-//! About 440 lines with its tests, on purpose: the fixed-point affine maps, the exact
-//! rasteriser and the covering argument rely on each other's exactness and are checked
-//! together.
+//! Piecewise affine warp (the paper's "linear piecewise polynomial"); about 440 lines with
+//! its tests, on purpose: the fixed-point affine maps, the exact rasteriser and the covering
+//! argument rely on each other's exactness and are checked together.
 //!
 //! The source anchors' Delaunay mesh is carried to the destination positions; each
 //! destination triangle is rasterised and every output pixel is mapped through that

@@ -1,4 +1,6 @@
-//! The recipe: a versioned JSON document describing one animation (photo size, anchors,
+//! The recipe (about 520 lines with its tests, on purpose: the format is read, checked
+//! field by field and written in one place, so the reader and the writer cannot drift
+//! apart): a versioned JSON document describing one animation (photo size, anchors,
 //! keyframes, method, timing). The app, the CLI and the widget all read and write it
 //! through this module; its JSON Schema is `public/schema/recipe.v1.json`, and the tests
 //! check that the two agree.
@@ -6,15 +8,13 @@
 //! Validation is all-or-nothing and names the bad field by its JSON path
 //! (`keyframes[2].positions[5]`). Unknown fields are refused, so a typo is not silently
 //! ignored. Coordinates are pixels of `image.width × image.height`.
-//!
-//! About 500 lines with its tests, on purpose: the format is read, checked field by field
-//! and written in one place, so the reader and the writer cannot drift apart.
 
 use crate::anchors::{self, Pinning, MAX_ANCHORS};
 use crate::error::{CoreError, Result};
 use crate::scale::Scale;
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
-use crate::warp::{Method, Warper};
+use crate::method::Method;
+use crate::warp::Warper;
 use glam::DVec2;
 use serde_json::{json, Map, Value};
 

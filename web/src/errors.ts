@@ -35,10 +35,3 @@ export function codeOf(e: unknown): ErrorCode | undefined {
 export function messageOf(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
 }
-
-/** Any thrown value as a FacewarpError (code `fallback` when it carries none). */
-export function asFacewarpError(e: unknown, fallback: ErrorCode = 'ERROR'): FacewarpError {
-  if (e instanceof FacewarpError) return e;
-  const field = (e as { field?: unknown } | null)?.field;
-  return new FacewarpError(codeOf(e) ?? fallback, messageOf(e), typeof field === 'string' ? field : undefined);
-}

@@ -11,7 +11,8 @@ use crate::error::CoreError;
 use crate::image::RgbaImage;
 use crate::recipe;
 use crate::timeline::playback_order;
-use crate::warp::{self, Method};
+use crate::method::Method;
+use crate::warp;
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
 
@@ -223,6 +224,10 @@ impl Recipe {
     #[wasm_bindgen(getter)]
     pub fn height(&self) -> u32 {
         self.inner.height
+    }
+    #[wasm_bindgen(getter)]
+    pub fn name(&self) -> Option<String> {
+        self.inner.name.clone()
     }
     #[wasm_bindgen(getter, js_name = imageSrc)]
     pub fn image_src(&self) -> Option<String> {

@@ -16,7 +16,7 @@ function setup() {
   const editor = new Editor({ doc: d, photo: { name: 'p.png', width: 200, height: 200, data: new Uint8ClampedArray(200 * 200 * 4) } }, validate);
   let exporting = false;
   const services = {
-    ready: () => true, playing: () => false, togglePlay: vi.fn(), zoomBy: vi.fn(), fit: vi.fn(), newProject: vi.fn(), forget: vi.fn(),
+    ready: () => true, togglePlay: vi.fn(), zoomBy: vi.fn(), fit: vi.fn(), newProject: vi.fn(), forget: vi.fn(),
     exportRecipe: vi.fn(), embed: vi.fn(), help: vi.fn(), exporting: () => exporting, runExport: vi.fn(async () => {}), cancelExport: vi.fn(),
     findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
   } satisfies Services;

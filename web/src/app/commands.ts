@@ -12,7 +12,6 @@ import type { Editor } from './editor.ts';
 export interface Services {
   /** The engine has started and the first project is open. */
   ready(): boolean;
-  playing(): boolean;
   togglePlay(): void;
   zoomBy(factor: number): void;
   fit(): void;

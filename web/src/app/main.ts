@@ -78,11 +78,12 @@ async function main(messages: Messages): Promise<void> {
   for (const type of ['change', 'selection', 'pose', 'mode', 'expression', 'preview', 'revert'] as const) editor.on(type, () => commands.refresh());
   session.on('error', ({ error, prefix }) => (prefix ? messages.error(error, prefix) : messages.renderFailed(error)));
   session.on('restarted', () => messages.notice('The render engine stopped and was restarted; your project is intact.'));
-  session.on('frame', ({ kind }) => {
-    if (kind === 'animation' || document.body.dataset.ready) return;
+  const markReady = () => {
+    if (document.body.dataset.ready) return;
     stats.firstFrameMs = performance.now();
     document.body.dataset.ready = 'true';
-  });
+  };
+  session.on('frame', ({ kind }) => { if (kind !== 'animation') markReady(); });
 
   autosave.watch(window, document);
 
@@ -96,10 +97,7 @@ async function main(messages: Messages): Promise<void> {
   messages.status();
   // Open on the animation playing (unless the person prefers less motion).
   await session.player.seek(0);
-  if (!document.body.dataset.ready) {
-    stats.firstFrameMs = performance.now();
-    document.body.dataset.ready = 'true';
-  }
+  markReady();
   if (!matchMedia('(prefers-reduced-motion: reduce)').matches) session.player.play();
 }
 

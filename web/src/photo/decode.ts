@@ -2,6 +2,7 @@
 // (refusing absurd sizes before decoding), decode with the browser's codecs honouring EXIF
 // orientation, and downscale to the working size.
 import { FacewarpError } from '../errors.ts';
+import { walkJpeg } from './jpeg.js';
 
 export interface Rgba {
   width: number;
@@ -57,18 +58,9 @@ export function headerSize(b: Uint8Array, format: Format): { width: number; heig
         return null;
       }
       case 'jpeg': {
-        let i = 2;
-        while (i + 9 < b.length) {
-          if (b[i] !== 0xff) return null;
-          const marker = b[i + 1];
-          if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { i += 2; continue; }
-          if (marker === 0xda || marker === 0xd9) return null; // a frame header comes before the scan
-          const len = dv.getUint16(i + 2);
-          const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
-          if (sof) return { width: dv.getUint16(i + 7), height: dv.getUint16(i + 5) };
-          i += 2 + len;
-        }
-        return null;
+        // Within these bytes only (the file's head): readSize walks further.
+        const r = walkJpeg(b);
+        return r && 'width' in r ? r : null;
       }
       default:
         return null;
@@ -83,38 +75,19 @@ async function bytesAt(file: Blob, at: number, n: number): Promise<Uint8Array> {
   return new Uint8Array(await file.slice(at, at + n).arrayBuffer());
 }
 
-/** A JPEG's size from its frame header wherever it is: the segments are walked from the
- * start, a window at a time, up to the first SOF (or null at the scan or the end). */
-async function jpegSize(file: Blob): Promise<{ width: number; height: number } | null> {
+/** A JPEG's size from its frame header wherever it is in the file: the head first, then
+ * a window at a time from where the walk stopped. */
+async function jpegSize(file: Blob, head: Uint8Array): Promise<{ width: number; height: number } | null> {
   const WINDOW = 256 * 1024;
-  let at = 2;
-  let buf: Uint8Array = new Uint8Array(0);
-  let base = 0;
-  const need = async (n: number) => {
-    if (at >= base && at + n <= base + buf.length) return true;
-    base = at;
-    buf = await bytesAt(file, at, Math.max(n, WINDOW));
-    return buf.length >= n;
-  };
-  while (at < file.size) {
-    if (!(await need(4))) return null;
-    const i = at - base;
-    if (buf[i] !== 0xff) return null;
-    const marker = buf[i + 1];
-    if (marker === 0xff) { at += 1; continue; } // fill byte
-    if (marker === 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker === 0x01) { at += 2; continue; }
-    if (marker === 0xda || marker === 0xd9) return null; // the scan (or the end) before any frame header
-    const len = (buf[i + 2] << 8) | buf[i + 3];
-    const sof = marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc;
-    if (sof) {
-      if (!(await need(9))) return null;
-      const j = at - base;
-      return { width: (buf[j + 7] << 8) | buf[j + 8], height: (buf[j + 5] << 8) | buf[j + 6] };
-    }
-    if (len < 2) return null;
-    at += 2 + len;
+  let r = walkJpeg(head);
+  while (r && 'more' in r) {
+    const at = r.more;
+    if (at >= file.size) return null;
+    r = walkJpeg(await bytesAt(file, at, WINDOW), at, at);
+    // A window too short to go on (the file's last bytes): no size.
+    if (r && 'more' in r && r.more === at) return null;
   }
-  return null;
+  return r;
 }
 
 /** AVIF / HEIC: the largest `ispe` (image spatial extent) in the `meta` box, wherever the
@@ -172,7 +145,7 @@ function ispeIn(b: Uint8Array): { width: number; height: number } | null {
 export async function readSize(file: Blob, head: Uint8Array, format: Format): Promise<{ width: number; height: number } | null> {
   const quick = headerSize(head, format);
   if (quick) return quick;
-  if (format === 'jpeg') return jpegSize(file);
+  if (format === 'jpeg') return jpegSize(file, head);
   if (format === 'avif' || format === 'heic') return isoSize(file);
   return null;
 }

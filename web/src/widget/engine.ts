@@ -46,7 +46,7 @@ export function restartEngine(dead: Engine): boolean {
   return true;
 }
 
-export const engineLost = (e: unknown) => codeOf(e) === 'WORKER_FAILED' || codeOf(e) === 'ENGINE_CRASHED';
+const engineLost = (e: unknown) => codeOf(e) === 'WORKER_FAILED' || codeOf(e) === 'ENGINE_CRASHED';
 
 /** The page's engine if it has started (widgets leaving the page close their sessions). */
 export function currentEngine(): Engine | null {

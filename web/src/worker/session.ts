@@ -86,7 +86,6 @@ function meshOf(w: Warper): MeshInfo {
 }
 
 function summaryOf(r: Recipe): RecipeSummary {
-  const doc = JSON.parse(r.toJson()) as { name?: string };
   const src = r.sources();
   const pose = r.positionsAt(1);
   // An anchor moves if any keyframe takes it a quarter pixel or more from its source.
@@ -96,7 +95,7 @@ function summaryOf(r: Recipe): RecipeSummary {
     for (let i = 0; i < src.length / 2; i++) if (Math.hypot(p[2 * i] - src[2 * i], p[2 * i + 1] - src[2 * i + 1]) >= 0.25) moving.add(i);
   }
   return {
-    width: r.width, height: r.height, name: doc.name ?? null, frameCount: r.frameCount, fps: r.fps,
+    width: r.width, height: r.height, name: r.name ?? null, frameCount: r.frameCount, fps: r.fps,
     loopMode: r.loopMode as RecipeSummary['loopMode'], order: Array.from(r.playbackOrder()),
     times: Array.from(r.frameTimes()), pose, moving: [...moving].sort((a, b) => a - b),
   };

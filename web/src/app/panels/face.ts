@@ -150,7 +150,6 @@ export function facePanel(app: AppContext): { update(): void } {
       expression.value = '';
     }
     exprMix.textContent = session && session.mix.filter((m) => m.expression).length > 1 ? mixText(session.mix) : '';
-    app.commands.refresh();
   }
 
   function apply(final: boolean): void {
@@ -183,6 +182,7 @@ export function facePanel(app: AppContext): { update(): void } {
     intensityOut.value = '100 %';
     update();
     exprMix.textContent = `${mixText(editor.expression!.mix)} + …`;
+    app.commands.refresh();
     expression.focus();
   };
   for (const type of ['change', 'pose', 'expression'] as const) editor.on(type, update);

@@ -132,6 +132,5 @@ export function timelinePanel(app: AppContext): { update(): void } {
   });
   for (const type of ['change', 'pose'] as const) editor.on(type, update);
   app.services.togglePlay = () => session.togglePlay();
-  app.services.playing = () => player.playing;
   return { update };
 }

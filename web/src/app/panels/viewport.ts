@@ -105,8 +105,8 @@ export function viewportPanel(app: AppContext): void {
     });
   }
 
-  function showWarning(): void {
-    const f = session.lastFrame;
+  /** The warning under the preview, for frame `f` (the last full one by default). */
+  function showWarning(f = session.lastFrame): void {
     const text = f ? warningText(f) : '';
     warning.hidden = !text || !editor.overlays.folds;
     warning.textContent = text;
@@ -164,9 +164,7 @@ export function viewportPanel(app: AppContext): void {
       diff.hidden = !editor.overlays.diff;
       if (editor.overlays.diff) drawDiff(diff, result, editor.photo);
     }
-    const text = warningText(result);
-    warning.hidden = !text || !editor.overlays.folds;
-    warning.textContent = text;
+    showWarning(result);
     scheduleOverlay();
     messages.rendered();
   });

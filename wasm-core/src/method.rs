@@ -1,0 +1,87 @@
+//! The warp methods: what each is called, what a person reads about it, what it needs.
+//! The one list the app's menu, the widget, the CLI and the recipe validator read.
+
+use crate::error::{CoreError, Result};
+use crate::global::GlobalKind;
+use crate::rbf::Form;
+
+/// A warp method. The RBF methods carry their form and the global ones their kind, so
+/// the solver each one needs follows from the value (no lookups that could miss).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Piecewise,
+    Rbf(Form),
+    Global(GlobalKind),
+}
+
+impl Method {
+    /// Every method, in menu order: the one list the app, the widget and the CLI read.
+    pub const ALL: [Method; 6] = [
+        Method::Piecewise,
+        Method::Rbf(Form::Displacement),
+        Method::Rbf(Form::Paper),
+        Method::Global(GlobalKind::Perspective),
+        Method::Global(GlobalKind::Bilinear),
+        Method::Global(GlobalKind::Polynomial),
+    ];
+
+    pub fn from_name(name: &str) -> Result<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| CoreError::UnknownMethod(name.into()))
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Piecewise => "piecewise",
+            Method::Rbf(Form::Displacement) => "rbf",
+            Method::Rbf(Form::Paper) => "rbf-paper",
+            Method::Global(kind) => kind.name(),
+        }
+    }
+
+    /// The name a person reads in a menu.
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Piecewise => "Piecewise affine",
+            Method::Rbf(Form::Displacement) => "Gaussian RBF",
+            Method::Rbf(Form::Paper) => "Gaussian RBF (paper's form)",
+            Method::Global(GlobalKind::Perspective) => "Perspective (global)",
+            Method::Global(GlobalKind::Bilinear) => "Bilinear (global)",
+            Method::Global(GlobalKind::Polynomial) => "Polynomial, 2nd degree (global)",
+        }
+    }
+
+    pub fn is_local(self) -> bool {
+        !matches!(self, Method::Global(_))
+    }
+
+    /// Whether the method is offered for comparison rather than for faces: the paper's RBF
+    /// form (its affine part moves the whole frame with the first anchors) and the global
+    /// baselines.
+    pub fn for_comparison(self) -> bool {
+        !matches!(self, Method::Piecewise | Method::Rbf(Form::Displacement))
+    }
+
+    /// One line a person reads to choose.
+    pub fn description(self) -> &'static str {
+        match self {
+            Method::Piecewise => "Triangles between the anchors, each moved on its own: only the face's moving parts change.",
+            Method::Rbf(Form::Displacement) => "Smooth Gaussian bumps around each moving anchor; sigma sets how far each reaches.",
+            Method::Rbf(Form::Paper) => "The paper's RBF with an affine part from the first anchors: it can move the whole frame.",
+            Method::Global(GlobalKind::Perspective) => "One perspective map for the whole photo: everything moves (a baseline).",
+            Method::Global(GlobalKind::Bilinear) => "One bilinear map for the whole photo: everything moves (a baseline).",
+            Method::Global(GlobalKind::Polynomial) => "One quadratic map for the whole photo: everything moves (a baseline).",
+        }
+    }
+
+    /// The fewest anchors the method solves with, and whether the pins count towards it
+    /// (a mesh and the global fits use them; the paper's affine part needs three of the
+    /// person's own anchors).
+    pub fn min_anchors(self) -> (usize, bool) {
+        match self {
+            Method::Piecewise => (3, true),
+            Method::Rbf(Form::Displacement) => (0, false),
+            Method::Rbf(Form::Paper) => (3, false),
+            Method::Global(kind) => (kind.min_anchors(), true),
+        }
+    }
+}
