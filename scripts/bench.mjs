@@ -358,8 +358,13 @@ async function browserBench() {
     big.data = Buffer.from(photo(1024));
     writeFileSync(join(dir, 'face1024.png'), PNG.sync.write(big));
     await page.getByRole('button', { name: 'Pause' }).click();
+    // A new photo is a new project: the sample's recipe is imported onto it (scaled), and the
+    // automatic Find face is turned off (a synthetic photo has no face, and it would compete).
+    await page.getByLabel('Find faces in new photos').uncheck();
     await page.getByLabel('Upload photo').setInputFiles(join(dir, 'face1024.png'));
     await page.waitForFunction(() => document.getElementById('source').width === 1024);
+    await page.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
+    await page.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
     for (const method of ['piecewise', 'rbf']) {
       await page.getByLabel('Warp method').selectOption(method);
       await page.waitForTimeout(500);

@@ -2,7 +2,7 @@
 // and keys, pixels read back from the preview canvas.
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { canvasSize, changedCount, grey, openApp, waitShown } from './helpers.ts';
+import { canvasSize, changedCount, grey, openApp, waitShown, importSample } from './helpers.ts';
 
 const fixture = (name: string) => new URL(`../fixtures/${name}`, import.meta.url).pathname;
 
@@ -82,6 +82,7 @@ test('the keyboard moves an anchor, one step per key', async ({ page }) => {
   const k = await imagePerScreen(page);
   const p0 = await centre(page, 'Anchor 15');
   await handle.focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('Shift+ArrowLeft');
   await page.keyboard.press('ArrowUp');
   await showPose(page);
@@ -95,19 +96,59 @@ test('the keyboard moves an anchor, one step per key', async ({ page }) => {
   expect(changedCount(before, await grey(page))).toBe(0);
 });
 
+test('the anchors of each view are one tab stop: arrow keys go between them, Tab leaves the group', async ({ page }) => {
+  for (const view of ['source', 'destination']) {
+    expect(await page.locator(`[data-view="${view}"] [data-anchor][tabindex="0"]`).count()).toBe(1);
+  }
+  const active = () => page.evaluate(() => {
+    const el = document.activeElement as HTMLElement | null;
+    return el?.dataset.anchor !== undefined ? `${el.dataset.view} ${el.dataset.anchor}` : el?.id || el?.tagName || '';
+  });
+  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  const start = await centre(page, 'Anchor 1');
+  await page.keyboard.press('ArrowRight');
+  const moved = await active();
+  expect(moved).toMatch(/^destination \d+$/);
+  expect(moved).not.toBe('destination 0');
+  // Going between anchors moves none of them.
+  await expect(page.getByRole('button', { name: 'Undo' })).toBeDisabled();
+  expect(await centre(page, 'Anchor 1')).toEqual(start);
+  // The anchor to the right is to the right.
+  const to = await centre(page, `Anchor ${Number(moved.split(' ')[1]) + 1}`);
+  expect(to.x).toBeGreaterThan(start.x);
+  // One Tab leaves the group; Shift+Tab comes back to the anchor last visited.
+  await page.keyboard.press('Tab');
+  expect(await active()).not.toMatch(/^destination /);
+  await page.keyboard.press('Shift+Tab');
+  expect(await active()).toBe(moved);
+  // Enter picks it up, the arrow moves it, Escape puts it down.
+  await page.keyboard.press('Enter');
+  await page.keyboard.press('ArrowUp');
+  await expect(page.getByRole('button', { name: 'Undo' })).toBeEnabled();
+  await page.keyboard.press('Escape');
+  await page.keyboard.press('ArrowLeft');
+  expect(await active()).not.toBe(moved);
+});
+
 async function showPoseAfterMethod(page: Page) {
   await page.getByLabel('Warp method').selectOption('piecewise');
   // Selecting the current method is not an edit: nudge one with a no-op-free action instead.
   await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowLeft');
   await showPose(page);
 }
 
-test('an uploaded photo is used at working size, and a corrupt file changes nothing', async ({ page }) => {
+test('an uploaded photo is used at working size, as a new project; a corrupt file changes nothing', async ({ page }) => {
+  await page.getByLabel('Find faces in new photos').uncheck();
   await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
   await expect(page.locator('#status')).toContainText('solvay1927.png: 1024×698');
   expect(await canvasSize(page, 'source')).toEqual({ width: 1024, height: 698 });
+  // Nothing of the sample came along (its anchors would sit on other heads).
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  await expect(page.locator('#photo-banner')).toBeHidden();
+  await importSample(page);
   await showPose(page);
   await expect(page.getByRole('alert')).toBeHidden();
   await expect(page.locator('#anchor-count')).toHaveText('37');

@@ -104,18 +104,35 @@ test('Find face places 68 landmark anchors on the astronaut; happy and surprise 
   expectSameOrigin(page, urls);
 });
 
-test('upload → Find face → happy → Download GIF: the mouth moves, the background does not', async ({ page }) => {
+test('the main job in three clicks after the file is chosen: the face is found by itself, one chip, Download GIF; the mouth moves, the background does not', async ({ page }) => {
   const urls = logRequests(page);
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
+  let clicks = 0;
+  const click = async (what: ReturnType<Page['locator']>, timeout?: number) => {
+    clicks++;
+    await what.click({ timeout });
+  };
   await page.getByLabel('Upload photo').setInputFiles(fixture('astronaut.png'));
-  await expect(page.locator('#status')).toContainText('astronaut.png');
-  await findFaceReplacing(page);
-  await page.getByLabel('Expression').selectOption('happy');
+  // Nothing of the sample comes along, and the face is being looked for, on the photo.
+  await expect(page.locator('#photo-banner')).toContainText('Finding the face');
+  const banner = (await page.locator('#photo-banner').boundingBox())!;
+  const source = (await page.locator('.viewport[data-view="source"]').boundingBox())!;
+  expect(banner.y).toBeGreaterThanOrEqual(source.y);
+  expect(banner.y + banner.height).toBeLessThanOrEqual(source.y + source.height);
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+  await expect(page.locator('#photo-banner')).toBeHidden();
+  const r = await exportRecipe(page);
+  expect(r.anchors.every((a) => a.x <= 512 && a.y <= 512)).toBe(true);
+  expect(r.anchors.filter((a) => a.landmark !== undefined)).toHaveLength(68);
+  await click(page.locator('.chip[data-expression="happy"]'), 30_000);
+  // It plays at once.
+  await expect(page.getByRole('button', { name: 'Pause' })).toBeVisible();
   await page.getByLabel('Dithering').selectOption('none');
   const download = page.waitForEvent('download', { timeout: 90_000 });
-  await page.getByRole('button', { name: 'Download GIF' }).click();
+  await click(page.getByRole('button', { name: 'Download GIF' }));
   const bytes = readFileSync((await (await download).path())!);
+  expect(clicks).toBeLessThanOrEqual(3);
   const g = new GifReader(new Uint8Array(bytes));
   expect(g.numFrames()).toBeGreaterThan(10);
   const frame = (i: number) => {
@@ -139,27 +156,32 @@ test('upload → Find face → happy → Download GIF: the mouth moves, the back
   expectSameOrigin(page, urls);
 });
 
-test('on the group photo several faces are offered; clicking one places anchors on it', async ({ page }) => {
+test('on the group photo the faces are offered on the photo itself; clicking one places anchors on it', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
-  await expect(page.locator('#status')).toContainText('solvay1927.png: 1024×698');
-  await page.getByRole('button', { name: 'Find face' }).click();
-  await expect(page.locator('#status')).toContainText(/Found \d+ faces/, { timeout: 60_000 });
+  const banner = page.locator('#photo-banner');
+  await expect(banner).toContainText(/Found \d+ faces: click the one/, { timeout: 60_000 });
   const faces = page.getByRole('button', { name: /^Face \d+ of \d+$/ });
   expect(await faces.count()).toBeGreaterThanOrEqual(5);
+  // The prompt is over the photo, where the boxes are.
+  const vp = page.locator('.viewport[data-view="source"]');
+  const v0 = (await vp.boundingBox())!, b0 = (await banner.boundingBox())!;
+  expect(b0.y).toBeGreaterThanOrEqual(v0.y);
+  expect(b0.y + b0.height).toBeLessThanOrEqual(v0.y + v0.height);
   const third = faces.nth(2);
   // Positions relative to the source view (the page reflows when the notice appears).
-  const vp = page.locator('.viewport[data-view="source"]');
   const rel = async (r: { x: number; y: number; width: number; height: number }) => {
     const v = (await vp.boundingBox())!;
     return { x: r.x - v.x, y: r.y - v.y, width: r.width, height: r.height };
   };
   const box = await rel((await third.boundingBox())!);
   await third.click();
-  await page.getByRole('button', { name: 'Replace anchors' }).click();
+  // A new photo has no anchors to keep: nothing is asked.
   await expect(page.locator('#notice')).toContainText('on landmarks');
+  await expect(page.locator('#face-choice')).not.toBeVisible();
   await expect(faces).toHaveCount(0);
+  await expect(banner).toBeHidden();
   // The nose-tip anchor sits inside the box that was clicked.
   const nose = await rel((await page.locator('[data-view="source"] [data-anchor][title*="landmark 30)"]').boundingBox())!);
   const cx = nose.x + nose.width / 2, cy = nose.y + nose.height / 2;
@@ -169,17 +191,21 @@ test('on the group photo several faces are offered; clicking one places anchors 
   expect(cy).toBeLessThan(box.y + box.height);
 });
 
-test('a photo with no face says so and leaves the anchors as they were', async ({ page }) => {
+test('a photo with no face says so, and Find face on it leaves the anchors placed by hand as they were', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   // A 256×256 smooth gradient: no face anywhere.
   await page.getByLabel('Upload photo').setInputFiles({ name: 'gradient.png', mimeType: 'image/png', buffer: gradientPng() });
-  await expect(page.locator('#status')).toContainText('gradient.png');
-  const before = await page.locator('#anchor-count').textContent();
+  await expect(page.getByRole('alert')).toContainText('No face was found', { timeout: 60_000 });
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  await expect(page.locator('#photo-banner')).toBeHidden();
+  // One anchor by hand, then Find face again: it stays.
+  await page.locator('#source').dblclick({ position: { x: 100, y: 100 } });
+  await expect(page.locator('#anchor-count')).toHaveText('1');
   await page.getByRole('button', { name: 'Find face' }).click();
   await expect(page.getByRole('alert')).toContainText('No face was found', { timeout: 60_000 });
-  await expect(page.locator('#anchor-count')).toHaveText(before!);
-  await expect(page.getByLabel('Expression')).toBeDisabled();
+  await expect(page.locator('#anchor-count')).toHaveText('1');
+  await expect(page.locator('#expression')).toBeDisabled();
 });
 
 function gradientPng(): Buffer {
@@ -217,38 +243,43 @@ test('Find face runs off the page’s thread: on the group photo no task blocks 
   test.setTimeout(120_000);
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
-  await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
-  await expect(page.locator('#notice')).toContainText('Loaded "solvay1927.png"');
   await page.evaluate(() => {
     const w = window as unknown as { longTasks: number[] };
     w.longTasks = [];
     new PerformanceObserver((list) => { for (const e of list.getEntries()) w.longTasks.push(e.duration); }).observe({ type: 'longtask' });
   });
   const parts: string[] = [];
-  const watch = setInterval(() => void page.locator('#status').textContent().then((t) => t && /part \d+ of \d+/.test(t) && parts.push(t)).catch(() => {}), 150);
-  await page.getByRole('button', { name: 'Find face' }).click();
-  await expect(page.locator('#status')).toContainText(/Found \d+ faces/, { timeout: 90_000 });
+  const watch = setInterval(() => void page.locator('#photo-banner').textContent().then((t) => t && /part \d+ of \d+/.test(t) && parts.push(t)).catch(() => {}), 150);
+  // Opening the photo starts the search by itself.
+  await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
+  await expect(page.locator('#photo-banner')).toContainText(/Found \d+ faces/, { timeout: 90_000 });
   clearInterval(watch);
+  // The photo's own decoding counts too: the whole way from the file to the faces.
   const longest = await page.evaluate(() => Math.max(0, ...(window as unknown as { longTasks: number[] }).longTasks));
   expect(longest).toBeLessThan(100);
   expect(parts.length).toBeGreaterThan(0);
 });
 
-test('Find face can be cancelled while it looks, and nothing changes', async ({ page }) => {
+test('Find face can be cancelled while it looks, and picking a face can be cancelled; nothing changes', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));
-  await expect(page.locator('#notice')).toContainText('Loaded "solvay1927.png"');
-  await page.getByRole('button', { name: 'Find face' }).click();
-  await expect(page.locator('#find-cancel')).toBeVisible();
+  await expect(page.locator('#photo-banner')).toContainText('Finding the face');
   await page.locator('#find-cancel').click();
   await expect(page.locator('#status')).toHaveText('Find face cancelled.');
-  await expect(page.locator('#find-cancel')).toBeHidden();
+  await expect(page.locator('#photo-banner')).toBeHidden();
   await expect(page.locator('.faces .face-box')).toHaveCount(0);
-  await expect(page.locator('#anchor-count')).toHaveText('37');
-  // And it works again afterwards.
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  // And it works again afterwards; Escape leaves the picking.
   await page.getByRole('button', { name: 'Find face' }).click();
-  await expect(page.locator('#status')).toContainText(/Found \d+ faces/, { timeout: 90_000 });
+  await expect(page.locator('#photo-banner')).toContainText(/Found \d+ faces/, { timeout: 90_000 });
+  await page.keyboard.press('Escape');
+  await expect(page.locator('#photo-banner')).toBeHidden();
+  await expect(page.locator('.faces .face-box')).toHaveCount(0);
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  // Undo brings back the project before the photo: the sample with its anchors.
+  await page.getByRole('button', { name: 'Undo' }).click();
+  await expect(page.locator('#anchor-count')).toHaveText('37');
 });
 
 test('a face that fills the frame, its chin and hair cut by the edges, is found (looked at again with a margin)', async ({ page }) => {
@@ -261,16 +292,12 @@ test('a face that fills the frame, its chin and hair cut by the edges, is found 
   for (let y = 0; y < crop.height; y++) src.data.copy(crop.data, y * crop.width * 4, ((y + y0) * 512 + x0) * 4, ((y + y0) * 512 + x1) * 4);
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
-  await page.getByLabel('Upload photo').setInputFiles({ name: 'tight.png', mimeType: 'image/png', buffer: PNG.sync.write(crop) });
-  await expect(page.locator('#notice')).toContainText('Loaded "tight.png"');
   // Seen as it is, the detector misses it; the retry with a margin is what finds it.
   const said: string[] = [];
-  await page.exposeFunction('sayStatus', (t: string) => said.push(t));
-  await page.evaluate(() => new MutationObserver(() => (window as unknown as { sayStatus(t: string): void }).sayStatus(document.getElementById('status')!.textContent ?? '')).observe(document.getElementById('status')!, { childList: true, characterData: true, subtree: true }));
-  await page.getByRole('button', { name: 'Find face' }).click();
-  const replace = page.getByRole('button', { name: 'Replace anchors' });
-  await replace.click({ timeout: 60_000 });
-  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 30_000 });
+  await page.exposeFunction('sayBanner', (t: string) => said.push(t));
+  await page.evaluate(() => new MutationObserver(() => (window as unknown as { sayBanner(t: string): void }).sayBanner(document.getElementById('photo-banner')!.textContent ?? '')).observe(document.getElementById('photo-banner')!, { childList: true, characterData: true, subtree: true }));
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'tight.png', mimeType: 'image/png', buffer: PNG.sync.write(crop) });
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
   await expect(page.getByRole('alert')).toBeHidden();
   expect(said.some((t) => t.includes('with a margin around the photo'))).toBe(true);
 });

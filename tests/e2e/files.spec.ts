@@ -23,7 +23,7 @@ async function upload(page: Page, file: string, expectStatus: string): Promise<v
 }
 
 test.beforeEach(async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();
 });
 

@@ -2,7 +2,7 @@
 // without a word (the app and the widget notice, start another and carry on), recipes
 // the widget cannot read, photos the host page's CSP blocks.
 import { expect, test, type Page } from '@playwright/test';
-import { changedCount, grey, openApp, waitShown } from './helpers.ts';
+import { changedCount, grey, importSample, openApp, waitShown } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const devPage = (name: string) => `http://127.0.0.1:5173/@fs${new URL(`./pages/${name}`, import.meta.url).pathname}`;
@@ -12,11 +12,12 @@ type Hooks = { __facewarp: { cacheBytes(): number; framesDrawn: number; injectWo
 
 test('playing a long animation of a big photo keeps its frames within the budget, at the recipe’s rate', async ({ page }) => {
   test.setTimeout(90_000);
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();
   // 1024×698 at the working size: 2.9 MB a frame; 1000 frames would be 2.9 GB.
   await page.getByLabel('Upload photo').setInputFiles(solvay);
   await expect(page.locator('#notice')).toContainText('Loaded "solvay1927.png" (1024×698)');
+  await importSample(page);
   await page.locator('#frames').fill('1000');
   await page.locator('#frames').press('Enter');
   await expect(page.locator('#frame-label')).toHaveText(/\/ 1000$/);
@@ -49,6 +50,7 @@ test('a render worker that closes without a word is replaced: the app says so an
   const before = await grey(page);
   const handle = page.getByRole('button', { name: 'Anchor 21', exact: true });
   await handle.focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('Shift+ArrowDown');
   await waitShown(page, 'pose');
   expect(changedCount(before, await grey(page))).toBeGreaterThan(20);
@@ -156,7 +158,7 @@ test('a JPEG whose frame header comes late is measured before it is decoded: too
 test('importing: a recipe valid in the CLI is valid here to the last digit; one that collides once scaled says so, once', async ({ page }) => {
   const { readFileSync } = await import('node:fs');
   const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();
   // Two anchors 0.5003 px apart: over the 0.5 px minimum, and under it once each coordinate
   // is rounded to 1/1000 px (as the core writes recipes).
@@ -183,7 +185,7 @@ test('importing: a recipe valid in the CLI is valid here to the last digit; one 
 });
 
 test('a new working size applies to the photo in hand (anchors scaled, undoable), or says it is for the next one', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();
   // The sample is 512×512: no working size makes it larger.
   await page.locator('#working-size').selectOption('2048');
@@ -191,6 +193,7 @@ test('a new working size applies to the photo in hand (anchors scaled, undoable)
   await page.locator('#working-size').selectOption('1024');
   await page.getByLabel('Upload photo').setInputFiles(solvay);
   await expect(page.locator('#notice')).toContainText('(1024×698)');
+  await importSample(page);
   const before = await page.evaluate(() => document.querySelector<HTMLElement>('[data-view="source"] [data-anchor="0"]')!.title);
   await page.locator('#working-size').selectOption('512');
   await expect(page.locator('#notice')).toContainText('at 512×349 (was 1024×698); the anchors were scaled');
@@ -205,6 +208,7 @@ test('after a reload, New asks before discarding the saved project, as it does b
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('ArrowRight');
   // Saved: the record is in IndexedDB.
   await expect.poll(() => page.evaluate(() => new Promise<boolean>((resolve) => {

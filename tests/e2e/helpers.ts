@@ -1,8 +1,11 @@
 import { expect, type Page, type Response } from '@playwright/test';
 
-/** Open the app (the dev server, or `url`), optionally without a saved project; the first
- * navigation's response is returned (for its headers). */
-export async function openApp(page: Page, opts: { fresh?: boolean; url?: string } = {}): Promise<Response | null> {
+/** Open the app (the dev server, or `url`), optionally without a saved project, and
+ * optionally with "Find faces in new photos" turned off (for tests about something else:
+ * the face model would load on every upload); the first navigation's response is returned
+ * (for its headers). */
+export async function openApp(page: Page, opts: { fresh?: boolean; url?: string; autoFind?: boolean } = {}): Promise<Response | null> {
+  if (opts.autoFind === false) await page.addInitScript(() => localStorage.setItem('facewarp.autoFind', 'off'));
   const res = await page.goto(opts.url ?? '/');
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   if (opts.fresh) {
@@ -15,6 +18,14 @@ export async function openApp(page: Page, opts: { fresh?: boolean; url?: string 
     await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   }
   return res;
+}
+
+/** Import the sample's recipe (scaled to the photo in hand, as Import does). */
+export async function importSample(page: Page): Promise<void> {
+  const { readFileSync } = await import('node:fs');
+  const buffer = readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url));
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'astronaut.recipe.json', mimeType: 'application/json', buffer });
+  await expect(page.locator('#notice')).toContainText('Imported "astronaut.recipe.json"');
 }
 
 /** Wait until the preview shows `what` ("pose", or a frame index) for the current document version. */

@@ -11,15 +11,15 @@ test('upload, edit, Find face, expressions, every export and the widget: no requ
   await page.goto(`${BUILD}/`);
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   await page.getByRole('button', { name: 'Pause' }).click();
+  // A new photo: Find face runs by itself.
   await page.getByLabel('Upload photo').setInputFiles(fixture('astronaut.png'));
   await expect(page.locator('#status')).toContainText('astronaut.png');
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+  await page.getByLabel('Expression').selectOption('happy');
   // Edit by keyboard.
   await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('ArrowUp');
-  await page.getByRole('button', { name: 'Find face' }).click();
-  await page.getByRole('button', { name: 'Replace anchors' }).click({ timeout: 60_000 });
-  await expect(page.locator('#notice')).toContainText('on landmarks');
-  await page.getByLabel('Expression').selectOption('happy');
   await page.getByLabel('Export size').selectOption({ index: 0 });
   for (const name of ['Download GIF', 'Download PNG frames', 'Download sprite sheet', 'Export recipe']) {
     const download = page.waitForEvent('download', { timeout: 90_000 });

@@ -25,7 +25,7 @@ function rotatedJpeg(o = 6): Buffer {
 }
 
 test('an EXIF-rotated JPEG is shown upright', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByLabel('Upload photo').setInputFiles({ name: 'phone-photo.jpg', mimeType: 'image/jpeg', buffer: rotatedJpeg() });
   await expect(page.locator('#status')).toContainText('phone-photo.jpg: 200×300');
   expect(await canvasSize(page, 'source')).toEqual({ width: 200, height: 300 });
@@ -40,7 +40,7 @@ test('an EXIF-rotated JPEG is shown upright', async ({ page }) => {
 });
 
 test('EXIF orientations 1–8 are all shown upright', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   // Where the card's red top-left quarter ends up, and the shown size, per orientation.
   const want: Record<number, [string, number, number]> = {
     1: ['tl', 300, 200], 2: ['tr', 300, 200], 3: ['br', 300, 200], 4: ['bl', 300, 200],
@@ -63,7 +63,7 @@ test('EXIF orientations 1–8 are all shown upright', async ({ page }) => {
 });
 
 test('a PNG claiming 50000×50000 is refused before decoding; an SVG is refused', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   const png = readFileSync(new URL('../fixtures/astronaut.png', import.meta.url));
   const huge = Buffer.from(png.subarray(0, 33));
   huge.writeUInt32BE(50000, 16);
@@ -86,14 +86,16 @@ test('without IndexedDB the editor still works and says work is not saved', asyn
   await expect(page.locator('#anchor-count')).toHaveText('37');
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByRole('button', { name: 'Anchor 3', exact: true }).focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('ArrowUp');
   await expect(page.getByRole('button', { name: 'Undo' })).toBeEnabled();
 });
 
 test('if the render engine crashes, a new one takes over and the project is intact', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByRole('button', { name: 'Anchor 3', exact: true }).focus();
+  await page.keyboard.press('Enter'); // pick it up: arrow keys move it
   await page.keyboard.press('ArrowUp');
   await waitShown(page, 'pose');
   const before = await grey(page);
@@ -109,7 +111,7 @@ test('if the render engine crashes, a new one takes over and the project is inta
 });
 
 test('if the engine crashes mid-export, the export stops with a message and a new engine carries on', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByLabel('Export size').selectOption('512');
   await page.getByRole('button', { name: 'Download GIF' }).click();
@@ -156,7 +158,7 @@ function pngOf(w: number, h: number): Buffer {
 }
 
 test('tiny and extreme photos: 1×1, 2×2, 20000×10; an empty file and an undecodable HEIC', async ({ page }) => {
-  await openApp(page, { fresh: true });
+  await openApp(page, { fresh: true, autoFind: false });
   const upload = page.getByLabel('Upload photo');
   for (const [w, h, want] of [[1, 1, '1×1'], [2, 2, '2×2'], [20000, 10, '1024×1']] as const) {
     await upload.setInputFiles({ name: `tiny-${w}x${h}.png`, mimeType: 'image/png', buffer: pngOf(w, h) });

@@ -21,7 +21,10 @@ async function savedX(page: Page): Promise<number | null> {
 }
 
 async function nudge(page: Page, key = 'ArrowRight'): Promise<void> {
-  await page.getByRole('button', { name: 'Anchor 1', exact: true }).focus();
+  const handle = page.getByRole('button', { name: 'Anchor 1', exact: true });
+  await handle.focus();
+  // Picked up (selected), the arrow keys move it; otherwise they go to the next anchor.
+  if ((await handle.getAttribute('aria-pressed')) !== 'true') await page.keyboard.press('Enter');
   await page.keyboard.press(key);
 }
 
@@ -101,6 +104,7 @@ test('closing warns only while a change is not saved yet', async ({ page }) => {
   const askedRightAfter = await page.evaluate(() => {
     const handle = [...document.querySelectorAll<HTMLElement>('[data-view="destination"] [data-anchor]')][0];
     handle.focus();
+    handle.dispatchEvent(new KeyboardEvent('keydown', { key: 'Enter', bubbles: true, cancelable: true }));
     handle.dispatchEvent(new KeyboardEvent('keydown', { key: 'ArrowRight', bubbles: true, cancelable: true }));
     const e = new Event('beforeunload', { cancelable: true });
     window.dispatchEvent(e);

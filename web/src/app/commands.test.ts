@@ -18,7 +18,7 @@ function setup() {
   const services = {
     ready: () => true, togglePlay: vi.fn(), zoomBy: vi.fn(), fit: vi.fn(), newProject: vi.fn(), forget: vi.fn(),
     exportRecipe: vi.fn(), embed: vi.fn(), help: vi.fn(), exporting: () => exporting, runExport: vi.fn(async () => {}), cancelExport: vi.fn(),
-    findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
+    findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), photoOpened: vi.fn(), focusAnchor: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
   } satisfies Services;
   const commands = new Commands({ editor, services });
   const key = (k: string, o: { mod?: boolean; shift?: boolean; alt?: boolean; target?: unknown } = {}) => {
@@ -87,14 +87,31 @@ describe('commands', () => {
     expect(editor.committed.anchors.map((a) => a.x)).toEqual([120]);
   });
 
-  it('arrow keys move the focused handle by 1 px, 10 with Shift, and do nothing elsewhere', () => {
-    const { editor, key, handle } = setup();
+  it('arrow keys go from anchor to anchor; on a picked-up anchor they move it by 1 px, 10 with Shift', () => {
+    const { editor, key, handle, services } = setup();
     expect(key('ArrowRight').handled).toBe(false);
+    // Anchors at (80, 80), (120, 80), (100, 100): right from 0 is 1, down from 0 is 2.
+    key('ArrowRight', { target: handle(0) });
+    expect(services.focusAnchor).toHaveBeenLastCalledWith('destination', 1);
+    key('ArrowDown', { target: handle(0, 'source') });
+    expect(services.focusAnchor).toHaveBeenLastCalledWith('source', 2);
+    expect(editor.canUndo).toBe(false);
+    // Enter picks anchor 2 up: now the arrows move it.
+    key('Enter', { target: handle(2) });
+    expect([...editor.selection]).toEqual([2]);
     key('ArrowRight', { target: handle(2) });
     key('ArrowDown', { target: handle(2), shift: true });
     expect(positionsOf(editor.committed, 1)[2]).toEqual([101, 110]);
     key('ArrowLeft', { target: handle(2, 'source') });
     expect(editor.committed.anchors[2]).toMatchObject({ x: 99, y: 100 });
+    // Escape puts it down: the arrows go between anchors again.
+    key('Escape', { target: handle(2) });
+    expect(editor.selection.size).toBe(0);
+    key('ArrowUp', { target: handle(2) });
+    expect(services.focusAnchor).toHaveBeenLastCalledWith('destination', 1); // (101, 110) → (120, 80), nearer straight up than (80, 80)
+    expect(editor.committed.anchors[2]).toMatchObject({ x: 99, y: 100 });
+    key('End', { target: handle(0) });
+    expect(services.focusAnchor).toHaveBeenLastCalledWith('destination', 2);
   });
 
   it('Space pans while held (not on a button); on a handle it selects the anchor', () => {

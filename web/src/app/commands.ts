@@ -3,6 +3,7 @@
 // dispatcher runs the keys, so a shortcut, a button and its disabled state can never
 // disagree. Commands act on the Editor and on the services the panels provide.
 import { addKeyframe, duplicateKeyframe, guessMirrors, moveKeyframe, pairMirror, removeKeyframe, unpairMirror, type Space } from '../editor/document.ts';
+import { nextInDirection } from '../editor/hit.ts';
 import type { ExportKind } from '../worker/protocol.ts';
 
 export type { ExportKind };
@@ -26,7 +27,12 @@ export interface Services {
   cancelExport(): void;
   findFace(): Promise<void>;
   finding(): boolean;
+  /** Cancel a search under way, or the picking of one face of several. */
   cancelFind(): void;
+  /** A new photo was opened (a new project): Find face runs if the person wants it to. */
+  photoOpened(): void;
+  /** Move the keyboard focus to anchor `id`'s handle in one pane. */
+  focusAnchor(view: Space, id: number): void;
   combineExpression(): void;
   notice(text: string): void;
 }
@@ -68,16 +74,35 @@ export function handleOf(target: EventTarget | null): { id: number; view: Space 
 
 const exportable = ({ services: s }: CommandContext) => s.ready() && !s.exporting();
 
-function nudge(dx: number, dy: number): Pick<Command, 'keys' | 'enabled' | 'run'> {
+/** The anchors of a pane are one tab stop: an arrow key goes to the next anchor that way;
+ * on a selected (picked up) anchor it moves it by 1 px, 10 with Shift. */
+function arrow(dx: number, dy: number): Pick<Command, 'keys' | 'enabled' | 'run'> {
   const key = dx < 0 ? 'ArrowLeft' : dx > 0 ? 'ArrowRight' : dy < 0 ? 'ArrowUp' : 'ArrowDown';
   return {
     keys: [key],
     enabled: (_c, t) => !!t && handleOf(t.target) !== null,
-    run: ({ editor }, t) => {
+    run: ({ editor, services }, t) => {
       const h = handleOf(t?.target ?? null);
       if (!h) return;
-      const step = t?.shift ? 10 : 1;
-      editor.nudge(h.view, h.id, dx * step, dy * step, !!t?.alt);
+      if (editor.selection.has(h.id)) {
+        const step = t?.shift ? 10 : 1;
+        editor.nudge(h.view, h.id, dx * step, dy * step, !!t?.alt);
+        return;
+      }
+      const next = nextInDirection(editor.positions(h.view), h.id, dx, dy);
+      if (next !== null) services.focusAnchor(h.view, next);
+    },
+  };
+}
+
+function endOfGroup(last: boolean): Pick<Command, 'keys' | 'enabled' | 'run'> {
+  return {
+    keys: [last ? 'End' : 'Home'],
+    enabled: (_c, t) => !!t && handleOf(t.target) !== null,
+    run: ({ editor, services }, t) => {
+      const h = handleOf(t?.target ?? null);
+      const n = editor.doc.anchors.length;
+      if (h && n) services.focusAnchor(h.view, last ? n - 1 : 0);
     },
   };
 }
@@ -109,7 +134,17 @@ export const COMMANDS: Command[] = [
       editor.deleteAnchors(h && !editor.selection.has(h.id) ? [h.id] : [...editor.selection]);
     },
   },
-  { id: 'escape', label: 'Cancel', keys: ['Escape'], inFields: true, run: ({ editor }) => editor.cancel() },
+  {
+    id: 'escape',
+    label: 'Cancel',
+    keys: ['Escape'],
+    inFields: true,
+    run: ({ editor }, t) => {
+      editor.cancel();
+      // On a picked-up anchor: put it down (arrow keys go between anchors again).
+      if (t && handleOf(t.target)) editor.select([]);
+    },
+  },
   {
     id: 'pan',
     label: 'Pan (hold)',
@@ -124,19 +159,22 @@ export const COMMANDS: Command[] = [
     },
   },
   {
+    // Picks the anchor up (selects it: arrow keys move it) or puts it down.
     id: 'select-handle',
-    label: 'Select this anchor',
+    label: 'Pick up or put down this anchor',
     keys: ['Enter', 'Space'],
     enabled: (_c, t) => !!t && handleOf(t.target) !== null,
     run: ({ editor }, t) => {
       const h = handleOf(t?.target ?? null);
-      if (h) editor.select([h.id]);
+      if (h) editor.select(editor.selection.has(h.id) && editor.selection.size === 1 ? [] : [h.id]);
     },
   },
-  { id: 'nudge-left', label: 'Move left', ...nudge(-1, 0) },
-  { id: 'nudge-right', label: 'Move right', ...nudge(1, 0) },
-  { id: 'nudge-up', label: 'Move up', ...nudge(0, -1) },
-  { id: 'nudge-down', label: 'Move down', ...nudge(0, 1) },
+  { id: 'arrow-left', label: 'Left', ...arrow(-1, 0) },
+  { id: 'arrow-right', label: 'Right', ...arrow(1, 0) },
+  { id: 'arrow-up', label: 'Up', ...arrow(0, -1) },
+  { id: 'arrow-down', label: 'Down', ...arrow(0, 1) },
+  { id: 'first-anchor', label: 'First anchor', ...endOfGroup(false) },
+  { id: 'last-anchor', label: 'Last anchor', ...endOfGroup(true) },
   { id: 'new', label: 'New', run: ({ services }) => services.newProject() },
   { id: 'forget', label: 'Forget this project', run: ({ services }) => services.forget() },
   { id: 'export-recipe', label: 'Export recipe', run: ({ services }) => services.exportRecipe() },
@@ -193,7 +231,7 @@ export const COMMANDS: Command[] = [
   { id: 'export-sprite', label: 'Download sprite sheet', enabled: exportable, run: ({ services }) => services.runExport('sprite') },
   { id: 'export-cancel', label: 'Cancel', run: ({ services }) => services.cancelExport() },
   { id: 'find-face', label: 'Find face', enabled: ({ services }) => !services.finding(), run: ({ services }) => services.findFace() },
-  { id: 'find-cancel', label: 'Cancel', enabled: ({ services }) => services.finding(), run: ({ services }) => services.cancelFind() },
+  { id: 'find-cancel', label: 'Cancel', enabled: ({ editor, services }) => services.finding() || editor.faces.length > 0, run: ({ services }) => services.cancelFind() },
   { id: 'combine-expression', label: 'Combine another', enabled: ({ editor }) => !!editor.currentExpression()?.mix.at(-1)?.expression, run: ({ services }) => services.combineExpression() },
 ];
 

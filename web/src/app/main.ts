@@ -75,7 +75,7 @@ async function main(messages: Messages): Promise<void> {
     if (editor.placing === null && !editor.addMode) messages.status();
   });
   editor.on('refused', ({ error }) => messages.error(error, 'That edit was not applied: '));
-  for (const type of ['change', 'selection', 'pose', 'mode', 'expression', 'preview', 'revert'] as const) editor.on(type, () => commands.refresh());
+  for (const type of ['change', 'selection', 'pose', 'mode', 'expression', 'preview', 'revert', 'faces'] as const) editor.on(type, () => commands.refresh());
   session.on('error', ({ error, prefix }) => (prefix ? messages.error(error, prefix) : messages.renderFailed(error)));
   session.on('restarted', () => messages.notice('The render engine stopped and was restarted; your project is intact.'));
   const markReady = () => {

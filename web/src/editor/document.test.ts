@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { screenPoint, ViewTransform } from '../render/view.ts';
 import { addAnchor, deleteAnchors, emptyDoc, guessMirrors, moveAnchors, placeAnchors, positionsOf, renameAfterPose, setSigma, type RecipeDoc } from './document.ts';
-import { hitTest, inBox } from './hit.ts';
+import { hitTest, inBox, nextInDirection } from './hit.ts';
 import { History } from './history.ts';
 
 function face(): RecipeDoc {
@@ -65,6 +65,19 @@ describe('hit testing and the view', () => {
     expect(hitTest(screenPoint(130, 100), pts, [0, 0, 30], new Set([2]))).toEqual({ kind: 'ring', id: 2 });
     expect(hitTest(screenPoint(130, 100), pts, [0, 0, 30], new Set())).toEqual({ kind: 'none' });
     expect(inBox(screenPoint(0, 0), screenPoint(12, 12), pts)).toEqual([0]);
+  });
+
+  it('arrow keys go to the nearest anchor that way, straight ahead before sideways', () => {
+    // A face-like layout: two eyes, a nose, a mouth, and a far point off to the right.
+    const pts: [number, number][] = [[40, 40], [80, 40], [60, 60], [60, 85], [200, 45]];
+    expect(nextInDirection(pts, 0, 1, 0)).toBe(1); // left eye → right eye, not the nose
+    expect(nextInDirection(pts, 1, 1, 0)).toBe(4);
+    expect(nextInDirection(pts, 4, 1, 0)).toBeNull(); // nothing further right
+    expect(nextInDirection(pts, 0, 0, 1)).toBe(2); // down: the nose (outside the cone, nearest ahead)
+    expect(nextInDirection(pts, 2, 0, 1)).toBe(3);
+    expect(nextInDirection(pts, 3, 0, -1)).toBe(2);
+    expect(nextInDirection(pts, 2, -1, 0)).toBe(0);
+    expect(nextInDirection(pts, 9, 1, 0)).toBeNull();
   });
 
   it('zooms about a point and converts both ways', () => {

@@ -50,3 +50,31 @@ export function inBox(a: ScreenPoint, b: ScreenPoint, points: readonly ScreenPoi
   });
   return out;
 }
+
+/**
+ * The anchor an arrow key goes to from anchor `from`: the nearest one in direction
+ * (dx, dy), within 45° of it first (sideways distance counts double), any ahead of it
+ * otherwise; null when none lies that way.
+ */
+export function nextInDirection(points: readonly (readonly [number, number])[], from: number, dx: number, dy: number): number | null {
+  const o = points[from];
+  if (!o) return null;
+  let best: number | null = null;
+  let bestScore = Infinity;
+  let bestInCone = false;
+  points.forEach((q, i) => {
+    if (i === from) return;
+    const vx = q[0] - o[0], vy = q[1] - o[1];
+    const along = vx * dx + vy * dy;
+    if (along <= 0) return;
+    const across = Math.abs(vx * dy - vy * dx);
+    const inCone = across <= along;
+    const score = along * along + 4 * across * across;
+    if ((inCone && !bestInCone) || (inCone === bestInCone && score < bestScore)) {
+      best = i;
+      bestScore = score;
+      bestInCone = inCone;
+    }
+  });
+  return best;
+}

@@ -1,6 +1,7 @@
-// The face panel: Find face (the face model loads on first use, on this device), the
-// boxes to pick one face of several, the keep-or-replace question, and the expression
-// presets with their intensity and combinations.
+// The face panel: Find face (the face model loads on first use, on this device; it runs by
+// itself on a new photo unless the person turned that off), the banner on the photo that
+// says what it is doing and offers Cancel, the boxes to pick one face of several, the
+// keep-or-replace question, and the expression presets with their intensity and combinations.
 import { landmarksToAnchors } from '../../face/anchors.ts';
 import type { DetectedFace } from '../../face/detect.ts';
 import { findFaces, type FindJob } from '../../face/finder.ts';
@@ -15,7 +16,9 @@ export function facePanel(app: AppContext): { update(): void } {
   const { editor, messages, stats } = app;
   const dom = new PanelDom(app.doc, 'face');
   const findButton = dom.one<HTMLButtonElement>('#find-face');
-  const cancelButton = dom.one<HTMLButtonElement>('#find-cancel');
+  const banner = dom.one('#photo-banner');
+  const bannerText = dom.one('#photo-banner-text');
+  const autoFind = dom.one<HTMLInputElement>('#auto-find');
   const expression = dom.one<HTMLSelectElement>('#expression');
   const intensity = dom.one<HTMLInputElement>('#intensity');
   const intensityOut = dom.one<HTMLOutputElement>('#intensity-out');
@@ -58,24 +61,62 @@ export function facePanel(app: AppContext): { update(): void } {
   }
 
   let job: FindJob | null = null;
+  /** The photo the search under way looks at. */
+  let searched: unknown = null;
+
+  // The banner on the photo: what Find face is doing, or the prompt to pick a face, with
+  // Cancel. It is where the person is looking (the page's status line may be off screen).
+  function say(text: string | null): void {
+    banner.hidden = text === null;
+    bannerText.textContent = text ?? '';
+    banner.dataset.state = finding ? 'finding' : 'picking';
+  }
+
+  // Pressing the banner is not a gesture on the photo (no anchor added, no drag).
+  for (const type of ['pointerdown', 'dblclick', 'wheel'] as const) banner.addEventListener(type, (e) => e.stopPropagation());
+
+  const AUTO_KEY = 'facewarp.autoFind';
+  try {
+    autoFind.checked = localStorage.getItem(AUTO_KEY) !== 'off';
+  } catch {
+    // Storage refused (a private window): the box keeps its default.
+  }
+  autoFind.addEventListener('change', () => {
+    try {
+      localStorage.setItem(AUTO_KEY, autoFind.checked ? 'on' : 'off');
+    } catch {
+      // Not kept past this page; it still applies now.
+    }
+  });
+
+  // Each search has a number: a newer one (another photo came in) supersedes it.
+  let searches = 0;
 
   async function findFace(): Promise<void> {
+    if (finding) {
+      if (editor.photo === searched) return;
+      job?.cancel();
+    }
+    const mine = ++searches;
     finding = true;
     findButton.setAttribute('aria-busy', 'true');
-    cancelButton.hidden = false;
-    app.commands.refresh();
     editor.setFaces([]);
-    const photoAtStart = editor.photo;
-    messages.status(modelLoaded ? 'Looking for faces…' : 'Loading the face model (once, from this site; the photo stays on this device)…');
+    app.commands.refresh();
+    const photoAtStart = (searched = editor.photo);
+    say(modelLoaded ? 'Finding the face…' : 'Finding the face: loading the face model (once, from this site; the photo stays on this device)…');
     try {
       const t0 = performance.now();
       // In a worker of its own: the page stays responsive, and Cancel ends it.
       job = findFaces(editor.photo, (done, total) => {
         modelLoaded = true;
-        messages.status(total > 1 ? `Looking for small faces: part ${done} of ${total}…` : 'Looking for faces…');
-      }, (retry) => messages.status(retry === 'margin' ? 'No face yet: looking again with a margin around the photo…' : `Looking again with the photo turned a quarter ${retry === 'left' ? 'left' : 'right'}…`));
+        say(total > 1 ? `Finding the face: looking for small faces, part ${done} of ${total}…` : 'Finding the face…');
+      }, (retry) => say(retry === 'margin' ? 'No face yet: looking again with a margin around the photo…' : `Looking again with the photo turned a quarter ${retry === 'left' ? 'left' : 'right'}…`));
       const found = await job.done;
+      if (mine !== searches) return;
       stats.detectMs = performance.now() - t0;
+      job = null;
+      finding = false;
+      say(null);
       if (found === null) {
         messages.status('Find face cancelled.');
         return;
@@ -84,7 +125,6 @@ export function facePanel(app: AppContext): { update(): void } {
       if (editor.photo !== photoAtStart) return; // another photo came in meanwhile
       if (found.length === 0) {
         messages.error(new FacewarpError('NO_FACE', 'no face was found in this photo, looked at as it is, with a margin around it, and turned a quarter each way. Place anchors by hand: double-click on the source photo (a frontal, well-lit face is found most easily).'));
-        messages.status();
         return;
       }
       messages.clearError();
@@ -93,18 +133,22 @@ export function facePanel(app: AppContext): { update(): void } {
         return;
       }
       editor.setFaces(found);
-      messages.status(`Found ${found.length} faces: click the one to animate (Esc cancels).`);
+      say(`Found ${found.length} faces: click the one to animate.`);
       (facesLayer.firstElementChild as HTMLElement | null)?.focus();
     } catch (e) {
+      if (mine !== searches) return;
+      say(null);
       messages.error(e, 'Find face failed: ');
-      messages.status();
     } finally {
-      job = null;
-      finding = false;
-      findButton.removeAttribute('aria-busy');
-      cancelButton.hidden = true;
-      app.commands.refresh();
+      if (mine === searches) finish();
     }
+  }
+
+  function finish(): void {
+    job = null;
+    finding = false;
+    findButton.removeAttribute('aria-busy');
+    app.commands.refresh();
   }
 
   function askKeepOrReplace(count: number): Promise<'keep' | 'replace' | 'cancel'> {
@@ -172,7 +216,16 @@ export function facePanel(app: AppContext): { update(): void } {
 
   app.services.findFace = findFace;
   app.services.finding = () => finding;
-  app.services.cancelFind = () => job?.cancel();
+  app.services.cancelFind = () => {
+    if (job) job.cancel();
+    else if (editor.faces.length) {
+      editor.setFaces([]);
+      messages.status('No face picked: the anchors are as they were.');
+    }
+  };
+  app.services.photoOpened = () => {
+    if (autoFind.checked) void findFace();
+  };
   // Escape cancels a search under way too.
   editor.on('revert', () => job?.cancel());
   app.services.combineExpression = () => {
@@ -188,7 +241,7 @@ export function facePanel(app: AppContext): { update(): void } {
   for (const type of ['change', 'pose', 'expression'] as const) editor.on(type, update);
   editor.on('faces', () => {
     layoutFaces();
-    if (!editor.faces.length && !finding) messages.status();
+    if (!editor.faces.length && !finding) say(null);
   });
   editor.on('view', layoutFaces);
   return { update };

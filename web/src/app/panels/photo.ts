@@ -29,28 +29,16 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
       return;
     }
     messages.clearError();
-    const d = editor.committed;
-    let keep = d.anchors.length > 0;
-    let next: RecipeDoc = emptyDoc(photo.width, photo.height, name);
-    if (keep) {
-      try {
-        next = { ...scaleDoc(d, photo.width, photo.height), name };
-        Recipe.parse(JSON.stringify(next)).free();
-      } catch {
-        // On a tiny or very different photo the scaled anchors would collide: start empty.
-        keep = false;
-        next = emptyDoc(photo.width, photo.height, name);
-      }
-    }
+    // A new photo is a new project: the anchors of the last one (the sample's, say) would
+    // sit on hair and other heads and hold them still. Undo brings the last project back.
     editor.select([]);
-    editor.open({ doc: next, photo });
+    editor.open({ doc: emptyDoc(photo.width, photo.height, name), photo });
     const extra = [
       photo.animated ? 'It is animated: facewarp uses its first frame.' : '',
       photo.transparent ? 'It has transparent areas: they stay transparent in PNG frames and sprite sheets, and become white in GIF and video.' : '',
     ].filter(Boolean).join(' ');
-    messages.notice(`${keep
-      ? `Loaded "${name}" (${photo.width}×${photo.height}). Your ${d.anchors.length} anchors were kept, scaled to it: drag the source points onto the face, press Find face, or press New to start empty. Undo brings the previous photo back.`
-      : `Loaded "${name}" (${photo.width}×${photo.height}). Double-click the source photo to add anchors, or press Find face.`}${extra ? ` ${extra}` : ''}`);
+    messages.notice(`Loaded "${name}" (${photo.width}×${photo.height}), a new project (Undo brings the last one back). Double-click the source photo to add anchors, or press Find face.${extra ? ` ${extra}` : ''}`);
+    app.services.photoOpened();
   }
 
   // Another working size: the photo in hand is decoded again at it (anchors scaled, one undo

@@ -64,10 +64,21 @@ export function viewportPanel(app: AppContext): void {
     editor.viewChanged();
   }
 
+  // The anchors of a pane are one tab stop (a roving tabindex): the handle last focused, or
+  // the first; arrow keys go from one to the next (commands.ts), Tab leaves the group.
+  const roving: Record<Space, number> = { source: 0, destination: 0 };
+
+  function focusAnchor(v: Space, id: number): void {
+    roving[v] = id;
+    layoutHandles();
+    (panes[v].handles.children[id] as HTMLElement | undefined)?.focus({ preventScroll: false });
+  }
+
   function layoutHandles(): void {
     const d = editor.doc;
     for (const v of VIEWS) {
       const layer = panes[v].handles;
+      if (roving[v] >= d.anchors.length) roving[v] = 0;
       while (layer.children.length > d.anchors.length) layer.lastElementChild!.remove();
       while (layer.children.length < d.anchors.length) {
         const b = app.doc.createElement('button');
@@ -90,6 +101,7 @@ export function viewportPanel(app: AppContext): void {
         b.classList.toggle('mirrored', a.mirror !== undefined);
         b.classList.toggle('placing', editor.placing === i);
         b.setAttribute('aria-pressed', String(editor.selection.has(i)));
+        b.tabIndex = i === roving[v] ? 0 : -1;
       });
     }
   }
@@ -179,6 +191,16 @@ export function viewportPanel(app: AppContext): void {
   compare.addEventListener('keydown', (e) => { if (e.key === ' ' || e.key === 'Enter') hold(true)(e); });
   compare.addEventListener('keyup', (e) => { if (e.key === ' ' || e.key === 'Enter') hold(false)(e); });
 
+  app.services.focusAnchor = focusAnchor;
+  for (const v of VIEWS) {
+    panes[v].handles.addEventListener('focusin', (e) => {
+      const h = (e.target as HTMLElement).dataset.anchor;
+      if (h !== undefined && Number(h) !== roving[v]) {
+        roving[v] = Number(h);
+        layoutHandles();
+      }
+    });
+  }
   app.services.zoomBy = zoomBy;
   app.services.fit = fit;
 
