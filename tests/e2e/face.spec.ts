@@ -334,3 +334,35 @@ test('expression chips: this face making each expression; one press applies it a
   await expect(chip('happy')).toHaveAttribute('aria-pressed', 'true');
   await expect(page.getByRole('button', { name: 'Pause' })).toBeVisible();
 });
+
+test('first-run tips: one at a time beside its step, gone once done or dismissed, and not back after a reload', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const tip = page.getByRole('complementary', { name: 'Tip' });
+  await expect(tip).toContainText('your own portrait');
+  // In the source pane, above the photo.
+  expect(await tip.evaluate((el) => !!el.closest('.pane') && el.nextElementSibling?.matches('.viewport[data-view="source"]'))).toBe(true);
+  await page.getByLabel('Upload photo').setInputFiles(fixture('astronaut.png'));
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+  await expect(tip).toContainText('Pick an expression');
+  expect(await tip.evaluate((el) => el.nextElementSibling?.classList.contains('chips'))).toBe(true);
+  await page.locator('.chip[data-expression="happy"]').click();
+  await expect(tip).toContainText('Download GIF saves the animation');
+  expect(await tip.evaluate((el) => !!el.closest('.action-bar'))).toBe(true);
+  await tip.getByRole('button', { name: 'Got it' }).click();
+  await expect(tip).toBeHidden();
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(tip).toBeHidden();
+});
+
+test('"Hide tips" ends the tips for good', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  const tip = page.getByRole('complementary', { name: 'Tip' });
+  await tip.getByRole('button', { name: 'Hide tips' }).click();
+  await expect(tip).toBeHidden();
+  await page.getByRole('button', { name: 'Find face' }).click();
+  await page.getByRole('button', { name: 'Replace anchors' }).click({ timeout: 60_000 });
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 30_000 });
+  await expect(tip).toBeHidden();
+});

@@ -29,8 +29,9 @@ export interface Services {
   finding(): boolean;
   /** Cancel a search under way, or the picking of one face of several. */
   cancelFind(): void;
-  /** A new photo was opened (a new project): Find face runs if the person wants it to. */
-  photoOpened(): void;
+  /** A new photo was opened (a new project): Find face runs if the person wants it to
+   * (true if it does). */
+  photoOpened(): boolean;
   /** Move the keyboard focus to anchor `id`'s handle in one pane. */
   focusAnchor(view: Space, id: number): void;
   combineExpression(): void;

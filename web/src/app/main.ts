@@ -10,6 +10,7 @@ import type { AppContext, Stats } from './context.ts';
 import { Editor, type Project } from './editor.ts';
 import { Messages } from './messages.ts';
 import { openSample, openSaved } from './open.ts';
+import { hintsPanel } from './panels/hints.ts';
 import { chipsPanel } from './panels/chips.ts';
 import { exportPanel } from './panels/export.ts';
 import { facePanel } from './panels/face.ts';
@@ -61,6 +62,7 @@ async function main(messages: Messages): Promise<void> {
   viewportPanel(app);
   overlaysPanel(app);
   chipsPanel(app);
+  hintsPanel(app);
   photoPanel(app, autosave, openSample);
   const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app)];
 

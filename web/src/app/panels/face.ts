@@ -224,7 +224,9 @@ export function facePanel(app: AppContext): { update(): void } {
     }
   };
   app.services.photoOpened = () => {
-    if (autoFind.checked) void findFace();
+    if (!autoFind.checked) return false;
+    void findFace();
+    return true;
   };
   // Escape cancels a search under way too.
   editor.on('revert', () => job?.cancel());

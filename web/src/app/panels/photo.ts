@@ -37,8 +37,8 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
       photo.animated ? 'It is animated: facewarp uses its first frame.' : '',
       photo.transparent ? 'It has transparent areas: they stay transparent in PNG frames and sprite sheets, and become white in GIF and video.' : '',
     ].filter(Boolean).join(' ');
-    messages.notice(`Loaded "${name}" (${photo.width}×${photo.height}), a new project (Undo brings the last one back). Double-click the source photo to add anchors, or press Find face.${extra ? ` ${extra}` : ''}`);
-    app.services.photoOpened();
+    const finding = app.services.photoOpened();
+    messages.notice(`Loaded "${name}" (${photo.width}×${photo.height}), a new project (Undo brings the last one back).${finding ? '' : ' Double-click the source photo to add anchors, or press Find face.'}${extra ? ` ${extra}` : ''}`);
   }
 
   // Another working size: the photo in hand is decoded again at it (anchors scaled, one undo
