@@ -316,3 +316,37 @@ for (const [name, viewport] of [['desktop', { width: 1400, height: 900 }], ['pho
     await expect(page.locator('#help-text summary')).toBeFocused();
   });
 }
+
+test('a pose that folds the photo over offers Fix folds: the anchor pulled too far comes back, the rest of the pose stays, one undo step', async ({ page }) => {
+  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  for (const method of ['piecewise', 'rbf']) {
+    // Anchor 21 pulled 80 px right, through its neighbours.
+    const folding = structuredClone(sample);
+    folding.method = method;
+    folding.keyframes[1].positions[20] = [folding.keyframes[1].positions[20][0] + 80, folding.keyframes[1].positions[20][1]];
+    await page.getByLabel('Import recipe').setInputFiles({ name: `folding-${method}.recipe.json`, mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(folding)) });
+    await page.getByRole('button', { name: 'Keyframe 2: surprised smile' }).click();
+    await showPose(page);
+    await expect(page.locator('#warning')).toContainText('fold');
+    const folded = await grey(page);
+    const fix = page.getByRole('button', { name: 'Fix folds' });
+    await expect(fix).toBeVisible();
+    await fix.click();
+    await expect(page.locator('#notice')).toContainText(/Pulled back anchor 21, which moved furthest .* no longer folds over/);
+    await showPose(page);
+    await expect(page.locator('#warning')).toBeHidden();
+    await expect(fix).toBeHidden();
+    expect(changedCount(folded, await grey(page))).toBeGreaterThan(100);
+    // Anchor 21 still moves right, less far; every other anchor is exactly where it was.
+    const download = page.waitForEvent('download');
+    await page.getByRole('button', { name: 'Export recipe' }).click();
+    const fixed = JSON.parse(readFileSync((await (await download).path())!, 'utf8'));
+    const dx = (r: typeof sample, i: number) => r.keyframes[1].positions[i][0] - r.anchors[i].x;
+    expect(dx(fixed, 20)).toBeGreaterThan(1);
+    expect(dx(fixed, 20)).toBeLessThan(dx(folding, 20));
+    for (let i = 0; i < sample.anchors.length; i++) if (i !== 20) expect(fixed.keyframes[1].positions[i], `anchor ${i + 1}`).toEqual(folding.keyframes[1].positions[i]);
+    await page.getByRole('button', { name: 'Undo' }).click();
+    await showPose(page);
+    await expect(page.locator('#warning')).toContainText('fold');
+  }
+});

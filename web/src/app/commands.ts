@@ -35,6 +35,10 @@ export interface Services {
   /** Move the keyboard focus to anchor `id`'s handle in one pane. */
   focusAnchor(view: Space, id: number): void;
   combineExpression(): void;
+  /** The edited pose, as last rendered, folds the photo over. */
+  poseFolds(): boolean;
+  /** Scale the edited pose down until it no longer folds (one undo step). */
+  fixFolds(): Promise<void>;
   notice(text: string): void;
 }
 
@@ -233,6 +237,7 @@ export const COMMANDS: Command[] = [
   { id: 'export-cancel', label: 'Cancel', run: ({ services }) => services.cancelExport() },
   { id: 'find-face', label: 'Find face', enabled: ({ services }) => !services.finding(), run: ({ services }) => services.findFace() },
   { id: 'find-cancel', label: 'Cancel', enabled: ({ editor, services }) => services.finding() || editor.faces.length > 0, run: ({ services }) => services.cancelFind() },
+  { id: 'fix-folds', label: 'Fix folds', enabled: ({ services }) => services.ready() && services.poseFolds(), run: ({ services }) => services.fixFolds() },
   { id: 'combine-expression', label: 'Combine another', enabled: ({ editor }) => !!editor.currentExpression()?.mix.at(-1)?.expression, run: ({ services }) => services.combineExpression() },
 ];
 

@@ -11,6 +11,7 @@ import { Editor, type Project } from './editor.ts';
 import { Messages } from './messages.ts';
 import { openSample, openSaved } from './open.ts';
 import { hintsPanel } from './panels/hints.ts';
+import { foldsPanel } from './panels/folds.ts';
 import { chipsPanel } from './panels/chips.ts';
 import { exportPanel } from './panels/export.ts';
 import { facePanel } from './panels/face.ts';
@@ -63,6 +64,7 @@ async function main(messages: Messages): Promise<void> {
   overlaysPanel(app);
   chipsPanel(app);
   hintsPanel(app);
+  foldsPanel(app);
   photoPanel(app, autosave, openSample);
   const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app)];
 

@@ -246,6 +246,14 @@ export class RenderSession {
     return frameImage(await this.client.render({ positions: new Float64Array(positions.flat()) }, true));
   }
 
+  /** How much the committed recipe folds at `positions` (folded triangles and pixels), in a
+   * full render at working size (not shown). */
+  async foldsAt(positions: Pair[]): Promise<number> {
+    await this.ensureRecipe(this.editor.committed);
+    const f = await this.client.render({ positions: new Float64Array(positions.flat()) }, false);
+    return f.foldedTriangles.length + f.foldPixels;
+  }
+
   /** Play, or pause; from the edited pose, playback starts at the current frame. */
   togglePlay(): void {
     if (this.player.playing) this.player.pause();
