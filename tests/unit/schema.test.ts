@@ -25,6 +25,7 @@ const mutations: Mutation[] = [
   ['anchor missing y', (r) => delete r.anchors[2].y, 'anchors[2].y'],
   ['anchor x is a string', (r) => (r.anchors[0].x = '12'), 'anchors[0].x'],
   ['unknown method', (r) => (r.method = 'swirl'), 'method'],
+  ['unknown filter', (r) => (r.filter = 'nearest'), 'filter'],
   ['negative duration', (r) => (r.keyframes[1].duration = -1), 'keyframes[1].duration'],
   ['unknown easing', (r) => (r.keyframes[1].easing = 'bouncy'), 'keyframes[1].easing'],
   ['position is not a pair', (r) => (r.keyframes[1].positions[4] = [1, 2, 3]), 'keyframes[1].positions[4]'],
@@ -59,6 +60,12 @@ describe('recipe schema', () => {
     }
     expect(err?.code).toBe('BAD_RECIPE');
     expect(err.field).toBe(field);
+  });
+
+  it('names the same filters as the core, with its default', () => {
+    const list = core.filterList() as { name: string; default: boolean }[];
+    expect(schema.properties.filter.enum).toEqual(list.map((f) => f.name));
+    expect(schema.properties.filter.default).toBe(list.find((f) => f.default)!.name);
   });
 
   it('names the same methods as the core, in its order (the core owns the list)', () => {

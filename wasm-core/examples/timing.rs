@@ -1,5 +1,5 @@
 // Quick native timing of each method on a synthetic 512² frame (cargo run --release --example timing).
-use facewarp_core::{Method, RgbaImage, Warper};
+use facewarp_core::{Filter, Method, RgbaImage, Warper};
 use glam::DVec2;
 use std::time::Instant;
 
@@ -14,17 +14,20 @@ fn main() {
     }).collect();
     let dst: Vec<DVec2> = src.iter().enumerate().map(|(i, p)| *p + DVec2::new((i % 5) as f64 - 2.0, (i % 3) as f64 - 1.0)).collect();
     println!("raw sample loop {:.2} ms", raw_sample_loop(&img));
-    for m in Method::ALL {
-        let mut w = Warper::new(img.clone());
-        w.set_method(m);
-        w.set_anchors(&src, &[]).unwrap();
-        w.render(&dst).unwrap();
-        let n = 20;
-        let t = Instant::now();
-        for _ in 0..n {
+    for f in Filter::ALL {
+        for m in Method::ALL {
+            let mut w = Warper::new(img.clone());
+            w.set_method(m);
+            w.set_filter(f);
+            w.set_anchors(&src, &[]).unwrap();
             w.render(&dst).unwrap();
+            let n = 20;
+            let t = Instant::now();
+            for _ in 0..n {
+                w.render(&dst).unwrap();
+            }
+            println!("{:9} {:12} {:7.2} ms", f.name(), m.name(), t.elapsed().as_secs_f64() * 1000.0 / n as f64);
         }
-        println!("{:12} {:7.2} ms", m.name(), t.elapsed().as_secs_f64() * 1000.0 / n as f64);
     }
 }
 
@@ -35,7 +38,7 @@ fn raw_sample_loop(img: &RgbaImage) -> f64 {
     for _ in 0..20 {
         for y in 0..img.height {
             for x in 0..img.width {
-                let p = facewarp_core::internals::sample(img, x as f32 + 0.3, y as f32 + 0.6);
+                let p = facewarp_core::internals::sample(img, x as f32 + 0.3, y as f32 + 0.6, Filter::Bilinear);
                 let i = ((y * img.width + x) * 4) as usize;
                 out[i..i + 4].copy_from_slice(&p);
             }

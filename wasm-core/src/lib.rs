@@ -35,6 +35,7 @@ pub use global::GlobalKind;
 pub use image::RgbaImage;
 pub use mesh::Mesh;
 pub use piecewise::Piecewise;
+pub use resample::Filter;
 pub use rbf::{Form as RbfForm, RbfField};
 pub use recipe::Recipe;
 pub use scale::{scale_document, Scale};

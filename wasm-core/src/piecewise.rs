@@ -14,7 +14,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::resample::sample_span;
+use crate::resample::{sample_span, Filter};
 use glam::DVec2;
 
 /// `s = (m[0] x + m[1] y + m[2], m[3] x + m[4] y + m[5])`.
@@ -120,7 +120,7 @@ impl<'m> Piecewise<'m> {
     /// triangles cover the frame, the photo goes only under the still triangles, row span
     /// by row span; otherwise (pins off, anchors on the frame's edge) it is copied whole
     /// first, so pixels outside every triangle keep it, and still triangles cost nothing.
-    pub fn render(&self, img: &RgbaImage, out: &mut [u8]) {
+    pub fn render(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
         let (w, h) = (img.width, img.height);
         let stride = w as usize * 4;
         if !self.covers {
@@ -147,7 +147,7 @@ impl<'m> Piecewise<'m> {
             raster_spans(*d, *outer, w, h, |y, x0, x1| {
                 let (x, yy) = (x0 as i64, y as i64);
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
-                sample_span(img, span, m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3]);
+                sample_span(img, span, m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3], filter);
             });
         }
     }

@@ -6,7 +6,7 @@
 
 use crate::image::RgbaImage;
 use crate::rbf::RbfField;
-use crate::resample::sample_row;
+use crate::resample::{sample_row, Filter};
 use glam::DVec2;
 
 /// Largest allowed difference between the interpolated and the exact map, in pixels.
@@ -149,7 +149,7 @@ pub fn field_step(f: &RbfField, w: usize, h: usize) -> usize {
 
 /// Render `f` into `out`; returns the grid step used and the pixels of cells where the
 /// map folds (Jacobian determinant ≤ 0 at a node), which are also marked in `fold_mask`.
-pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8]) -> (usize, u32) {
+pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> (usize, u32) {
     let (w, h) = (img.width as usize, img.height as usize);
     let a = f.affine.m;
     out.copy_from_slice(&img.data);
@@ -204,7 +204,7 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
             fys[i] = (ay0 + ady * k + dy * 256.0 + 0.5) as i32;
         }
         // Pixels that map to themselves (below half a resampling step) keep the copy.
-        sample_row(img, &mut out[y * stride + bx0 * 4..y * stride + (bx1 + 1) * 4], &fxs[..span], &fys[..span], bx0 as u32, y as u32);
+        sample_row(img, &mut out[y * stride + bx0 * 4..y * stride + (bx1 + 1) * 4], &fxs[..span], &fys[..span], bx0 as u32, y as u32, filter);
     }
     // Folds, per grid cell: det(I + ∇d) ≤ 0 at its top-left node (finite differences).
     let mut folds = 0u32;

@@ -14,6 +14,7 @@ use crate::error::{CoreError, Result};
 use crate::scale::Scale;
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
 use crate::method::Method;
+use crate::resample::Filter;
 use crate::warp::Warper;
 use glam::DVec2;
 use serde_json::{json, Map, Value};
@@ -52,6 +53,8 @@ pub struct Recipe {
     pub pinning: Pinning,
     pub sigma: Option<f64>,
     pub smoothing: f64,
+    /// How the frames are resampled (bicubic unless the recipe says otherwise).
+    pub filter: Filter,
     pub anchors: Vec<RecipeAnchor>,
     pub keyframe_names: Vec<Option<String>>,
     pub timeline: Timeline,
@@ -153,7 +156,7 @@ impl Recipe {
         let top = object(
             v,
             "",
-            &["$schema", "format", "version", "name", "image", "method", "pinning", "sigma", "smoothing", "anchors", "keyframes", "animation"],
+            &["$schema", "format", "version", "name", "image", "method", "pinning", "sigma", "smoothing", "filter", "anchors", "keyframes", "animation"],
         )?;
         let req = |k: &str| top.get(k).ok_or_else(|| bad(k, "is required"));
         if req("format")?.as_str() != Some(FORMAT) {
@@ -187,6 +190,13 @@ impl Recipe {
         let smax = anchors::max_sigma(width, height);
         let sigma = top.get("sigma").map(|s| number(s, "sigma", anchors::MIN_SIGMA, smax)).transpose()?;
         let smoothing = top.get("smoothing").map(|s| number(s, "smoothing", 0.0, 1000.0)).transpose()?.unwrap_or(0.0);
+        let filter = match top.get("filter") {
+            None => Filter::default(),
+            Some(f) => {
+                let s = string(f, "filter")?;
+                Filter::parse(&s).ok_or_else(|| bad("filter", format!("\"{s}\" is not one of {}", Filter::ALL.map(|f| format!("\"{}\"", f.name())).join(", "))))?
+            }
+        };
 
         let list = req("anchors")?.as_array().ok_or_else(|| bad("anchors", "must be an array"))?;
         if list.len() > MAX_ANCHORS {
@@ -288,6 +298,7 @@ impl Recipe {
             pinning,
             sigma,
             smoothing,
+            filter,
             anchors: anchor_list,
             keyframe_names,
             timeline,
@@ -345,7 +356,7 @@ impl Recipe {
         r
     }
 
-    /// Set `warper` up to render this recipe: pinning, method, smoothing, sigma and the
+    /// Set `warper` up to render this recipe: pinning, method, smoothing, filter, sigma and the
     /// anchors. The one place a recipe becomes warper settings (the app's worker, the widget
     /// and the CLI all come here). The warper's photo must have the recipe's size.
     pub fn configure(&self, warper: &mut Warper) -> Result<()> {
@@ -359,6 +370,7 @@ impl Recipe {
         warper.set_pinning(self.pinning);
         warper.set_method(self.method);
         warper.set_smoothing(self.smoothing)?;
+        warper.set_filter(self.filter);
         warper.set_sigma_all(self.sigma)?;
         warper.set_anchors(&self.sources(), &self.sigmas())
     }
@@ -418,6 +430,7 @@ impl Recipe {
             "method": self.method.name(),
             "pinning": { "corners": self.pinning.corners, "border": self.pinning.border },
             "smoothing": self.smoothing,
+            "filter": self.filter.name(),
             "anchors": anchors,
             "keyframes": keyframes,
             "animation": { "fps": self.fps, "loop": self.loop_mode.name(), "loopCount": self.loop_count },

@@ -9,7 +9,7 @@ use crate::global::GlobalMap;
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
 use crate::piecewise::Piecewise;
-use crate::resample::resample_map;
+use crate::resample::{resample_map, Filter};
 use crate::rbf::RbfField;
 use glam::DVec2;
 
@@ -31,6 +31,7 @@ pub struct Warper {
     method: Method,
     pinning: Pinning,
     smoothing: f64,
+    filter: Filter,
     sigma_all: Option<f64>,
     user_src: Vec<DVec2>,
     user_sigma: Vec<Option<f64>>,
@@ -56,6 +57,7 @@ impl Warper {
             method: Method::Piecewise,
             pinning: Pinning::default(),
             smoothing: 0.0,
+            filter: Filter::default(),
             sigma_all: None,
             user_src: vec![],
             user_sigma: vec![],
@@ -100,6 +102,14 @@ impl Warper {
 
     pub fn set_method(&mut self, method: Method) {
         self.method = method;
+    }
+
+    /// How source positions between pixels become colours (bicubic by default).
+    pub fn set_filter(&mut self, filter: Filter) {
+        self.filter = filter;
+    }
+    pub fn filter(&self) -> Filter {
+        self.filter
     }
 
     pub fn set_pinning(&mut self, pinning: Pinning) {
@@ -225,13 +235,13 @@ impl Warper {
             Method::Piecewise => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h);
-                pw.render(&self.image, &mut self.out);
+                pw.render(&self.image, &mut self.out, self.filter);
                 report.folded_triangles = pw.folded;
             }
             Method::Rbf(form) => {
                 let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
                 report.condition = field.condition;
-                let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask);
+                let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
                 report.fold_pixels = folds;
                 self.fold_marks = folds > 0;
             }
@@ -254,7 +264,7 @@ impl Warper {
                 *v = -1e9;
             }
         }
-        resample_map(&self.image, &self.map, &mut self.out);
+        resample_map(&self.image, &self.map, &mut self.out, self.filter);
         // Forward differences; the last row and column reuse their neighbour's cell.
         let m = &self.map;
         let mut folds = 0;

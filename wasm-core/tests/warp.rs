@@ -9,12 +9,15 @@ use facewarp_core::Pinning;
 use facewarp_core::Mesh;
 use facewarp_core::{internals::cross, Piecewise};
 use facewarp_core::{RbfForm as Form, RbfField};
-use facewarp_core::{Method, RgbaImage, Warper};
+use facewarp_core::{Filter, Method, RgbaImage, Warper};
 use glam::DVec2;
 
+/// A warper with bilinear resampling: the map tests compare with a float bilinear reference
+/// (the sharper filters are held to their own reference in the core's self-check).
 fn warper(img: &RgbaImage, method: Method, src: &[DVec2]) -> Warper {
     let mut w = Warper::new(img.clone());
     w.set_method(method);
+    w.set_filter(Filter::Bilinear);
     w.set_anchors(src, &[]).unwrap();
     w
 }
@@ -53,14 +56,16 @@ fn identity_gives_the_photo_back_bit_for_bit() {
     // The general paths too, not only the identity shortcut.
     let all: Vec<DVec2> = src.iter().copied().chain([DVec2::ZERO, DVec2::new(511.0, 0.0), DVec2::new(511.0, 511.0), DVec2::new(0.0, 511.0)]).collect();
     let mesh = Mesh::delaunay(&all).unwrap();
-    let mut out = vec![0u8; img.data.len()];
-    Piecewise::new(&mesh, &all, &all, 512, 512).render(&img, &mut out);
-    assert!(out == img.data, "piecewise rasteriser is not lossless for the identity");
     let field = RbfField::fit(Form::Displacement, &all, &all, &vec![6.0; all.len()], 0.0).unwrap();
     let mut map = Vec::new();
     field.fill_map(512, 512, &mut map);
-    facewarp_core::internals::resample_map(&img, &map, &mut out);
-    assert!(out == img.data, "RBF resampling is not lossless for the identity");
+    for f in Filter::ALL {
+        let mut out = vec![0u8; img.data.len()];
+        Piecewise::new(&mesh, &all, &all, 512, 512).render(&img, &mut out, f);
+        assert!(out == img.data, "piecewise rasteriser is not lossless for the identity ({f:?})");
+        facewarp_core::internals::resample_map(&img, &map, &mut out, f);
+        assert!(out == img.data, "RBF resampling is not lossless for the identity ({f:?})");
+    }
 }
 
 #[test]
@@ -137,7 +142,7 @@ fn a_covering_warp_writes_every_pixel() {
         let frames: Vec<Vec<u8>> = [vec![0u8; img.data.len()], vec![255u8; img.data.len()], img.data.clone()]
             .into_iter()
             .map(|mut out| {
-                pw.render(&img, &mut out);
+                pw.render(&img, &mut out, Filter::Bilinear);
                 out
             })
             .collect();
@@ -154,9 +159,9 @@ fn a_covering_warp_writes_every_pixel() {
         let pw = Piecewise::new(&mesh, &src, &dst, w, h);
         assert!(!pw.covers(), "{why}: reported as covering");
         let mut a = img.data.clone();
-        pw.render(&img, &mut a);
+        pw.render(&img, &mut a, Filter::Bilinear);
         let mut b = vec![0u8; img.data.len()];
-        pw.render(&img, &mut b);
+        pw.render(&img, &mut b, Filter::Bilinear);
         assert!(a == b, "{why}: the photo underneath was not painted first");
     };
     let s = with(&[]);
@@ -365,4 +370,52 @@ fn rbf_grid_render_matches_exact_evaluation() {
     eprintln!("grid render vs exact: mean {mean:.4}, max {worst} at {at:?}");
     assert!(mean < 0.3, "mean difference {mean:.4} levels");
     assert!(worst <= 2.0, "max difference {worst} levels");
+}
+
+/// Variance of the Laplacian of the grey levels over a box: the sharpness measure.
+fn laplacian_variance(rgba: &[u8], w: usize, (x0, y0, x1, y1): (usize, usize, usize, usize)) -> f64 {
+    let g = |x: usize, y: usize| {
+        let i = (y * w + x) * 4;
+        0.299 * rgba[i] as f64 + 0.587 * rgba[i + 1] as f64 + 0.114 * rgba[i + 2] as f64
+    };
+    let mut v = Vec::new();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            v.push(g(x - 1, y) + g(x + 1, y) + g(x, y - 1) + g(x, y + 1) - 4.0 * g(x, y));
+        }
+    }
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    v.iter().map(|a| (a - m) * (a - m)).sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn a_moving_face_stays_sharp_with_the_default_filter() {
+    // The mouth region of the astronaut moved by about half a pixel, as in-between frames of
+    // an animation are (the worst case: here every kernel is at its softest). Measured:
+    // bilinear keeps 0.36 of the Laplacian variance, bicubic (the default) 0.58, Lanczos-3
+    // 0.82. Identity stays bit-exact for all
+    // three (identity_gives_the_photo_back_bit_for_bit).
+    let img = fixture("astronaut.png");
+    let mouth = (195, 135, 255, 170);
+    let src: Vec<DVec2> = [(180.0, 120.0), (270.0, 120.0), (180.0, 185.0), (270.0, 185.0), (225.0, 150.0), (225.0, 100.0), (225.0, 200.0), (160.0, 150.0), (290.0, 150.0)]
+        .iter()
+        .map(|&(x, y)| DVec2::new(x, y))
+        .collect();
+    let dst: Vec<DVec2> = src.iter().map(|p| if p.x > 170.0 && p.x < 280.0 && p.y > 110.0 && p.y < 195.0 { *p + DVec2::new(0.45, 0.55) } else { *p }).collect();
+    let before = laplacian_variance(&img.data, 512, mouth);
+    let mut ratio = |f: Filter, m: Method| {
+        let mut w = Warper::new(img.clone());
+        w.set_method(m);
+        w.set_filter(f);
+        w.set_anchors(&src, &[]).unwrap();
+        w.render(&dst).unwrap();
+        laplacian_variance(w.output(), 512, mouth) / before
+    };
+    for m in [Method::Piecewise, Method::Rbf(facewarp_core::RbfForm::Displacement)] {
+        let (bl, bc, lz) = (ratio(Filter::Bilinear, m), ratio(Filter::Bicubic, m), ratio(Filter::Lanczos3, m));
+        assert!(bl < 0.7, "{m:?}: bilinear kept {bl:.2} of the sharpness (expected the known loss)");
+        assert!(bc > 0.5 && bc > bl + 0.15, "{m:?}: bicubic kept {bc:.2} (bilinear {bl:.2})");
+        assert!(lz >= bc - 0.02, "{m:?}: Lanczos-3 kept {lz:.2}, bicubic {bc:.2}");
+    }
+    assert_eq!(Warper::new(img.clone()).filter(), Filter::Bicubic);
 }

@@ -12,6 +12,7 @@ use crate::image::RgbaImage;
 use crate::recipe;
 use crate::timeline::playback_order;
 use crate::method::Method;
+use crate::resample::Filter;
 use crate::warp;
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
@@ -122,6 +123,22 @@ impl Warper {
     #[wasm_bindgen(getter)]
     pub fn method(&self) -> String {
         self.inner.method().name().to_string()
+    }
+
+    /// bilinear | bicubic (the default) | lanczos3: how source positions between pixels
+    /// become colours.
+    #[wasm_bindgen(js_name = setFilter)]
+    pub fn set_filter(&mut self, name: &str) -> Result<(), JsValue> {
+        let f = Filter::parse(name).ok_or_else(|| {
+            js_error(CoreError::BadParameter(format!("filter \"{name}\" is not one of {}", Filter::ALL.map(|f| f.name()).join(", "))))
+        })?;
+        self.inner.set_filter(f);
+        Ok(())
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn filter(&self) -> String {
+        self.inner.filter().name().to_string()
     }
 
     /// Pin the four corners (default true) and `border` extra points per side (default 0).
@@ -345,6 +362,26 @@ pub fn scale_positions(flat: &[f64], from_width: u32, from_height: u32, to_width
 /// description, comparison }`, where
 /// `pinsCount` says whether the pinned corners count towards `minAnchors`. The app's menu,
 /// the widget's `method` attribute and the CLI all read this list.
+/// The resampling filters, in order: `{ name, label, description, default }`. The app's
+/// menu, the widget's `filter` attribute, the CLI's `--filter` and the schema test read it.
+#[wasm_bindgen(js_name = filterList)]
+pub fn filter_list() -> js_sys::Array {
+    Filter::ALL
+        .iter()
+        .map(|f| {
+            let o = js_sys::Object::new();
+            let set = |k: &str, v: JsValue| {
+                let _ = js_sys::Reflect::set(&o, &k.into(), &v);
+            };
+            set("name", f.name().into());
+            set("label", f.label().into());
+            set("description", f.description().into());
+            set("default", (*f == Filter::default()).into());
+            JsValue::from(o)
+        })
+        .collect()
+}
+
 #[wasm_bindgen(js_name = methodList)]
 pub fn method_list() -> js_sys::Array {
     Method::ALL

@@ -2,6 +2,7 @@
 //! random blocks, spans and rows. The wasm test suite calls it through `kernelSelfTest`, so
 //! the code paths are checked in the binary that ships.
 
+use super::filter::{self, sample_filtered, Filter};
 use super::scalar::{blend, sample_fixed};
 use super::span::{sample_interior, sample_row, sample_span, span_fixed};
 use crate::image::RgbaImage;
@@ -52,7 +53,7 @@ pub fn kernel_mismatches(n: u32) -> u32 {
         let (ax, ay) = ((fx as i64) << 16, (fy as i64) << 16);
         let len = 1 + (rnd() % 40) as usize;
         let mut out = vec![0u8; len * 4];
-        sample_span(&img, &mut out, ax, ay, dx, dy);
+        sample_span(&img, &mut out, ax, ay, dx, dy, Filter::Bilinear);
         for k in 0..len {
             let want = sample_fixed(&img, span_fixed(ax + dx * k as i64), span_fixed(ay + dy * k as i64));
             bad += (u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]) != want) as u32;
@@ -76,10 +77,43 @@ pub fn kernel_mismatches(n: u32) -> u32 {
         let (fxs, fys): (Vec<i32>, Vec<i32>) = pos.iter().copied().unzip();
         let row = (y * w + x0) as usize * 4..(y * w + x0) as usize * 4 + len * 4;
         let mut out = img.data[row.clone()].to_vec();
-        sample_row(&img, &mut out, &fxs, &fys, x0, y);
+        sample_row(&img, &mut out, &fxs, &fys, x0, y, Filter::Bilinear);
         for k in 0..len {
             let want = sample_fixed(&img, fxs[k], fys[k]);
             bad += (u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]) != want) as u32;
+        }
+    }
+    bad + filtered_mismatches(&img, &mut rnd, n / 4)
+}
+
+/// The bicubic and Lanczos-3 paths (SIMD in wasm: single pixels, spans, rows) against
+/// `filter::sample_filtered`, at positions all over the image and beyond its edges.
+fn filtered_mismatches(img: &RgbaImage, rnd: &mut impl FnMut() -> u64, n: u32) -> u32 {
+    let (w, h) = (img.width, img.height);
+    let px = |out: &[u8], k: usize| u32::from_le_bytes([out[4 * k], out[4 * k + 1], out[4 * k + 2], out[4 * k + 3]]);
+    let mut bad = 0;
+    for f in [Filter::Bicubic, Filter::Lanczos3] {
+        let t = filter::table(f);
+        for _ in 0..n {
+            let fx = (rnd() % ((w as u64 + 8) * 256)) as i32 - 4 * 256;
+            let fy = (rnd() % ((h as u64 + 8) * 256)) as i32 - 4 * 256;
+            bad += (filter::sample_any_filtered(img, t, fx, fy) != sample_filtered(img, t, fx, fy)) as u32;
+            let (dx, dy) = ((rnd() % 600_000) as i64 - 300_000, (rnd() % 600_000) as i64 - 300_000);
+            let (ax, ay) = ((fx as i64) << 16, (fy as i64) << 16);
+            let len = 1 + (rnd() % 30) as usize;
+            let mut out = vec![0u8; len * 4];
+            sample_span(img, &mut out, ax, ay, dx, dy, f);
+            for k in 0..len {
+                bad += (px(&out, k) != sample_filtered(img, t, span_fixed(ax + dx * k as i64), span_fixed(ay + dy * k as i64))) as u32;
+            }
+            let (x0, y) = ((rnd() % w as u64) as u32, (rnd() % h as u64) as u32);
+            let len = 1 + (rnd() % 20).min((w - x0) as u64 - 1) as usize;
+            let (fxs, fys): (Vec<i32>, Vec<i32>) = (0..len).map(|k| ((((x0 as usize + k) << 8) as i32) + (rnd() % 1500) as i32 - 750, ((y << 8) as i32) + (rnd() % 1500) as i32 - 750)).unzip();
+            let mut out = vec![0u8; len * 4];
+            sample_row(img, &mut out, &fxs, &fys, x0, y, f);
+            for k in 0..len {
+                bad += (px(&out, k) != sample_filtered(img, t, fxs[k], fys[k])) as u32;
+            }
         }
     }
     bad
@@ -92,6 +126,58 @@ mod tests {
     #[test]
     fn kernels_agree_with_the_scalar_reference() {
         assert_eq!(kernel_mismatches(20_000), 0);
+    }
+
+    #[test]
+    fn filters_match_the_convolution_they_stand_for_and_keep_whole_pixels() {
+        let mut rnd = xorshift(7);
+        let (w, h) = (19u32, 17u32);
+        let data: Vec<u8> = (0..w * h * 4).map(|_| rnd() as u8).collect();
+        let img = RgbaImage::new(w, h, data.clone()).expect("valid size");
+        for f in [Filter::Bicubic, Filter::Lanczos3] {
+            let t = filter::table(f);
+            // Whole pixels are the pixels, bit for bit.
+            for y in 0..h as i32 {
+                for x in 0..w as i32 {
+                    let i = (y as u32 * w + x as u32) as usize;
+                    assert_eq!(sample_filtered(&img, t, x * 256, y * 256), img.packed[i]);
+                }
+            }
+            // Between them: the f64 convolution with the same (normalised) kernel, edge
+            // clamped, within one level (the 1/4096 weights and the 1/64 rounding).
+            let taps = f.taps() as i32;
+            for _ in 0..2000 {
+                let (fx, fy) = ((rnd() % ((w as u64 - 1) * 256)) as i32, (rnd() % ((h as u64 - 1) * 256)) as i32);
+                let got = sample_filtered(&img, t, fx, fy).to_le_bytes();
+                let k = |d: f64| -> f64 {
+                    let x = d.abs();
+                    match f {
+                        Filter::Bicubic => if x < 1.0 { (1.5 * x - 2.5) * x * x + 1.0 } else if x < 2.0 { ((-0.5 * x + 2.5) * x - 4.0) * x + 2.0 } else { 0.0 },
+                        _ => {
+                            let s = |v: f64| if v.abs() < 1e-12 { 1.0 } else { (std::f64::consts::PI * v).sin() / (std::f64::consts::PI * v) };
+                            if x < 3.0 { s(x) * s(x / 3.0) } else { 0.0 }
+                        }
+                    }
+                };
+                let (tx, ty) = ((fx & 255) as f64 / 256.0, (fy & 255) as f64 / 256.0);
+                let first = 1 - taps / 2;
+                let wx: Vec<f64> = (0..taps).map(|i| k(tx - (first + i) as f64)).collect();
+                let wy: Vec<f64> = (0..taps).map(|j| k(ty - (first + j) as f64)).collect();
+                let (sx, sy): (f64, f64) = (wx.iter().sum(), wy.iter().sum());
+                for c in 0..4 {
+                    let mut v = 0.0;
+                    for j in 0..taps {
+                        for i in 0..taps {
+                            let xx = ((fx >> 8) + first + i).clamp(0, w as i32 - 1) as u32;
+                            let yy = ((fy >> 8) + first + j).clamp(0, h as i32 - 1) as u32;
+                            v += data[((yy * w + xx) * 4) as usize + c] as f64 * wx[i as usize] / sx * wy[j as usize] / sy;
+                        }
+                    }
+                    let want = v.round().clamp(0.0, 255.0);
+                    assert!((got[c] as f64 - want).abs() <= 1.0, "{f:?} channel {c} at ({fx}, {fy}): {} vs {want}", got[c]);
+                }
+            }
+        }
     }
 
     #[test]

@@ -9,6 +9,7 @@ use super::scalar::blend;
 use super::scalar::sample_fixed;
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 use super::simd;
+use super::filter::{self, Filter};
 use crate::image::RgbaImage;
 
 
@@ -96,8 +97,19 @@ fn translate(img: &RgbaImage, dst: *mut u32, n: usize, fx: i32, fy: i32) {
 /// Resample a row span whose source positions step linearly: output pixel k samples
 /// `((ax + k·dx), (ay + k·dy))` in 1/2²⁴ px (the 1/256 grid with 16 more fraction bits,
 /// rounded to it per pixel). No per-pixel matrix work and no float-to-int conversion.
-pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, dy: i64) {
+pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, dy: i64, f: Filter) {
     let n = out.len() / 4;
+    if f != Filter::Bilinear {
+        let t = filter::table(f);
+        let dst = out.as_mut_ptr() as *mut u32;
+        for k in 0..n {
+            let kk = k as i64;
+            let (fx, fy) = (span_fixed(ax.saturating_add(dx.saturating_mul(kk))), span_fixed(ay.saturating_add(dy.saturating_mul(kk))));
+            // SAFETY: k < n = out.len() / 4; unaligned store into `out`.
+            unsafe { dst.add(k).write_unaligned(filter::sample_any_filtered(img, t, fx, fy).to_le()) };
+        }
+        return;
+    }
     // Saturating arithmetic costs a 128-bit multiply in wasm, needed only for absurd maps:
     // with |a| < 2⁶⁰, |d| ≤ 2⁴⁸ (16 million px per pixel) and k < 2¹⁴, a + k·d fits in i64.
     let plain = ax.unsigned_abs() < 1 << 60 && ay.unsigned_abs() < 1 << 60 && dx.unsigned_abs() <= 1 << 48 && dy.unsigned_abs() <= 1 << 48 && n < 1 << 14;
@@ -176,10 +188,20 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
 /// from per-pixel source positions `fxs[i]`, `fys[i]` (1/256 px), edge-clamped: the same
 /// pixels as [`sample_any`] one by one, four at a time where their blocks are inside.
 /// Pixels whose position is their own keep the photo's value already there.
-pub fn sample_row(img: &RgbaImage, out: &mut [u8], fxs: &[i32], fys: &[i32], x0: u32, y: u32) {
+pub fn sample_row(img: &RgbaImage, out: &mut [u8], fxs: &[i32], fys: &[i32], x0: u32, y: u32, f: Filter) {
     let n = (out.len() / 4).min(fxs.len()).min(fys.len());
     let dst = out.as_mut_ptr() as *mut u32;
     let own = |i: usize| (((x0 as usize + i) << 8) as i32, (y << 8) as i32);
+    if f != Filter::Bilinear {
+        let t = filter::table(f);
+        for i in 0..n {
+            if (fxs[i], fys[i]) != own(i) {
+                // SAFETY: i < n ≤ out.len() / 4; unaligned store into `out`.
+                unsafe { dst.add(i).write_unaligned(filter::sample_any_filtered(img, t, fxs[i], fys[i]).to_le()) };
+            }
+        }
+        return;
+    }
     let mut i = 0;
     while i < n {
         #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
@@ -209,15 +231,21 @@ pub fn to_fixed(v: f32) -> i32 {
     (v * 256.0 + 0.5) as i32
 }
 
-/// Sample `img` at `(sx, sy)` (pixel centres at integer coordinates), edge-clamped.
+/// Sample `img` at `(sx, sy)` (pixel centres at integer coordinates) with filter `f`,
+/// edge-clamped.
 #[inline(always)]
-pub fn sample(img: &RgbaImage, sx: f32, sy: f32) -> [u8; 4] {
-    sample_fixed(img, to_fixed(sx), to_fixed(sy)).to_le_bytes()
+pub fn sample(img: &RgbaImage, sx: f32, sy: f32, f: Filter) -> [u8; 4] {
+    let (fx, fy) = (to_fixed(sx), to_fixed(sy));
+    match f {
+        Filter::Bilinear => sample_fixed(img, fx, fy),
+        _ => filter::sample_filtered(img, filter::table(f), fx, fy),
+    }
+    .to_le_bytes()
 }
 
 /// Resample a whole frame through a dense backward map: `map[2*i], map[2*i+1]` is the
 /// source position of output pixel `i`.
-pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8]) {
+pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8], f: Filter) {
     let (w, h) = (src.width as usize, src.height as usize);
     debug_assert_eq!(map.len(), 2 * w * h);
     debug_assert_eq!(out.len(), 4 * w * h);
@@ -229,6 +257,6 @@ pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8]) {
         // The photo's row first: pixels that map to themselves keep it (as `sample` gives).
         let row = &mut out[4 * y * w..4 * (y + 1) * w];
         row.copy_from_slice(&src.data[4 * y * w..4 * (y + 1) * w]);
-        sample_row(src, row, &fxs, &fys, 0, y as u32);
+        sample_row(src, row, &fxs, &fys, 0, y as u32, f);
     }
 }
