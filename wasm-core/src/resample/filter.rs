@@ -204,8 +204,15 @@ pub(super) fn sample_filtered_interior(img: &RgbaImage, t: &Table, fx: i32, fy: 
     let i = ((fy >> 8) as usize - first) * stride + (fx >> 8) as usize - first;
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     {
-        // SAFETY: all taps.taps² pixels from `i` (rows of `stride`) are inside the photo.
-        unsafe { super::simd::filtered_at(img.packed.as_ptr(), i, stride, t, (fx & 255) as usize, (fy & 255) as usize) }
+        let (px, ax, ay) = (img.packed.as_ptr(), (fx & 255) as usize, (fy & 255) as usize);
+        // SAFETY: all taps² pixels from `i` (rows of `stride`) are inside the photo.
+        unsafe {
+            if t.taps == 4 {
+                super::simd::filtered_at::<4>(px, i, stride, t, ax, ay)
+            } else {
+                super::simd::filtered_at::<6>(px, i, stride, t, ax, ay)
+            }
+        }
     }
     #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     {

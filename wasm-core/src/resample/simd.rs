@@ -221,7 +221,7 @@ pub unsafe fn span4(px: *const u32, stride: usize, dst: *mut u32, n: usize, mut 
 /// those by the row's weight. Narrowing saturates to 0…255: the same integers as the
 /// scalar reference.
 #[inline(always)]
-pub unsafe fn filtered_at(px: *const u32, i: usize, stride: usize, t: &super::filter::Table, fx: usize, fy: usize) -> u32 {
+pub unsafe fn filtered_at<const TAPS: usize>(px: *const u32, i: usize, stride: usize, t: &super::filter::Table, fx: usize, fy: usize) -> u32 {
     let pairs = &t.pairs[fx];
     let p0 = v128_load(pairs[0].as_ptr() as *const v128);
     let p1 = v128_load(pairs[1].as_ptr() as *const v128);
@@ -230,19 +230,20 @@ pub unsafe fn filtered_at(px: *const u32, i: usize, stride: usize, t: &super::fi
     let zero = i32x4_splat(0);
     let r32 = i32x4_splat(32);
     let mut acc = zero;
-    for j in 0..t.taps {
-        let base = px.add(i + j * stride);
+    let mut base = px.add(i);
+    for &wj in wy.iter().take(TAPS) {
         let row = v128_load(base as *const v128);
         let lo = i8x16_shuffle::<0, 16, 4, 16, 1, 16, 5, 16, 2, 16, 6, 16, 3, 16, 7, 16>(row, zero);
         let hi = i8x16_shuffle::<8, 16, 12, 16, 9, 16, 13, 16, 10, 16, 14, 16, 11, 16, 15, 16>(row, zero);
         let mut h = i32x4_add(i32x4_dot_i16x8(lo, p0), i32x4_dot_i16x8(hi, p1));
-        if t.taps == 6 {
+        if TAPS == 6 {
             let tail = v128_load64_zero(base.add(4) as *const u64);
             let t2 = i8x16_shuffle::<0, 16, 4, 16, 1, 16, 5, 16, 2, 16, 6, 16, 3, 16, 7, 16>(tail, zero);
             h = i32x4_add(h, i32x4_dot_i16x8(t2, p2));
         }
         let h = i32x4_shr(i32x4_add(h, r32), 6);
-        acc = i32x4_add(acc, i32x4_mul(h, i32x4_splat(wy[j] as i32)));
+        acc = i32x4_add(acc, i32x4_mul(h, i32x4_splat(wj as i32)));
+        base = base.add(stride);
     }
     let v = i32x4_shr(i32x4_add(acc, i32x4_splat(1 << 17)), 18);
     let n16 = i16x8_narrow_i32x4(v, v);

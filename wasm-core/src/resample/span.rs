@@ -102,11 +102,19 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
     if f != Filter::Bilinear {
         let t = filter::table(f);
         let dst = out.as_mut_ptr() as *mut u32;
+        let plain = ax.unsigned_abs() < 1 << 60 && ay.unsigned_abs() < 1 << 60 && dx.unsigned_abs() <= 1 << 48 && dy.unsigned_abs() <= 1 << 48 && n < 1 << 14;
+        let (mut px, mut py) = (ax, ay);
         for k in 0..n {
-            let kk = k as i64;
-            let (fx, fy) = (span_fixed(ax.saturating_add(dx.saturating_mul(kk))), span_fixed(ay.saturating_add(dy.saturating_mul(kk))));
+            let (fx, fy) = if plain {
+                (span_fixed(px), span_fixed(py))
+            } else {
+                let kk = k as i64;
+                (span_fixed(ax.saturating_add(dx.saturating_mul(kk))), span_fixed(ay.saturating_add(dy.saturating_mul(kk))))
+            };
             // SAFETY: k < n = out.len() / 4; unaligned store into `out`.
             unsafe { dst.add(k).write_unaligned(filter::sample_any_filtered(img, t, fx, fy).to_le()) };
+            px = px.wrapping_add(dx);
+            py = py.wrapping_add(dy);
         }
         return;
     }
