@@ -11,14 +11,15 @@ import { readImage, writeAtomic, writePng } from './image-io.js';
 import { decodeText, LIMITS, photoBesideRecipe, printable, readBounded } from './input.js';
 import { exportOrder, frameFileName, gifLoops, sheetName, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
-const usage = (methods) => `usage:
-  facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
+const usage = (methods, filters) => `usage:
+  facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--filter F] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
   facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png       one frame at time T (0…1)
   facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
   facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
   facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in PNG sheets + SHEET.json layout
-  (render: --quiet silences the progress of long renders; - reads the recipe from stdin)
+  (render: --quiet silences the progress of long renders; --filter F overrides the recipe's; - reads the recipe from stdin)
 methods: ${methods}
+filters: ${filters}
 SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
 
 class UsageError extends Error {}
@@ -82,7 +83,7 @@ async function warpCommand(argv) {
     args: argv,
     options: {
       image: { type: 'string' }, from: { type: 'string' }, to: { type: 'string' },
-      method: { type: 'string', default: 'piecewise' }, sigma: { type: 'string' },
+      method: { type: 'string', default: 'piecewise' }, filter: { type: 'string' }, sigma: { type: 'string' },
       smoothing: { type: 'string' }, 'no-pin': { type: 'boolean', default: false }, out: { type: 'string' },
     },
   });
@@ -97,6 +98,7 @@ async function warpCommand(argv) {
   const warper = new core.Warper(img.width, img.height, img.data);
   warper.setPinning(!values['no-pin'], 0);
   warper.setMethod(values.method);
+  if (values.filter !== undefined) warper.setFilter(values.filter);
   if (values.sigma !== undefined) warper.setSigma(number(values.sigma, 'sigma'));
   if (values.smoothing !== undefined) warper.setSmoothing(number(values.smoothing, 'smoothing'));
   warper.setAnchors(src, new Float64Array(0));
@@ -109,7 +111,7 @@ async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false } },
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, filter: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false } },
   });
   quiet = values.quiet;
   if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
@@ -137,6 +139,7 @@ async function renderCommand(argv) {
     }
     throw e;
   }
+  if (values.filter !== undefined) warper.setFilter(values.filter);
   const times = recipe.frameTimes();
   if (kind === 'png' && values.sprite) {
     // Sheets of at most MAX_SHEET_SIDE a side (layout.js), each written when it is full.
@@ -229,7 +232,11 @@ const methodNames = await loadCoreNode().then(
   (core) => core.methodList().map((m, i) => (i === 0 ? `${m.name} (default)` : m.name)).join(', '),
   () => '(build the core to list them: npm run build:wasm)',
 );
-const USAGE = usage(methodNames);
+const filterNames = await loadCoreNode().then(
+  (core) => core.filterList().map((f) => (f.default ? `${f.name} (default)` : f.name)).join(', '),
+  () => '(build the core to list them: npm run build:wasm)',
+);
+const USAGE = usage(methodNames, filterNames);
 
 const [command, ...rest] = process.argv.slice(2);
 try {

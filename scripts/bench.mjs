@@ -125,11 +125,34 @@ async function coreBench() {
     }
     const w = new core.Warper(1024, 1024, big);
     w.setMethod('piecewise');
+    // Bilinear, as OpenCV's remap INTER_LINEAR it is compared with (the filters row below
+    // has bicubic, the default, against INTER_CUBIC).
+    w.setFilter('bilinear');
     w.setAnchors(new Float64Array(src), new Float64Array(0));
     const d = new Float64Array(dst);
     const ms = time(() => w.render(d).free());
     results.core.push({ where: 'wasm (Node)', method: 'piecewise†', side: 1024, anchors: 144, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
     w.free();
+  }
+  // The resampling filters at 1024², 68 face-like anchors moving (bicubic is the default),
+  // beside OpenCV's remap (one thread, a map moving every pixel by a fraction) measured in
+  // the same run when Python with OpenCV is present.
+  results.filters = [];
+  {
+    const { src, dst } = anchors(68, 1024);
+    for (const method of ['piecewise', 'rbf']) for (const f of core.filterList()) {
+      const w = new core.Warper(1024, 1024, big);
+      w.setMethod(method);
+      w.setFilter(f.name);
+      w.setAnchors(src, new Float64Array(0));
+      results.filters.push({ method, filter: f.name, ms: time(() => w.render(dst).free()) });
+      w.free();
+    }
+    try {
+      results.opencvRemap = JSON.parse(execFileSync('python3', [join(root, 'scripts/opencv_remap.py'), '1024'], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }));
+    } catch (e) {
+      results.opencvRemap = null;
+    }
   }
   results.kernel = core.kernelSelfTest(10_000);
   // The CLI's PNG encoding (pngjs) of a warped 1024² frame: what a frame folder or a sprite
@@ -482,12 +505,21 @@ console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine
 console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}${pad('Mpix/s', 8)}${pad('wasm MB', 9)}rbf steps: fit / field / resample ms (grid step)`);
 const steps = (s) => (s ? `${s.fitMs.toFixed(2)} / ${s.fieldMs.toFixed(2)} / ${s.resampleMs.toFixed(2)} (${s.gridStep})` : '');
 for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${pad(r.mpixPerS.toFixed(0), 8)}${pad(r.wasmMemoryMB?.toFixed(1) ?? '', 9)}${steps(r.steps)}`);
-console.log(`bilinear kernel in the wasm: ${results.kernel}`);
+console.log(`resampling kernels in the wasm: ${results.kernel}`);
+{
+  const cv = results.opencvRemap;
+  const row = (m) => results.filters.filter((r) => r.method === m).map((r) => `${r.filter} ${r.ms.toFixed(2)} ms`).join(', ');
+  for (const m of ['piecewise', 'rbf']) console.log(`filters at 1024², 68 anchors, ${m}: ${row(m)}`);
+  if (cv) {
+    const pc = results.filters.find((r) => r.method === 'piecewise' && r.filter === 'bicubic').ms;
+    console.log(`OpenCV ${cv.opencv} remap 1024² (one thread, fractional map): linear ${cv.linear.toFixed(2)} ms, cubic ${cv.cubic.toFixed(2)} ms, lanczos4 ${cv.lanczos4.toFixed(2)} ms; piecewise bicubic ÷ remap cubic = ${(pc / cv.cubic).toFixed(2)}`);
+  } else console.log('OpenCV remap baseline: not run (python3 with OpenCV not found: pip install opencv-python-headless)');
+}
 console.log(`CLI PNG encoding (pngjs) of a warped 1024² frame: ${results.pngEncodeMs.toFixed(0)} ms (the warp itself ${results.pngWarpMs.toFixed(1)} ms): a 1000-frame folder at 1024² spends about ${(results.pngEncodeMs).toFixed(0)} s encoding`);
 for (const g of results.gif ?? []) console.log(`GIF, ${g.frames} frames ${g.side}×${g.side} (sample warp), dither ${g.dither}: ${g.ms.toFixed(0)} ms, ${g.bytes} bytes, PSNR ${g.psnr.toFixed(2)} dB against the frames`);
 const pil = results.gifPillow;
 console.log(pil ? `Pillow (adaptive palette, per frame) on the same frames: ${pil.ms.toFixed(0)} ms, ${pil.bytes} bytes, PSNR ${pil.psnr.toFixed(2)} dB` : 'Pillow baseline: not run (python3 with Pillow not found)');
-console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); † a wave over a 12×12 grid covering the frame: no region near the identity, every pixel on the general path; the other rows move every anchor of a face-like grid.');
+console.log('* the sample recipe scaled to 1024² (37 anchors, of which 23 move, + 12 pins); † a wave over a 12×12 grid covering the frame: no region near the identity, every pixel on the general path, bilinear; other rows use the default filter (bicubic); the other rows move every anchor of a face-like grid.');
 console.log(`\npeak wasm memory (Node run): ${results.core.peakWasmMemoryMB?.toFixed(1)} MB`);
 console.log(`\nshipped: wasm ${results.sizes.wasmBytes} B (${results.sizes.wasmGzip} gzip), all app JS chunks ${results.sizes.appJsBytes} B (${results.sizes.appJsGzip} gzip)`);
 const ws = results.widgetSizes;

@@ -350,3 +350,19 @@ test('a pose that folds the photo over offers Fix folds: the anchor pulled too f
     await expect(page.locator('#warning')).toContainText('fold');
   }
 });
+
+test('Resampling: bicubic by default, the choice changes the preview and is saved in the recipe', async ({ page }) => {
+  await expect(page.getByLabel('Resampling')).toHaveValue('bicubic');
+  await page.getByRole('button', { name: 'Keyframe 2: surprised smile' }).click();
+  await showPose(page);
+  const bicubic = await grey(page);
+  await page.getByLabel('Resampling').selectOption('bilinear');
+  await showPose(page);
+  const bilinear = await grey(page);
+  expect(changedCount(bicubic, bilinear)).toBeGreaterThan(1000);
+  const download = page.waitForEvent('download');
+  await page.getByRole('button', { name: 'Export recipe' }).click();
+  expect(JSON.parse(readFileSync((await (await download).path())!, 'utf8')).filter).toBe('bilinear');
+  await page.getByRole('button', { name: 'Undo' }).click();
+  await expect(page.getByLabel('Resampling')).toHaveValue('bicubic');
+});

@@ -228,3 +228,35 @@ test('pressing and holding a widget shows the original photo until released', as
   // Playing again: the frames move on from the photo.
   await expect.poll(async () => differs(held, await pixels()), { timeout: 10_000 }).toBe(true);
 });
+
+test('the filter attribute: bicubic by default, bilinear or lanczos3 on request; a bad one is an error event', async ({ page }) => {
+  await page.route(`${BUILD}/filter-test.html`, (route) => route.fulfill({
+    contentType: 'text/html',
+    headers: { 'Content-Security-Policy': CSP },
+    body: `<!doctype html><meta charset="utf-8"><link rel="icon" href="/favicon.svg"><title>filters</title>
+      <script type="module" src="/widget/face-warp.js"></script>
+      ${['none', 'bicubic', 'bilinear', 'lanczos3', 'soft!'].map((f) => `<face-warp id="${f.replace('!', '')}" src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json"${f === 'none' ? '' : ` filter="${f}"`} style="width:256px"></face-warp>`).join('')}`,
+  }));
+  // The page's CSP allows no inline script: the listener comes from here, before it loads.
+  await page.addInitScript(() => {
+    (window as unknown as { errors: Record<string, string> }).errors = {};
+    document.addEventListener('error', (e) => {
+      const el = e.target as HTMLElement;
+      if (el.localName === 'face-warp') (window as unknown as { errors: Record<string, string> }).errors[el.id] = (e as CustomEvent).detail.code;
+    }, true);
+  });
+  await page.goto(`${BUILD}/filter-test.html`);
+  const still = async (id: string) => {
+    await expect.poll(() => page.evaluate((i) => (document.getElementById(i) as unknown as { frameCount: number }).frameCount, id), { timeout: 30_000 }).toBe(39);
+    await page.evaluate((i) => { (document.getElementById(i) as unknown as { currentFrame: number }).currentFrame = 19; }, id);
+    await expect.poll(() => page.evaluate((i) => (document.getElementById(i) as unknown as { currentFrame: number }).currentFrame, id)).toBe(19);
+    await page.waitForTimeout(500);
+    return widgetPixels(page, id);
+  };
+  const [none, bicubic, bilinear, lanczos] = [await still('none'), await still('bicubic'), await still('bilinear'), await still('lanczos3')];
+  expect(differs(none, bicubic)).toBe(false);
+  expect(differs(bicubic, bilinear)).toBe(true);
+  expect(differs(bicubic, lanczos)).toBe(true);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { errors: Record<string, string> }).errors.soft)).toBe('BAD_FILTER');
+  expect(await page.evaluate(() => document.getElementById('soft')!.shadowRoot!.querySelector('[part=message]')!.textContent)).toMatch(/could not be shown/);
+});

@@ -71,6 +71,36 @@ describe('facewarp warp', () => {
     expect(np.data.subarray(0, 4 * 100)).toEqual(photo.data.subarray(0, 4 * 100));
   });
 
+  it('--filter: bicubic (the default) keeps the moved face sharper than bilinear; the recipe\'s filter can be overridden', () => {
+    const lap = (file: string) => {
+      const p = PNG.sync.read(readFileSync(file));
+      const g = (x: number, y: number) => { const i = (y * p.width + x) * 4; return 0.299 * p.data[i] + 0.587 * p.data[i + 1] + 0.114 * p.data[i + 2]; };
+      const v: number[] = [];
+      for (let y = 130; y < 175; y++) for (let x = 190; x < 260; x++) v.push(g(x - 1, y) + g(x + 1, y) + g(x, y - 1) + g(x, y + 1) - 4 * g(x, y));
+      const m = v.reduce((a, b) => a + b, 0) / v.length;
+      return v.reduce((a, b) => a + (b - m) ** 2, 0) / v.length;
+    };
+    const files = Object.fromEntries(['default', 'bilinear', 'bicubic', 'lanczos3'].map((f) => [f, join(tmp, `filter-${f}.png`)]));
+    expect(cli(...warpArgs(files.default)).status).toBe(0);
+    for (const f of ['bilinear', 'bicubic', 'lanczos3']) expect(cli(...warpArgs(files[f], '--filter', f)).status).toBe(0);
+    expect(readFileSync(files.default).equals(readFileSync(files.bicubic))).toBe(true);
+    expect(lap(files.bicubic)).toBeGreaterThan(lap(files.bilinear) * 1.2);
+    expect(lap(files.lanczos3)).toBeGreaterThan(lap(files.bicubic));
+    const r = cli(...warpArgs(join(tmp, 'x.png'), '--filter', 'nearest'));
+    expect(r.status).toBe(1);
+    expect(r.stderr).toMatch(/filter "nearest" is not one of bilinear, bicubic, lanczos3 \[BAD_PARAMETER\]/);
+    // render: the recipe says bilinear; --filter lanczos3 wins.
+    const recipe = JSON.parse(readFileSync(join(root, 'public', 'samples', 'astronaut.recipe.json'), 'utf8'));
+    recipe.filter = 'bilinear';
+    recipe.image.src = fx('astronaut.png');
+    const rp = join(tmp, 'bilinear.recipe.json');
+    writeFileSync(rp, JSON.stringify(recipe));
+    const [a, b] = [join(tmp, 'r-bilinear.png'), join(tmp, 'r-lanczos.png')];
+    expect(cli('render', rp, '--image', fx('astronaut.png'), '--t', '0.5', '--out', a).status).toBe(0);
+    expect(cli('render', rp, '--image', fx('astronaut.png'), '--t', '0.5', '--filter', 'lanczos3', '--out', b).status).toBe(0);
+    expect(readFileSync(a).equals(readFileSync(b))).toBe(false);
+  });
+
   it('reads JPEG by its bytes, whatever the name', () => {
     const jpg = jpeg.encode({ width: photo.width, height: photo.height, data: photo.data }, 92).data;
     const misnamed = join(tmp, 'photo.png');

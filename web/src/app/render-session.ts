@@ -34,7 +34,7 @@ const frameImage = (f: FrameResult) => new ImageData(new Uint8ClampedArray(f.pix
 /** The settings that shape the warp (not the poses): a new recipe goes to the worker when
  * these change; poses travel as positions. */
 function settingsKey(d: RecipeDoc, photo: Photo | null): string {
-  return JSON.stringify([sources(d), d.anchors.map((a) => a.sigma ?? null), d.method ?? null, d.pinning ?? null, d.sigma ?? null, d.smoothing ?? null, photo?.width, photo?.height]);
+  return JSON.stringify([sources(d), d.anchors.map((a) => a.sigma ?? null), d.method ?? null, d.pinning ?? null, d.sigma ?? null, d.smoothing ?? null, d.filter ?? null, photo?.width, photo?.height]);
 }
 
 export class RenderSession {

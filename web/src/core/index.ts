@@ -1,16 +1,21 @@
 // The browser's door to the wasm core: the only TypeScript module that imports the
 // generated package. Everything else imports from here.
-import init, { GifEncoder, Recipe, Warper, gifDelay, methodList, scalePositions, type RenderInfo } from './pkg/facewarp_core.js';
+import init, { GifEncoder, Recipe, Warper, filterList, gifDelay, methodList, scalePositions, type RenderInfo } from './pkg/facewarp_core.js';
 import { FacewarpError } from '../errors.ts';
-import type { MethodInfo } from './methods.ts';
+import type { FilterInfo, MethodInfo } from './methods.ts';
 
 export { GifEncoder, Recipe, Warper, gifDelay, scalePositions };
 export type { RenderInfo };
-export type { MethodInfo, MethodName } from './methods.ts';
+export type { FilterInfo, MethodInfo, MethodName } from './methods.ts';
 
 /** Every warp method the core offers, in menu order (the core owns this list). */
 export function methods(): MethodInfo[] {
   return methodList() as MethodInfo[];
+}
+
+/** The resampling filters, in menu order, the default marked (the core owns this list). */
+export function filters(): FilterInfo[] {
+  return filterList() as FilterInfo[];
 }
 
 /** Where the .wasm comes from: its URL, or its bytes (single-file builds carry them inline). */

@@ -4,6 +4,16 @@
 /** A method's name as recipes spell it; the core's list says which exist. */
 export type MethodName = string;
 
+/** A resampling filter (`filterList()` in the core): how source positions between pixels
+ * become colours. */
+export interface FilterInfo {
+  name: string;
+  label: string;
+  description: string;
+  /** The core's default (bicubic). */
+  default: boolean;
+}
+
 export interface MethodInfo {
   name: MethodName;
   /** What a person reads in a menu. */

@@ -36,6 +36,8 @@ export interface RecipeDoc {
   pinning?: { corners?: boolean; border?: number };
   sigma?: number;
   smoothing?: number;
+  /** A name from the core's filter list (`filters()`); bicubic when absent. */
+  filter?: string;
   anchors: AnchorDoc[];
   keyframes: KeyframeDoc[];
   animation?: { fps?: number; frames?: number; loop?: 'once' | 'loop' | 'ping-pong'; loopCount?: number };

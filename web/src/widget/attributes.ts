@@ -54,8 +54,17 @@ export function playOnAttr(value: string | null, autoplay: boolean): PlayOn | nu
  * value that cannot be a method's name at all is refused before it travels anywhere.
  */
 export function methodAttr(value: string | null): string | null {
+  return nameAttr(value, 'BAD_METHOD', 'a warp method', 'piecewise or rbf');
+}
+
+/** The `filter` attribute (bilinear, bicubic, lanczos3), normalised the same way. */
+export function filterAttr(value: string | null): string | null {
+  return nameAttr(value, 'BAD_FILTER', 'a resampling filter', 'bicubic or lanczos3');
+}
+
+function nameAttr(value: string | null, code: 'BAD_METHOD' | 'BAD_FILTER', what: string, like: string): string | null {
   const v = value?.trim().toLowerCase();
   if (!v) return null;
   if (/^[a-z][a-z0-9-]{0,39}$/.test(v)) return v;
-  throw new FacewarpError('BAD_METHOD', `"${v.slice(0, 40)}" is not a warp method's name (names are like piecewise or rbf)`);
+  throw new FacewarpError(code, `"${v.slice(0, 40)}" is not ${what}'s name (names are like ${like})`);
 }

@@ -1,11 +1,13 @@
 // <face-warp>: a live facial-expression animation for other people's pages.
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
-// visible message, never an uncaught exception or a blank box.
+// visible message, never an uncaught exception or a blank box. (Past 400 lines: it is the
+// element's whole public surface, attributes, properties and lifecycle, in one class; the
+// engine, fetching, comparing, styles and attribute parsing are already files of their own.)
 import { codeOf, messageOf } from '../errors.ts';
 import { cacheBudget, Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
-import { boolAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
+import { boolAttr, filterAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
 import { readPhoto, readRecipe } from './fetch.ts';
 import { currentEngine, engine, nextSession, register, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
@@ -33,7 +35,7 @@ export class FaceWarpElement extends HTMLElement {
     currentEngine()?.client.injectClose();
   }
 
-  static observedAttributes = ['src', 'recipe', 'method', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
+  static observedAttributes = ['src', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
 
   private root: ShadowRoot;
   private canvas: HTMLCanvasElement;
@@ -116,6 +118,9 @@ export class FaceWarpElement extends HTMLElement {
   set src(v: string) { this.setAttribute('src', v); }
   get method(): string | null { return this.getAttribute('method'); }
   set method(v: string | null) { v === null ? this.removeAttribute('method') : this.setAttribute('method', v); }
+  /** bilinear | bicubic | lanczos3: overrides the recipe's resampling filter. */
+  get filter(): string | null { return this.getAttribute('filter'); }
+  set filter(v: string | null) { v === null ? this.removeAttribute('filter') : this.setAttribute('filter', v); }
   get playOn(): PlayOn | null {
     const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
     const p = playOnAttr(this.getAttribute('play-on'), boolAttr(this.getAttribute('autoplay')));
@@ -144,6 +149,9 @@ export class FaceWarpElement extends HTMLElement {
   }
   get playing(): boolean { return this.player.playing; }
   get frameCount(): number { return this.player.frameCount; }
+  /** The frame shown (0-based); setting it shows that frame (playing or not). */
+  get currentFrame(): number { return this.player.frame; }
+  set currentFrame(k: number) { if (this.summary) void this.player.seek(Math.max(0, Math.min(this.player.frameCount - 1, Math.round(k) || 0))); }
 
   play(): void {
     this.userPaused = false;
@@ -160,7 +168,7 @@ export class FaceWarpElement extends HTMLElement {
 
   connectedCallback(): void {
     // Properties set before the element was defined shadow the accessors: re-apply them.
-    for (const p of ['src', 'recipe', 'method', 'playOn', ...BOOLEAN_PROPS] as const) {
+    for (const p of ['src', 'recipe', 'method', 'filter', 'playOn', ...BOOLEAN_PROPS] as const) {
       if (Object.prototype.hasOwnProperty.call(this, p)) {
         const v = (this as unknown as Record<string, unknown>)[p];
         delete (this as unknown as Record<string, unknown>)[p];
@@ -229,19 +237,19 @@ export class FaceWarpElement extends HTMLElement {
   // ------------------------------------------------------------ loading
 
   /** What this widget sent its worker: sent again to a new one after a restart. */
-  private loaded: { text: string; photo: ImageData; method: string | null } | null = null;
+  private loaded: { text: string; photo: ImageData; method: string | null; filter: string | null } | null = null;
 
   /** The last sending of this widget's session (renders wait for it). */
   private sent: Promise<unknown> = Promise.resolve();
 
   /** Give the (current) worker this widget's photo and recipe. */
   private sendSession(): Promise<RecipeSummary> {
-    const { text, photo, method } = this.loaded!;
+    const { text, photo, method, filter } = this.loaded!;
     const eng = engine(this.getAttribute('wasm-url'));
     const sending = (async () => {
       await eng.client.whenReady();
       await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
-      return (await eng.client.loadRecipe(text, method, this.session)).summary;
+      return (await eng.client.loadRecipe(text, method, this.session, filter)).summary;
     })();
     this.sent = sending;
     return sending;
@@ -273,9 +281,10 @@ export class FaceWarpElement extends HTMLElement {
       const eng = engine(this.getAttribute('wasm-url'));
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
+      const filter = filterAttr(this.getAttribute('filter'));
       const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), readPhoto(srcUrl), eng.client.whenReady()]);
       if (token !== this.loadToken) return;
-      this.loaded = { text, photo, method };
+      this.loaded = { text, photo, method, filter };
       const r = await this.sendSession();
       if (token !== this.loadToken) return;
       this.summary = r;

@@ -145,8 +145,8 @@ export class RenderClient {
   }
 
   /** Parse a recipe in the worker and set the session's warp up from it. */
-  loadRecipe(recipe: string, method: string | null, session = 0): Promise<{ summary: RecipeSummary; mesh: MeshInfo }> {
-    return this.call('recipe', { recipe, method, session });
+  loadRecipe(recipe: string, method: string | null, session = 0, filter: string | null = null): Promise<{ summary: RecipeSummary; mesh: MeshInfo }> {
+    return this.call('recipe', { recipe, method, filter, session });
   }
 
   /** Render now (in order with other calls); for animation frames. */

@@ -80,7 +80,8 @@ export interface Api {
   photo: { req: { session: number; width: number; height: number; rgba: ArrayBuffer }; res: null };
   /** Parse the recipe, scale it to the session's photo and set the warp up from it;
    * `method` overrides the recipe's (the widget's attribute). */
-  recipe: { req: { session: number; recipe: string; method: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo } };
+  /** `method` and `filter` override the recipe's (the widget's attributes); null keeps it. */
+  recipe: { req: { session: number; recipe: string; method: string | null; filter?: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo } };
   render: { req: { session: number; pose: Pose; preview: boolean }; res: FrameResult };
   /** Resolves to null when cancelled. Progress messages arrive meanwhile. */
   export: { req: { session: number; job: ExportJob }; res: ExportResult | null };

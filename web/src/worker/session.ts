@@ -17,9 +17,10 @@ interface Session {
   photo: SessionPhoto | null;
   full: Warper | null;
   half: Warper | null;
-  /** The recipe in pixels of the full-size photo, and its method override. */
+  /** The recipe in pixels of the full-size photo, and its method and filter overrides. */
   recipe: Recipe | null;
   method: string | null;
+  filter: string | null;
   /** Whether the half-size warper holds the recipe (anchors 0.5–1 px apart at full size
    * collide at half size; previews then render at full size). */
   halfOk: boolean;
@@ -30,7 +31,7 @@ const sessions = new Map<number, Session>();
 export function sessionOf(n: number): Session {
   let s = sessions.get(n);
   if (!s) {
-    s = { photo: null, full: null, half: null, recipe: null, method: null, halfOk: false };
+    s = { photo: null, full: null, half: null, recipe: null, method: null, filter: null, halfOk: false };
     sessions.set(n, s);
   }
   return s;
@@ -55,8 +56,8 @@ function halve(src: Uint8Array, w: number, h: number): { w: number; h: number; d
   return { w: hw, h: hh, data: out };
 }
 
-/** Set `w` up from `r` (scaled to `w`'s size when it differs), with the method override. */
-function configure(w: Warper, r: Recipe, method: string | null): void {
+/** Set `w` up from `r` (scaled to `w`'s size when it differs), with the overrides. */
+function configure(w: Warper, r: Recipe, method: string | null, filter: string | null): void {
   if (r.width === w.width && r.height === w.height) r.configure(w);
   else {
     const scaled = r.scaledTo(w.width, w.height);
@@ -67,6 +68,7 @@ function configure(w: Warper, r: Recipe, method: string | null): void {
     }
   }
   if (method !== null) w.setMethod(method);
+  if (filter !== null) w.setFilter(filter);
 }
 
 /** The recipe on the half-size warper, if it fits there (see `Session.halfOk`). */
@@ -74,7 +76,7 @@ function configureHalf(s: Session): void {
   s.halfOk = false;
   if (!s.half || !s.recipe) return;
   try {
-    configure(s.half, s.recipe, s.method);
+    configure(s.half, s.recipe, s.method, s.filter);
     s.halfOk = true;
   } catch {
     // Full size only, for this recipe.
@@ -140,7 +142,7 @@ export const sessionHandlers: Handlers = {
       s.recipe = null;
     }
     if (s.recipe) {
-      configure(s.full, s.recipe, s.method);
+      configure(s.full, s.recipe, s.method, s.filter);
       configureHalf(s);
     }
     return null;
@@ -157,15 +159,16 @@ export const sessionHandlers: Handlers = {
     }
     // Set up on the full-size warper first; on error put the last good recipe back.
     try {
-      configure(s.full, r, req.method);
+      configure(s.full, r, req.method, req.filter ?? null);
     } catch (e) {
       r.free();
-      if (s.recipe) configure(s.full, s.recipe, s.method);
+      if (s.recipe) configure(s.full, s.recipe, s.method, s.filter);
       throw e;
     }
     s.recipe?.free();
     s.recipe = r;
     s.method = req.method;
+    s.filter = req.filter ?? null;
     configureHalf(s);
     return { summary: summaryOf(r), mesh: meshOf(s.full) };
   },

@@ -1,6 +1,6 @@
 // The inspector: the warp method (the core's list), the sigma of the selected anchors, the
 // anchor count and the edited pose's name, and the anchor buttons' states.
-import { methods } from '../../core/index.ts';
+import { filters, methods } from '../../core/index.ts';
 import { setSigma } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
 import type { AppContext } from '../context.ts';
@@ -30,6 +30,14 @@ export function inspectorPanel(app: AppContext): { update(): void } {
     method.append(group);
   }
   const about = dom.one('#method-about');
+  const filter = dom.one<HTMLSelectElement>('#filter');
+  const filterList = filters();
+  const defaultFilter = filterList.find((f) => f.default)?.name ?? 'bicubic';
+  for (const f of filterList) {
+    const o = new Option(f.label, f.name);
+    o.title = f.description;
+    filter.append(o);
+  }
   const smoothing = dom.one<HTMLInputElement>('#smoothing');
   const smoothingLabel = dom.one('#smoothing-label');
 
@@ -45,6 +53,8 @@ export function inspectorPanel(app: AppContext): { update(): void } {
     sigma.placeholder = sel.length === 1 && app.session.mesh ? `auto (${(app.session.mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto';
     method.value = d.method ?? 'piecewise';
     method.disabled = !app.services.ready();
+    filter.value = d.filter ?? defaultFilter;
+    filter.title = filterList.find((f) => f.name === filter.value)?.description ?? '';
     const m = list.find((x) => x.name === method.value);
     about.textContent = m?.description ?? '';
     // Smoothing is the RBF's: shown where RBF folds are reported.
@@ -58,6 +68,9 @@ export function inspectorPanel(app: AppContext): { update(): void } {
   method.addEventListener('change', () => {
     const m = method.value;
     if (m !== (editor.doc.method ?? 'piecewise')) editor.commit({ ...editor.committed, method: m as typeof editor.committed.method });
+  });
+  filter.addEventListener('change', () => {
+    if (filter.value !== (editor.doc.filter ?? defaultFilter)) editor.commit({ ...editor.committed, filter: filter.value });
   });
   sigma.addEventListener('change', () => {
     const v = sigma.value.trim() === '' ? undefined : Number(sigma.value);

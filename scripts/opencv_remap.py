@@ -1,0 +1,27 @@
+#!/usr/bin/env python3
+"""Benchmark baseline: OpenCV's remap on a 1024x1024 RGBA frame, one thread, through a map
+that moves every pixel by a fraction of a pixel (nothing is a whole-pixel copy), with
+INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4, edge-replicated. Prints JSON: median ms per
+frame for each. Used by scripts/bench.mjs when Python with OpenCV is present; nothing in
+the app needs it."""
+import json, statistics, sys, time
+import cv2
+import numpy as np
+
+cv2.setNumThreads(1)
+side = int(sys.argv[1]) if len(sys.argv) > 1 else 1024
+img = (np.arange(side * side * 4, dtype=np.uint32) * 7 % 251).astype(np.uint8).reshape(side, side, 4)
+ys, xs = np.mgrid[0:side, 0:side].astype(np.float32)
+mx = xs + 0.3 + 0.2 * np.sin(ys / 50)
+my = ys + 0.4 + 0.2 * np.cos(xs / 40)
+out = {"opencv": cv2.__version__, "side": side}
+for name, interp in [("linear", cv2.INTER_LINEAR), ("cubic", cv2.INTER_CUBIC), ("lanczos4", cv2.INTER_LANCZOS4)]:
+    for _ in range(3):
+        cv2.remap(img, mx, my, interp, borderMode=cv2.BORDER_REPLICATE)
+    times = []
+    for _ in range(9):
+        t = time.perf_counter()
+        cv2.remap(img, mx, my, interp, borderMode=cv2.BORDER_REPLICATE)
+        times.append((time.perf_counter() - t) * 1000)
+    out[name] = statistics.median(times)
+print(json.dumps(out))
