@@ -45,7 +45,8 @@ describe('facewarp warp', () => {
     expect(r.status, r.stderr).toBe(0);
     const c = changed(out);
     expect(c.face).toBeGreaterThan(3000);
-    if (method !== 'rbf-paper') expect(c.face / c.all).toBeGreaterThan(0.6);
+    // rbf-paper too: its affine part comes from the pins and still anchors (the identity).
+    expect(c.face / c.all).toBeGreaterThan(0.6);
   });
 
   it.each(['perspective', 'bilinear', 'polynomial'])('%s (global) moves far more of the frame', (method) => {

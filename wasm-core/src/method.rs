@@ -66,7 +66,7 @@ impl Method {
         match self {
             Method::Piecewise => "Triangles between the anchors, each moved on its own: only the face's moving parts change.",
             Method::Rbf(Form::Displacement) => "Smooth Gaussian bumps around each moving anchor; sigma sets how far each reaches.",
-            Method::Rbf(Form::Paper) => "The paper's RBF with an affine part from the first anchors: it can move the whole frame.",
+            Method::Rbf(Form::Paper) => "The paper's RBF: an affine part fitted to the still anchors (all anchors when none hold still), plus Gaussians.",
             Method::Global(GlobalKind::Perspective) => "One perspective map for the whole photo: everything moves (a baseline).",
             Method::Global(GlobalKind::Bilinear) => "One bilinear map for the whole photo: everything moves (a baseline).",
             Method::Global(GlobalKind::Polynomial) => "One quadratic map for the whole photo: everything moves (a baseline).",
@@ -74,13 +74,12 @@ impl Method {
     }
 
     /// The fewest anchors the method solves with, and whether the pins count towards it
-    /// (a mesh and the global fits use them; the paper's affine part needs three of the
-    /// person's own anchors).
+    /// (a mesh, the global fits and the paper's affine part use them).
     pub fn min_anchors(self) -> (usize, bool) {
         match self {
             Method::Piecewise => (3, true),
             Method::Rbf(Form::Displacement) => (0, false),
-            Method::Rbf(Form::Paper) => (3, false),
+            Method::Rbf(Form::Paper) => (3, true),
             Method::Global(kind) => (kind.min_anchors(), true),
         }
     }

@@ -24,6 +24,8 @@ pub struct Report {
     pub condition: f64,
     /// True when the destination equalled the source and the photo was copied unchanged.
     pub identity: bool,
+    /// rbf-paper: what its affine part was fitted to (empty otherwise).
+    pub affine_from: String,
 }
 
 pub struct Warper {
@@ -241,6 +243,7 @@ impl Warper {
             Method::Rbf(form) => {
                 let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
                 report.condition = field.condition;
+                report.affine_from = field.affine_from.describe();
                 let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
                 report.fold_pixels = folds;
                 self.fold_marks = folds > 0;

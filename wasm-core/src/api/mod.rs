@@ -50,10 +50,17 @@ pub struct RenderInfo {
     fold_pixels: u32,
     condition: f64,
     identity: bool,
+    affine_from: String,
 }
 
 #[wasm_bindgen]
 impl RenderInfo {
+    /// rbf-paper: what its affine part was fitted to ("the 16 anchors that hold still", or
+    /// "all anchors (least squares)"); empty for the other methods.
+    #[wasm_bindgen(getter, js_name = affineFrom)]
+    pub fn affine_from(&self) -> String {
+        self.affine_from.clone()
+    }
     /// Piecewise: indices into `triangles()/3` of triangles that fold over.
     #[wasm_bindgen(getter, js_name = foldedTriangles)]
     pub fn folded_triangles(&self) -> Vec<u32> {
@@ -179,7 +186,7 @@ impl Warper {
     pub fn render(&mut self, dst: &[f64]) -> Result<RenderInfo, JsValue> {
         let pts = points(dst, "destination positions")?;
         let r = self.inner.render(&pts).map_err(js_error)?;
-        Ok(RenderInfo { folded: r.folded_triangles, fold_pixels: r.fold_pixels, condition: r.condition, identity: r.identity })
+        Ok(RenderInfo { folded: r.folded_triangles, fold_pixels: r.fold_pixels, condition: r.condition, identity: r.identity, affine_from: r.affine_from })
     }
 
     /// The last frame as a view into wasm memory: valid until the next call into the module.
