@@ -23,6 +23,11 @@ function posed(expression: string, method: string): RecipeDoc {
   return { ...doc, method, keyframes: [{ name: 'neutral' }, { name: expression, positions: pose }] };
 }
 
+/** The same face at another size and place (a small face of a group photo, say). */
+function smallFace(scale: number, at: Pair): Pair[] {
+  return LM.map(([x, y]) => [at[0] + (x - 223) * scale, at[1] + (y - 128) * scale]);
+}
+
 function render(doc: RecipeDoc) {
   const r = core.Recipe.parse(JSON.stringify(doc));
   const w = r.createWarper(new Uint8Array(photo.data));
@@ -53,4 +58,21 @@ describe('rbf-paper', () => {
     expect(worst).toBeLessThanOrEqual(1);
     expect(paper.foldPixels).toBe(rbf.foldPixels);
   });
+});
+
+describe('rbf renders the map it fitted', () => {
+  const cases: [string, Pair[], number][] = [['the astronaut', LM, 512], ['a face of a group photo (inter-ocular ≈ 30 px)', smallFace(0.65, [300, 260]), 512]];
+  for (const [face, lm, side] of cases) {
+    it.each(NAMED)(`${face}, %s: within 0.05 px of the exact map at every pixel the Gaussians reach`, (expression) => {
+      const doc = placeAnchors(emptyDoc(side, side, 'face'), landmarksToAnchors(lm, side, side), false);
+      const neutral = doc.anchors.map((a) => [a.x, a.y] as Pair);
+      const pose = expressionPose(doc.anchors, neutral, [{ expression, intensity: 1 }]);
+      const r = core.Recipe.parse(JSON.stringify({ ...doc, method: 'rbf', keyframes: [{ name: 'neutral' }, { name: expression, positions: pose }] }));
+      const w = r.createWarper(new Uint8Array(side * side * 4));
+      const err = w.rbfMapError(r.positionsAt(1));
+      w.free();
+      r.free();
+      expect(err).toBeLessThan(0.05);
+    });
+  }
 });

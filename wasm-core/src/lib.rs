@@ -21,7 +21,7 @@ mod mesh;
 mod method;
 mod piecewise;
 mod rbf;
-mod rbf_grid;
+mod rbf_render;
 mod recipe;
 mod resample;
 mod scale;

@@ -244,7 +244,7 @@ impl Warper {
                 let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
                 report.condition = field.condition;
                 report.affine_from = field.affine_from.describe();
-                let (_, folds) = crate::rbf_grid::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                let folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
                 report.fold_pixels = folds;
                 self.fold_marks = folds > 0;
             }
@@ -294,8 +294,9 @@ impl Warper {
     }
 
     /// The RBF steps of `render` run separately, for the benchmark: `stage` 0 = the fit
-    /// (system, LU, condition, weights), 1 = fit and field (support box, error-bounded
-    /// grid), 2 = the whole frame. Returns the grid step (0 for stage 0).
+    /// (system, LU, condition, weights), 1 = fit and field (support box, every Gaussian
+    /// evaluated over it), 2 = the whole frame. Returns the pixels of the support box (0 for
+    /// stage 0).
     pub fn rbf_stage(&mut self, dst: &[DVec2], stage: u8) -> Result<usize> {
         let (Method::Rbf(form), true) = (self.method, dst.len() == self.user_src.len()) else {
             return Err(CoreError::BadParameter("rbf_stage needs the rbf method and one position per anchor".into()));
@@ -306,7 +307,18 @@ impl Warper {
             return Ok(0);
         }
         let field = RbfField::fit(form, &self.src, &self.with_pins(dst), &self.sigma, self.smoothing)?;
-        Ok(if stage == 1 { crate::rbf_grid::field_step(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
+        Ok(if stage == 1 { crate::rbf_render::field_pixels(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
+    }
+
+    /// Tests: how far the map an RBF render uses is from the fitted map, at worst (px), for
+    /// pose `dst` (`rbf_render::max_map_error`).
+    pub fn rbf_map_error(&mut self, dst: &[DVec2]) -> Result<f64> {
+        let (Method::Rbf(form), true) = (self.method, dst.len() == self.user_src.len()) else {
+            return Err(CoreError::BadParameter("rbf_map_error needs an rbf method and one position per anchor".into()));
+        };
+        anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
+        let field = RbfField::fit(form, &self.src, &self.with_pins(dst), &self.sigma, self.smoothing)?;
+        Ok(crate::rbf_render::max_map_error(&field, self.image.width as usize, self.image.height as usize))
     }
 
     /// The backward map at one destination point for the given pose (tests, UI probes):

@@ -403,7 +403,7 @@ fn a_moving_face_stays_sharp_with_the_default_filter() {
         .collect();
     let dst: Vec<DVec2> = src.iter().map(|p| if p.x > 170.0 && p.x < 280.0 && p.y > 110.0 && p.y < 195.0 { *p + DVec2::new(0.45, 0.55) } else { *p }).collect();
     let before = laplacian_variance(&img.data, 512, mouth);
-    let mut ratio = |f: Filter, m: Method| {
+    let ratio = |f: Filter, m: Method| {
         let mut w = Warper::new(img.clone());
         w.set_method(m);
         w.set_filter(f);

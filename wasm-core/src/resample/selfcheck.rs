@@ -7,7 +7,7 @@ use super::scalar::{blend, sample_fixed};
 use super::span::{sample_interior, sample_row, sample_span, span_fixed};
 use crate::image::RgbaImage;
 
-/// Which bilinear kernel this build runs: `"simd128"` or `"scalar"`.
+/// Which resampling kernels this build runs: `"simd128"` or `"scalar"`.
 pub const KERNEL: &str = if cfg!(all(target_arch = "wasm32", target_feature = "simd128")) { "simd128" } else { "scalar" };
 
 /// A small deterministic generator (xorshift64) for self-checks and tests.

@@ -1,0 +1,199 @@
+//! Rendering an RBF backward map exactly: every Gaussian is evaluated at every pixel of its
+//! support (separably: one exponential per column and per row of its box, one multiply-add
+//! per pixel), so the rendered map is the fitted map to within the tails left out (each
+//! below `TAIL_PX`), everywhere, whatever the sigmas. (It replaced a coarse grid with
+//! bicubic interpolation whose error check, at probe points between nodes, missed sigmas
+//! of 3–5 px: 0.33 px off on Happy, 1 px on a wink, where 0.05 was promised.)
+//!
+//! Pixels outside every Gaussian's support (with an identity affine part) are copied, not
+//! resampled; folds are found per pixel from the map's finite differences.
+
+use crate::image::RgbaImage;
+use crate::rbf::RbfField;
+use crate::resample::{sample_row, Filter};
+
+/// Gaussian tails below this displacement (px) are left out: the rendered map is within a
+/// few of these of the exact one (the tails of the few Gaussians that overlap there).
+pub const TAIL_PX: f64 = 1.0 / 512.0;
+
+/// Inclusive pixel box.
+type Box = (usize, usize, usize, usize);
+
+/// Where Gaussian `i` displaces by at least `TAIL_PX`, clipped to the frame; None if nowhere.
+fn reach(f: &RbfField, i: usize, w: usize, h: usize) -> Option<Box> {
+    let wmax = f.wx[i].abs().max(f.wy[i].abs());
+    if wmax < TAIL_PX {
+        return None;
+    }
+    let r = f.sigma[i] * (2.0 * (wmax / TAIL_PX).ln()).sqrt();
+    let c = f.centers[i];
+    let (x0, x1) = ((c.x - r).floor().max(0.0), (c.x + r).ceil().min(w as f64 - 1.0));
+    let (y0, y1) = ((c.y - r).floor().max(0.0), (c.y + r).ceil().min(h as f64 - 1.0));
+    (x0 <= x1 && y0 <= y1).then_some((x0 as usize, y0 as usize, x1 as usize, y1 as usize))
+}
+
+/// The box where the map differs from the affine part (the union of the Gaussians'
+/// reach), or the whole frame when the affine part is not the identity; None when
+/// nothing moves.
+fn support(f: &RbfField, w: usize, h: usize) -> Option<Box> {
+    let identity = f.affine.m == [1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    if !identity {
+        return Some((0, 0, w - 1, h - 1));
+    }
+    (0..f.centers.len()).filter_map(|i| reach(f, i, w, h)).reduce(|a, b| (a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3)))
+}
+
+/// The Gaussian part over box `b`, row-major (x, y displacement per pixel).
+fn displacement(f: &RbfField, w: usize, h: usize, b: Box) -> (Vec<f32>, Vec<f32>) {
+    let (bw, bh) = (b.2 - b.0 + 1, b.3 - b.1 + 1);
+    let (mut dx, mut dy) = (vec![0f32; bw * bh], vec![0f32; bw * bh]);
+    let mut ex = vec![0f32; bw];
+    for i in 0..f.centers.len() {
+        let Some((x0, y0, x1, y1)) = reach(f, i, w, h) else { continue };
+        let (x0, y0, x1, y1) = (x0.max(b.0), y0.max(b.1), x1.min(b.2), y1.min(b.3));
+        if x0 > x1 || y0 > y1 {
+            continue;
+        }
+        let (c, k) = (f.centers[i], 0.5 / (f.sigma[i] * f.sigma[i]));
+        for x in x0..=x1 {
+            let d = x as f64 - c.x;
+            ex[x - b.0] = (-d * d * k).exp() as f32;
+        }
+        for y in y0..=y1 {
+            let d = y as f64 - c.y;
+            let ey = (-d * d * k).exp();
+            let (ax, ay) = ((f.wx[i] * ey) as f32, (f.wy[i] * ey) as f32);
+            let row = (y - b.1) * bw;
+            let (rx, ry) = (&mut dx[row + x0 - b.0..=row + x1 - b.0], &mut dy[row + x0 - b.0..=row + x1 - b.0]);
+            for ((px, py), e) in rx.iter_mut().zip(ry.iter_mut()).zip(&ex[x0 - b.0..=x1 - b.0]) {
+                *px += ax * e;
+                *py += ay * e;
+            }
+        }
+    }
+    (dx, dy)
+}
+
+/// The box's size when the map is rendered exactly (the benchmark's "field" stage): the
+/// number of pixels whose displacement is evaluated.
+pub fn field_pixels(f: &RbfField, w: usize, h: usize) -> usize {
+    support(f, w, h).map_or(0, |b| {
+        let _ = displacement(f, w, h, b);
+        (b.2 - b.0 + 1) * (b.3 - b.1 + 1)
+    })
+}
+
+/// The largest distance (px, per axis) between the source positions `render` uses (on the
+/// resampler's 1/256 px grid) and the exact fitted map, over every pixel of the support box
+/// (outside it every Gaussian is under `TAIL_PX`). A check for tests and the benchmark.
+pub fn max_map_error(f: &RbfField, w: usize, h: usize) -> f64 {
+    let Some(b) = support(f, w, h) else { return 0.0 };
+    let (dx, dy) = displacement(f, w, h, b);
+    let (a, bw) = (f.affine.m, b.2 - b.0 + 1);
+    let mut worst = 0.0f64;
+    for y in b.1..=b.3 {
+        let (yf, row) = (y as f64, (y - b.1) * bw);
+        let (sx0, sy0) = (a[0] * b.0 as f64 + a[1] * yf + a[2], a[3] * b.0 as f64 + a[4] * yf + a[5]);
+        let (ax0, ay0) = ((sx0 * 256.0).floor(), (sy0 * 256.0).floor());
+        let (fx0, fy0) = ((sx0 * 256.0 - ax0) as f32 + 0.5, (sy0 * 256.0 - ay0) as f32 + 0.5);
+        let (adx, ady) = ((a[0] * 256.0) as f32, (a[3] * 256.0) as f32);
+        for i in 0..bw {
+            let k = i as f32;
+            // As `render` computes them.
+            let fx = (ax0 + (fx0 + adx * k + dx[row + i] * 256.0).floor() as f64) / 256.0;
+            let fy = (ay0 + (fy0 + ady * k + dy[row + i] * 256.0).floor() as f64) / 256.0;
+            let q = f.map_point(glam::DVec2::new((b.0 + i) as f64, yf));
+            worst = worst.max((fx - q.x).abs()).max((fy - q.y).abs());
+        }
+    }
+    worst
+}
+
+/// Render `f` into `out`; returns the pixels where the map folds (Jacobian determinant ≤ 0
+/// by forward differences), which are also marked in `fold_mask`.
+pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> u32 {
+    let (w, h) = (img.width as usize, img.height as usize);
+    let a = f.affine.m;
+    out.copy_from_slice(&img.data);
+    let Some(b) = support(f, w, h) else { return 0 };
+    let (dx, dy) = displacement(f, w, h, b);
+    let (bw, bh) = (b.2 - b.0 + 1, b.3 - b.1 + 1);
+    let stride = w * 4;
+    let (mut fxs, mut fys) = (vec![0i32; bw], vec![0i32; bw]);
+    for y in b.1..=b.3 {
+        // Source positions in the resampler's 1/256 px grid; the affine part exact in f64
+        // at the row start, then stepped in f32 (a few 1/256 px units of slack at most).
+        let yf = y as f64;
+        let row = (y - b.1) * bw;
+        let (sx0, sy0) = (a[0] * b.0 as f64 + a[1] * yf + a[2], a[3] * b.0 as f64 + a[4] * yf + a[5]);
+        // In 1/256 px, relative to the row start (small numbers, so f32 keeps 1/256 px
+        // exactly over any row): a branch-free loop the compiler vectorises. `as i32`
+        // saturates; negative positions clamp to the edge either way.
+        let (ax0, ay0) = ((sx0 * 256.0).floor(), (sy0 * 256.0).floor());
+        let (fx0, fy0) = ((sx0 * 256.0 - ax0) as f32 + 0.5, (sy0 * 256.0 - ay0) as f32 + 0.5);
+        let (adx, ady) = ((a[0] * 256.0) as f32, (a[3] * 256.0) as f32);
+        let (bx, by) = (ax0.clamp(-1e9, 1e9) as i32, ay0.clamp(-1e9, 1e9) as i32);
+        for i in 0..bw {
+            let k = i as f32;
+            fxs[i] = bx.saturating_add((fx0 + adx * k + dx[row + i] * 256.0).floor() as i32);
+            fys[i] = by.saturating_add((fy0 + ady * k + dy[row + i] * 256.0).floor() as i32);
+        }
+        // Pixels that map to themselves (below half a resampling step) keep the copy.
+        sample_row(img, &mut out[y * stride + b.0 * 4..y * stride + (b.2 + 1) * 4], &fxs, &fys, b.0 as u32, y as u32, filter);
+    }
+    // Folds: det(A + ∇d) ≤ 0, forward differences (the last row and column of the box use
+    // their neighbour's).
+    let mut folds = 0u32;
+    if bw >= 2 && bh >= 2 {
+        for y in 0..bh {
+            let y0 = y.min(bh - 2);
+            for x in 0..bw {
+                let x0 = x.min(bw - 2);
+                let k = y0 * bw + x0;
+                let j00 = a[0] + (dx[k + 1] - dx[k]) as f64;
+                let j01 = a[1] + (dx[k + bw] - dx[k]) as f64;
+                let j10 = a[3] + (dy[k + 1] - dy[k]) as f64;
+                let j11 = a[4] + (dy[k + bw] - dy[k]) as f64;
+                if j00 * j11 - j01 * j10 <= 0.0 {
+                    fold_mask[(y + b.1) * w + x + b.0] = 1;
+                    folds += 1;
+                }
+            }
+        }
+    }
+    folds
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rbf::{Form, RbfField};
+    use glam::DVec2;
+
+    #[test]
+    fn the_rendered_map_is_the_fitted_map_at_every_pixel() {
+        // Small sigmas (3–5 px, where a coarse grid went wrong) and a wide one.
+        let src = [DVec2::new(20.0, 22.0), DVec2::new(26.0, 24.0), DVec2::new(23.0, 30.0), DVec2::new(45.0, 45.0), DVec2::new(60.0, 20.0)];
+        let dst = [DVec2::new(20.0, 27.0), DVec2::new(26.0, 21.0), DVec2::new(23.0, 31.0), DVec2::new(47.0, 44.0), DVec2::new(60.0, 20.0)];
+        let f = RbfField::fit(Form::Displacement, &src, &dst, &[3.3, 3.5, 4.5, 12.0, 5.0], 0.0).unwrap();
+        let (w, h) = (80, 70);
+        let b = support(&f, w, h).unwrap();
+        let (dx, dy) = displacement(&f, w, h, b);
+        let bw = b.2 - b.0 + 1;
+        let mut worst = 0.0f64;
+        for y in 0..h {
+            for x in 0..w {
+                let p = DVec2::new(x as f64, y as f64);
+                let exact = f.map_point(p) - p;
+                let got = if x >= b.0 && x <= b.2 && y >= b.1 && y <= b.3 {
+                    let k = (y - b.1) * bw + x - b.0;
+                    DVec2::new(dx[k] as f64, dy[k] as f64)
+                } else {
+                    DVec2::ZERO
+                };
+                worst = worst.max((got - exact).abs().max_element());
+            }
+        }
+        assert!(worst < 0.01, "worst {worst} px");
+    }
+}
