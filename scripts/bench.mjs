@@ -94,7 +94,7 @@ async function coreBench() {
           // Step-wise: the fit alone, fit + field (support box, error-bounded grid), the whole frame.
           const fit = time(() => w.rbfStage(dst, 0));
           const field = time(() => w.rbfStage(dst, 1));
-          row.steps = { fitMs: fit, fieldMs: Math.max(0, field - fit), resampleMs: Math.max(0, ms - field), gridStep: w.rbfStage(dst, 1) };
+          row.steps = { fitMs: fit, fieldMs: Math.max(0, field - fit), resampleMs: Math.max(0, ms - field), supportPx: w.rbfStage(dst, 1) };
         }
         results.core.push(row);
         w.free();
@@ -502,8 +502,8 @@ if (only) {
 
 const pad = (s, n) => String(s).padEnd(n);
 console.log(`\nfacewarp bench: ${results.machine.cores} cores (${results.machine.cpu}), Node ${results.machine.node}, Chromium ${results.machine.chromium ?? '?'}; one core per measurement\n`);
-console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}${pad('Mpix/s', 8)}${pad('wasm MB', 9)}rbf steps: fit / field / resample ms (grid step)`);
-const steps = (s) => (s ? `${s.fitMs.toFixed(2)} / ${s.fieldMs.toFixed(2)} / ${s.resampleMs.toFixed(2)} (${s.gridStep})` : '');
+console.log(`${pad('where', 13)}${pad('method', 11)}${pad('side', 6)}${pad('anchors', 9)}${pad('ms/frame', 10)}${pad('Mpix/s', 8)}${pad('wasm MB', 9)}rbf steps: fit / field / resample ms (support px)`);
+const steps = (s) => (s ? `${s.fitMs.toFixed(2)} / ${s.fieldMs.toFixed(2)} / ${s.resampleMs.toFixed(2)} (${s.supportPx} px evaluated)` : '');
 for (const r of results.core) console.log(`${pad(r.where, 13)}${pad(r.method, 11)}${pad(r.side, 6)}${pad(r.anchors, 9)}${pad(r.ms.toFixed(2), 10)}${pad(r.mpixPerS.toFixed(0), 8)}${pad(r.wasmMemoryMB?.toFixed(1) ?? '', 9)}${steps(r.steps)}`);
 console.log(`resampling kernels in the wasm: ${results.kernel}`);
 {

@@ -76,3 +76,66 @@ describe('rbf renders the map it fitted', () => {
     });
   }
 });
+
+describe('rbf stays local, and smooth at the mouth', () => {
+  // Winks are the lids' job (a separate fix): here the expressions that move brows, mouth
+  // and jaw. Measured on this layout: 0.3–2.2 % of changed pixels lie beyond 3 sigma of
+  // every moved anchor (12–36 % before still anchors were narrowed and sigma went by
+  // region); the smallest Jacobian determinant around the mouth 0.11–0.65 (−0.45 on a big
+  // smile before, with 26 folded pixels).
+  const faceOnly = NAMED.filter((k) => !k.startsWith('wink'));
+  it.each(faceOnly)('%s: no fold, the motion stays near the moved anchors, no dimple at the mouth', (expression) => {
+    const doc = posed(expression, 'rbf');
+    const r = core.Recipe.parse(JSON.stringify(doc));
+    const w = r.createWarper(new Uint8Array(photo.data));
+    const d = r.positionsAt(1);
+    const info = w.render(d);
+    expect(info.foldPixels).toBe(0);
+    const out = w.output();
+    const sig = w.sigmas();
+    const pose = doc.keyframes[1].positions!;
+    const moved = doc.anchors.map((_, i) => i).filter((i) => pose[i][0] !== doc.anchors[i].x || pose[i][1] !== doc.anchors[i].y);
+    let changedPx = 0;
+    let far = 0;
+    for (let y = 0; y < 512; y++) for (let x = 0; x < 512; x++) {
+      const k = (y * 512 + x) * 4;
+      if (out[k] === photo.data[k] && out[k + 1] === photo.data[k + 1] && out[k + 2] === photo.data[k + 2]) continue;
+      changedPx++;
+      if (moved.every((i) => Math.hypot(x - pose[i][0], y - pose[i][1]) > 3 * sig[i])) far++;
+    }
+    expect(far / changedPx).toBeLessThan(0.05);
+    const mouth = pose.filter((_, i) => (doc.anchors[i].landmark ?? -1) >= 48);
+    const box = [Math.min(...mouth.map((p) => p[0])) - 8, Math.max(...mouth.map((p) => p[0])) + 8, Math.min(...mouth.map((p) => p[1])) - 8, Math.max(...mouth.map((p) => p[1])) + 8];
+    let minDet = Infinity;
+    for (let y = Math.floor(box[2]); y < box[3]; y++) for (let x = Math.floor(box[0]); x < box[1]; x++) {
+      const q = w.mapPoint(d, x, y)!, qx = w.mapPoint(d, x + 1, y)!, qy = w.mapPoint(d, x, y + 1)!;
+      minDet = Math.min(minDet, (qx[0] - q[0]) * (qy[1] - q[1]) - (qy[0] - q[0]) * (qx[1] - q[1]));
+    }
+    expect(minDet).toBeGreaterThan(0);
+    info.free();
+    w.free();
+    r.free();
+  });
+
+  it('sigma goes by region of the face: widest at the mouth corners, narrowest at the eyes; a recipe-wide or own sigma wins', () => {
+    const doc = posed('happy', 'rbf');
+    const sigmaOf = (d: RecipeDoc) => {
+      const r = core.Recipe.parse(JSON.stringify(d));
+      const w = r.createWarper(new Uint8Array(photo.data));
+      const s = Array.from(w.sigmas() as Float64Array);
+      w.free();
+      r.free();
+      return s;
+    };
+    const s = sigmaOf(doc);
+    const at = (lm: number) => s[doc.anchors.findIndex((a) => a.landmark === lm)];
+    expect(at(48)).toBeGreaterThan(at(19));
+    expect(at(19)).toBeGreaterThan(at(37));
+    expect(at(54)).toBeCloseTo(at(48), 6);
+    expect(sigmaOf({ ...doc, sigma: 6 }).slice(0, doc.anchors.length).every((v) => v === 6)).toBe(true);
+    const own = structuredClone(doc);
+    own.anchors[doc.anchors.findIndex((a) => a.landmark === 48)].sigma = 2.5;
+    const so = sigmaOf(own);
+    expect(so[doc.anchors.findIndex((a) => a.landmark === 48)]).toBe(2.5);
+  });
+});

@@ -139,6 +139,33 @@ pub fn default_sigmas(points: &[DVec2], width: u32, height: u32) -> Vec<f64> {
     raw.into_iter().map(|s| s.min(cap).max(MIN_SIGMA)).collect()
 }
 
+/// The default sigma of an anchor on iBUG 300-W landmark `lm`, in units of the face's
+/// inter-ocular distance (between the eye centres), where the spacing-based default does
+/// not suit: wider at the mouth corners, as the paper says (a narrow Gaussian there puts a
+/// dimple in a smile: Jacobian determinant −0.45 on a big smile, 0.4 with this), and along
+/// the jaw and brows, which move as wholes. The lips, eyes and nose keep the spacing-based
+/// default: wide Gaussians on lips a few pixels apart pull them through each other when
+/// they press together (Anger), and a lid moves a few pixels next to an eye that must not.
+pub fn landmark_sigma(lm: u8) -> Option<f64> {
+    match lm {
+        0..=16 => Some(0.16),  // jaw line
+        17..=26 => Some(0.13), // brows
+        48 | 54 => Some(0.20), // mouth corners
+        _ => None,
+    }
+}
+
+/// The inter-ocular distance of a face from its landmark anchors (the mean of 36–41 and of
+/// 42–47), if both eyes are there.
+pub fn inter_ocular(landmarks: &[(u8, DVec2)]) -> Option<f64> {
+    let eye = |r: std::ops::RangeInclusive<u8>| {
+        let pts: Vec<DVec2> = landmarks.iter().filter(|(l, _)| r.contains(l)).map(|(_, p)| *p).collect();
+        (pts.len() >= 2).then(|| pts.iter().fold(DVec2::ZERO, |a, p| a + *p) / pts.len() as f64)
+    };
+    let d = eye(36..=41)?.distance(eye(42..=47)?);
+    (d > 1.0).then_some(d)
+}
+
 /// How many times the median default sigma any default sigma may be.
 pub const SPARSE_SIGMA_CAP: f64 = 2.0;
 

@@ -372,7 +372,27 @@ impl Recipe {
         warper.set_smoothing(self.smoothing)?;
         warper.set_filter(self.filter);
         warper.set_sigma_all(self.sigma)?;
-        warper.set_anchors(&self.sources(), &self.sigmas())
+        // Anchors on face landmarks (Find face) without a sigma of their own, and no
+        // recipe-wide sigma: sigma by region of the face (`anchors::landmark_sigma`), made
+        // narrower together until the system is well conditioned at the neutral pose.
+        let on_face: Vec<(u8, DVec2)> = self.anchors.iter().filter_map(|a| a.landmark.map(|l| (l, a.pos))).collect();
+        let iod = if self.sigma.is_none() { anchors::inter_ocular(&on_face) } else { None };
+        let Some(iod) = iod else { return warper.set_anchors(&self.sources(), &self.sigmas()) };
+        let (lo, hi) = (anchors::MIN_SIGMA, anchors::max_sigma(self.width, self.height));
+        let mut scale = 1.0;
+        for _ in 0..8 {
+            let sig: Vec<Option<f64>> = self
+                .anchors
+                .iter()
+                .map(|a| a.sigma.or_else(|| a.landmark.and_then(anchors::landmark_sigma).map(|f| (f * iod * scale).clamp(lo, hi))))
+                .collect();
+            warper.set_anchors(&self.sources(), &sig)?;
+            if warper.neutral_condition().is_ok_and(|c| c <= crate::rbf::WARN_CONDITION) {
+                break;
+            }
+            scale *= 0.85;
+        }
+        Ok(())
     }
 
     pub fn to_value(&self) -> Value {

@@ -28,6 +28,22 @@ pub struct Report {
     pub affine_from: String,
 }
 
+/// The sigmas of a frame: an anchor that holds still in this pose keeps its Gaussian no
+/// wider than the narrowest moving anchor's. It is there to hold its point, not to carry
+/// motion: a wide still Gaussian spreads the face's motion into hair, neck and collar
+/// (measured on the astronaut's Find-face layout: 12–36 % of the pixels an expression
+/// changed lay beyond 3 σ of every moved anchor; about 1 % with this cap).
+pub(crate) fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
+    let moving: Vec<f64> = (0..src.len()).filter(|&i| src[i] != dst[i]).map(|i| sigma[i]).collect();
+    if moving.is_empty() {
+        return sigma.to_vec();
+    }
+    let mut sorted = moving;
+    sorted.sort_by(f64::total_cmp);
+    let cap = sorted[0];
+    (0..src.len()).map(|i| if src[i] == dst[i] { sigma[i].min(cap) } else { sigma[i] }).collect()
+}
+
 pub struct Warper {
     image: RgbaImage,
     method: Method,
@@ -189,6 +205,18 @@ impl Warper {
         Ok(())
     }
 
+    /// The RBF field of one frame (`all_dst`: every anchor's destination, pins included),
+    /// with the still anchors' sigmas narrowed (`still_sigmas`).
+    fn fit_frame(&self, form: crate::rbf::Form, all_dst: &[DVec2]) -> Result<RbfField> {
+        RbfField::fit(form, &self.src, all_dst, &still_sigmas(&self.src, all_dst, &self.sigma), self.smoothing)
+    }
+
+    /// The RBF system's condition number at the neutral pose (every anchor where it is):
+    /// how well the sigmas suit the spacing, before any pose.
+    pub fn neutral_condition(&self) -> Result<f64> {
+        Ok(RbfField::fit(crate::rbf::Form::Displacement, &self.src, &self.src, &self.sigma, self.smoothing)?.condition)
+    }
+
     /// Render one frame with the user anchors at `dst` (pins stay put).
     pub fn render(&mut self, dst: &[DVec2]) -> Result<Report> {
         let (w, h) = (self.image.width, self.image.height);
@@ -241,7 +269,7 @@ impl Warper {
                 report.folded_triangles = pw.folded;
             }
             Method::Rbf(form) => {
-                let field = RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?;
+                let field = self.fit_frame(form, &all_dst)?;
                 report.condition = field.condition;
                 report.affine_from = field.affine_from.describe();
                 let folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
@@ -306,7 +334,7 @@ impl Warper {
             self.render(dst)?;
             return Ok(0);
         }
-        let field = RbfField::fit(form, &self.src, &self.with_pins(dst), &self.sigma, self.smoothing)?;
+        let field = self.fit_frame(form, &self.with_pins(dst))?;
         Ok(if stage == 1 { crate::rbf_render::field_pixels(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
     }
 
@@ -317,7 +345,7 @@ impl Warper {
             return Err(CoreError::BadParameter("rbf_map_error needs an rbf method and one position per anchor".into()));
         };
         anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
-        let field = RbfField::fit(form, &self.src, &self.with_pins(dst), &self.sigma, self.smoothing)?;
+        let field = self.fit_frame(form, &self.with_pins(dst))?;
         Ok(crate::rbf_render::max_map_error(&field, self.image.width as usize, self.image.height as usize))
     }
 
@@ -341,7 +369,7 @@ impl Warper {
                 self.ensure_mesh()?;
                 self.mesh.as_ref().and_then(|m| Piecewise::new(m, &self.src, &all_dst, self.image.width, self.image.height).map_point(p))
             }
-            Method::Rbf(form) => Some(RbfField::fit(form, &self.src, &all_dst, &self.sigma, self.smoothing)?.map_point(p)),
+            Method::Rbf(form) => Some(self.fit_frame(form, &all_dst)?.map_point(p)),
             Method::Global(kind) => Some(GlobalMap::fit(kind, &self.src, &all_dst)?.map_point(p)),
         };
         Ok(q.filter(|q| q.x.is_finite() && q.y.is_finite()))
