@@ -140,7 +140,7 @@ async function coreBench() {
   results.filters = [];
   {
     const { src, dst } = anchors(68, 1024);
-    for (const method of ['piecewise', 'rbf']) for (const f of core.filterList()) {
+    for (const method of ['piecewise', 'smooth', 'rbf']) for (const f of core.filterList()) {
       const w = new core.Warper(1024, 1024, big);
       w.setMethod(method);
       w.setFilter(f.name);
@@ -509,7 +509,7 @@ console.log(`resampling kernels in the wasm: ${results.kernel}`);
 {
   const cv = results.opencvRemap;
   const row = (m) => results.filters.filter((r) => r.method === m).map((r) => `${r.filter} ${r.ms.toFixed(2)} ms`).join(', ');
-  for (const m of ['piecewise', 'rbf']) console.log(`filters at 1024², 68 anchors, ${m}: ${row(m)}`);
+  for (const m of ['piecewise', 'smooth', 'rbf']) console.log(`filters at 1024², 68 anchors, ${m}: ${row(m)}`);
   if (cv) {
     const pc = results.filters.find((r) => r.method === 'piecewise' && r.filter === 'bicubic').ms;
     console.log(`OpenCV ${cv.opencv} remap 1024² (one thread, fractional map): linear ${cv.linear.toFixed(2)} ms, cubic ${cv.cubic.toFixed(2)} ms, lanczos4 ${cv.lanczos4.toFixed(2)} ms; piecewise bicubic ÷ remap cubic = ${(pc / cv.cubic).toFixed(2)}`);

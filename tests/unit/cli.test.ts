@@ -39,7 +39,7 @@ function changed(file: string) {
 }
 
 describe('facewarp warp', () => {
-  it.each(['piecewise', 'rbf', 'rbf-paper'])('%s changes the face and little else', (method) => {
+  it.each(['piecewise', 'smooth', 'rbf', 'rbf-paper'])('%s changes the face and little else', (method) => {
     const out = join(tmp, `${method}.png`);
     const r = cli(...warpArgs(out, '--method', method));
     expect(r.status, r.stderr).toBe(0);

@@ -139,3 +139,73 @@ describe('rbf stays local, and smooth at the mouth', () => {
     expect(so[doc.anchors.findIndex((a) => a.landmark === 48)]).toBe(2.5);
   });
 });
+
+describe('smooth has no creases', () => {
+  it.each(['big-smile', 'surprise', 'happy'])('%s: the derivative is continuous across the moving triangles\' edges (piecewise jumps there); anchors land; still triangles stay', (expression) => {
+    const maps = Object.fromEntries(['piecewise', 'smooth'].map((m) => {
+      const doc = posed(expression, m);
+      const r = core.Recipe.parse(JSON.stringify(doc));
+      const w = r.createWarper(new Uint8Array(photo.data));
+      return [m, { doc, r, w, d: r.positionsAt(1) }];
+    }));
+    const { doc, w, d } = maps.smooth;
+    const pose = doc.keyframes[1].positions!;
+    // Every anchor lands where it was sent.
+    for (let i = 0; i < doc.anchors.length; i += 3) {
+      const q = w.mapPoint(d, pose[i][0], pose[i][1])!;
+      expect(Math.hypot(q[0] - doc.anchors[i].x, q[1] - doc.anchors[i].y)).toBeLessThan(1e-6);
+    }
+    // Across each edge between two moving anchors: the slope just left and right of its
+    // midpoint, along the edge's normal.
+    const tris = Array.from(maps.piecewise.w.triangles() as Uint32Array);
+    const all = Array.from(maps.piecewise.w.allSources() as Float64Array);
+    const nUser = doc.anchors.length;
+    const dstOf = (i: number): Pair => (i < nUser ? pose[i] : [all[2 * i], all[2 * i + 1]]);
+    const moving = (i: number) => i < nUser && (pose[i][0] !== doc.anchors[i].x || pose[i][1] !== doc.anchors[i].y);
+    const edges = new Set<string>();
+    for (let t = 0; t < tris.length; t += 3) for (let k = 0; k < 3; k++) {
+      const [a, b] = [tris[t + k], tris[t + ((k + 1) % 3)]];
+      if (moving(a) && moving(b)) edges.add(`${Math.min(a, b)},${Math.max(a, b)}`);
+    }
+    const jump = (m: 'piecewise' | 'smooth', a: Pair, b: Pair, h: number, e: number) => {
+      const { w: wm, d: dm } = maps[m];
+      const mid: Pair = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
+      const len = Math.hypot(b[0] - a[0], b[1] - a[1]);
+      const n: Pair = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
+      const at = (s: number) => wm.mapPoint(dm, mid[0] + n[0] * s, mid[1] + n[1] * s)!;
+      const slope = (s0: number, s1: number) => { const p = at(s0), q = at(s1); return [(q[0] - p[0]) / (s1 - s0), (q[1] - p[1]) / (s1 - s0)]; };
+      const [l, r] = [slope(-h, -e), slope(e, h)];
+      return Math.hypot(l[0] - r[0], l[1] - r[1]);
+    };
+    // Slopes over a short stretch each side of the edge: a crease keeps its jump however
+    // short the stretch; a smooth map's slopes differ only by its curvature over it (which
+    // can be strong in a sliver: the inner-lip corner sits 1 px from the outer one).
+    const jumps = { piecewise: [] as number[], smooth: [] as number[] };
+    const fine = { piecewise: [] as number[], smooth: [] as number[] };
+    for (const key of edges) {
+      const [a, b] = key.split(',').map(Number);
+      for (const m of ['piecewise', 'smooth'] as const) {
+        jumps[m].push(jump(m, dstOf(a), dstOf(b), 0.04, 0.002));
+        fine[m].push(jump(m, dstOf(a), dstOf(b), 2e-4, 1e-6));
+      }
+    }
+    expect(edges.size).toBeGreaterThan(20);
+    const mean = (v: number[]) => v.reduce((s, x) => s + x, 0) / v.length;
+    expect(mean(jumps.piecewise)).toBeGreaterThan(0.05);
+    // At a pixel's scale smooth bends far less across edges than piecewise creases…
+    expect(mean(jumps.smooth)).toBeLessThan(mean(jumps.piecewise) / 5);
+    // …and at the edge itself there is no jump at all (piecewise keeps its).
+    expect(Math.max(...fine.smooth)).toBeLessThan(0.02);
+    expect(mean(fine.piecewise)).toBeGreaterThan(0.05);
+    // The photo where no anchor of a triangle moves: pixels far from the face are the photo's.
+    const info = w.render(d);
+    expect(info.foldedTriangles.length).toBe(0);
+    info.free();
+    const out = w.output();
+    for (const [x, y] of [[20, 20], [480, 300], [256, 480], [60, 400]]) {
+      const k = (y * 512 + x) * 4;
+      expect([out[k], out[k + 1], out[k + 2]]).toEqual([photo.data[k], photo.data[k + 1], photo.data[k + 2]]);
+    }
+    for (const m of Object.values(maps)) { m.w.free(); m.r.free(); }
+  });
+});

@@ -25,6 +25,7 @@ mod rbf_render;
 mod recipe;
 mod resample;
 mod scale;
+mod smooth;
 mod timeline;
 mod warp;
 

@@ -10,14 +10,17 @@ use crate::rbf::Form;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     Piecewise,
+    /// Clough–Tocher C1 patches over the piecewise mesh (`smooth.rs`).
+    Smooth,
     Rbf(Form),
     Global(GlobalKind),
 }
 
 impl Method {
     /// Every method, in menu order: the one list the app, the widget and the CLI read.
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
         Method::Piecewise,
+        Method::Smooth,
         Method::Rbf(Form::Displacement),
         Method::Rbf(Form::Paper),
         Method::Global(GlobalKind::Perspective),
@@ -32,6 +35,7 @@ impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::Piecewise => "piecewise",
+            Method::Smooth => "smooth",
             Method::Rbf(Form::Displacement) => "rbf",
             Method::Rbf(Form::Paper) => "rbf-paper",
             Method::Global(kind) => kind.name(),
@@ -42,6 +46,7 @@ impl Method {
     pub fn label(self) -> &'static str {
         match self {
             Method::Piecewise => "Piecewise affine",
+            Method::Smooth => "Smooth (C1 triangles)",
             Method::Rbf(Form::Displacement) => "Gaussian RBF",
             Method::Rbf(Form::Paper) => "Gaussian RBF (paper's form)",
             Method::Global(GlobalKind::Perspective) => "Perspective (global)",
@@ -58,13 +63,14 @@ impl Method {
     /// form (its affine part moves the whole frame with the first anchors) and the global
     /// baselines.
     pub fn for_comparison(self) -> bool {
-        !matches!(self, Method::Piecewise | Method::Rbf(Form::Displacement))
+        !matches!(self, Method::Piecewise | Method::Smooth | Method::Rbf(Form::Displacement))
     }
 
     /// One line a person reads to choose.
     pub fn description(self) -> &'static str {
         match self {
             Method::Piecewise => "Triangles between the anchors, each moved on its own: only the face's moving parts change.",
+            Method::Smooth => "The same triangles with curved (cubic) insides: no creases along their edges; only the face's moving parts change.",
             Method::Rbf(Form::Displacement) => "Smooth Gaussian bumps around each moving anchor; sigma sets how far each reaches.",
             Method::Rbf(Form::Paper) => "The paper's RBF: an affine part fitted to the still anchors (all anchors when none hold still), plus Gaussians.",
             Method::Global(GlobalKind::Perspective) => "One perspective map for the whole photo: everything moves (a baseline).",
@@ -77,7 +83,7 @@ impl Method {
     /// (a mesh, the global fits and the paper's affine part use them).
     pub fn min_anchors(self) -> (usize, bool) {
         match self {
-            Method::Piecewise => (3, true),
+            Method::Piecewise | Method::Smooth => (3, true),
             Method::Rbf(Form::Displacement) => (0, false),
             Method::Rbf(Form::Paper) => (3, true),
             Method::Global(kind) => (kind.min_anchors(), true),

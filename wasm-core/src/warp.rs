@@ -250,7 +250,7 @@ impl Warper {
             // The RBF map is centred on destinations: two anchors there cannot map to two places.
             anchors::check_spacing(&all_dst, "destination")?;
         }
-        if method == Method::Piecewise {
+        if matches!(method, Method::Piecewise | Method::Smooth) {
             self.ensure_mesh()?;
             if self.mesh.as_ref().is_some_and(|m| m.triangles.is_empty()) {
                 return Err(CoreError::SingularSystem("the anchors are collinear: no triangle can be formed".into()));
@@ -267,6 +267,13 @@ impl Warper {
                 let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h);
                 pw.render(&self.image, &mut self.out, self.filter);
                 report.folded_triangles = pw.folded;
+            }
+            Method::Smooth => {
+                let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
+                let sm = crate::smooth::Smooth::new(mesh, &self.src, &all_dst);
+                self.out.copy_from_slice(&self.image.data);
+                sm.render(&self.image, &mut self.out, self.filter);
+                report.folded_triangles = sm.folded;
             }
             Method::Rbf(form) => {
                 let field = self.fit_frame(form, &all_dst)?;
@@ -368,6 +375,10 @@ impl Warper {
             Method::Piecewise => {
                 self.ensure_mesh()?;
                 self.mesh.as_ref().and_then(|m| Piecewise::new(m, &self.src, &all_dst, self.image.width, self.image.height).map_point(p))
+            }
+            Method::Smooth => {
+                self.ensure_mesh()?;
+                self.mesh.as_ref().and_then(|m| crate::smooth::Smooth::new(m, &self.src, &all_dst).map_point(p))
             }
             Method::Rbf(form) => Some(self.fit_frame(form, &all_dst)?.map_point(p)),
             Method::Global(kind) => Some(GlobalMap::fit(kind, &self.src, &all_dst)?.map_point(p)),

@@ -31,7 +31,7 @@ beforeAll(async () => {
 
 describe('Warper', () => {
   it('renders every method, and each changes the face', () => {
-    expect(core.methodList().map((m: { name: string }) => m.name)).toEqual(['piecewise', 'rbf', 'rbf-paper', 'perspective', 'bilinear', 'polynomial']);
+    expect(core.methodList().map((m: { name: string }) => m.name)).toEqual(['piecewise', 'smooth', 'rbf', 'rbf-paper', 'perspective', 'bilinear', 'polynomial']);
     for (const { name: method } of core.methodList()) {
       const w = new core.Warper(512, 512, rgba);
       w.setMethod(method);
