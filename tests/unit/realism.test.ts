@@ -209,3 +209,51 @@ describe('smooth has no creases', () => {
     for (const m of Object.values(maps)) { m.w.free(); m.r.free(); }
   });
 });
+
+describe('closing eyes, and expressions combined', () => {
+  const pose2 = (lm: Pair[], side: number, mix: { expression: string; intensity: number }[], method: string) => {
+    const doc = placeAnchors(emptyDoc(side, side, 'face'), landmarksToAnchors(lm, side, side), false);
+    const pose = expressionPose(doc.anchors, doc.anchors.map((a) => [a.x, a.y] as Pair), mix);
+    return { ...doc, method, keyframes: [{ name: 'neutral' }, { name: 'mix', positions: pose }] } as RecipeDoc;
+  };
+  const folds = (doc: RecipeDoc) => {
+    const r = core.Recipe.parse(JSON.stringify(doc));
+    const side = doc.image.width;
+    const w = r.createWarper(new Uint8Array(side * side * 4));
+    try {
+      const info = w.render(r.positionsAt(1));
+      const n = info.foldPixels + info.foldedTriangles.length;
+      info.free();
+      return n;
+    } finally {
+      w.free();
+      r.free();
+    }
+  };
+  const faces: [string, Pair[]][] = [['the astronaut', LM], ['a group-photo-sized face', smallFace(0.65, [300, 260])]];
+
+  for (const [face, lm] of faces) {
+    it.each(['piecewise', 'smooth', 'rbf'])(`${face}: a wink closes the lid without folding the photo and is never refused (%s)`, (method) => {
+      for (const wink of ['wink-left', 'wink-right']) {
+        const doc = pose2(lm, 512, [{ expression: wink, intensity: 1 }], method);
+        // The upper lid comes down to just above the lower one (at least 0.75 px).
+        const at = (l: number) => doc.keyframes[1].positions![doc.anchors.findIndex((a) => a.landmark === l)];
+        const [up, low] = wink === 'wink-left' ? [at(44), at(46)] : [at(37), at(41)];
+        expect(low[1] - up[1]).toBeGreaterThanOrEqual(0.7);
+        expect(folds(doc)).toBe(0);
+      }
+    });
+  }
+
+  it('no named expression, nor any pair of them, folds at 100 % on either face with piecewise, smooth or rbf', () => {
+    const bad: string[] = [];
+    for (const [face, lm] of faces) for (let i = 0; i < NAMED.length; i++) for (let j = i; j < NAMED.length; j++) {
+      const mix = i === j ? [{ expression: NAMED[i], intensity: 1 }] : [{ expression: NAMED[i], intensity: 1 }, { expression: NAMED[j], intensity: 1 }];
+      for (const method of ['piecewise', 'smooth', 'rbf']) {
+        const n = folds(pose2(lm, 512, mix, method));
+        if (n > 0) bad.push(`${face} ${method} ${mix.map((m) => m.expression).join('+')}: ${n}`);
+      }
+    }
+    expect(bad).toEqual([]);
+  });
+});

@@ -152,6 +152,36 @@ impl<'m> Piecewise<'m> {
         }
     }
 
+    /// Render only the triangles marked in `which` (over what `out` holds): the moving ones
+    /// through their maps, the still ones as the photo. Returns, per marked triangle, the
+    /// pixel rows it covered, as (y, x0, x1) spans, so a caller can tell which pixels it drew.
+    pub fn render_triangles(&self, img: &RgbaImage, out: &mut [u8], filter: Filter, which: &[bool]) -> Vec<(u32, u32, u32)> {
+        let (w, h) = (img.width, img.height);
+        let stride = w as usize * 4;
+        let mut drawn = Vec::new();
+        const ONE: f64 = 256.0 * 65536.0;
+        let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
+        for (t, ((d, aff), outer)) in self.dst_tris.iter().zip(&self.affines).zip(&self.mesh.outer).enumerate() {
+            if !which.get(t).copied().unwrap_or(false) {
+                continue;
+            }
+            let m = aff.map(|a| a.m.map(fix));
+            let still = self.still[t];
+            raster_spans(*d, *outer, w, h, |y, x0, x1| {
+                drawn.push((y, x0, x1));
+                let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
+                match (&m, still) {
+                    (Some(m), false) => {
+                        let (x, yy) = (x0 as i64, y as i64);
+                        sample_span(img, &mut out[r], m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3], filter);
+                    }
+                    _ => out[r.clone()].copy_from_slice(&img.data[r]),
+                }
+            });
+        }
+        drawn
+    }
+
     /// Where destination point `p` samples the source (the first triangle containing it), if any.
     pub fn map_point(&self, p: DVec2) -> Option<DVec2> {
         for (d, aff) in self.dst_tris.iter().zip(&self.affines) {

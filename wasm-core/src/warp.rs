@@ -26,6 +26,9 @@ pub struct Report {
     pub identity: bool,
     /// rbf-paper: what its affine part was fitted to (empty otherwise).
     pub affine_from: String,
+    /// RBF: triangles of the piecewise mesh drawn by the piecewise map where the RBF map
+    /// folded (see `Warper::patch_rbf_folds`).
+    pub piecewise_triangles: u32,
 }
 
 /// The sigmas of a frame: an anchor that holds still in this pose keeps its Gaussian no
@@ -205,6 +208,40 @@ impl Warper {
         Ok(())
     }
 
+    /// Where an RBF frame folds over (a lid closing onto the lower lid, lips pressed
+    /// together: anchors converging faster than a Gaussian can follow), the triangles of the
+    /// piecewise mesh that hold fold pixels are drawn by the piecewise map instead, which
+    /// collapses the closing region rather than pulling it through itself (the iris is
+    /// covered by the lid, not repeated in rings). Returns the fold pixels left (outside
+    /// those triangles); `report.piecewise_triangles` says how many were redrawn.
+    fn patch_rbf_folds(&mut self, all_dst: &[DVec2], report: &mut Report) -> Result<u32> {
+        let (w, h) = (self.image.width, self.image.height);
+        self.ensure_mesh()?;
+        let Some(mesh) = self.mesh.as_ref() else { return Ok(0) };
+        let pw = Piecewise::new(mesh, &self.src, all_dst, w, h);
+        // Triangles with a fold pixel among their pixels.
+        let mut which = vec![false; mesh.triangles.len()];
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let d = tri.map(|i| all_dst[i as usize]);
+            let mut hit = false;
+            crate::piecewise::raster_spans(d, mesh.outer[t], w, h, |y, x0, x1| {
+                if !hit {
+                    let row = y as usize * w as usize;
+                    hit = self.fold_mask[row + x0 as usize..=row + x1 as usize].iter().any(|&m| m != 0);
+                }
+            });
+            which[t] = hit;
+        }
+        let drawn = pw.render_triangles(&self.image, &mut self.out, self.filter, &which);
+        for (y, x0, x1) in drawn {
+            let row = y as usize * w as usize;
+            self.fold_mask[row + x0 as usize..=row + x1 as usize].fill(0);
+        }
+        report.piecewise_triangles = which.iter().filter(|&&b| b).count() as u32;
+        report.folded_triangles = pw.folded.into_iter().filter(|&t| which[t as usize]).collect();
+        Ok(self.fold_mask.iter().filter(|&&m| m != 0).count() as u32)
+    }
+
     /// The RBF field of one frame (`all_dst`: every anchor's destination, pins included),
     /// with the still anchors' sigmas narrowed (`still_sigmas`).
     fn fit_frame(&self, form: crate::rbf::Form, all_dst: &[DVec2]) -> Result<RbfField> {
@@ -279,7 +316,10 @@ impl Warper {
                 let field = self.fit_frame(form, &all_dst)?;
                 report.condition = field.condition;
                 report.affine_from = field.affine_from.describe();
-                let folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                if folds > 0 {
+                    folds = self.patch_rbf_folds(&all_dst, &mut report)?;
+                }
                 report.fold_pixels = folds;
                 self.fold_marks = folds > 0;
             }

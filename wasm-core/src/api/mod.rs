@@ -51,12 +51,19 @@ pub struct RenderInfo {
     condition: f64,
     identity: bool,
     affine_from: String,
+    piecewise_triangles: u32,
 }
 
 #[wasm_bindgen]
 impl RenderInfo {
     /// rbf-paper: what its affine part was fitted to ("the 16 anchors that hold still", or
     /// "all anchors (least squares)"); empty for the other methods.
+    /// RBF: how many triangles were drawn by the piecewise map because the RBF map folded
+    /// there (a closing eyelid, say); 0 otherwise.
+    #[wasm_bindgen(getter, js_name = piecewiseTriangles)]
+    pub fn piecewise_triangles(&self) -> u32 {
+        self.piecewise_triangles
+    }
     #[wasm_bindgen(getter, js_name = affineFrom)]
     pub fn affine_from(&self) -> String {
         self.affine_from.clone()
@@ -186,7 +193,7 @@ impl Warper {
     pub fn render(&mut self, dst: &[f64]) -> Result<RenderInfo, JsValue> {
         let pts = points(dst, "destination positions")?;
         let r = self.inner.render(&pts).map_err(js_error)?;
-        Ok(RenderInfo { folded: r.folded_triangles, fold_pixels: r.fold_pixels, condition: r.condition, identity: r.identity, affine_from: r.affine_from })
+        Ok(RenderInfo { folded: r.folded_triangles, fold_pixels: r.fold_pixels, condition: r.condition, identity: r.identity, affine_from: r.affine_from, piecewise_triangles: r.piecewise_triangles })
     }
 
     /// The last frame as a view into wasm memory: valid until the next call into the module.

@@ -145,9 +145,12 @@ export function blend(mix: MixEntry[]): Blend {
 }
 
 /** Upper/lower pairs that must not cross (eyelids, lips): the upper point stays this far
- * (face units) above the lower one. */
+ * (face units) above the lower one, and at least `MIN_GAP_PX` pixels (on a small face of a
+ * group photo 0.012 of the eye distance is under the half pixel the engine keeps anchors
+ * apart by, and a wink would be refused). */
 const KEEP_APART: [number, number][] = [[37, 41], [38, 40], [44, 46], [43, 47], [61, 67], [62, 66], [63, 65], [50, 58], [51, 57], [52, 56]];
 const MIN_GAP = 0.012;
+const MIN_GAP_PX = 0.75;
 
 /** Landmark positions after the blend: `base` is the pose before the expression (index →
  * position), `neutral` the landmarks' source positions (they fix the face frame and the
@@ -165,13 +168,14 @@ export function applyBlend(b: Blend, base: Map<number, Pair>, neutral: Map<numbe
     const p = q.get(id);
     if (p) q.set(id, [p[0] + m[0], p[1] + m[1]]);
   }
+  const gap = Math.max(MIN_GAP, MIN_GAP_PX / f.iod);
   for (const [up, low] of KEEP_APART) {
     const a = q.get(up);
     const c = q.get(low);
-    if (a && c && a[1] > c[1] - MIN_GAP) {
+    if (a && c && a[1] > c[1] - gap) {
       const mid = (a[1] + c[1]) / 2;
-      q.set(up, [a[0], Math.min(a[1], mid - MIN_GAP / 2)]);
-      q.set(low, [c[0], Math.max(c[1], mid + MIN_GAP / 2)]);
+      q.set(up, [a[0], Math.min(a[1], mid - gap / 2)]);
+      q.set(low, [c[0], Math.max(c[1], mid + gap / 2)]);
     }
   }
   const out = new Map<number, Pair>();
