@@ -257,3 +257,34 @@ describe('closing eyes, and expressions combined', () => {
     expect(bad).toEqual([]);
   });
 });
+
+describe('a dropping jaw', () => {
+  it.each(['surprise', 'fear', 'au26'])('%s: the neck compresses evenly under the chin (no V pushed into the collar), and the collar below holds still', (expression) => {
+    const doc = posed(expression, 'piecewise');
+    const r = core.Recipe.parse(JSON.stringify(doc));
+    const w = r.createWarper(new Uint8Array(photo.data));
+    const d = r.positionsAt(1);
+    const at = (l: number) => doc.anchors[doc.anchors.findIndex((a) => a.landmark === l)];
+    const eye = (from: number) => [0, 1].map((c) => LM.slice(from, from + 6).reduce((t, p) => t + p[c], 0) / 6);
+    const [er, el] = [eye(36), eye(42)];
+    const iod = Math.hypot(el[0] - er[0], el[1] - er[1]);
+    const chin = at(8);
+    // Across the neck a fifth of an eye distance below the chin: the vertical map's slope
+    // changes gradually from jaw point 6 to 10 (a V is one sharp change under the chin).
+    const y = chin.y + 0.2 * iod;
+    const xs: number[] = [];
+    for (let x = at(6).x; x <= at(10).x; x += 2) xs.push(x);
+    const v = xs.map((x) => w.mapPoint(d, x, y)![1] - y);
+    let worst = 0;
+    for (let i = 1; i + 1 < v.length; i++) worst = Math.max(worst, Math.abs(v[i + 1] - 2 * v[i] + v[i - 1]));
+    // Measured: 0.44 px (0.81 with one still point under the chin every other jaw point).
+    expect(worst).toBeLessThan(0.55);
+    // The collar, 0.7 eye distances below the chin: exactly still.
+    for (const x of [at(7).x, chin.x, at(9).x]) {
+      const q = w.mapPoint(d, x, chin.y + 0.7 * iod)!;
+      expect(Math.hypot(q[0] - x, q[1] - (chin.y + 0.7 * iod))).toBeLessThan(1e-9);
+    }
+    w.free();
+    r.free();
+  });
+});

@@ -371,7 +371,7 @@ export class Editor {
   }
 
   /**
-   * Apply `chosen` at `intensity` (0…1) to the edited pose (face/shaping.ts says how).
+   * Apply `chosen` at `intensity` (0…1.5) to the edited pose (face/shaping.ts says how).
    * `final` false previews without an undo step (a slider moving). Throws if the presets
    * cannot be applied.
    */

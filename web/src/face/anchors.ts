@@ -56,13 +56,19 @@ export function landmarksToAnchors(landmarks: Pair[], width: number, height: num
     const top = (q(21)[1] + q(22)[1]) / 2;
     still(`${what}, centre`, [0, top - lift], `${what}c`);
   }
-  // A ring around the jaw line, 0.45 eye distances outside it (cheeks, neck, background).
-  for (let j = 0; j <= 16; j += 2) {
+  // A ring around the jaw line, 0.45 eye distances outside it (cheeks, neck, background);
+  // under the chin (jaw points 5–11) a point for every jaw point, and a little further
+  // out, so a dropping jaw compresses the neck evenly instead of pushing a V into the
+  // collar below it.
+  for (let j = 0; j <= 16; j++) {
+    const under = j >= 5 && j <= 11;
+    if (!under && j % 2 === 1) continue;
     const [u, v] = q(j);
     const d: Pair = [u - centre[0], v - centre[1]];
     const n = Math.hypot(d[0], d[1]) || 1;
+    const out = under ? 0.55 : 0.45;
     const m = 16 - j;
-    still(`around the face ${j / 2 + 1}`, [u + (0.45 * d[0]) / n, v + (0.45 * d[1]) / n], `ring${j}`, m !== j ? `ring${m}` : undefined);
+    still(`around the face ${j + 1}`, [u + (out * d[0]) / n, v + (out * d[1]) / n], `ring${j}`, m !== j ? `ring${m}` : undefined);
   }
   // Temples, beside the outer brow ends.
   still('temple right', [q(0)[0] - 0.3, q(17)[1] - 0.1], 'templeR', 'templeL');

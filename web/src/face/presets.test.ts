@@ -98,6 +98,12 @@ describe('blending', () => {
       expect(ab.moves.get(id)![1]).toBeCloseTo(sum[1], 12);
     }
     expect(blend([{ expression: 'happy', intensity: 0 }]).moves.size).toBe(0);
+    // Up to 150 %, linear; past it, clamped. A lid closes no further than shut.
+    const strong = blend([{ expression: 'surprise', intensity: 1.5 }]);
+    for (const [id, m] of full.moves) expect(strong.moves.get(id)![1]).toBeCloseTo(m[1] * 1.5, 12);
+    const past = blend([{ expression: 'surprise', intensity: 3 }]);
+    for (const [id, m] of strong.moves) expect(past.moves.get(id)![1]).toBeCloseTo(m[1], 12);
+    expect(blend([{ expression: 'wink-left', intensity: 1.5 }]).toward.get(44)![1]).toBe(1);
     expect(() => blend([{ expression: 'smirk', intensity: 1 }])).toThrow(/smirk/);
   });
 

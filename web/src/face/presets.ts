@@ -127,17 +127,19 @@ export function addUnit(out: Blend, au: string, weight: number, side: Side = 'bo
 
 export interface MixEntry {
   expression: string;
-  /** 0–1 */
+  /** 0–1.5 (150 %: stronger than the tables' full expression) */
   intensity: number;
 }
 
-/** The blend of several expressions, each at its intensity (0–1). */
+/** The blend of several expressions, each at its intensity (0–1.5). */
+export const MAX_INTENSITY = 1.5;
+
 export function blend(mix: MixEntry[]): Blend {
   const out: Blend = { moves: new Map(), toward: new Map() };
   for (const { expression, intensity } of mix) {
     const e = EXPRESSIONS[expression];
     if (!e) throw new Error(`unknown expression “${expression}”`);
-    const k = Math.max(0, Math.min(1, intensity));
+    const k = Math.max(0, Math.min(MAX_INTENSITY, intensity));
     if (k === 0) continue;
     for (const [au, w] of Object.entries(e.units)) addUnit(out, au, w * k, e.side ?? 'both');
   }

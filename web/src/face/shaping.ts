@@ -13,7 +13,7 @@ export interface ExpressionSession {
 }
 
 /**
- * Apply `chosen` at `intensity` (0…1) as the last entry of the mix. Without a session, a
+ * Apply `chosen` at `intensity` (0…1.5) as the last entry of the mix. Without a session, a
  * new one starts on pose `poseKey`; from the neutral pose a new pose is made after it, so
  * "neutral → expression → neutral" is one choice. A pose with a generic name takes the
  * expression's. Null when there is nothing to do (no landmark anchors, nothing chosen).
