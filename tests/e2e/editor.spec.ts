@@ -285,7 +285,7 @@ test('methods a person can trust: the local ones first, the rest for comparison,
   await page.goto('/');
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   const groups = await page.locator('#method optgroup').evaluateAll((gs) => gs.map((g) => [(g as HTMLOptGroupElement).label, [...g.querySelectorAll('option')].map((o) => o.value)]));
-  expect(groups).toEqual([['For faces', ['piecewise', 'rbf']], ['For comparison', ['rbf-paper', 'perspective', 'bilinear', 'polynomial']]]);
+  expect(groups).toEqual([['For faces', ['piecewise', 'smooth', 'rbf']], ['For comparison', ['rbf-paper', 'perspective', 'bilinear', 'polynomial']]]);
   await expect(page.locator('#method-about')).toContainText('Triangles between the anchors');
   await expect(page.getByLabel('Smoothing')).toBeHidden();
   await page.getByLabel('Warp method').selectOption('rbf');
