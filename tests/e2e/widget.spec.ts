@@ -242,7 +242,7 @@ test('the filter attribute: bicubic by default, bilinear or lanczos3 on request;
     (window as unknown as { errors: Record<string, string> }).errors = {};
     document.addEventListener('error', (e) => {
       const el = e.target as HTMLElement;
-      if (el.localName === 'face-warp') (window as unknown as { errors: Record<string, string> }).errors[el.id] = (e as CustomEvent).detail.code;
+      if (el.localName === 'face-warp') (window as unknown as { errors: Record<string, string> }).errors[el.id] = (e as unknown as CustomEvent).detail.code;
     }, true);
   });
   await page.goto(`${BUILD}/filter-test.html`);
