@@ -212,13 +212,20 @@ impl Warper {
     /// together: anchors converging faster than a Gaussian can follow), the triangles of the
     /// piecewise mesh that hold fold pixels are drawn by the piecewise map instead, which
     /// collapses the closing region rather than pulling it through itself (the iris is
-    /// covered by the lid, not repeated in rings). Returns the fold pixels left (outside
-    /// those triangles); `report.piecewise_triangles` says how many were redrawn.
+    /// covered by the lid, not repeated in rings), provided the pose folds no triangle of
+    /// the mesh. Returns the fold pixels left (outside those triangles);
+    /// `report.piecewise_triangles` says how many were redrawn.
     fn patch_rbf_folds(&mut self, all_dst: &[DVec2], report: &mut Report) -> Result<u32> {
         let (w, h) = (self.image.width, self.image.height);
         self.ensure_mesh()?;
         let Some(mesh) = self.mesh.as_ref() else { return Ok(0) };
         let pw = Piecewise::new(mesh, &self.src, all_dst, w, h);
+        // Only when the pose folds no triangle: then the folds are the Gaussians', not the
+        // pose's (an anchor dragged through another folds whatever draws it; the RBF frame
+        // and its report stay).
+        if !pw.folded.is_empty() {
+            return Ok(self.fold_mask.iter().filter(|&&m| m != 0).count() as u32);
+        }
         // Triangles with a fold pixel among their pixels.
         let mut which = vec![false; mesh.triangles.len()];
         for (t, tri) in mesh.triangles.iter().enumerate() {
@@ -238,7 +245,6 @@ impl Warper {
             self.fold_mask[row + x0 as usize..=row + x1 as usize].fill(0);
         }
         report.piecewise_triangles = which.iter().filter(|&&b| b).count() as u32;
-        report.folded_triangles = pw.folded.into_iter().filter(|&t| which[t as usize]).collect();
         Ok(self.fold_mask.iter().filter(|&&m| m != 0).count() as u32)
     }
 
