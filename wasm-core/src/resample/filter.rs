@@ -179,6 +179,12 @@ pub fn sample_filtered(img: &RgbaImage, t: &Table, fx: i32, fy: i32) -> u32 {
             acc[c] += ((hsum[c] + 32) >> 6) * wy[j] as i32;
         }
     }
+    pack(acc)
+}
+
+/// The vertical sums (in 1/2¹⁸ of a level) rounded to levels, clamped to 0…255, packed.
+#[inline(always)]
+fn pack(acc: [i32; 4]) -> u32 {
     let mut out = 0u32;
     for (c, a) in acc.iter().enumerate() {
         out |= (((a + (1 << 17)) >> 18).clamp(0, 255) as u32) << (8 * c);
@@ -234,11 +240,7 @@ pub(super) fn sample_filtered_interior(img: &RgbaImage, t: &Table, fx: i32, fy: 
                 acc[c] += ((hsum[c] + 32) >> 6) * wj;
             }
         }
-        let mut out = 0u32;
-        for (c, a) in acc.iter().enumerate() {
-            out |= (((a + (1 << 17)) >> 18).clamp(0, 255) as u32) << (8 * c);
-        }
-        out
+        pack(acc)
     }
 }
 
