@@ -260,25 +260,23 @@ impl<'m> Smooth<'m> {
     pub fn render(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
         let (w, h) = (img.width, img.height);
         let stride = w as usize * 4;
-        let (mut fxs, mut fys) = (Vec::new(), Vec::new());
+        let (mut fxs, mut fys) = (vec![0i32; w as usize], vec![0i32; w as usize]);
         for (ti, d) in self.dst_tris.iter().enumerate() {
             let (Some((m, _, _)), Some(pc)) = (&self.patches[ti], &self.pieces[ti]) else { continue };
             raster_spans(*d, self.mesh.outer[ti], w, h, |y, x0, x1| {
                 let len = (x1 - x0 + 1) as usize;
-                fxs.clear();
-                fys.clear();
                 let yy = y as f64;
-                for x in x0..=x1 {
-                    let xx = x as f64;
-                    let b1 = m[0] * xx + m[1] * yy + m[2];
-                    let b2 = m[3] * xx + m[4] * yy + m[5];
-                    let b = [1.0 - b1 - b2, b1, b2];
-                    let (dx, dy) = eval_pieces(pc, b);
-                    let (sx, sy) = (xx + dx, yy + dy);
+                // Barycentric coordinates step linearly along the row.
+                let (mut b1, mut b2) = (m[0] * x0 as f64 + m[1] * yy + m[2], m[3] * x0 as f64 + m[4] * yy + m[5]);
+                for i in 0..len {
+                    let xx = (x0 as usize + i) as f64;
+                    let (dx, dy) = eval_pieces(pc, [1.0 - b1 - b2, b1, b2]);
                     // `as` saturates; below zero it truncates towards 0, where sampling clamps
                     // to the edge either way.
-                    fxs.push((sx * 256.0 + 0.5) as i32);
-                    fys.push((sy * 256.0 + 0.5) as i32);
+                    fxs[i] = ((xx + dx) * 256.0 + 0.5) as i32;
+                    fys[i] = ((yy + dy) * 256.0 + 0.5) as i32;
+                    b1 += m[0];
+                    b2 += m[3];
                 }
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
                 // The photo's own pixels where the position is the pixel's own.
