@@ -9,8 +9,57 @@
 //! resampled; folds are found per pixel from the map's finite differences.
 
 use crate::image::RgbaImage;
+use crate::mesh::Mesh;
+use crate::piecewise::{raster_spans, Piecewise};
 use crate::rbf::RbfField;
 use crate::resample::{sample_row, Filter};
+use glam::DVec2;
+
+/// The sigmas of a frame: an anchor that holds still in this pose keeps its Gaussian no
+/// wider than the narrowest moving anchor's. It is there to hold its point, not to carry
+/// motion: a wide still Gaussian spreads the face's motion into hair, neck and collar
+/// (measured on the astronaut's Find-face layout: 12–36 % of the pixels an expression
+/// changed lay beyond 3 σ of every moved anchor; 0.3–2.2 % with this cap and sigma by
+/// region).
+pub fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
+    let cap = (0..src.len()).filter(|&i| src[i] != dst[i]).map(|i| sigma[i]).fold(f64::INFINITY, f64::min);
+    (0..src.len()).map(|i| if src[i] == dst[i] { sigma[i].min(cap) } else { sigma[i] }).collect()
+}
+
+/// Where an RBF frame folds over (a lid closing onto the lower lid, lips pressed
+/// together: anchors converging faster than a Gaussian can follow), the triangles of the
+/// piecewise mesh that hold fold pixels are drawn by the piecewise map instead, which
+/// collapses the closing region rather than pulling it through itself (the iris is
+/// covered by the lid, not repeated in rings), provided the pose folds no triangle of the
+/// mesh (an anchor dragged through another folds whatever draws it: the RBF frame and its
+/// report stay). Returns the fold pixels left and how many triangles were redrawn.
+pub fn redraw_folds_piecewise(mesh: &Mesh, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> (u32, u32) {
+    let (w, h) = (img.width, img.height);
+    let count = |m: &[u8]| m.iter().filter(|&&v| v != 0).count() as u32;
+    let pw = Piecewise::new(mesh, src, dst, w, h);
+    if !pw.folded.is_empty() {
+        return (count(fold_mask), 0);
+    }
+    // Triangles with a fold pixel among their pixels.
+    let which: Vec<bool> = mesh
+        .triangles
+        .iter()
+        .enumerate()
+        .map(|(t, tri)| {
+            let mut hit = false;
+            raster_spans(tri.map(|i| dst[i as usize]), mesh.outer[t], w, h, |y, x0, x1| {
+                let row = y as usize * w as usize;
+                hit = hit || fold_mask[row + x0 as usize..=row + x1 as usize].iter().any(|&m| m != 0);
+            });
+            hit
+        })
+        .collect();
+    for (y, x0, x1) in pw.render_triangles(img, out, filter, &which) {
+        let row = y as usize * w as usize;
+        fold_mask[row + x0 as usize..=row + x1 as usize].fill(0);
+    }
+    (count(fold_mask), which.iter().filter(|&&b| b).count() as u32)
+}
 
 /// Gaussian tails below this displacement (px) are left out: the rendered map is within a
 /// few of these of the exact one (the tails of the few Gaussians that overlap there).

@@ -29,10 +29,9 @@ pub struct Smooth<'m> {
     mesh: &'m Mesh,
     dst_tris: Vec<[DVec2; 3]>,
     /// Per triangle: barycentric coordinates as affine functions of (x, y), and the x and y
-    /// displacement patches; None for still or degenerate triangles (nothing to draw).
-    patches: Vec<Option<([f64; 6], Patch, Patch)>>,
-    /// The same patches as the pixel loop evaluates them (`Pieces`).
-    pieces: Vec<Option<Pieces>>,
+    /// displacement patches as the pixel loop evaluates them; None for still or degenerate
+    /// triangles (nothing to draw).
+    patches: Vec<Option<([f64; 6], Pieces)>>,
     pub folded: Vec<u32>,
 }
 
@@ -194,7 +193,7 @@ impl<'m> Smooth<'m> {
                 by_edge.entry((a.min(b), a.max(b))).or_default().push(ti);
             }
         }
-        let mut patches: Vec<Option<([f64; 6], Patch, Patch)>> = Vec::with_capacity(tris.len());
+        let mut patches = Vec::with_capacity(tris.len());
         let mut folded = Vec::new();
         for (ti, t) in tris.iter().enumerate() {
             let d = dst_tris[ti];
@@ -227,10 +226,9 @@ impl<'m> Smooth<'m> {
             let fy = t.map(|i| disp[i as usize].y);
             let g3x = t.map(|i| gx[i as usize]);
             let g3y = t.map(|i| gy[i as usize]);
-            patches.push(Some((bary, patch(d, fx, g3x, gk), patch(d, fy, g3y, gk))));
+            patches.push(Some((bary, pieces(&patch(d, fx, g3x, gk), &patch(d, fy, g3y, gk)))));
         }
-        let pieces = patches.iter().map(|p| p.as_ref().map(|(_, x, y)| pieces(x, y))).collect();
-        Smooth { mesh, dst_tris, patches, pieces, folded }
+        Smooth { mesh, dst_tris, patches, folded }
     }
 
     /// The backward map at destination point `p` (the first triangle containing it), if any.
@@ -243,9 +241,9 @@ impl<'m> Smooth<'m> {
             let tol = -1e-9 * area.abs();
             let b = [cross(d[1], d[2], p), cross(d[2], d[0], p), cross(d[0], d[1], p)];
             if b.iter().all(|v| v * area.signum() >= tol) {
-                return Some(match &self.pieces[ti] {
+                return Some(match &self.patches[ti] {
                     None => p,
-                    Some(pc) => {
+                    Some((_, pc)) => {
                         let (dx, dy) = eval_pieces(pc, [b[0] / area, b[1] / area, b[2] / area]);
                         p + DVec2::new(dx, dy)
                     }
@@ -262,7 +260,7 @@ impl<'m> Smooth<'m> {
         let stride = w as usize * 4;
         let (mut fxs, mut fys) = (vec![0i32; w as usize], vec![0i32; w as usize]);
         for (ti, d) in self.dst_tris.iter().enumerate() {
-            let (Some((m, _, _)), Some(pc)) = (&self.patches[ti], &self.pieces[ti]) else { continue };
+            let Some((m, pc)) = &self.patches[ti] else { continue };
             raster_spans(*d, self.mesh.outer[ti], w, h, |y, x0, x1| {
                 let len = (x1 - x0 + 1) as usize;
                 let yy = y as f64;

@@ -1,6 +1,6 @@
 //! `Warper`: one photo, one anchor set, any method. Holds the derived state (pins,
-//! sigmas, mesh) and the output buffer, so rendering a frame allocates nothing new
-//! once the buffers exist.
+//! sigmas, mesh) and the output buffer, so a piecewise frame allocates nothing new once the
+//! buffers exist (RBF and smooth frames allocate their rows and support box per frame).
 
 use crate::anchors::{self, Pinning, MAX_ANCHORS, MAX_RBF_ANCHORS};
 use crate::error::{CoreError, Result};
@@ -29,22 +29,6 @@ pub struct Report {
     /// RBF: triangles of the piecewise mesh drawn by the piecewise map where the RBF map
     /// folded (see `Warper::patch_rbf_folds`).
     pub piecewise_triangles: u32,
-}
-
-/// The sigmas of a frame: an anchor that holds still in this pose keeps its Gaussian no
-/// wider than the narrowest moving anchor's. It is there to hold its point, not to carry
-/// motion: a wide still Gaussian spreads the face's motion into hair, neck and collar
-/// (measured on the astronaut's Find-face layout: 12–36 % of the pixels an expression
-/// changed lay beyond 3 σ of every moved anchor; about 1 % with this cap).
-pub(crate) fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
-    let moving: Vec<f64> = (0..src.len()).filter(|&i| src[i] != dst[i]).map(|i| sigma[i]).collect();
-    if moving.is_empty() {
-        return sigma.to_vec();
-    }
-    let mut sorted = moving;
-    sorted.sort_by(f64::total_cmp);
-    let cap = sorted[0];
-    (0..src.len()).map(|i| if src[i] == dst[i] { sigma[i].min(cap) } else { sigma[i] }).collect()
 }
 
 pub struct Warper {
@@ -208,50 +192,10 @@ impl Warper {
         Ok(())
     }
 
-    /// Where an RBF frame folds over (a lid closing onto the lower lid, lips pressed
-    /// together: anchors converging faster than a Gaussian can follow), the triangles of the
-    /// piecewise mesh that hold fold pixels are drawn by the piecewise map instead, which
-    /// collapses the closing region rather than pulling it through itself (the iris is
-    /// covered by the lid, not repeated in rings), provided the pose folds no triangle of
-    /// the mesh. Returns the fold pixels left (outside those triangles);
-    /// `report.piecewise_triangles` says how many were redrawn.
-    fn patch_rbf_folds(&mut self, all_dst: &[DVec2], report: &mut Report) -> Result<u32> {
-        let (w, h) = (self.image.width, self.image.height);
-        self.ensure_mesh()?;
-        let Some(mesh) = self.mesh.as_ref() else { return Ok(0) };
-        let pw = Piecewise::new(mesh, &self.src, all_dst, w, h);
-        // Only when the pose folds no triangle: then the folds are the Gaussians', not the
-        // pose's (an anchor dragged through another folds whatever draws it; the RBF frame
-        // and its report stay).
-        if !pw.folded.is_empty() {
-            return Ok(self.fold_mask.iter().filter(|&&m| m != 0).count() as u32);
-        }
-        // Triangles with a fold pixel among their pixels.
-        let mut which = vec![false; mesh.triangles.len()];
-        for (t, tri) in mesh.triangles.iter().enumerate() {
-            let d = tri.map(|i| all_dst[i as usize]);
-            let mut hit = false;
-            crate::piecewise::raster_spans(d, mesh.outer[t], w, h, |y, x0, x1| {
-                if !hit {
-                    let row = y as usize * w as usize;
-                    hit = self.fold_mask[row + x0 as usize..=row + x1 as usize].iter().any(|&m| m != 0);
-                }
-            });
-            which[t] = hit;
-        }
-        let drawn = pw.render_triangles(&self.image, &mut self.out, self.filter, &which);
-        for (y, x0, x1) in drawn {
-            let row = y as usize * w as usize;
-            self.fold_mask[row + x0 as usize..=row + x1 as usize].fill(0);
-        }
-        report.piecewise_triangles = which.iter().filter(|&&b| b).count() as u32;
-        Ok(self.fold_mask.iter().filter(|&&m| m != 0).count() as u32)
-    }
-
     /// The RBF field of one frame (`all_dst`: every anchor's destination, pins included),
     /// with the still anchors' sigmas narrowed (`still_sigmas`).
     fn fit_frame(&self, form: crate::rbf::Form, all_dst: &[DVec2]) -> Result<RbfField> {
-        RbfField::fit(form, &self.src, all_dst, &still_sigmas(&self.src, all_dst, &self.sigma), self.smoothing)
+        RbfField::fit(form, &self.src, all_dst, &crate::rbf_render::still_sigmas(&self.src, all_dst, &self.sigma), self.smoothing)
     }
 
     /// The RBF system's condition number at the neutral pose (every anchor where it is):
@@ -324,7 +268,12 @@ impl Warper {
                 report.affine_from = field.affine_from.describe();
                 let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
                 if folds > 0 {
-                    folds = self.patch_rbf_folds(&all_dst, &mut report)?;
+                    self.ensure_mesh()?;
+                    if let Some(mesh) = self.mesh.as_ref() {
+                        let (left, redrawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                        folds = left;
+                        report.piecewise_triangles = redrawn;
+                    }
                 }
                 report.fold_pixels = folds;
                 self.fold_marks = folds > 0;
@@ -379,10 +328,7 @@ impl Warper {
     /// evaluated over it), 2 = the whole frame. Returns the pixels of the support box (0 for
     /// stage 0).
     pub fn rbf_stage(&mut self, dst: &[DVec2], stage: u8) -> Result<usize> {
-        let (Method::Rbf(form), true) = (self.method, dst.len() == self.user_src.len()) else {
-            return Err(CoreError::BadParameter("rbf_stage needs the rbf method and one position per anchor".into()));
-        };
-        anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
+        let form = self.rbf_pose_checked(dst, "rbf_stage")?;
         if stage >= 2 {
             self.render(dst)?;
             return Ok(0);
@@ -391,13 +337,19 @@ impl Warper {
         Ok(if stage == 1 { crate::rbf_render::field_pixels(&field, self.image.width as usize, self.image.height as usize) } else { 0 })
     }
 
+    /// What the RBF diagnostics need: an RBF method, and one valid destination per anchor.
+    fn rbf_pose_checked(&self, dst: &[DVec2], what: &str) -> Result<crate::rbf::Form> {
+        let (Method::Rbf(form), true) = (self.method, dst.len() == self.user_src.len()) else {
+            return Err(CoreError::BadParameter(format!("{what} needs an rbf method and one position per anchor")));
+        };
+        anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
+        Ok(form)
+    }
+
     /// Tests: how far the map an RBF render uses is from the fitted map, at worst (px), for
     /// pose `dst` (`rbf_render::max_map_error`).
     pub fn rbf_map_error(&mut self, dst: &[DVec2]) -> Result<f64> {
-        let (Method::Rbf(form), true) = (self.method, dst.len() == self.user_src.len()) else {
-            return Err(CoreError::BadParameter("rbf_map_error needs an rbf method and one position per anchor".into()));
-        };
-        anchors::check_points(dst, self.image.width, self.image.height, "destination")?;
+        let form = self.rbf_pose_checked(dst, "rbf_map_error")?;
         let field = self.fit_frame(form, &self.with_pins(dst))?;
         Ok(crate::rbf_render::max_map_error(&field, self.image.width as usize, self.image.height as usize))
     }
