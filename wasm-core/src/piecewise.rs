@@ -1,4 +1,4 @@
-//! Piecewise affine warp (the paper's "linear piecewise polynomial"); about 440 lines with
+//! Piecewise affine warp (the paper's "linear piecewise polynomial"); about 460 lines with
 //! its tests, on purpose: the fixed-point affine maps, the exact rasteriser and the covering
 //! argument rely on each other's exactness and are checked together.
 //!
@@ -133,51 +133,45 @@ impl<'m> Piecewise<'m> {
                 });
             }
         }
-        for (((d, aff), outer), &still) in self.dst_tris.iter().zip(&self.affines).zip(&self.mesh.outer).zip(&self.still) {
-            let Some(aff) = aff else { continue };
-            if still {
-                continue;
+        for t in 0..self.dst_tris.len() {
+            if !self.still[t] {
+                self.draw(t, img, out, filter, |_, _, _| {});
             }
-            // The map in 1/2²⁴ px, rounded half up (`floor` is one wasm instruction, `round` a
-            // call); a span's start is then integer arithmetic, off the exact map by at most
-            // (x + y + 1)/2 units, 1/16 000 px at 1024².
-            const ONE: f64 = 256.0 * 65536.0;
-            let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
-            let m = aff.m.map(fix);
-            raster_spans(*d, *outer, w, h, |y, x0, x1| {
-                let (x, yy) = (x0 as i64, y as i64);
-                let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
-                sample_span(img, span, m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3], filter);
-            });
         }
+    }
+
+    /// Draw triangle `t` over `out`: through its map when it moves, as the photo when it is
+    /// still (nothing when its destination is degenerate); `span` hears every pixel row drawn.
+    fn draw(&self, t: usize, img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
+        let (w, h) = (img.width, img.height);
+        let stride = w as usize * 4;
+        let Some(aff) = &self.affines[t] else { return };
+        // The map in 1/2²⁴ px, rounded half up (`floor` is one wasm instruction, `round` a
+        // call); a span's start is then integer arithmetic, off the exact map by at most
+        // (x + y + 1)/2 units, 1/16 000 px at 1024².
+        const ONE: f64 = 256.0 * 65536.0;
+        let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
+        let m = aff.m.map(fix);
+        let still = self.still[t];
+        raster_spans(self.dst_tris[t], self.mesh.outer[t], w, h, |y, x0, x1| {
+            span(y, x0, x1);
+            let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
+            if still {
+                out[r.clone()].copy_from_slice(&img.data[r]);
+            } else {
+                let (x, yy) = (x0 as i64, y as i64);
+                sample_span(img, &mut out[r], m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3], filter);
+            }
+        });
     }
 
     /// Render only the triangles marked in `which` (over what `out` holds): the moving ones
     /// through their maps, the still ones as the photo. Returns, per marked triangle, the
     /// pixel rows it covered, as (y, x0, x1) spans, so a caller can tell which pixels it drew.
     pub fn render_triangles(&self, img: &RgbaImage, out: &mut [u8], filter: Filter, which: &[bool]) -> Vec<(u32, u32, u32)> {
-        let (w, h) = (img.width, img.height);
-        let stride = w as usize * 4;
         let mut drawn = Vec::new();
-        const ONE: f64 = 256.0 * 65536.0;
-        let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
-        for (t, ((d, aff), outer)) in self.dst_tris.iter().zip(&self.affines).zip(&self.mesh.outer).enumerate() {
-            if !which.get(t).copied().unwrap_or(false) {
-                continue;
-            }
-            let m = aff.map(|a| a.m.map(fix));
-            let still = self.still[t];
-            raster_spans(*d, *outer, w, h, |y, x0, x1| {
-                drawn.push((y, x0, x1));
-                let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
-                match (&m, still) {
-                    (Some(m), false) => {
-                        let (x, yy) = (x0 as i64, y as i64);
-                        sample_span(img, &mut out[r], m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3], filter);
-                    }
-                    _ => out[r.clone()].copy_from_slice(&img.data[r]),
-                }
-            });
+        for t in (0..self.dst_tris.len()).filter(|&t| which.get(t).copied().unwrap_or(false)) {
+            self.draw(t, img, out, filter, |y, x0, x1| drawn.push((y, x0, x1)));
         }
         drawn
     }

@@ -1,4 +1,5 @@
-//! The recipe (about 520 lines with its tests, on purpose: the format is read, checked
+//! The recipe (about 550 lines with its tests, on purpose: with `configure`, the one recipe →
+//! warper mapping, sigma by face region included; the format is read, checked
 //! field by field and written in one place, so the reader and the writer cannot drift
 //! apart): a versioned JSON document describing one animation (photo size, anchors,
 //! keyframes, method, timing). The app, the CLI and the widget all read and write it
