@@ -72,6 +72,52 @@ describe('recipe schema', () => {
     expect(schema.properties.method.enum).toEqual(core.methodList().map((m: { name: string }) => m.name));
   });
 
+  it('a morph section: accepted and written back by both; each mistake refused, naming its field', () => {
+    const morph = structuredClone(sample);
+    morph.morph = {
+      image: { src: 'b.png', width: 400, height: 400 },
+      anchors: sample.anchors.map((a: { x: number; y: number }) => [a.x * 0.78 + 3, a.y * 0.78 - 2]),
+      align: 'face',
+      dissolve: 'ease-in-out',
+    };
+    expect(validate(morph), JSON.stringify(validate.errors)).toBe(true);
+    const r = core.Recipe.parse(JSON.stringify(morph));
+    expect(r.isMorph).toBe(true);
+    expect(Array.from(r.morphImageSize()!)).toEqual([400, 400]);
+    const written = JSON.parse(r.toJson());
+    expect(validate(written), JSON.stringify(validate.errors)).toBe(true);
+    expect(written.morph.align).toBe('face');
+    expect(written.morph.anchors.length).toBe(sample.anchors.length);
+    const cases: Mutation[] = [
+      ['no anchors', (m) => delete m.morph.anchors, 'morph.anchors'],
+      ['unknown alignment', (m) => (m.morph.align = 'warp'), 'morph.align'],
+      ['extra field', (m) => (m.morph.blend = 1), 'morph.blend'],
+      ['no size', (m) => delete m.morph.image.width, 'morph.image.width'],
+      ['bad dissolve', (m) => (m.morph.dissolve = 'fast'), 'morph.dissolve'],
+    ];
+    for (const [name, mutate, field] of cases) {
+      const m = structuredClone(morph);
+      mutate(m);
+      expect(validate(m), name).toBe(false);
+      let err: any;
+      try {
+        core.Recipe.parse(JSON.stringify(m));
+      } catch (e) {
+        err = e;
+      }
+      expect([name, err?.code, err?.field]).toEqual([name, 'BAD_RECIPE', field]);
+    }
+    // What the schema cannot check: a position outside photo B, and the count (both numbers said).
+    const outside = structuredClone(morph);
+    outside.morph.anchors[3] = [900, 10];
+    expect(validate(outside)).toBe(true);
+    expect(() => core.Recipe.parse(JSON.stringify(outside))).toThrow(/morph\.anchors\[3\]\[0\].*outside/);
+    const short = structuredClone(morph);
+    short.morph.anchors.pop();
+    expect(validate(short)).toBe(true);
+    expect(() => core.Recipe.parse(JSON.stringify(short))).toThrow(/morph\.anchors.*36 positions.*37 anchors/);
+  });
+
   it('the core also checks what the schema cannot', () => {
     const r = structuredClone(sample);
     r.keyframes[1].positions.pop();

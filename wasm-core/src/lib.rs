@@ -19,6 +19,7 @@ mod image;
 mod linalg;
 mod mesh;
 mod method;
+mod morph;
 mod piecewise;
 mod rbf;
 mod rbf_render;
@@ -42,6 +43,7 @@ pub use recipe::Recipe;
 pub use scale::{scale_document, Scale};
 pub use timeline::{Easing, LoopMode};
 pub use method::Method;
+pub use morph::{Align, Morph, MorphSpec};
 pub use warp::{Report, Warper};
 
 /// Internals the behaviour tests and the benchmark example check against (oracles and

@@ -15,6 +15,7 @@ use crate::error::{CoreError, Result};
 use crate::scale::Scale;
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
 use crate::method::Method;
+use crate::morph::{Align, MorphSpec};
 use crate::resample::Filter;
 use crate::warp::Warper;
 use glam::DVec2;
@@ -63,6 +64,8 @@ pub struct Recipe {
     pub frames: Option<u32>,
     pub loop_mode: LoopMode,
     pub loop_count: u32,
+    /// A second photo to morph into (`morph.rs`), if any.
+    pub morph: Option<MorphSpec>,
 }
 
 fn bad(field: impl Into<String>, message: impl Into<String>) -> CoreError {
@@ -141,6 +144,49 @@ fn easing(v: &Value, path: &str) -> Result<Easing> {
     Ok(Easing::CubicBezier(x1, y1, x2, y2))
 }
 
+/// The `morph` section: the second photo's size, its anchors (one per anchor, in its own
+/// pixels), how it is aligned, and the two curves.
+fn morph_spec(v: &Value, count: usize) -> Result<MorphSpec> {
+    let o = object(v, "morph", &["image", "anchors", "align", "easing", "dissolve"])?;
+    let img = object(o.get("image").ok_or_else(|| bad("morph.image", "is required (the second photo's width and height)"))?, "morph.image", &["src", "width", "height"])?;
+    let image_src = img.get("src").map(|v| string(v, "morph.image.src")).transpose()?;
+    let side = |k: &str| {
+        let p = format!("morph.image.{k}");
+        integer(img.get(k).ok_or_else(|| bad(&p, "is required"))?, &p, 1, crate::image::MAX_SIDE as u64).map(|v| v as u32)
+    };
+    let (width, height) = (side("width")?, side("height")?);
+    let list = o.get("anchors").ok_or_else(|| bad("morph.anchors", "is required (one [x, y] per anchor, on the second photo)"))?;
+    let list = list.as_array().ok_or_else(|| bad("morph.anchors", "must be an array of [x, y] pairs"))?;
+    if list.len() != count {
+        return Err(bad(
+            "morph.anchors",
+            format!("has {} positions but the first photo has {count} anchors: the second photo needs the same anchors, in the same order", list.len()),
+        ));
+    }
+    let anchors = list.iter().enumerate().map(|(i, q)| point(q, &format!("morph.anchors[{i}]"), width, height)).collect::<Result<Vec<_>>>()?;
+    if let Some((a, b, d)) = anchors::closest_pair_below(&anchors, anchors::MIN_ANCHOR_SPACING) {
+        return Err(bad(format!("morph.anchors[{b}]"), format!("is {d:.3} px from morph.anchors[{a}]; anchors must be at least 0.5 px apart")));
+    }
+    let align = match o.get("align") {
+        None => Align::Scale,
+        Some(a) => {
+            let name = string(a, "morph.align")?;
+            Align::from_name(&name).ok_or_else(|| bad("morph.align", format!("unknown alignment \"{name}\" (expected scale or face)")))?
+        }
+    };
+    let shape = o.get("easing").map(|e| easing(e, "morph.easing")).transpose()?.unwrap_or(Easing::Linear);
+    let dissolve = o.get("dissolve").map(|e| easing(e, "morph.dissolve")).transpose()?.unwrap_or(Easing::Linear);
+    Ok(MorphSpec { image_src, width, height, anchors, align, easing: shape, dissolve })
+}
+
+fn easing_value(e: Easing) -> Value {
+    match e {
+        e if e.name().is_some() => json!(e.name()),
+        Easing::CubicBezier(a, b, c, d) => json!({ "cubicBezier": [a, b, c, d] }),
+        Easing::Linear => json!("linear"),
+    }
+}
+
 impl Recipe {
     pub fn parse(text: &str) -> Result<Recipe> {
         // A byte-order mark (Windows editors write one) is not part of the JSON.
@@ -157,7 +203,7 @@ impl Recipe {
         let top = object(
             v,
             "",
-            &["$schema", "format", "version", "name", "image", "method", "pinning", "sigma", "smoothing", "filter", "anchors", "keyframes", "animation"],
+            &["$schema", "format", "version", "name", "image", "method", "pinning", "sigma", "smoothing", "filter", "anchors", "keyframes", "animation", "morph"],
         )?;
         let req = |k: &str| top.get(k).ok_or_else(|| bad(k, "is required"));
         if req("format")?.as_str() != Some(FORMAT) {
@@ -290,6 +336,7 @@ impl Recipe {
                 loop_count = integer(c, "animation.loopCount", 0, 65535)? as u32;
             }
         }
+        let morph = top.get("morph").map(|m| morph_spec(m, anchor_list.len())).transpose()?;
         let r = Recipe {
             name,
             image_src,
@@ -307,6 +354,7 @@ impl Recipe {
             frames,
             loop_mode,
             loop_count,
+            morph,
         };
         if frames.is_none() && r.frame_count() > MAX_FRAMES {
             return Err(bad("animation.fps", format!("{fps} fps over {:.1} s gives more than {MAX_FRAMES} frames", r.timeline.duration())));
@@ -361,12 +409,22 @@ impl Recipe {
     /// anchors. The one place a recipe becomes warper settings (the app's worker, the widget
     /// and the CLI all come here). The warper's photo must have the recipe's size.
     pub fn configure(&self, warper: &mut Warper) -> Result<()> {
+        self.configure_at(warper, &self.sources())
+    }
+
+    /// `configure` with the anchors at `sources` instead of where the recipe puts them (the
+    /// second photo of a morph: the same anchors on another face), everything else as the
+    /// recipe says.
+    pub fn configure_at(&self, warper: &mut Warper, sources: &[DVec2]) -> Result<()> {
         let (w, h) = (warper.image().width, warper.image().height);
         if (w, h) != (self.width, self.height) {
             return Err(CoreError::BadParameter(format!(
                 "the recipe is for a {}×{} photo but the photo is {w}×{h}: scale the recipe first",
                 self.width, self.height
             )));
+        }
+        if sources.len() != self.anchors.len() {
+            return Err(CoreError::AnchorCountMismatch { expected: self.anchors.len(), got: sources.len() });
         }
         warper.set_pinning(self.pinning);
         warper.set_method(self.method);
@@ -376,9 +434,9 @@ impl Recipe {
         // Anchors on face landmarks (Find face) without a sigma of their own, and no
         // recipe-wide sigma: sigma by region of the face (`anchors::landmark_sigma`), made
         // narrower together until the system is well conditioned at the neutral pose.
-        let on_face: Vec<(u8, DVec2)> = self.anchors.iter().filter_map(|a| a.landmark.map(|l| (l, a.pos))).collect();
+        let on_face: Vec<(u8, DVec2)> = self.anchors.iter().zip(sources).filter_map(|(a, p)| a.landmark.map(|l| (l, *p))).collect();
         let iod = if self.sigma.is_none() { anchors::inter_ocular(&on_face) } else { None };
-        let Some(iod) = iod else { return warper.set_anchors(&self.sources(), &self.sigmas()) };
+        let Some(iod) = iod else { return warper.set_anchors(sources, &self.sigmas()) };
         let (lo, hi) = (anchors::MIN_SIGMA, anchors::max_sigma(self.width, self.height));
         let mut scale = 1.0;
         for _ in 0..8 {
@@ -387,7 +445,7 @@ impl Recipe {
                 .iter()
                 .map(|a| a.sigma.or_else(|| a.landmark.and_then(anchors::landmark_sigma).map(|f| (f * iod * scale).clamp(lo, hi))))
                 .collect();
-            warper.set_anchors(&self.sources(), &sig)?;
+            warper.set_anchors(sources, &sig)?;
             if warper.neutral_condition().is_ok_and(|c| c <= crate::rbf::WARN_CONDITION) {
                 break;
             }
@@ -429,11 +487,7 @@ impl Recipe {
                     "duration": k.duration,
                     "hold": k.hold,
                 });
-                o["easing"] = match k.easing {
-                    e if e.name().is_some() => json!(e.name()),
-                    Easing::CubicBezier(a, b, c, d) => json!({ "cubicBezier": [a, b, c, d] }),
-                    Easing::Linear => json!("linear"),
-                };
+                o["easing"] = easing_value(k.easing);
                 if let Some(n) = name {
                     o["name"] = json!(n);
                 }
@@ -464,6 +518,19 @@ impl Recipe {
         }
         if let Some(f) = self.frames {
             v["animation"]["frames"] = json!(f);
+        }
+        if let Some(m) = &self.morph {
+            let mut image = json!({ "width": m.width, "height": m.height });
+            if let Some(src) = &m.image_src {
+                image["src"] = json!(src);
+            }
+            v["morph"] = json!({
+                "image": image,
+                "anchors": m.anchors.iter().map(|p| json!([round(p.x), round(p.y)])).collect::<Vec<_>>(),
+                "align": m.align.name(),
+                "easing": easing_value(m.easing),
+                "dissolve": easing_value(m.dissolve),
+            });
         }
         v
     }

@@ -29,6 +29,8 @@ pub struct Report {
     /// RBF: triangles of the piecewise mesh drawn by the piecewise map where the RBF map
     /// folded (see `Warper::patch_rbf_folds`).
     pub piecewise_triangles: u32,
+    /// A morph: folds in the second photo's warp (triangles for piecewise, pixels otherwise).
+    pub second_photo_folds: u32,
 }
 
 pub struct Warper {

@@ -21,6 +21,7 @@ use wasm_bindgen::prelude::*;
 
 mod diagnostics;
 mod gif;
+mod morph;
 
 pub(super) fn js_error(e: CoreError) -> JsValue {
     let err = js_sys::Error::new(&e.to_string());
@@ -54,6 +55,21 @@ pub struct RenderInfo {
     identity: bool,
     affine_from: String,
     piecewise_triangles: u32,
+    second_photo_folds: u32,
+}
+
+impl From<warp::Report> for RenderInfo {
+    fn from(r: warp::Report) -> RenderInfo {
+        RenderInfo {
+            folded: r.folded_triangles,
+            fold_pixels: r.fold_pixels,
+            condition: r.condition,
+            identity: r.identity,
+            affine_from: r.affine_from,
+            piecewise_triangles: r.piecewise_triangles,
+            second_photo_folds: r.second_photo_folds,
+        }
+    }
 }
 
 #[wasm_bindgen]
@@ -94,6 +110,11 @@ impl RenderInfo {
     #[wasm_bindgen(getter)]
     pub fn identity(&self) -> bool {
         self.identity
+    }
+    /// A morph: folds in the second photo's warp (triangles for piecewise, pixels otherwise).
+    #[wasm_bindgen(getter, js_name = secondPhotoFolds)]
+    pub fn second_photo_folds(&self) -> u32 {
+        self.second_photo_folds
     }
 }
 
@@ -195,7 +216,7 @@ impl Warper {
     pub fn render(&mut self, dst: &[f64]) -> Result<RenderInfo, JsValue> {
         let pts = points(dst, "destination positions")?;
         let r = self.inner.render(&pts).map_err(js_error)?;
-        Ok(RenderInfo { folded: r.folded_triangles, fold_pixels: r.fold_pixels, condition: r.condition, identity: r.identity, affine_from: r.affine_from, piecewise_triangles: r.piecewise_triangles })
+        Ok(r.into())
     }
 
     /// The last frame as a view into wasm memory: valid until the next call into the module.
@@ -229,7 +250,7 @@ impl Warper {
 /// A parsed, validated recipe.
 #[wasm_bindgen]
 pub struct Recipe {
-    inner: recipe::Recipe,
+    pub(super) inner: recipe::Recipe,
 }
 
 #[wasm_bindgen]
