@@ -2,6 +2,7 @@
 // facewarp command line: the same wasm core as the app, run by Node.
 //   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
 //   facewarp render recipe.json --out frame.png --t 0.5
+//   facewarp morph --image a.png --anchors a.json --image2 b.png --anchors2 b.json --t 0.5 --out m.png
 import { mkdirSync } from 'node:fs';
 import { basename, join } from 'node:path';
 import { parseArgs } from 'node:util';
@@ -17,7 +18,11 @@ const usage = (methods, filters) => `usage:
   facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
   facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
   facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in PNG sheets + SHEET.json layout
-  (render: --quiet silences the progress of long renders; --filter F overrides the recipe's; - reads the recipe from stdin)
+  (render: --quiet silences the progress of long renders; --filter F overrides the recipe's; - reads the recipe from stdin;
+   a morph recipe reads its second photo from morph.image.src beside the recipe, or --image2 IN2)
+  facewarp morph --image A --anchors A.json --image2 B --anchors2 B.json [--t T] [--method M] [--filter F]
+                 [--align scale|face] [--dissolve EASING] [--seconds S] [--recipe-out R.json] --out OUT.png|OUT.gif|DIR/
+                 photo A into photo B: one frame at T (default 0.5), or the whole morph (S seconds, default 2)
 methods: ${methods}
 filters: ${filters}
 SRC.json / DST.json: arrays of [x, y] pixel positions (pixel (i, j) has its centre at (i, j))`;
@@ -107,31 +112,80 @@ async function warpCommand(argv) {
   writePng(values.out, img.width, img.height, warper.output());
 }
 
+/** What `--out` asks for: one PNG, a GIF, a folder of frames (or, with --sprite, sheets). */
+function outputKind(out) {
+  const kind = /\.gif$/i.test(out) ? 'gif' : /\.png$/i.test(out) ? 'png' : out.endsWith('/') ? 'frames' : null;
+  if (!kind) throw new UsageError('--out must end in .png (one frame), .gif (the animation) or / (a folder of PNG frames)');
+  return kind;
+}
+
+function timeOption(value) {
+  const t = number(value, 't');
+  if (t < 0 || t > 1) throw new UsageError(`--t must be within [0, 1], got ${t}`);
+  return t;
+}
+
+/**
+ * The frames of a recipe: `render(t)` renders the frame at t, `output()` its pixels.
+ * One photo: a Warper; a morph recipe: a Morph over both photos (photo A's pose at t,
+ * and the morph at t).
+ */
+function frameSource(recipe, img, img2) {
+  if (!recipe.isMorph) {
+    const warper = recipe.createWarper(img.data);
+    return {
+      render: (t) => warper.render(recipe.positionsAt(t)),
+      output: () => warper.output(),
+      setFilter: (f) => warper.setFilter(f),
+      paletteSource: () => img.data,
+      addToGif: (gif, delay) => gif.addWarperFrame(warper, delay),
+    };
+  }
+  const morph = recipe.createMorph(img.data, img2.data, img2.width, img2.height);
+  return {
+    render: (t) => morph.render(recipe.positionsAt(t), t),
+    output: () => morph.output(),
+    setFilter: (f) => morph.setFilter(f),
+    paletteSource: () => morph.paletteSource(),
+    addToGif: (gif, delay) => gif.addMorphFrame(morph, delay),
+  };
+}
+
 async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, filter: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false } },
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, image2: { type: 'string' }, filter: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false } },
   });
   quiet = values.quiet;
   if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
   if (!values.out) throw new UsageError('missing --out');
-  const t = number(values.t, 't');
-  if (t < 0 || t > 1) throw new UsageError(`--t must be within [0, 1], got ${t}`);
-  const kind = /\.gif$/i.test(values.out) ? 'gif' : /\.png$/i.test(values.out) ? 'png' : values.out.endsWith('/') ? 'frames' : null;
-  if (!kind) throw new UsageError('--out must end in .png (one frame), .gif (the animation) or / (a folder of PNG frames)');
+  const t = timeOption(values.t);
+  const kind = outputKind(values.out);
   const recipePath = positionals[0];
   const text = decodeText(readBounded(recipePath, 'recipe', LIMITS.recipe), 'recipe', recipePath);
   const core = await loadCoreNode();
-  let recipe = core.Recipe.parse(text);
+  const recipe = core.Recipe.parse(text);
   const imagePath = values.image ?? (recipe.imageSrc ? photoBesideRecipe(recipe.imageSrc, recipePath) : null);
   if (!imagePath) throw new UsageError('the recipe names no image.src: give --image');
-  const img = readImage(imagePath);
+  let img2 = null;
+  if (recipe.isMorph) {
+    const path2 = values.image2 ?? (recipe.morphImageSrc ? photoBesideRecipe(recipe.morphImageSrc, recipePath) : null);
+    if (!path2) throw new UsageError('the morph recipe names no morph.image.src: give --image2');
+    img2 = readImage(path2);
+  } else if (values.image2) throw new UsageError('--image2 is for morph recipes (with a morph section); this recipe has none');
+  await writeFrames(core, recipe, readImage(imagePath), img2, { ...values, t, kind });
+}
+
+/** Render `recipe` on `img` (and `img2`, a morph's second photo) to what `--out` asks for. */
+async function writeFrames(core, parsed, img, img2, values) {
+  const { t, kind } = values;
+  let recipe = parsed;
   const stated = `${recipe.width}×${recipe.height}`;
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
-  let warper;
+  let source;
   try {
-    warper = recipe.createWarper(img.data);
+    source = frameSource(recipe, img, img2);
   } catch (e) {
     // Say when it was the scaling to this photo that brought two anchors together.
     if (stated !== `${img.width}×${img.height}` && (e?.code === 'ANCHORS_TOO_CLOSE' || e?.code === 'BAD_RECIPE')) {
@@ -139,7 +193,7 @@ async function renderCommand(argv) {
     }
     throw e;
   }
-  if (values.filter !== undefined) warper.setFilter(values.filter);
+  if (values.filter !== undefined) source.setFilter(values.filter);
   const times = recipe.frameTimes();
   if (kind === 'png' && values.sprite) {
     // Sheets of at most MAX_SHEET_SIDE a side (layout.js), each written when it is full.
@@ -155,8 +209,8 @@ async function renderCommand(argv) {
     const bar = progress(n);
     for (const k of exportOrder('sprite', n, recipe.playbackOrder())) {
       bar.step(k);
-      warper.render(recipe.positionsAt(times[k])).free();
-      const f = warper.output();
+      source.render(times[k]).free();
+      const f = source.output();
       const { sheet: s, x, y } = grid.at(k);
       if (s !== current) {
         flush();
@@ -176,9 +230,9 @@ async function renderCommand(argv) {
     return;
   }
   if (kind === 'png') {
-    const info = warper.render(recipe.positionsAt(t));
+    const info = source.render(t);
     report(info);
-    writePng(values.out, img.width, img.height, warper.output());
+    writePng(values.out, img.width, img.height, source.output());
     return;
   }
   if (kind === 'frames') {
@@ -186,8 +240,8 @@ async function renderCommand(argv) {
     const bar = progress(times.length);
     for (const k of exportOrder('frames', times.length, recipe.playbackOrder())) {
       bar.step(k);
-      warper.render(recipe.positionsAt(times[k])).free();
-      writePng(join(values.out, frameFileName(k)), img.width, img.height, warper.output());
+      source.render(times[k]).free();
+      writePng(join(values.out, frameFileName(k)), img.width, img.height, source.output());
     }
     bar.end();
     process.stderr.write(`facewarp: wrote ${times.length} frames to ${values.out}\n`);
@@ -199,7 +253,7 @@ async function renderCommand(argv) {
   // output, it is written beside its name and renamed at the end: a failure leaves no half
   // file, and never breaks the one that was there.
   const order = exportOrder('gif', times.length, recipe.playbackOrder());
-  const gif = new core.GifEncoder(img.width, img.height, img.data, values.dither, gifLoops(recipe.loopMode, recipe.loopCount));
+  const gif = new core.GifEncoder(img.width, img.height, source.paletteSource(), values.dither, gifLoops(recipe.loopMode, recipe.loopCount));
   const delay = core.gifDelay(recipe.fps);
   let size = 0;
   const bar = progress(order.length);
@@ -210,14 +264,60 @@ async function renderCommand(argv) {
     };
     order.forEach((k, i) => {
       bar.step(i);
-      warper.render(recipe.positionsAt(times[k])).free();
-      gif.addWarperFrame(warper, delay);
+      source.render(times[k]).free();
+      source.addToGif(gif, delay);
       put(gif.takeBytes());
     });
     put(gif.finish());
   });
   bar.end();
   process.stderr.write(`facewarp: wrote ${values.out}: ${order.length} frames, ${img.width}×${img.height}, ${size} bytes\n`);
+}
+
+/** Points from an anchors file ([[x, y], …]) as recipe anchors, or positions. */
+function readPoints(path, what) {
+  const flat = pointList(readJson(path, what), path);
+  return Array.from({ length: flat.length / 2 }, (_, i) => [flat[2 * i], flat[2 * i + 1]]);
+}
+
+async function morphCommand(argv) {
+  const { values } = parseArgs({
+    args: argv,
+    options: {
+      image: { type: 'string' }, anchors: { type: 'string' }, image2: { type: 'string' }, anchors2: { type: 'string' },
+      t: { type: 'string', default: '0.5' }, method: { type: 'string' }, filter: { type: 'string' }, align: { type: 'string', default: 'scale' },
+      dissolve: { type: 'string', default: 'linear' }, seconds: { type: 'string', default: '2' }, fps: { type: 'string' },
+      dither: { type: 'string', default: 'ordered' }, 'recipe-out': { type: 'string' }, out: { type: 'string' }, quiet: { type: 'boolean', default: false },
+    },
+  });
+  quiet = values.quiet;
+  for (const k of ['image', 'anchors', 'image2', 'anchors2', 'out']) if (!values[k]) throw new UsageError(`missing --${k}`);
+  const t = timeOption(values.t);
+  const kind = outputKind(values.out);
+  const seconds = number(values.seconds, 'seconds');
+  const a = readPoints(values.anchors, '--anchors file');
+  const b = readPoints(values.anchors2, '--anchors2 file');
+  if (a.length !== b.length) {
+    throw new CliError('ANCHOR_COUNT_MISMATCH', `${values.anchors} has ${a.length} points but ${values.anchors2} has ${b.length}: the second photo needs the same anchors, in the same order`);
+  }
+  const img = readImage(values.image);
+  const img2 = readImage(values.image2);
+  const core = await loadCoreNode();
+  const doc = {
+    format: 'facewarp-recipe', version: 1,
+    image: { src: basename(values.image), width: img.width, height: img.height },
+    ...(values.method ? { method: values.method } : {}),
+    anchors: a.map(([x, y]) => ({ x, y })),
+    keyframes: [{}, { duration: seconds }],
+    ...(values.fps ? { animation: { fps: number(values.fps, 'fps') } } : {}),
+    morph: { image: { src: basename(values.image2), width: img2.width, height: img2.height }, anchors: b, align: values.align, dissolve: values.dissolve },
+  };
+  const recipe = core.Recipe.parse(JSON.stringify(doc));
+  if (values['recipe-out']) {
+    const bytes = new TextEncoder().encode(`${recipe.toJson()}\n`);
+    writeAtomic(values['recipe-out'], (write) => write(bytes));
+  }
+  await writeFrames(core, recipe, img, img2, { ...values, t, kind, sprite: false });
 }
 
 function report(info) {
@@ -242,6 +342,7 @@ const [command, ...rest] = process.argv.slice(2);
 try {
   if (command === 'warp') await warpCommand(rest);
   else if (command === 'render') await renderCommand(rest);
+  else if (command === 'morph') await morphCommand(rest);
   else if (command === undefined || command === '--help' || command === '-h') {
     process.stdout.write(`${USAGE}\n`);
     process.exit(command === undefined ? 2 : 0);

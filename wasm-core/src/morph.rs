@@ -193,6 +193,15 @@ impl Morph {
     pub fn photo_b(&self) -> &RgbaImage {
         self.b.image()
     }
+    /// Resample both photos with `f` from the next frame on.
+    pub fn set_filter(&mut self, f: Filter) {
+        self.a.set_filter(f);
+        self.b.set_filter(f);
+    }
+    /// Both photos' pixels, A then B in A's frame: what a palette for the morph is built from.
+    pub fn palette_source(&self) -> Vec<u8> {
+        [&self.a.image().data[..], &self.b.image().data[..]].concat()
+    }
     /// B's anchors in A's frame.
     pub fn b_sources(&self) -> &[DVec2] {
         &self.b_src

@@ -7,7 +7,7 @@ use wasm_bindgen::prelude::*;
 /// Streams frames into a GIF with one global palette (see `gif.rs`).
 #[wasm_bindgen]
 pub struct GifEncoder {
-    inner: crate::gif::GifWriter,
+    pub(super) inner: crate::gif::GifWriter,
 }
 
 #[wasm_bindgen]

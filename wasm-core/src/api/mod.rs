@@ -42,7 +42,11 @@ pub(super) fn points(flat: &[f64], what: &str) -> Result<Vec<DVec2>, JsValue> {
     Ok(flat.chunks_exact(2).map(|c| DVec2::new(c[0], c[1])).collect())
 }
 
-fn flatten(points: &[DVec2]) -> Vec<f64> {
+pub(super) fn unknown_filter(name: &str) -> String {
+    format!("filter \"{name}\" is not one of {}", Filter::ALL.map(|f| f.name()).join(", "))
+}
+
+pub(super) fn flatten(points: &[DVec2]) -> Vec<f64> {
     points.iter().flat_map(|p| [p.x, p.y]).collect()
 }
 
@@ -166,9 +170,7 @@ impl Warper {
     /// become colours.
     #[wasm_bindgen(js_name = setFilter)]
     pub fn set_filter(&mut self, name: &str) -> Result<(), JsValue> {
-        let f = Filter::parse(name).ok_or_else(|| {
-            js_error(CoreError::BadParameter(format!("filter \"{name}\" is not one of {}", Filter::ALL.map(|f| f.name()).join(", "))))
-        })?;
+        let f = Filter::parse(name).ok_or_else(|| js_error(CoreError::BadParameter(unknown_filter(name))))?;
         self.inner.set_filter(f);
         Ok(())
     }

@@ -2,8 +2,11 @@
 //! `morph` section holds, `Recipe.createMorph` sets a `Morph` up, and `Morph.render(pose, t)`
 //! renders a frame into a buffer wasm owns (read as `Warper`'s output is).
 
+use super::gif::GifEncoder;
 use super::{flatten, js_error, points, Recipe, RenderInfo};
+use crate::error::CoreError;
 use crate::image::RgbaImage;
+use crate::resample::Filter;
 use crate::morph;
 use wasm_bindgen::prelude::*;
 
@@ -78,5 +81,26 @@ impl Morph {
     /// The last frame, copied.
     pub fn output(&self) -> Vec<u8> {
         self.inner.output().to_vec()
+    }
+    /// Resample with filter `name` (see `filterList()`) from the next frame on.
+    #[wasm_bindgen(js_name = setFilter)]
+    pub fn set_filter(&mut self, name: &str) -> Result<(), JsValue> {
+        let f = Filter::parse(name).ok_or_else(|| js_error(CoreError::BadParameter(super::unknown_filter(name))))?;
+        self.inner.set_filter(f);
+        Ok(())
+    }
+    /// Both photos' pixels (A, then B in A's frame): the palette source for a morph's GIF.
+    #[wasm_bindgen(js_name = paletteSource)]
+    pub fn palette_source(&self) -> Vec<u8> {
+        self.inner.palette_source()
+    }
+}
+
+#[wasm_bindgen]
+impl GifEncoder {
+    /// Add the last frame `morph` rendered, straight from wasm memory (as `addWarperFrame`).
+    #[wasm_bindgen(js_name = addMorphFrame)]
+    pub fn add_morph_frame(&mut self, morph: &Morph, delay_cs: u16) -> Result<(), JsValue> {
+        self.inner.add_frame(morph.inner.output(), delay_cs).map_err(js_error)
     }
 }
