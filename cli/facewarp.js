@@ -10,6 +10,7 @@ import { loadCoreNode } from '../web/src/core/node.js';
 import { CliError } from './errors.js';
 import { readImage, writeAtomic, writePng } from './image-io.js';
 import { decodeText, LIMITS, photoBesideRecipe, printable, readBounded } from './input.js';
+import { frameSource } from '../web/src/worker/source.js';
 import { exportOrder, frameFileName, gifLoops, sheetName, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
 const usage = (methods, filters) => `usage:
@@ -125,32 +126,6 @@ function timeOption(value) {
   return t;
 }
 
-/**
- * The frames of a recipe: `render(t)` renders the frame at t, `output()` its pixels.
- * One photo: a Warper; a morph recipe: a Morph over both photos (photo A's pose at t,
- * and the morph at t).
- */
-function frameSource(recipe, img, img2) {
-  if (!recipe.isMorph) {
-    const warper = recipe.createWarper(img.data);
-    return {
-      render: (t) => warper.render(recipe.positionsAt(t)),
-      output: () => warper.output(),
-      setFilter: (f) => warper.setFilter(f),
-      paletteSource: () => img.data,
-      addToGif: (gif, delay) => gif.addWarperFrame(warper, delay),
-    };
-  }
-  const morph = recipe.createMorph(img.data, img2.data, img2.width, img2.height);
-  return {
-    render: (t) => morph.render(recipe.positionsAt(t), t),
-    output: () => morph.output(),
-    setFilter: (f) => morph.setFilter(f),
-    paletteSource: () => morph.paletteSource(),
-    addToGif: (gif, delay) => gif.addMorphFrame(morph, delay),
-  };
-}
-
 async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
@@ -185,7 +160,9 @@ async function writeFrames(core, parsed, img, img2, values) {
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
   let source;
   try {
-    source = frameSource(recipe, img, img2);
+    const base = frameSource(recipe, img.data, img2 && { width: img2.width, height: img2.height, rgba: img2.data });
+    // A frame at t: photo A's pose at t (and, for a morph, the morph at t).
+    source = { ...base, render: (t) => base.render(recipe.positionsAt(t), t) };
   } catch (e) {
     // Say when it was the scaling to this photo that brought two anchors together.
     if (stated !== `${img.width}×${img.height}` && (e?.code === 'ANCHORS_TOO_CLOSE' || e?.code === 'BAD_RECIPE')) {

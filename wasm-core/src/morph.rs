@@ -193,6 +193,11 @@ impl Morph {
     pub fn photo_b(&self) -> &RgbaImage {
         self.b.image()
     }
+    /// Warp both photos with `m` from the next frame on.
+    pub fn set_method(&mut self, m: crate::method::Method) {
+        self.a.set_method(m);
+        self.b.set_method(m);
+    }
     /// Resample both photos with `f` from the next frame on.
     pub fn set_filter(&mut self, f: Filter) {
         self.a.set_filter(f);

@@ -82,6 +82,12 @@ impl Morph {
     pub fn output(&self) -> Vec<u8> {
         self.inner.output().to_vec()
     }
+    /// Warp both photos with method `name` (see `methodList()`) from the next frame on.
+    #[wasm_bindgen(js_name = setMethod)]
+    pub fn set_method(&mut self, name: &str) -> Result<(), JsValue> {
+        self.inner.set_method(crate::method::Method::from_name(name).map_err(js_error)?);
+        Ok(())
+    }
     /// Resample with filter `name` (see `filterList()`) from the next frame on.
     #[wasm_bindgen(js_name = setFilter)]
     pub fn set_filter(&mut self, name: &str) -> Result<(), JsValue> {

@@ -54,6 +54,14 @@ export interface MeshInfo {
   sigmas: Float64Array;
 }
 
+/** A morph recipe's second photo as the worker holds it. */
+export interface MorphInfo {
+  /** Whether the second photo is there (frames render only then). */
+  ready: boolean;
+  /** The second photo's anchors in the first photo's frame (after alignment), when ready. */
+  secondSources: Float64Array | null;
+}
+
 export interface FrameResult {
   width: number;
   height: number;
@@ -63,12 +71,15 @@ export interface FrameResult {
   condition: number;
   /** Whether the RBF system is past the condition the core warns at. */
   illConditioned: boolean;
+  /** A morph: folds in the second photo's warp. */
+  secondPhotoFolds: number;
   /** Rendered at half size (a drag preview). */
   preview: boolean;
 }
 
-/** A pose: a time along the session's recipe (t ∈ [0, 1]), or every anchor's position. */
-export type Pose = { t: number } | { positions: Float64Array };
+/** A pose: a time along the session's recipe (t ∈ [0, 1]), or every anchor's position (and,
+ * for a morph recipe, the morph's time `t`; 0 when absent). */
+export type Pose = { t: number } | { positions: Float64Array; t?: number };
 
 /**
  * Every request: `req` is its payload (besides `id` and `type`), `res` its answer.
@@ -78,10 +89,12 @@ export type Pose = { t: number } | { positions: Float64Array };
 export interface Api {
   init: { req: { wasm: string | ArrayBuffer }; res: null };
   photo: { req: { session: number; width: number; height: number; rgba: ArrayBuffer }; res: null };
+  /** The second photo of a morph recipe (null: none). Sent before or after the recipe. */
+  photo2: { req: { session: number; photo: { width: number; height: number; rgba: ArrayBuffer } | null }; res: null };
   /** Parse the recipe, scale it to the session's photo and set the warp up from it;
    * `method` overrides the recipe's (the widget's attribute). */
   /** `method` and `filter` override the recipe's (the widget's attributes); null keeps it. */
-  recipe: { req: { session: number; recipe: string; method: string | null; filter?: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo } };
+  recipe: { req: { session: number; recipe: string; method: string | null; filter?: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo; morph: MorphInfo | null } };
   render: { req: { session: number; pose: Pose; preview: boolean }; res: FrameResult };
   /** Resolves to null when cancelled. Progress messages arrive meanwhile. */
   export: { req: { session: number; job: ExportJob }; res: ExportResult | null };

@@ -5,5 +5,8 @@ import { sessionHandlers, sessionOf } from './session.ts';
 
 serve({
   ...sessionHandlers,
-  export: async (req, job) => (await import('./export/run.ts')).exportAnimation(req.job, sessionOf(req.session).photo, job),
+  export: async (req, job) => {
+    const s = sessionOf(req.session);
+    return (await import('./export/run.ts')).exportAnimation(req.job, s.photo, s.photo2, job);
+  },
 });

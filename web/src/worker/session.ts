@@ -1,11 +1,13 @@
 // Render sessions inside the worker: each holds a photo (full size, and half size for
-// previews while dragging) and the recipe that sets its warp up. The app uses session 0;
+// previews while dragging), the recipe that sets its warp up, and for a morph recipe the
+// second photo and the Morph over both (full size only). The app uses session 0;
 // each widget has its own. The recipe → warper settings and the scaling are the core's
 // (`Recipe.configure`, `Recipe.scaledTo`, `scalePositions`); nothing here restates them.
 import { Recipe, scalePositions, Warper } from '../core/index.ts';
 import { FacewarpError } from '../errors.ts';
 import type { Handlers } from './serve.ts';
-import type { FrameResult, MeshInfo, Pose, RecipeSummary } from './protocol.ts';
+import type { FrameResult, MeshInfo, MorphInfo, Pose, RecipeSummary } from './protocol.ts';
+import { frameSource, type FrameSource } from './source.js';
 
 export interface SessionPhoto {
   width: number;
@@ -24,6 +26,9 @@ interface Session {
   /** Whether the half-size warper holds the recipe (anchors 0.5–1 px apart at full size
    * collide at half size; previews then render at full size). */
   halfOk: boolean;
+  /** A morph recipe's second photo, and the frames over both photos once both are here. */
+  photo2: SessionPhoto | null;
+  morph: FrameSource | null;
 }
 
 const sessions = new Map<number, Session>();
@@ -31,7 +36,7 @@ const sessions = new Map<number, Session>();
 export function sessionOf(n: number): Session {
   let s = sessions.get(n);
   if (!s) {
-    s = { photo: null, full: null, half: null, recipe: null, method: null, filter: null, halfOk: false };
+    s = { photo: null, full: null, half: null, recipe: null, method: null, filter: null, halfOk: false, photo2: null, morph: null };
     sessions.set(n, s);
   }
   return s;
@@ -83,6 +88,28 @@ function configureHalf(s: Session): void {
   }
 }
 
+/** The Morph for a morph recipe with both photos here (else none), with the overrides.
+ * Throws (and keeps none) if the second photo's anchors do not fit. */
+function setUpMorph(s: Session): void {
+  s.morph?.free();
+  s.morph = null;
+  if (!s.recipe?.isMorph || !s.photo || !s.photo2) return;
+  const m = frameSource(s.recipe, s.photo.rgba, s.photo2);
+  try {
+    if (s.method !== null) m.setMethod(s.method);
+    if (s.filter !== null) m.setFilter(s.filter);
+  } catch (e) {
+    m.free();
+    throw e;
+  }
+  s.morph = m;
+}
+
+function morphInfoOf(s: Session): MorphInfo | null {
+  if (!s.recipe?.isMorph) return null;
+  return { ready: s.morph !== null, secondSources: s.morph ? new Float64Array(s.morph.secondSources()) : null };
+}
+
 function meshOf(w: Warper): MeshInfo {
   return { allSources: w.allSources(), triangles: w.triangles(), sigmas: w.sigmas() };
 }
@@ -103,17 +130,19 @@ function summaryOf(r: Recipe): RecipeSummary {
   };
 }
 
-/** Render one pose on `w` and package the pixels (transferred) with what the render found. */
-function frameOf(w: Warper, positions: Float64Array, preview: boolean): FrameResult {
-  const info = w.render(positions);
+/** Render one pose on `w` (a Warper, or a morph's frames at time `t`) and package the
+ * pixels (transferred) with what the render found. */
+function frameOf(w: Warper | FrameSource, size: { width: number; height: number }, positions: Float64Array, t: number, preview: boolean): FrameResult {
+  const info = w.render(positions, t);
   const frame = {
-    width: w.width,
-    height: w.height,
+    width: size.width,
+    height: size.height,
     pixels: w.output().buffer as ArrayBuffer,
     foldedTriangles: preview ? new Uint32Array(0) : info.foldedTriangles,
     foldPixels: info.foldPixels,
     condition: info.condition,
     illConditioned: info.illConditioned,
+    secondPhotoFolds: info.secondPhotoFolds,
     preview,
   };
   info.free();
@@ -145,6 +174,13 @@ export const sessionHandlers: Handlers = {
       configure(s.full, s.recipe, s.method, s.filter);
       configureHalf(s);
     }
+    setUpMorph(s);
+    return null;
+  },
+  photo2: (req) => {
+    const s = sessionOf(req.session);
+    s.photo2 = req.photo ? { width: req.photo.width, height: req.photo.height, rgba: new Uint8Array(req.photo.rgba) } : null;
+    setUpMorph(s);
     return null;
   },
   recipe: (req) => {
@@ -165,30 +201,47 @@ export const sessionHandlers: Handlers = {
       if (s.recipe) configure(s.full, s.recipe, s.method, s.filter);
       throw e;
     }
-    s.recipe?.free();
+    const last = { recipe: s.recipe, method: s.method, filter: s.filter };
     s.recipe = r;
     s.method = req.method;
     s.filter = req.filter ?? null;
+    try {
+      setUpMorph(s);
+    } catch (e) {
+      // The second photo's anchors do not fit: the last good recipe stays.
+      Object.assign(s, last);
+      r.free();
+      if (s.recipe) configure(s.full, s.recipe, s.method, s.filter);
+      setUpMorph(s);
+      throw e;
+    }
+    last.recipe?.free();
     configureHalf(s);
-    return { summary: summaryOf(r), mesh: meshOf(s.full) };
+    return { summary: summaryOf(r), mesh: meshOf(s.full), morph: morphInfoOf(s) };
   },
   render: (req) => {
     const s = sessionOf(req.session);
     if (!s.full || !s.photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
     const positions = positionsOf(s, req.pose);
+    const t = req.pose.t ?? 0;
+    if (s.recipe?.isMorph) {
+      if (!s.morph) throw new FacewarpError('NO_SECOND_PHOTO', 'this recipe morphs into a second photo, and there is none: add the second photo');
+      return frameOf(s.morph, s.full, positions, t, false);
+    }
     if (req.preview && s.half && s.halfOk) {
       try {
-        return frameOf(s.half, scalePositions(positions, s.full.width, s.full.height, s.half.width, s.half.height), true);
+        return frameOf(s.half, s.half, scalePositions(positions, s.full.width, s.full.height, s.half.width, s.half.height), t, true);
       } catch (e) {
         // A pose that only fails at half size (two destinations within 1 px): full size.
         if (e instanceof WebAssembly.RuntimeError) throw e;
       }
     }
-    return frameOf(s.full, positions, req.preview);
+    return frameOf(s.full, s.full, positions, t, req.preview);
   },
   close: (req) => {
     const s = sessions.get(req.session);
     s?.recipe?.free();
+    s?.morph?.free();
     s?.full?.free();
     s?.half?.free();
     sessions.delete(req.session);

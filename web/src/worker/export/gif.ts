@@ -1,4 +1,4 @@
-// GIF: one global palette from the photo, frames streamed into the core's encoder (gif.rs).
+// GIF: one global palette from the photo (a morph: both photos), frames streamed into the core's encoder (gif.rs).
 import { GifEncoder, gifDelay } from '../../core/index.ts';
 import { gifLoops } from './layout.js';
 import { onWhite, opaque } from './pixels.ts';
@@ -7,7 +7,8 @@ import type { Sink, SinkInput } from './sink.ts';
 export function gifSink(input: SinkInput): Sink {
   const img = input.image;
   const clear = opaque(img.rgba);
-  const gif = new GifEncoder(img.width, img.height, clear ? img.rgba : onWhite(img.rgba), input.dither, gifLoops(input.loopMode, input.loopCount));
+  const source = input.palette ?? img.rgba;
+  const gif = new GifEncoder(img.width, img.height, clear ? source : onWhite(source), input.dither, gifLoops(input.loopMode, input.loopCount));
   const delay = gifDelay(input.fps);
   // The file leaves wasm memory frame by frame (a long export would otherwise keep its
   // whole file, and wasm memory never shrinks).
@@ -15,7 +16,7 @@ export function gifSink(input: SinkInput): Sink {
   return {
     add: async (frame) => {
       // An opaque photo's frames go to the encoder without leaving wasm memory.
-      if (clear) gif.addWarperFrame(frame.warper, delay);
+      if (clear) frame.addToGif(gif, delay);
       else gif.addFrame(onWhite(frame.rgba()), delay);
       parts.push(gif.takeBytes());
     },

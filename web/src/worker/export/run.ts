@@ -5,6 +5,7 @@ import { Recipe } from '../../core/index.ts';
 import { FacewarpError } from '../../errors.ts';
 import type { Job } from '../serve.ts';
 import type { SessionPhoto } from '../session.ts';
+import { frameSource } from '../source.js';
 import type { ExportJob, ExportResult } from '../protocol.ts';
 import { exportOrder } from './layout.js';
 import type { ExportImage, Sink, SinkInput } from './sink.ts';
@@ -34,8 +35,9 @@ async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink>
   }
 }
 
-/** Render `job` from the session's photo. Resolves to null if cancelled. */
-export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
+/** Render `job` from the session's photo (and a morph's second photo, at its own size:
+ * the core scales and aligns it). Resolves to null if cancelled. */
+export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, photo2: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
   if (!photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
   let img = await photoAt(photo, job.size);
   if (job.kind === 'webm' && (img.width % 2 || img.height % 2)) {
@@ -48,9 +50,9 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
     recipe.free();
     recipe = scaled;
   }
-  let warper;
+  let source;
   try {
-    warper = recipe.createWarper(img.rgba);
+    source = frameSource(recipe, img.rgba, photo2);
   } catch (e) {
     recipe.free();
     throw e;
@@ -64,23 +66,23 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
   try {
     sink = await sinkFor(job.kind, {
       name: job.name, dither: job.dither, fps: recipe.fps, loopMode: recipe.loopMode, loopCount: recipe.loopCount,
-      frameCount: times.length, playbackOrder: playback, image: img,
+      frameCount: times.length, playbackOrder: playback, image: img, palette: source.morph ? source.paletteSource() : undefined,
     });
     for (let i = 0; i < order.length; i++) {
       await ctl.yield();
       if (ctl.cancelled()) return null;
       ctl.checkEngine();
       const k = order[i];
-      warper.render(recipe.positionsAt(times[k])).free();
+      source.render(recipe.positionsAt(times[k]), times[k]).free();
       let copy: Uint8Array | null = null;
-      await sink.add({ rgba: () => (copy ??= warper.output()), warper }, i, k);
+      await sink.add({ rgba: () => (copy ??= source.output()), addToGif: (gif, delay) => source.addToGif(gif, delay) }, i, k);
       ctl.progress((i + 1) / (order.length + 1));
     }
     const files = await sink.finish();
     return { files, width: img.width, height: img.height, frames: order.length };
   } finally {
     sink?.close();
-    warper.free();
+    source.free();
     recipe.free();
   }
 }

@@ -1,5 +1,5 @@
 // What every export format is: it takes frames in export order, then produces its files.
-import type { Warper } from '../../core/index.ts';
+import type { GifEncoder } from '../../core/index.ts';
 import type { ExportFile } from '../protocol.ts';
 
 export interface ExportImage {
@@ -9,10 +9,10 @@ export interface ExportImage {
 }
 
 /** A rendered frame: its pixels copied out on first ask, or read in place by the GIF
- * encoder through the warper. */
+ * encoder (from the Warper or Morph that rendered it). */
 export interface Frame {
   rgba(): Uint8Array;
-  warper: Warper;
+  addToGif(gif: GifEncoder, delayCs: number): void;
 }
 
 export interface Sink {
@@ -31,6 +31,9 @@ export interface SinkInput {
   loopCount: number;
   frameCount: number;
   playbackOrder: number[];
-  /** The photo at the export size (the palette source; whether the frames are opaque). */
+  /** The photo at the export size (whether the frames are opaque; the palette source
+   * unless `palette` is given). */
   image: ExportImage;
+  /** Pixels to build the GIF palette from (a morph's two photos), if not the photo's. */
+  palette?: Uint8Array;
 }

@@ -55,7 +55,7 @@ describe('export sinks', () => {
     const warper = new core.Warper(W, H, solid(128));
     for (let i = 0; i < order.length; i++) {
       warper.render(new Float64Array(0)).free();
-      await sink.add({ rgba: () => warper.output(), warper } as unknown as Frame, i, order[i]);
+      await sink.add({ rgba: () => warper.output(), addToGif: (gif, delay) => gif.addWarperFrame(warper, delay) }, i, order[i]);
     }
     const [file] = await sink.finish();
     sink.close();
@@ -71,7 +71,7 @@ describe('export sinks', () => {
   it('GIF of a transparent photo: composited onto white', async () => {
     const clear = solid(0, 0);
     const sink = gifSink(input({ loopMode: 'once', image: { width: W, height: H, rgba: clear } }));
-    await sink.add({ rgba: () => clear, warper: null } as unknown as Frame, 0, 0);
+    await sink.add({ rgba: () => clear, addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, 0, 0);
     const [file] = await sink.finish();
     sink.close();
     const gif = new GifReader(new Uint8Array(file.bytes));
@@ -83,7 +83,7 @@ describe('export sinks', () => {
 
   it('PNG frames: each animation frame once, named by its index, with a manifest', async () => {
     const sink = framesSink(input(), async (rgba) => new Uint8Array([rgba[0]]));
-    for (const [i, k] of [0, 1, 2, 3, 4, 3, 2].entries()) await sink.add({ rgba: () => solid(10 * k), warper: null } as unknown as Frame, i, k);
+    for (const [i, k] of [0, 1, 2, 3, 4, 3, 2].entries()) await sink.add({ rgba: () => solid(10 * k), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, i, k);
     const [file] = await sink.finish();
     expect(file.name).toBe('face-frames.zip');
     const zip = unzipSync(new Uint8Array(file.bytes));
@@ -98,7 +98,7 @@ describe('export sinks', () => {
       sheet = { rgba: rgba.slice(), w, h };
       return new Uint8Array([1]);
     });
-    for (let k = 0; k < 5; k++) await sink.add({ rgba: () => solid(40 * k, 200), warper: null } as unknown as Frame, k, k);
+    for (let k = 0; k < 5; k++) await sink.add({ rgba: () => solid(40 * k, 200), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, k, k);
     const [png, json] = await sink.finish();
     expect([png.name, json.name]).toEqual(['face-sprites.png', 'face-sprites.json']);
     const s = sheet!;
@@ -121,7 +121,7 @@ describe('export sinks', () => {
     });
     const frame = (k: number) => { const px = new Uint8Array(w * h * 4); px.fill(k % 251); return px; };
     for (let k = 0; k < 300; k++) {
-      await sink.add({ rgba: () => frame(k), warper: null } as unknown as Frame, k, k);
+      await sink.add({ rgba: () => frame(k), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, k, k);
       // A sheet is encoded as soon as the next begins: never more than one held.
       expect(encoded.length).toBe(Math.floor(k / 104));
     }
