@@ -139,15 +139,16 @@ export class Autosave {
   async save(force = false): Promise<void> {
     if ((this.conflict && !force) || this.forgetting) return;
     if (this.unread && !(await this.readFirst())) return;
-    const { doc: d, photo } = this.deps.project();
+    const { doc: d, photo, photo2 } = this.deps.project();
     const savedAt = Math.max(this.now(), (this.lastSavedAt ?? 0) + 1);
     const generation = this.forgotten;
     try {
       const png = await this.deps.encode(photo);
+      const second = photo2 && d.morph ? { photo2: await this.deps.encode(photo2), photo2Name: photo2.name } : {};
       // Encoding the photo takes a while; the project may have been forgotten meanwhile.
       if (generation !== this.forgotten) return;
       const outcome = await this.deps.store.save(
-        { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: png, photoName: photo.name, savedAt, tab: this.tab },
+        { recipe: JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }), photo: png, photoName: photo.name, ...second, savedAt, tab: this.tab },
         this.lastSavedAt,
         force,
       );

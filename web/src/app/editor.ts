@@ -30,6 +30,8 @@ export interface Photo {
 export interface Project {
   doc: RecipeDoc;
   photo: Photo;
+  /** A morph's second photo (the document's `morph` section holds its anchors). */
+  photo2?: Photo;
 }
 
 /** What the overlays show (the view options a person toggles). */
@@ -65,6 +67,8 @@ export interface EditorEvents {
   overlays: Record<string, never>;
   faces: Record<string, never>;
   expression: Record<string, never>;
+  /** The morph's mix for the still preview changed (`mix`). */
+  mix: Record<string, never>;
 }
 
 /** Validates a document the way the core does (throws with a code if it would refuse it). */
@@ -132,6 +136,10 @@ export class Editor {
   get photo(): Photo {
     return this.history.current.photo;
   }
+  /** A morph's second photo, if there is one. */
+  get photo2(): Photo | undefined {
+    return this.history.current.photo2;
+  }
   get canUndo(): boolean {
     return this.history.canUndo;
   }
@@ -160,7 +168,7 @@ export class Editor {
    * dropped on one spot, say) is not committed: `refused` says why and nothing changes.
    * Returns whether it was committed. */
   commit(next: Project | RecipeDoc): boolean {
-    const p: Project = 'doc' in next ? next : { doc: next, photo: this.photo };
+    const p: Project = 'doc' in next ? next : { doc: next, photo: this.photo, ...(this.photo2 && next.morph ? { photo2: this.photo2 } : {}) };
     try {
       this.validate(p.doc);
     } catch (error) {
@@ -168,7 +176,7 @@ export class Editor {
       this.emit('refused', { error });
       return false;
     }
-    const photoChanged = p.photo !== this.photo;
+    const photoChanged = p.photo !== this.photo || p.photo2 !== this.photo2;
     this.live = null;
     this.history.push(p);
     this.dirty = true;
@@ -205,24 +213,34 @@ export class Editor {
   }
 
   undo(): boolean {
-    const before = this.photo;
+    const before = [this.photo, this.photo2] as const;
     if (!this.history.undo()) return false;
     this.afterHistoryStep(before, 'undo');
     return true;
   }
 
   redo(): boolean {
-    const before = this.photo;
+    const before = [this.photo, this.photo2] as const;
     if (!this.history.redo()) return false;
     this.afterHistoryStep(before, 'redo');
     return true;
   }
 
-  private afterHistoryStep(before: Photo, via: 'undo' | 'redo'): void {
+  private afterHistoryStep(before: readonly [Photo, Photo | undefined], via: 'undo' | 'redo'): void {
     this.tool.cancel();
     this.placing = null;
     this.live = null;
-    this.changed(this.photo !== before, via);
+    this.changed(this.photo !== before[0] || this.photo2 !== before[1], via);
+  }
+
+  /** The morph's time for the still preview (0: the first photo, 1: the second). */
+  mix = 0.5;
+
+  setMix(t: number): void {
+    const v = Math.min(1, Math.max(0, t));
+    if (v === this.mix) return;
+    this.mix = v;
+    this.emit('mix', {});
   }
 
   /** Show `doc` without committing it (a drag in progress). */

@@ -16,6 +16,7 @@ import { chipsPanel } from './panels/chips.ts';
 import { exportPanel } from './panels/export.ts';
 import { facePanel } from './panels/face.ts';
 import { inspectorPanel } from './panels/inspector.ts';
+import { morphPanel } from './panels/morph.ts';
 import { overlaysPanel } from './panels/overlays.ts';
 import { photoPanel } from './panels/photo.ts';
 import { timelinePanel } from './panels/timeline.ts';
@@ -66,7 +67,7 @@ async function main(messages: Messages): Promise<void> {
   hintsPanel(app);
   foldsPanel(app);
   photoPanel(app, autosave, openSample);
-  const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app)];
+  const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app), morphPanel(app)];
 
   messages.idle = () => {
     const r = session.recipe;

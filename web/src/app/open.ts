@@ -2,12 +2,12 @@
 // files resolve against this module's URL's site (public/samples/), so nothing is fetched
 // from anywhere else.
 import { Recipe } from '../core/index.ts';
-import type { RecipeDoc } from '../editor/document.ts';
+import { setMorph, type RecipeDoc } from '../editor/document.ts';
 import { FacewarpError, messageOf } from '../errors.ts';
 import { loadPhoto, MAX_WORKING_SIZE } from '../photo/decode.ts';
 import { loadProject, setAside } from '../storage/idb.ts';
 import type { Autosave } from './autosave.ts';
-import type { Project } from './editor.ts';
+import type { Photo, Project } from './editor.ts';
 import type { Messages } from './messages.ts';
 
 const SAMPLE_RECIPE = '/samples/astronaut.recipe.json';
@@ -68,8 +68,16 @@ export async function openSaved(autosave: Autosave, messages: Messages): Promise
     const d = JSON.parse(saved.recipe) as RecipeDoc;
     const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
     if (photo.width !== d.image.width || photo.height !== d.image.height) throw new Error('photo and recipe sizes differ');
+    // A morph's second photo; a project saved without it keeps its first photo and drops the morph.
+    let photo2: Photo | undefined;
+    if (d.morph && saved.photo2) {
+      const p2 = await loadPhoto(saved.photo2, saved.photo2Name ?? 'second photo', MAX_WORKING_SIZE);
+      if (p2.width !== d.morph.image.width || p2.height !== d.morph.image.height) throw new Error('second photo and recipe sizes differ');
+      photo2 = { ...p2, png: Promise.resolve(saved.photo2) };
+    }
+    const doc = d.morph && !photo2 ? setMorph(d, undefined) : d;
     autosave.lastSavedAt = saved.savedAt;
-    return { doc: d, photo: { ...photo, png: Promise.resolve(saved.photo) } };
+    return { doc, photo: { ...photo, png: Promise.resolve(saved.photo) }, ...(photo2 ? { photo2 } : {}) };
   } catch {
     return unreadable();
   }

@@ -34,7 +34,7 @@ const frameImage = (f: FrameResult) => new ImageData(new Uint8ClampedArray(f.pix
 /** The settings that shape the warp (not the poses): a new recipe goes to the worker when
  * these change; poses travel as positions. */
 function settingsKey(d: RecipeDoc, photo: Photo | null): string {
-  return JSON.stringify([sources(d), d.anchors.map((a) => a.sigma ?? null), d.method ?? null, d.pinning ?? null, d.sigma ?? null, d.smoothing ?? null, d.filter ?? null, photo?.width, photo?.height]);
+  return JSON.stringify([sources(d), d.anchors.map((a) => a.sigma ?? null), d.method ?? null, d.pinning ?? null, d.sigma ?? null, d.smoothing ?? null, d.filter ?? null, photo?.width, photo?.height, d.morph ?? null]);
 }
 
 export class RenderSession {
@@ -42,8 +42,9 @@ export class RenderSession {
   private readonly events = new Emitter<SessionEvents>();
   private appliedKey = '';
   private playerKey = '';
-  /** The photo the worker holds (cached frames belong to it). */
+  /** The photo the worker holds (cached frames belong to it), and a morph's second photo. */
   private photoShown: Photo | null = null;
+  private photo2Shown: Photo | null = null;
   private recovering: Promise<boolean> | null = null;
   /** The committed document parsed by the core (timing, positions of each frame). */
   recipe: Recipe | null = null;
@@ -94,6 +95,10 @@ export class RenderSession {
       this.player.pause();
       void this.refreshPose();
     });
+    editor.on('mix', () => {
+      this.player.pause();
+      void this.refreshPose(true);
+    });
   }
 
   /** Resolves when the last committed change has reached the worker and been rendered. */
@@ -122,9 +127,14 @@ export class RenderSession {
   /** Send the photo to the worker (cached frames and settings belong to the old one). */
   async showPhoto(): Promise<void> {
     const p = this.editor.photo;
+    const p2 = this.editor.photo2 ?? null;
     this.photoShown = p;
     this.appliedKey = '';
     await this.client.setPhoto(p.width, p.height, p.data);
+    if (p2 !== this.photo2Shown || p2) {
+      this.photo2Shown = p2;
+      await this.client.setPhoto2(p2 && { width: p2.width, height: p2.height, data: p2.data });
+    }
   }
 
   /** The worker's recipe follows `d` when the warp settings changed. */
@@ -149,7 +159,7 @@ export class RenderSession {
     const v = this.editor.version;
     try {
       await this.ensureRecipe(d);
-      const f = await this.client.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()) }, preview);
+      const f = await this.client.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, preview);
       if (!f) return;
       this.showing = 'pose';
       if (!f.preview) this.lastFrame = f;
@@ -215,7 +225,7 @@ export class RenderSession {
     this.recipe = r;
     const times = Array.from(r.frameTimes());
     this.playerKey = settingsKey(d, this.editor.photo);
-    const sameSettings = old !== null && oldKey === this.playerKey && this.photoShown === this.editor.photo;
+    const sameSettings = old !== null && oldKey === this.playerKey && this.photoShown === this.editor.photo && this.photo2Shown === (this.editor.photo2 ?? null);
     const oldTimes = old ? Array.from(old.frameTimes()) : [];
     const unchanged = (k: number) => {
       if (!sameSettings || !old || oldTimes.length !== times.length) return false;
@@ -232,7 +242,7 @@ export class RenderSession {
         // Positions first: `r` is freed when the next edit replaces it.
         const positions = r.positionsAt(times[k] ?? 0);
         await this.ensureRecipe(this.editor.committed);
-        return frameImage(await this.client.render({ positions }));
+        return frameImage(await this.client.render({ positions, t: times[k] ?? 0 }));
       },
     }, unchanged);
     old?.free();
@@ -243,15 +253,15 @@ export class RenderSession {
    * pose rendering: for thumbnails. The worker's recipe is the committed document's. */
   async renderStill(positions: Pair[]): Promise<ImageData> {
     await this.ensureRecipe(this.editor.committed);
-    return frameImage(await this.client.render({ positions: new Float64Array(positions.flat()) }, true));
+    return frameImage(await this.client.render({ positions: new Float64Array(positions.flat()), t: this.editor.mix }, true));
   }
 
   /** How much the committed recipe folds at `positions` (folded triangles and pixels), in a
    * full render at working size (not shown). */
   async foldsAt(positions: Pair[]): Promise<number> {
     await this.ensureRecipe(this.editor.committed);
-    const f = await this.client.render({ positions: new Float64Array(positions.flat()) }, false);
-    return f.foldedTriangles.length + f.foldPixels;
+    const f = await this.client.render({ positions: new Float64Array(positions.flat()), t: this.editor.mix }, false);
+    return f.foldedTriangles.length + f.foldPixels + f.secondPhotoFolds;
   }
 
   /** Play, or pause; from the edited pose, playback starts at the current frame. */

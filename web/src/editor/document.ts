@@ -25,6 +25,16 @@ export interface KeyframeDoc {
   easing?: Easing;
 }
 
+/** A second photo to morph into: its size, the same anchors placed on it (one per anchor,
+ * in order, in its pixels), how it is aligned with the first, and the two curves. */
+export interface MorphDoc {
+  image: { src?: string; width: number; height: number };
+  anchors: Pair[];
+  align?: 'scale' | 'face';
+  easing?: Easing;
+  dissolve?: Easing;
+}
+
 export interface RecipeDoc {
   $schema?: string;
   format: 'facewarp-recipe';
@@ -41,6 +51,7 @@ export interface RecipeDoc {
   anchors: AnchorDoc[];
   keyframes: KeyframeDoc[];
   animation?: { fps?: number; frames?: number; loop?: 'once' | 'loop' | 'ping-pong'; loopCount?: number };
+  morph?: MorphDoc;
 }
 
 /** An empty document for a photo: no anchors, a neutral pose and one expression pose. */
@@ -89,13 +100,53 @@ function explicitPositions(doc: RecipeDoc): RecipeDoc {
   return { ...doc, keyframes: doc.keyframes.map((kf, k) => (k === 0 || kf.positions ? kf : { ...kf, positions: positionsOf(doc, k) })) };
 }
 
+/**
+ * Where points of the first photo probably are on a morph's second photo: each follows its
+ * nearest anchor pair (where that anchor sits on the second photo, plus the offset scaled
+ * between the photos' sizes), or, with no pairs yet, the photo is scaled.
+ */
+export function guessOnSecond(doc: RecipeDoc, morph: MorphDoc, points: Pair[]): Pair[] {
+  const k = Math.sqrt((morph.image.width * morph.image.height) / (doc.image.width * doc.image.height));
+  const pairs = doc.anchors.map((a, i) => [[a.x, a.y], morph.anchors[i]] as const).filter(([, b]) => b !== undefined);
+  return points.map(([x, y]) => {
+    if (pairs.length === 0) return [((x + 0.5) * morph.image.width) / doc.image.width - 0.5, ((y + 0.5) * morph.image.height) / doc.image.height - 0.5];
+    let best = pairs[0];
+    for (const p of pairs) if (Math.hypot(p[0][0] - x, p[0][1] - y) < Math.hypot(best[0][0] - x, best[0][1] - y)) best = p;
+    const [a, b] = best;
+    const q: Pair = [b[0] + (x - a[0]) * k, b[1] + (y - a[1]) * k];
+    return [Math.min(morph.image.width - 1, Math.max(0, q[0])), Math.min(morph.image.height - 1, Math.max(0, q[1]))];
+  });
+}
+
+/** The morph section with anchors for `points` appended (guessed, see `guessOnSecond`). */
+function morphWith(doc: RecipeDoc, points: Pair[]): MorphDoc | undefined {
+  return doc.morph && { ...doc.morph, anchors: [...doc.morph.anchors, ...guessOnSecond(doc, doc.morph, points)] };
+}
+
 export function addAnchor(doc: RecipeDoc, x: number, y: number): RecipeDoc {
   const d = explicitPositions(doc);
   return {
     ...d,
     anchors: [...d.anchors, { x, y }],
     keyframes: d.keyframes.map((kf) => (kf.positions ? { ...kf, positions: [...kf.positions, [x, y] as Pair] } : kf)),
+    ...(d.morph ? { morph: morphWith(d, [[x, y]]) } : {}),
   };
+}
+
+/** Start a morph into a second photo of `width`×`height` with the anchors at `anchors`
+ * there (guessed from the first photo's when not given); `undefined` ends it. */
+export function setMorph(doc: RecipeDoc, morph: MorphDoc | undefined): RecipeDoc {
+  if (!morph) {
+    const { morph: _gone, ...rest } = doc;
+    return rest;
+  }
+  return { ...doc, morph };
+}
+
+/** Move anchors on the morph's second photo (`moves`: anchor id → [x, y] in its pixels). */
+export function moveMorphAnchors(doc: RecipeDoc, moves: Map<number, Pair>): RecipeDoc {
+  if (!doc.morph) return doc;
+  return { ...doc, morph: { ...doc.morph, anchors: doc.morph.anchors.map((p, i) => moves.get(i) ?? p) } };
 }
 
 export function deleteAnchors(doc: RecipeDoc, ids: Iterable<number>): RecipeDoc {
@@ -117,6 +168,7 @@ export function deleteAnchors(doc: RecipeDoc, ids: Iterable<number>): RecipeDoc 
     ...doc,
     anchors,
     keyframes: doc.keyframes.map((kf) => (kf.positions ? { ...kf, positions: kf.positions.filter((_, i) => !gone.has(i)) } : kf)),
+    ...(doc.morph ? { morph: { ...doc.morph, anchors: doc.morph.anchors.filter((_, i) => !gone.has(i)) } } : {}),
   };
 }
 
@@ -276,10 +328,14 @@ export function placeAnchors(doc: RecipeDoc, placed: AnchorDoc[], keep: boolean)
   const offset = base.anchors.length;
   const added = placed.map((a) => (a.mirror !== undefined ? { ...a, mirror: a.mirror + offset } : { ...a }));
   const neutral = added.map((a) => [a.x, a.y] as Pair);
+  // On a morph's second photo the new anchors go where the old ones suggest (Find face on
+  // that photo then puts them on its face).
+  const morph = doc.morph && { ...doc.morph, anchors: [...(keep ? doc.morph.anchors : []), ...guessOnSecond(doc, doc.morph, neutral)] };
   return {
     ...base,
     anchors: [...base.anchors, ...added],
     keyframes: base.keyframes.map((kf) => (kf.positions ? { ...kf, positions: [...kf.positions, ...neutral.map((p) => [p[0], p[1]] as Pair)] } : kf)),
+    ...(morph ? { morph } : {}),
   };
 }
 

@@ -2,7 +2,7 @@
 // (jaw, brows, nose, eyelids, lips) on their landmarks, plus still points on the
 // forehead, the hairline and a ring around the face so hair and background stay put.
 
-import type { AnchorDoc, Pair } from '../editor/document.ts';
+import { guessOnSecond, type AnchorDoc, type MorphDoc, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { MIRROR, faceFrame, fromFace, mean, toFace } from './presets.ts';
 
 const REGION: [number, number, string][] = [
@@ -78,4 +78,26 @@ export function landmarksToAnchors(landmarks: Pair[], width: number, height: num
     const m = pairKey !== undefined ? byKey.get(pairKey) : undefined;
     return m !== undefined ? { ...a, mirror: m } : a;
   });
+}
+
+/**
+ * The anchors of a morph's second photo from the face found on it: each anchor of the first
+ * photo that Find face placed takes its counterpart on the second (the same landmark, or the
+ * same still point by its label); the others (placed by hand) are guessed from their nearest
+ * matched neighbour (`guessOnSecond`). `matched` counts the anchors placed on the face.
+ */
+export function secondPhotoAnchors(doc: RecipeDoc, morph: MorphDoc, landmarks: Pair[]): { anchors: Pair[]; matched: number } {
+  const found = landmarksToAnchors(landmarks, morph.image.width, morph.image.height);
+  const byLandmark = new Map(found.filter((a) => a.landmark !== undefined).map((a) => [a.landmark, a]));
+  const byLabel = new Map(found.filter((a) => a.landmark === undefined && a.label).map((a) => [a.label, a]));
+  const placed = doc.anchors.map((a) => (a.landmark !== undefined ? byLandmark.get(a.landmark) : a.label ? byLabel.get(a.label) : undefined));
+  const matched = placed.filter(Boolean).length;
+  // The guesses follow the matched anchors only.
+  const known: RecipeDoc = { ...doc, anchors: doc.anchors.filter((_, i) => placed[i]) };
+  const knownMorph: MorphDoc = { ...morph, anchors: placed.filter((p): p is AnchorDoc => !!p).map((p) => [p.x, p.y]) };
+  const anchors = doc.anchors.map((a, i): Pair => {
+    const p = placed[i];
+    return p ? [p.x, p.y] : guessOnSecond(known, knownMorph, [[a.x, a.y]])[0];
+  });
+  return { anchors, matched };
 }

@@ -5,6 +5,9 @@ export interface SavedProject {
   recipe: string;
   photo: Blob;
   photoName: string;
+  /** A morph's second photo (the recipe's `morph` section holds its anchors). */
+  photo2?: Blob;
+  photo2Name?: string;
   savedAt: number;
   /** Which tab wrote it (random per page load), so two tabs do not silently overwrite each other. */
   tab?: string;

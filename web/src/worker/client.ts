@@ -5,7 +5,7 @@
 // and must answer within `pingMs`. Either way every pending request fails with
 // WORKER_FAILED and `onDead` is told, so the page can start a new worker.
 import { FacewarpError } from '../errors.ts';
-import type { Answer, ExportJob, ExportResult, FrameResult, Kind, MeshInfo, Payload, Pose, RecipeSummary, Reply } from './protocol.ts';
+import type { Answer, ExportJob, ExportResult, FrameResult, Kind, Payload, Pose, Reply } from './protocol.ts';
 
 type Pending = { resolve: (r: Reply) => void; progress?: (p: number) => void; ping?: boolean; sentAt: number };
 
@@ -144,8 +144,18 @@ export class RenderClient {
     await this.call('photo', { width, height, rgba: copy, session }, [copy]);
   }
 
+  /** A morph recipe's second photo (null: none), copied to the worker. */
+  async setPhoto2(photo: { width: number; height: number; data: Uint8ClampedArray | Uint8Array } | null, session = 0): Promise<void> {
+    if (!photo) {
+      await this.call('photo2', { photo: null, session });
+      return;
+    }
+    const copy = new Uint8Array(photo.data).buffer;
+    await this.call('photo2', { photo: { width: photo.width, height: photo.height, rgba: copy }, session }, [copy]);
+  }
+
   /** Parse a recipe in the worker and set the session's warp up from it. */
-  loadRecipe(recipe: string, method: string | null, session = 0, filter: string | null = null): Promise<{ summary: RecipeSummary; mesh: MeshInfo }> {
+  loadRecipe(recipe: string, method: string | null, session = 0, filter: string | null = null): Promise<Answer<'recipe'>> {
     return this.call('recipe', { recipe, method, filter, session });
   }
 

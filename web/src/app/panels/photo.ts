@@ -3,7 +3,7 @@
 // the same photo) and Forget (delete what this browser stored, open the sample).
 import { Recipe } from '../../core/index.ts';
 import { MAX_RECIPE_BYTES } from '../../core/limits.ts';
-import { emptyDoc, type RecipeDoc } from '../../editor/document.ts';
+import { emptyDoc, setMorph, type RecipeDoc } from '../../editor/document.ts';
 import { codeOf, FacewarpError, messageOf } from '../../errors.ts';
 import { loadPhoto } from '../../photo/decode.ts';
 import { decodeText } from '../../text.js';
@@ -128,9 +128,12 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
         }
       }
       messages.clearError();
+      // A morph recipe needs its second photo: with none open here, the morph waits for one.
+      const second = d.morph && !editor.photo2 ? d.morph.image.src ?? 'its second photo' : null;
+      if (second) d = setMorph(d, undefined);
       if (!editor.commit(d)) return;
       editor.select([]);
-      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.`);
+      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.${second ? ` It morphs into "${second}", which is not open here: use Morph into another photo… to add it (the anchors are then placed on it again).` : ''}`);
     } catch (e) {
       messages.error(e, `Could not import "${f.name}": `);
     }
