@@ -151,3 +151,24 @@ test('Find face on both photos: the second photo gets the same landmarks on its 
   // Halfway, the morph does not fold.
   await expect(page.locator('#warning')).toBeHidden();
 });
+
+test('anchors placed by hand are carried to the second photo by the faces found on both', async ({ page }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const r0 = await exportRecipe(page);
+  expect(r0.anchors.some((a) => a.landmark !== undefined)).toBe(false);
+  await page.getByLabel('Morph into another photo…').setInputFiles(second);
+  await expect(page.locator('#notice')).toContainText(`Carried the ${r0.anchors.length} anchors to the second photo's face`, { timeout: 60_000 });
+  const m = (await exportRecipe(page)).morph!;
+  // Photo B is A mirrored: a point of A's face lands where its mirror image about the face's
+  // axis is, mirrored with the photo: p + (W − 1 − 2·axis + shift, shift).
+  const LM: [number, number][] = JSON.parse(readFileSync(fixture('astronaut-landmarks.json'), 'utf8'));
+  const axis = [27, 28, 29, 30, 33, 51, 57, 8].reduce((s, i) => s + LM[i][0], 0) / 8;
+  const iod = Math.hypot(LM[36][0] - LM[45][0], LM[36][1] - LM[45][1]);
+  const near = r0.anchors.map((a, i) => [a, i] as const).filter(([a]) => Math.hypot(a.x - axis, a.y - LM[30][1]) < 1.2 * iod);
+  expect(near.length).toBeGreaterThan(10);
+  for (const [a, i] of near) {
+    const want = [a.x + W - 1 - 2 * axis + SHIFT[0], a.y + SHIFT[1]];
+    expect(Math.hypot(m.anchors[i][0] - want[0], m.anchors[i][1] - want[1]), `anchor ${i}`).toBeLessThan(0.12 * iod);
+  }
+});

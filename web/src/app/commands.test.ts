@@ -18,7 +18,7 @@ function setup() {
   const services = {
     ready: () => true, togglePlay: vi.fn(), zoomBy: vi.fn(), fit: vi.fn(), newProject: vi.fn(), forget: vi.fn(),
     exportRecipe: vi.fn(), embed: vi.fn(), help: vi.fn(), exporting: () => exporting, runExport: vi.fn(async () => {}), cancelExport: vi.fn(),
-    findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), photoOpened: vi.fn(() => false), focusAnchor: vi.fn(), poseFolds: () => false, fixFolds: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
+    findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), photoOpened: vi.fn(() => false), autoFind: () => false, focusAnchor: vi.fn(), poseFolds: () => false, fixFolds: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
   } satisfies Services;
   const commands = new Commands({ editor, services });
   const key = (k: string, o: { mod?: boolean; shift?: boolean; alt?: boolean; target?: unknown } = {}) => {

@@ -32,6 +32,8 @@ export interface Services {
   /** A new photo was opened (a new project): Find face runs if the person wants it to
    * (true if it does). */
   photoOpened(): boolean;
+  /** Whether faces are looked for in photos as they open ("Find faces in new photos"). */
+  autoFind(): boolean;
   /** Move the keyboard focus to anchor `id`'s handle in one pane. */
   focusAnchor(view: Space, id: number): void;
   combineExpression(): void;

@@ -101,3 +101,32 @@ export function secondPhotoAnchors(doc: RecipeDoc, morph: MorphDoc, landmarks: P
   });
   return { anchors, matched };
 }
+
+/**
+ * Points placed by hand on the first photo, carried to the second by the faces found on
+ * both: through the face frame (eye centres, inter-ocular distance: a similarity) and then
+ * bent by the landmarks nearby (each landmark's leftover offset, weighted by closeness), so
+ * a point beside the mouth follows that mouth. Clamped to the second photo.
+ */
+export function transferByFaces(points: Pair[], lmA: Pair[], lmB: Pair[], width: number, height: number): Pair[] {
+  const fa = faceFrame(new Map(lmA.map((p, i) => [i, p] as [number, Pair])));
+  const fb = faceFrame(new Map(lmB.map((p, i) => [i, p] as [number, Pair])));
+  const rigid = (p: Pair) => fromFace(fb, toFace(fa, p));
+  const rest = lmA.map((p, j): Pair => {
+    const q = rigid(p);
+    return [lmB[j][0] - q[0], lmB[j][1] - q[1]];
+  });
+  const s2 = 2 * (0.35 * fa.iod) ** 2;
+  return points.map((p): Pair => {
+    const q = rigid(p);
+    // Far from every landmark the weights vanish against the constant: the similarity alone.
+    let ws = Math.exp(-2), dx = 0, dy = 0;
+    lmA.forEach((a, j) => {
+      const w = Math.exp(-((a[0] - p[0]) ** 2 + (a[1] - p[1]) ** 2) / s2);
+      ws += w;
+      dx += w * rest[j][0];
+      dy += w * rest[j][1];
+    });
+    return [Math.min(width - 1, Math.max(0, q[0] + dx / ws)), Math.min(height - 1, Math.max(0, q[1] + dy / ws))];
+  });
+}

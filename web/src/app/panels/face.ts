@@ -223,6 +223,7 @@ export function facePanel(app: AppContext): { update(): void } {
       messages.status('No face picked: the anchors are as they were.');
     }
   };
+  app.services.autoFind = () => autoFind.checked;
   app.services.photoOpened = () => {
     if (!autoFind.checked) return false;
     void findFace();

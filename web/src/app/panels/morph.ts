@@ -6,7 +6,8 @@
 // between the photos; playing goes from one to the other. Every change is one undo step.
 import { guessOnSecond, moveMorphAnchors, setMorph, sources, type Easing, type MorphDoc, type Pair } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
-import { secondPhotoAnchors } from '../../face/anchors.ts';
+import { secondPhotoAnchors, transferByFaces } from '../../face/anchors.ts';
+import type { DetectedFace } from '../../face/detect.ts';
 import { findFaces } from '../../face/finder.ts';
 import { loadPhoto } from '../../photo/decode.ts';
 import type { AppContext } from '../context.ts';
@@ -96,29 +97,45 @@ export function morphPanel(app: AppContext): { update(): void } {
     return editor.commit(setMorph(editor.committed, next));
   }
 
-  /** Put the anchors on the second photo's face (the largest one found). */
+  /** The largest face on `p` (null if cancelled), saying which photo is being searched. */
+  async function largestFace(p: Photo, which: string): Promise<{ face: DetectedFace; count: number } | null> {
+    messages.status(`Finding the face on the ${which} photo…`);
+    const faces = await findFaces(p, (done, total) => messages.status(`Finding the face on the ${which} photo: part ${done} of ${total}…`)).done;
+    if (!faces) return null;
+    if (faces.length === 0) throw new FacewarpError('NO_FACE', `no face was found on the ${which} photo: drag the anchors on the second photo onto its face by hand`);
+    return { face: faces.reduce((a, b) => (b.box.width * b.box.height > a.box.width * a.box.height ? b : a)), count: faces.length };
+  }
+
+  /** Put the anchors on the second photo's face (the largest one found): by landmark when
+   * Find face placed the first photo's anchors, else carried over by both photos' faces. */
   async function findOnSecond(): Promise<void> {
     const p = editor.photo2;
-    const m = editor.committed.morph;
+    const d = editor.committed;
+    const m = d.morph;
     if (!p || !m) return;
     find.disabled = true;
     find.setAttribute('aria-busy', 'true');
-    messages.status('Finding the face on the second photo…');
     try {
-      const job = findFaces(p, (done, total) => messages.status(`Finding the face on the second photo: part ${done} of ${total}…`));
-      const faces = await job.done;
-      if (!faces) return;
-      if (editor.committed.morph !== m) {
+      const b = await largestFace(p, 'second');
+      if (!b) return;
+      const byLandmark = d.anchors.some((a) => a.landmark !== undefined);
+      const a = byLandmark ? null : await largestFace(editor.photo, 'first');
+      if (!byLandmark && !a) return;
+      if (editor.committed !== d) {
         messages.status('The project changed meanwhile: press Find face on second photo again.');
         return;
       }
-      if (faces.length === 0) throw new FacewarpError('NO_FACE', 'no face was found on the second photo: drag its anchors onto the face by hand');
-      const face = faces.reduce((a, b) => (b.box.width * b.box.height > a.box.width * a.box.height ? b : a));
-      const { anchors, matched } = secondPhotoAnchors(editor.committed, m, face.landmarks);
-      if (!commitMorph({ ...m, anchors })) return;
-      const n = anchors.length;
-      const several = faces.length > 1 ? ` It has ${faces.length} faces: the largest was used.` : '';
-      messages.notice(`Put ${matched} of ${n} anchors on the second photo's face${matched < n ? `; the other ${n - matched} follow their neighbours` : ''}. Drag any that are off.${several} Undo goes back.`);
+      const n = d.anchors.length;
+      const several = b.count > 1 ? ` It has ${b.count} faces: the largest was used.` : '';
+      if (byLandmark) {
+        const { anchors, matched } = secondPhotoAnchors(d, m, b.face.landmarks);
+        if (!commitMorph({ ...m, anchors })) return;
+        messages.notice(`Put ${matched} of ${n} anchors on the second photo's face${matched < n ? `; the other ${n - matched} follow their neighbours` : ''}. Drag any that are off.${several} Undo goes back.`);
+      } else {
+        const anchors = transferByFaces(sources(d), a!.face.landmarks, b.face.landmarks, m.image.width, m.image.height);
+        if (!commitMorph({ ...m, anchors })) return;
+        messages.notice(`Carried the ${n} anchors to the second photo's face by the faces found on both photos. Drag any that are off.${several} Undo goes back.`);
+      }
       messages.status();
     } catch (e) {
       messages.error(e);
@@ -145,9 +162,9 @@ export function morphPanel(app: AppContext): { update(): void } {
     const morph = { ...base, anchors: guessOnSecond({ ...d, anchors: [] }, base, sources(d)) };
     editor.setMix(0.5);
     if (!editor.commit({ doc: setMorph(d, morph), photo: first, photo2: photo })) return;
-    const byFace = d.anchors.some((a) => a.landmark !== undefined);
-    messages.notice(`Morphing into "${photo.name}" (${photo.width}×${photo.height}).${byFace ? '' : ' Drag each anchor on the second photo onto the same place of its face.'} Play goes from one photo to the other; Undo goes back.`);
-    if (byFace) await findOnSecond();
+    const finding = d.anchors.length > 0 && app.services.autoFind();
+    messages.notice(`Morphing into "${photo.name}" (${photo.width}×${photo.height}).${finding ? '' : ' Drag each anchor on the second photo onto the same place of its face, or press Find face on second photo.'} Play goes from one photo to the other; Undo goes back.`);
+    if (finding) await findOnSecond();
   }
 
   upload.addEventListener('change', () => {
