@@ -260,3 +260,64 @@ test('the filter attribute: bicubic by default, bilinear or lanczos3 on request;
   await expect.poll(() => page.evaluate(() => (window as unknown as { errors: Record<string, string> }).errors.soft)).toBe('BAD_FILTER');
   expect(await page.evaluate(() => document.getElementById('soft')!.shadowRoot!.querySelector('[part=message]')!.textContent)).toMatch(/could not be shown/);
 });
+
+test('a morph recipe: the second photo beside the recipe (or src2), first frame photo A, last photo B; none is an error', async ({ page }) => {
+  const { PNG } = await import('pngjs');
+  const fx = (n: string) => readFileSync(new URL(`../fixtures/${n}`, import.meta.url));
+  const A = PNG.sync.read(fx('astronaut.png'));
+  const W = 512;
+  const B = new PNG({ width: W, height: W });
+  for (let i = 0; i < W * W; i++) {
+    const x = i % W, y = Math.floor(i / W);
+    for (let c = 0; c < 4; c++) B.data[i * 4 + c] = c === 3 ? 255 : Math.round(A.data[(y * W + W - 1 - x) * 4 + c] * 0.7);
+  }
+  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  const anchors = sample.anchors.map((a: { x: number; y: number }) => ({ x: a.x, y: a.y }));
+  const recipe = (src?: string) => JSON.stringify({
+    format: 'facewarp-recipe', version: 1, image: { width: W, height: W }, anchors, keyframes: [{}, { duration: 0.16 }], animation: { fps: 25, loop: 'once' },
+    morph: { image: { ...(src ? { src } : {}), width: W, height: W }, anchors: anchors.map((a: { x: number; y: number }) => [W - 1 - a.x, a.y]) },
+  });
+  const files: Record<string, [Buffer | string, string]> = {
+    '/site/x/page.html': [`<!doctype html><meta charset="utf-8"><link rel="icon" href="/favicon.svg"><title>morph</title>
+      <script type="module" src="/widget/face-warp.js"></script>
+      <face-warp id="beside" src="a.png" recipe="recipes/morph.recipe.json" style="width:256px"></face-warp>
+      <face-warp id="attr" src="a.png" src2="photos/b.png" recipe="recipes/unnamed.recipe.json" style="width:256px"></face-warp>
+      <face-warp id="none" src="a.png" recipe="recipes/unnamed.recipe.json" style="width:256px"></face-warp>`, 'text/html'],
+    '/site/x/a.png': [fx('astronaut.png'), 'image/png'],
+    '/site/x/photos/b.png': [PNG.sync.write(B), 'image/png'],
+    '/site/x/recipes/morph.recipe.json': [recipe('../photos/b.png'), 'application/json'],
+    '/site/x/recipes/unnamed.recipe.json': [recipe(), 'application/json'],
+  };
+  await page.route(`${BUILD}/site/**`, (route) => {
+    const f = files[new URL(route.request().url()).pathname];
+    return f ? route.fulfill({ status: 200, body: f[0], headers: { 'content-type': f[1], 'content-security-policy': CSP } }) : route.fulfill({ status: 404, body: 'not here' });
+  });
+  await page.addInitScript(() => {
+    (window as unknown as { errors: Record<string, string> }).errors = {};
+    document.addEventListener('error', (e) => {
+      const el = e.target as HTMLElement;
+      if (el.localName === 'face-warp') (window as unknown as { errors: Record<string, string> }).errors[el.id] = `${(e as unknown as CustomEvent).detail.code}: ${(e as unknown as CustomEvent).detail.message}`;
+    }, true);
+  });
+  await page.goto(`${BUILD}/site/x/page.html`);
+  const greyOf = (img: { data: Uint8Array | Buffer }, i: number) => img.data[4 * i] + img.data[4 * i + 1] + img.data[4 * i + 2];
+  const frameDiff = async (id: string, k: number, img: { data: Uint8Array | Buffer }) => {
+    await expect.poll(() => page.evaluate((i) => (document.getElementById(i) as unknown as { frameCount: number }).frameCount, id), { timeout: 30_000 }).toBe(5);
+    await page.evaluate(([i, f]) => { (document.getElementById(i as string) as unknown as { currentFrame: number }).currentFrame = f as number; }, [id, k]);
+    await page.waitForTimeout(400);
+    const px = await page.evaluate((i) => {
+      const c = document.getElementById(i)!.shadowRoot!.querySelector('canvas')!;
+      return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data);
+    }, id);
+    let s = 0;
+    for (let i = 0; i < W * W; i++) s += Math.abs(px[4 * i] + px[4 * i + 1] + px[4 * i + 2] - greyOf(img, i));
+    return s / (W * W);
+  };
+  for (const id of ['beside', 'attr']) {
+    expect(await frameDiff(id, 0, A), `${id} first frame`).toBeLessThan(1);
+    expect(await frameDiff(id, 4, B), `${id} last frame`).toBeLessThan(1);
+    expect(await frameDiff(id, 2, A), `${id} middle frame`).toBeGreaterThan(20);
+  }
+  await expect.poll(() => page.evaluate(() => (window as unknown as { errors: Record<string, string> }).errors.none)).toMatch(/^NO_SECOND_PHOTO: .*src2/);
+  expect(await page.evaluate(() => Object.keys((window as unknown as { errors: Record<string, string> }).errors))).toEqual(['none']);
+});

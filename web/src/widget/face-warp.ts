@@ -8,7 +8,7 @@ import { codeOf, messageOf } from '../errors.ts';
 import { cacheBudget, Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { boolAttr, filterAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
-import { readPhoto, readRecipe } from './fetch.ts';
+import { readPhoto, readRecipe, secondPhotoUrl } from './fetch.ts';
 import { currentEngine, engine, nextSession, register, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
 import { css } from './style.ts';
@@ -35,7 +35,7 @@ export class FaceWarpElement extends HTMLElement {
     currentEngine()?.client.injectClose();
   }
 
-  static observedAttributes = ['src', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
+  static observedAttributes = ['src', 'src2', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
 
   private root: ShadowRoot;
   private canvas: HTMLCanvasElement;
@@ -116,6 +116,9 @@ export class FaceWarpElement extends HTMLElement {
 
   get src(): string { return this.getAttribute('src') ?? ''; }
   set src(v: string) { this.setAttribute('src', v); }
+  /** A morph recipe's second photo (else its `morph.image.src`, beside the recipe). */
+  get src2(): string { return this.getAttribute('src2') ?? ''; }
+  set src2(v: string) { this.setAttribute('src2', v); }
   get method(): string | null { return this.getAttribute('method'); }
   set method(v: string | null) { v === null ? this.removeAttribute('method') : this.setAttribute('method', v); }
   /** bilinear | bicubic | lanczos3: overrides the recipe's resampling filter. */
@@ -168,7 +171,7 @@ export class FaceWarpElement extends HTMLElement {
 
   connectedCallback(): void {
     // Properties set before the element was defined shadow the accessors: re-apply them.
-    for (const p of ['src', 'recipe', 'method', 'filter', 'playOn', ...BOOLEAN_PROPS] as const) {
+    for (const p of ['src', 'src2', 'recipe', 'method', 'filter', 'playOn', ...BOOLEAN_PROPS] as const) {
       if (Object.prototype.hasOwnProperty.call(this, p)) {
         const v = (this as unknown as Record<string, unknown>)[p];
         delete (this as unknown as Record<string, unknown>)[p];
@@ -237,18 +240,19 @@ export class FaceWarpElement extends HTMLElement {
   // ------------------------------------------------------------ loading
 
   /** What this widget sent its worker: sent again to a new one after a restart. */
-  private loaded: { text: string; photo: ImageData; method: string | null; filter: string | null } | null = null;
+  private loaded: { text: string; photo: ImageData; photo2: ImageData | null; method: string | null; filter: string | null } | null = null;
 
   /** The last sending of this widget's session (renders wait for it). */
   private sent: Promise<unknown> = Promise.resolve();
 
   /** Give the (current) worker this widget's photo and recipe. */
   private sendSession(): Promise<RecipeSummary> {
-    const { text, photo, method, filter } = this.loaded!;
+    const { text, photo, photo2, method, filter } = this.loaded!;
     const eng = engine(this.getAttribute('wasm-url'));
     const sending = (async () => {
       await eng.client.whenReady();
       await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
+      await eng.client.setPhoto2(photo2, this.session);
       return (await eng.client.loadRecipe(text, method, this.session, filter)).summary;
     })();
     this.sent = sending;
@@ -284,7 +288,10 @@ export class FaceWarpElement extends HTMLElement {
       const filter = filterAttr(this.getAttribute('filter'));
       const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), readPhoto(srcUrl), eng.client.whenReady()]);
       if (token !== this.loadToken) return;
-      this.loaded = { text, photo, method, filter };
+      const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
+      const photo2 = url2 ? await readPhoto(url2) : null;
+      if (token !== this.loadToken) return;
+      this.loaded = { text, photo, photo2, method, filter };
       const r = await this.sendSession();
       if (token !== this.loadToken) return;
       this.summary = r;
@@ -383,7 +390,7 @@ export class FaceWarpElement extends HTMLElement {
     this.dragPose[2 * id + 1] = Math.min(this.canvas.height - 1, Math.max(0, origin[1] + y - startY));
     const positions = new Float64Array(this.dragPose);
     this.layoutHandles();
-    void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions }, false, this.session)).then((f) => {
+    void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions, t: 1 }, false, this.session)).then((f) => {
       if (!f) return;
       this.shown = new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
       this.canvas.getContext('2d')!.putImageData(this.shown, 0, 0);

@@ -5,7 +5,7 @@ import { MAX_RECIPE_BYTES } from '../core/limits.ts';
 import { codeOf, FacewarpError } from '../errors.ts';
 import { loadPhoto } from '../photo/decode.ts';
 import { decodeText } from '../text.js';
-import { safeRecipeUrl } from './attributes.ts';
+import { safeImageUrl, safeRecipeUrl } from './attributes.ts';
 
 /** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
 const MAX_SIDE = 1024;
@@ -108,4 +108,28 @@ export async function readPhoto(url: string): Promise<ImageData> {
     if (codeOf(e)) throw e;
     throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} could not be decoded`);
   }
+}
+
+/**
+ * A morph recipe's second photo: the `src2` attribute, else the recipe's `morph.image.src`
+ * (relative to the recipe's file when the recipe came from the `recipe` attribute, else to
+ * the page). Null for a recipe that does not morph. The JSON is only peeked at here; the
+ * worker validates the recipe.
+ */
+export function secondPhotoUrl(host: Element, text: string, fromProperty: boolean): string | null {
+  let src: unknown;
+  try {
+    const morph = (JSON.parse(text) as { morph?: { image?: { src?: unknown } } } | null)?.morph;
+    if (!morph) return null;
+    src = morph.image?.src;
+  } catch {
+    return null;
+  }
+  const attr = host.getAttribute('src2');
+  if (attr) return safeImageUrl(attr, document.baseURI);
+  if (typeof src !== 'string' || !src.trim()) throw new FacewarpError('NO_SECOND_PHOTO', 'the recipe morphs into a second photo and names none: set the src2 attribute, or morph.image.src in the recipe');
+  const inline = host.querySelector('script[type="application/json"]')?.textContent?.trim();
+  const recipeAttr = host.getAttribute('recipe');
+  const base = !fromProperty && !inline && recipeAttr ? safeRecipeUrl(recipeAttr, document.baseURI) : document.baseURI;
+  return safeImageUrl(src, base);
 }

@@ -133,18 +133,37 @@ export function exportPanel(app: AppContext): { update(): void } {
     }
   }
 
+  /** The document as a file beside its photos named `photo` (and `photo2`, a morph's). */
+  function recipeText(photo: string, photo2: string | undefined): string {
+    const d = editor.committed;
+    const morph = d.morph && { ...d.morph, image: { ...d.morph.image, ...(photo2 ? { src: photo2 } : {}) } };
+    return `${JSON.stringify({ ...d, image: { ...d.image, src: photo }, ...(morph ? { morph } : {}) }, null, 2)}\n`;
+  }
+
   function exportRecipe(): void {
-    const { doc: d, photo } = editor.project;
-    const text = `${JSON.stringify({ ...d, image: { ...d.image, src: photo.name } }, null, 2)}\n`;
+    const { photo, photo2 } = editor.project;
+    const text = recipeText(photo.name, photo2?.name);
     download(`${baseName(photo.name)}.recipe.json`, 'application/json', new TextEncoder().encode(text).buffer as ArrayBuffer);
     editor.dirty = false;
   }
 
   // ------------------------------------------------------------ embed
 
-  function embedNames(): { photo: string; recipe: string } {
+  function embedNames(): { photo: string; photo2?: string; recipe: string } {
     const base = baseName(editor.photo.name).replace(/[^\w.-]+/g, '-') || 'facewarp';
-    return { photo: `${base}.png`, recipe: `${base}.recipe.json` };
+    const second = editor.committed.morph && editor.photo2 ? { photo2: `${base}-second.png` } : {};
+    return { photo: `${base}.png`, ...second, recipe: `${base}.recipe.json` };
+  }
+
+  /** The photos and the recipe an embedding needs, by file name. */
+  async function embedFilesOf(n: ReturnType<typeof embedNames>): Promise<[string, Uint8Array, string][]> {
+    const { photo, photo2 } = editor.project;
+    const png = async (p: typeof photo) => new Uint8Array(await (await pngOf(p)).arrayBuffer());
+    return [
+      [n.recipe, new TextEncoder().encode(recipeText(n.photo, n.photo2)), 'application/json'],
+      [n.photo, await png(photo), 'image/png'],
+      ...(n.photo2 && photo2 ? [[n.photo2, await png(photo2), 'image/png'] as [string, Uint8Array, string]] : []),
+    ];
   }
 
   function embedSnippet(): string {
@@ -169,18 +188,13 @@ export function exportPanel(app: AppContext): { update(): void } {
 
   embedZip.addEventListener('click', async () => {
     const n = embedNames();
-    const { doc: d, photo } = editor.project;
     embedZip.disabled = true;
     embedZipStatus.textContent = 'Making the zip…';
     try {
       const { strToU8, zipSync } = await import('fflate');
-      const recipeText = `${JSON.stringify({ ...d, image: { ...d.image, src: n.photo } }, null, 2)}\n`;
       const page = `<!doctype html>\n<meta charset="utf-8" />\n<title>${n.photo}</title>\n${embedSnippet()}\n`;
-      const files: Record<string, Uint8Array> = {
-        [n.photo]: new Uint8Array(await (await pngOf(photo)).arrayBuffer()),
-        [n.recipe]: strToU8(recipeText),
-        'index.html': strToU8(page),
-      };
+      const files: Record<string, Uint8Array> = { 'index.html': strToU8(page) };
+      for (const [name, bytes] of await embedFilesOf(n)) files[name] = bytes;
       const widget: Record<string, Uint8Array> = {};
       for (const [name, kind] of WIDGET_FILES) {
         const res = await fetch(new URL(`widget/${name}`, document.baseURI)).catch(() => null);
@@ -193,7 +207,7 @@ export function exportPanel(app: AppContext): { update(): void } {
       download(`${n.photo.replace(/\.png$/, '')}-embed.zip`, 'application/zip', zipSync(files, { level: 6 }).buffer as ArrayBuffer);
       embedZipStatus.textContent = complete
         ? 'Saved: unzip it into any folder of your site; index.html shows the widget.'
-        : 'Saved the photo, the recipe and a page. This server does not serve the widget’s files (npm run build makes them, in dist/widget/): add face-warp.js, face-warp.worker.js and facewarp_core_bg.wasm beside them.';
+        : `Saved the photo${n.photo2 ? 's' : ''}, the recipe and a page. This server does not serve the widget’s files (npm run build makes them, in dist/widget/): add face-warp.js, face-warp.worker.js and facewarp_core_bg.wasm beside them.`;
     } catch (e) {
       embedZipStatus.textContent = '';
       messages.error(e, 'The zip could not be made: ');
@@ -203,11 +217,7 @@ export function exportPanel(app: AppContext): { update(): void } {
   });
 
   embedFiles.addEventListener('click', async () => {
-    const n = embedNames();
-    const { doc: d, photo } = editor.project;
-    const recipeText = `${JSON.stringify({ ...d, image: { ...d.image, src: n.photo } }, null, 2)}\n`;
-    download(n.recipe, 'application/json', new TextEncoder().encode(recipeText).buffer as ArrayBuffer);
-    download(n.photo, 'image/png', await (await pngOf(photo)).arrayBuffer());
+    for (const [name, bytes, type] of await embedFilesOf(embedNames())) download(name, type, bytes.buffer as ArrayBuffer);
   });
 
   // Video only where WebCodecs can encode it (feature-detected, hidden otherwise).
@@ -223,7 +233,7 @@ export function exportPanel(app: AppContext): { update(): void } {
   app.services.exportRecipe = exportRecipe;
   app.services.embed = () => {
     const n = embedNames();
-    dom.one('#embed-photo-name').textContent = n.photo;
+    dom.one('#embed-photo-name').textContent = n.photo2 ? `${n.photo} and ${n.photo2}` : n.photo;
     dom.one('#embed-recipe-name').textContent = n.recipe;
     embedZipStatus.textContent = '';
     embedCode.value = embedSnippet();
