@@ -150,3 +150,50 @@ describe('Editor', () => {
     expect(e.committed.keyframes[1].name).toBe('sad');
   });
 });
+
+describe('Editor: a morph into a second photo', () => {
+  it('keeps the second photo across edits, counts anchors on both photos alike, and undoes each step', async () => {
+    const { setMorph, moveMorphAnchors, deleteAnchors } = await import('../editor/document.ts');
+    const { e, seen } = editorOn();
+    const second = photo(100, 100);
+    const changes: boolean[] = [];
+    e.on('change', ({ photoChanged }) => changes.push(photoChanged));
+    const d0 = e.committed;
+    // Opening the second photo: its anchors guessed by the pixel-centre scaling.
+    const morph = { image: { width: 100, height: 100 }, anchors: d0.anchors.map((a) => [(a.x + 0.5) / 2 - 0.5, (a.y + 0.5) / 2 - 0.5] as Pair) };
+    expect(e.commit({ doc: setMorph(d0, morph), photo: e.photo, photo2: second })).toBe(true);
+    expect(e.photo2).toBe(second);
+    // A plain document edit keeps the second photo; an anchor added on the first photo gets
+    // one on the second beside its nearest neighbour's, scaled; deleting removes both.
+    expect(e.commit(addAnchor(e.committed, 82, 84))).toBe(true);
+    expect(e.photo2).toBe(second);
+    expect(e.committed.morph!.anchors).toHaveLength(6);
+    const near = morph.anchors[0];
+    expect(e.committed.morph!.anchors[5][0]).toBeCloseTo(near[0] + 1, 6);
+    expect(e.committed.morph!.anchors[5][1]).toBeCloseTo(near[1] + 2, 6);
+    expect(e.commit(deleteAnchors(e.committed, [1]))).toBe(true);
+    expect(e.committed.morph!.anchors).toEqual([morph.anchors[0], ...morph.anchors.slice(2), e.committed.morph!.anchors[4]]);
+    expect(e.commit(moveMorphAnchors(e.committed, new Map([[0, [10, 12] as Pair]])))).toBe(true);
+    expect(e.committed.morph!.anchors[0]).toEqual([10, 12]);
+    // A second photo's anchor dropped on another: refused, nothing changes.
+    const before = e.committed;
+    expect(e.commit(moveMorphAnchors(before, new Map([[0, e.committed.morph!.anchors[1]]])))).toBe(false);
+    expect(seen).toContain('refused');
+    expect(e.committed).toBe(before);
+    // Undo back to before the morph: the second photo goes (a photo change), redo brings it.
+    for (let i = 0; i < 4; i++) e.undo();
+    expect(e.committed).toBe(d0);
+    expect(e.photo2).toBeUndefined();
+    expect(changes.at(-1)).toBe(true);
+    e.redo();
+    expect(e.photo2).toBe(second);
+    expect(changes.at(-1)).toBe(true);
+    // Mix is clamped to [0, 1] and said once per change.
+    const mixes: number[] = [];
+    e.on('mix', () => mixes.push(e.mix));
+    e.setMix(2);
+    e.setMix(1);
+    e.setMix(-1);
+    expect(mixes).toEqual([1, 0]);
+  });
+});

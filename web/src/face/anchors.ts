@@ -116,13 +116,14 @@ export function transferByFaces(points: Pair[], lmA: Pair[], lmB: Pair[], width:
     const q = rigid(p);
     return [lmB[j][0] - q[0], lmB[j][1] - q[1]];
   });
-  const s2 = 2 * (0.35 * fa.iod) ** 2;
   return points.map((p): Pair => {
     const q = rigid(p);
-    // Far from every landmark the weights vanish against the constant: the similarity alone.
+    // Inverse-distance weights (a point on a landmark follows it), fading past about a
+    // third of an eye distance; far from every landmark the constant wins: the similarity.
     let ws = Math.exp(-2), dx = 0, dy = 0;
     lmA.forEach((a, j) => {
-      const w = Math.exp(-((a[0] - p[0]) ** 2 + (a[1] - p[1]) ** 2) / s2);
+      const d2 = ((a[0] - p[0]) ** 2 + (a[1] - p[1]) ** 2) / fa.iod ** 2;
+      const w = Math.exp(-d2 / (2 * 0.35 ** 2)) / (d2 + 0.05 ** 2);
       ws += w;
       dx += w * rest[j][0];
       dy += w * rest[j][1];
