@@ -28,6 +28,19 @@ function smallFace(scale: number, at: Pair): Pair[] {
   return LM.map(([x, y]) => [at[0] + (x - 223) * scale, at[1] + (y - 128) * scale]);
 }
 
+/** The astronaut's face with the mouth closed: the inner lips on their meeting line, the
+ * lower lip a little up (a face that does not smile with its teeth). */
+function closedMouth(): Pair[] {
+  const out = LM.map((p) => [p[0], p[1]] as Pair);
+  for (const [a, b] of [[61, 67], [62, 66], [63, 65]]) {
+    const mid = (LM[a][1] + LM[b][1]) / 2;
+    out[a] = [LM[a][0], mid];
+    out[b] = [LM[b][0], mid];
+  }
+  for (const i of [55, 56, 57, 58, 59]) out[i] = [LM[i][0], LM[i][1] - 0.4 * (LM[66][1] - LM[62][1])];
+  return out;
+}
+
 function render(doc: RecipeDoc) {
   const r = core.Recipe.parse(JSON.stringify(doc));
   const w = r.createWarper(new Uint8Array(photo.data));
@@ -230,12 +243,15 @@ describe('closing eyes, and expressions combined', () => {
       r.free();
     }
   };
-  const faces: [string, Pair[]][] = [['the astronaut', LM], ['a group-photo-sized face', smallFace(0.65, [300, 260])]];
+  // Marie Curie from the Solvay photo (a 450² crop, tests/fixtures/README.md): another face,
+  // old, in black and white, with a closed mouth, as Find face placed its landmarks.
+  const CURIE: Pair[] = JSON.parse(readFileSync(new URL('../fixtures/solvay-curie-landmarks.json', import.meta.url), 'utf8'));
+  const faces: [string, Pair[], number][] = [['the astronaut', LM, 512], ['a group-photo-sized face', smallFace(0.65, [300, 260]), 512], ['a closed mouth', closedMouth(), 512], ['Marie Curie', CURIE, 450]];
 
-  for (const [face, lm] of faces) {
+  for (const [face, lm, side] of faces) {
     it.each(['piecewise', 'smooth', 'rbf'])(`${face}: a wink closes the lid without folding the photo and is never refused (%s)`, (method) => {
       for (const wink of ['wink-left', 'wink-right']) {
-        const doc = pose2(lm, 512, [{ expression: wink, intensity: 1 }], method);
+        const doc = pose2(lm, side, [{ expression: wink, intensity: 1 }], method);
         // The upper lid comes down to just above the lower one (at least 0.75 px).
         const at = (l: number) => doc.keyframes[1].positions![doc.anchors.findIndex((a) => a.landmark === l)];
         const [up, low] = wink === 'wink-left' ? [at(44), at(46)] : [at(37), at(41)];
@@ -247,10 +263,10 @@ describe('closing eyes, and expressions combined', () => {
 
   it('no named expression, nor any pair of them, folds at 100 % on either face with piecewise, smooth or rbf', () => {
     const bad: string[] = [];
-    for (const [face, lm] of faces) for (let i = 0; i < NAMED.length; i++) for (let j = i; j < NAMED.length; j++) {
+    for (const [face, lm, side] of faces) for (let i = 0; i < NAMED.length; i++) for (let j = i; j < NAMED.length; j++) {
       const mix = i === j ? [{ expression: NAMED[i], intensity: 1 }] : [{ expression: NAMED[i], intensity: 1 }, { expression: NAMED[j], intensity: 1 }];
       for (const method of ['piecewise', 'smooth', 'rbf']) {
-        const n = folds(pose2(lm, 512, mix, method));
+        const n = folds(pose2(lm, side, mix, method));
         if (n > 0) bad.push(`${face} ${method} ${mix.map((m) => m.expression).join('+')}: ${n}`);
       }
     }
@@ -284,6 +300,77 @@ describe('a dropping jaw', () => {
       const q = w.mapPoint(d, x, chin.y + 0.7 * iod)!;
       expect(Math.hypot(q[0] - x, q[1] - (chin.y + 0.7 * iod))).toBeLessThan(1e-9);
     }
+    w.free();
+    r.free();
+  });
+});
+
+describe('an opening mouth', () => {
+  /** Marie Curie's face, cut from the Solvay photo and upscaled ×3 (tests/fixtures/README.md). */
+  function curiePhoto(): PNG {
+    const im = PNG.sync.read(readFileSync(fixture('solvay1927.png')));
+    const [cx, cy, R, S] = [486, 258, 75, 3];
+    const N = 2 * R * S;
+    const out = new PNG({ width: N, height: N });
+    const at = (x: number, y: number, c: number) => im.data[(Math.min(im.height - 1, Math.max(0, y)) * im.width + Math.min(im.width - 1, Math.max(0, x))) * 4 + c];
+    for (let y = 0; y < N; y++) for (let x = 0; x < N; x++) {
+      const sx = cx - R + (x + 0.5) / S - 0.5, sy = cy - R + (y + 0.5) / S - 0.5;
+      const x0 = Math.floor(sx), y0 = Math.floor(sy), fx = sx - x0, fy = sy - y0;
+      for (let c = 0; c < 4; c++) out.data[(y * N + x) * 4 + c] = Math.round((at(x0, y0, c) * (1 - fx) + at(x0 + 1, y0, c) * fx) * (1 - fy) + (at(x0, y0 + 1, c) * (1 - fx) + at(x0 + 1, y0 + 1, c) * fx) * fy);
+    }
+    return out;
+  }
+  const faces: [string, PNG, Pair[]][] = [
+    ['the astronaut (teeth showing)', photo, LM],
+    ['Marie Curie (mouth closed)', curiePhoto(), JSON.parse(readFileSync(fixture('solvay-curie-landmarks.json'), 'utf8'))],
+  ];
+  for (const [face, img, lm] of faces) {
+    it.each(['piecewise', 'smooth', 'rbf'])(`${face}: a jaw drop opens a dark gap between the lips, the upper teeth keep their size (%s)`, (method) => {
+      const side = img.width;
+      const doc = placeAnchors(emptyDoc(side, side, 'f'), landmarksToAnchors(lm, side, side), false);
+      const src = doc.anchors.map((a) => [a.x, a.y] as Pair);
+      const pose = expressionPose(doc.anchors, src, [{ expression: 'surprise', intensity: 1 }]);
+      const r = core.Recipe.parse(JSON.stringify({ ...doc, method, keyframes: [{}, { positions: pose }] }));
+      const w = r.createWarper(new Uint8Array(img.data));
+      w.render(r.positionsAt(1)).free();
+      const out = w.output();
+      const luma = (d: Uint8Array | Buffer, x: number, y: number) => {
+        const i = (Math.round(y) * side + Math.round(x)) * 4;
+        return 0.299 * d[i] + 0.587 * d[i + 1] + 0.114 * d[i + 2];
+      };
+      const i62 = doc.anchors.findIndex((a) => a.landmark === 62), i66 = doc.anchors.findIndex((a) => a.landmark === 66);
+      const [up, low] = [pose[i62], pose[i66]];
+      const [sUp, sLow] = [src[i62], src[i66]];
+      const opened = low[1] - up[1] - (sLow[1] - sUp[1]);
+      expect(opened).toBeGreaterThan(4);
+      // Down the middle of the mouth: most of what opened is the dark inside of a mouth.
+      let dark = 0;
+      for (let y = Math.ceil(up[1]); y <= Math.floor(low[1]); y++) if (luma(out, up[0], y) < 40) dark++;
+      expect(dark).toBeGreaterThan(0.6 * opened);
+      // Just under the upper lip, the upper teeth (or lip) as they were, moved with the lip,
+      // not stretched into the gap: the first rows match the source's first rows.
+      const rows = Math.max(1, Math.floor((sLow[1] - sUp[1]) / 2) - 1);
+      let diff = 0;
+      for (let k = 1; k <= rows; k++) diff += Math.abs(luma(out, up[0], up[1] + k) - luma(img.data, sUp[0], sUp[1] + k));
+      expect(diff / rows).toBeLessThan(30);
+      w.free();
+      r.free();
+    });
+  }
+
+  it('a mouth that does not open wider is left to the warp (no dark paint on a smile)', () => {
+    const doc = posed('happy', 'piecewise');
+    const r = core.Recipe.parse(JSON.stringify(doc));
+    const w = r.createWarper(new Uint8Array(photo.data));
+    w.render(r.positionsAt(1)).free();
+    const out = w.output();
+    let darkOut = 0, darkIn = 0;
+    for (let y = 120; y < 190; y++) for (let x = 180; x < 290; x++) {
+      const i = (y * 512 + x) * 4;
+      if (out[i] + out[i + 1] + out[i + 2] < 90) darkOut++;
+      if (photo.data[i] + photo.data[i + 1] + photo.data[i + 2] < 90) darkIn++;
+    }
+    expect(darkOut).toBeLessThanOrEqual(darkIn + 20);
     w.free();
     r.free();
   });

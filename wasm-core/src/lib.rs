@@ -20,6 +20,7 @@ mod linalg;
 mod mesh;
 mod method;
 mod morph;
+mod mouth;
 mod piecewise;
 mod rbf;
 mod rbf_render;

@@ -431,6 +431,12 @@ impl Recipe {
         warper.set_smoothing(self.smoothing)?;
         warper.set_filter(self.filter);
         warper.set_sigma_all(self.sigma)?;
+        // The inner lips placed by Find face: the mouth's inside is redrawn as it opens (a
+        // closed mouth's inner corners are its outer ones).
+        let on = |l: u8| self.anchors.iter().position(|a| a.landmark == Some(l));
+        let corner = |inner: u8, outer: u8| on(inner).or_else(|| on(outer));
+        let mouth = (|| Some(crate::mouth::Mouth { corners: [corner(60, 48)?, corner(64, 54)?], upper: [on(61)?, on(62)?, on(63)?], lower: [on(67)?, on(66)?, on(65)?] }))();
+        warper.set_mouth(mouth);
         // Anchors on face landmarks (Find face) without a sigma of their own, and no
         // recipe-wide sigma: sigma by region of the face (`anchors::landmark_sigma`), made
         // narrower together until the system is well conditioned at the neutral pose.

@@ -51,6 +51,8 @@ pub struct Warper {
     fold_mask: Vec<u8>,
     /// Whether `fold_mask` holds any marks (so the next render must clear it).
     fold_marks: bool,
+    /// The inner lips' anchors, when the mouth's inside is redrawn as it opens (`mouth.rs`).
+    mouth: Option<crate::mouth::Mouth>,
 }
 
 impl Warper {
@@ -60,6 +62,7 @@ impl Warper {
             out: image.data.clone(),
             fold_mask: vec![0; n / 4],
             fold_marks: false,
+            mouth: None,
             image,
             method: Method::Piecewise,
             pinning: Pinning::default(),
@@ -112,6 +115,12 @@ impl Warper {
     }
 
     /// How source positions between pixels become colours (bicubic by default).
+    /// The inner lips' anchors (user anchor indices), or none: a mouth that opens wider
+    /// than it was gets its teeth at their size and a dark gap (local methods).
+    pub fn set_mouth(&mut self, mouth: Option<crate::mouth::Mouth>) {
+        self.mouth = mouth;
+    }
+
     pub fn set_filter(&mut self, filter: Filter) {
         self.filter = filter;
     }
@@ -286,6 +295,9 @@ impl Warper {
                 report.fold_pixels = self.finish_map();
                 self.fold_marks = report.fold_pixels > 0;
             }
+        }
+        if let Some(m) = self.mouth.filter(|m| method.is_local() && m.corners.iter().chain(&m.upper).chain(&m.lower).all(|&i| i < n_user)) {
+            m.paint(&self.image, &self.user_src, dst, &mut self.out, self.filter);
         }
         Ok(report)
     }

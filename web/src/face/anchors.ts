@@ -17,10 +17,12 @@ const regionOf = (i: number) => REGION.find(([a, b]) => i >= a && i <= b)?.[2] ?
 
 /** Anchors never closer than this (px; the core refuses 0.5): closer pairs make the RBF system ill-conditioned. */
 const MIN_SPACING = 1;
+/** A closed mouth's inner lips are placed this far apart (px). */
+const INNER_GAP = 1.2;
 
 /**
- * Anchors for one face. The inner-lip landmarks are used only when the mouth is open
- * (closed, they sit on top of each other). Still points outside the photo are left out.
+ * Anchors for one face: every landmark (a closed mouth's inner lips drawn apart a little),
+ * still points around it. Still points outside the photo are left out.
  */
 export function landmarksToAnchors(landmarks: Pair[], width: number, height: number): AnchorDoc[] {
   if (landmarks.length !== 68) throw new Error(`expected 68 landmarks, got ${landmarks.length}`);
@@ -34,10 +36,20 @@ export function landmarksToAnchors(landmarks: Pair[], width: number, height: num
     if (!inside(p) || tooClose(p)) return;
     out.push({ x: Math.round(p[0] * 100) / 100, y: Math.round(p[1] * 100) / 100, ...a });
   };
-  for (let i = 0; i < 68; i++) {
-    if (i >= 60 && !mouthOpen) continue;
-    push(landmarks[i], { landmark: i, label: `${regionOf(i)} · landmark ${i}`, key: `l${i}`, pairKey: MIRROR[i] !== i ? `l${MIRROR[i]}` : undefined });
-  }
+  // A closed mouth's inner lips lie on each other: the upper ones go a little above their
+  // meeting line and the lower ones a little below (INNER_GAP apart), so a mouth that opens
+  // opens between them (the core then draws its inside: teeth and a dark gap). Its inner
+  // corners (60, 64) sit on the outer ones and are left out (a sliver between them folds
+  // as soon as the two move a little differently).
+  const at = (i: number): Pair => {
+    const partner = ({ 61: 67, 62: 66, 63: 65, 65: 63, 66: 62, 67: 61 } as Record<number, number>)[i];
+    if (mouthOpen || partner === undefined) return landmarks[i];
+    const [u, v] = toFace(f, landmarks[i]);
+    const mid = (v + toFace(f, landmarks[partner])[1]) / 2;
+    const half = INNER_GAP / 2 / f.iod;
+    return fromFace(f, [u, i < 64 ? Math.min(v, mid - half) : Math.max(v, mid + half)]);
+  };
+  for (let i = 0; i < 68; i++) if (mouthOpen || (i !== 60 && i !== 64)) push(at(i), { landmark: i, label: `${regionOf(i)} · landmark ${i}`, key: `l${i}`, pairKey: MIRROR[i] !== i ? `l${MIRROR[i]}` : undefined });
   // Still points in the face frame (u across, v down; unit = inter-ocular distance).
   const q = (i: number) => toFace(f, landmarks[i]);
   const still = (name: string, pos: Pair, key: string, pairKey?: string) => push(fromFace(f, pos), { label: name, key, pairKey });

@@ -152,6 +152,9 @@ export function blend(mix: MixEntry[]): Blend {
  * apart by, and a wink would be refused). */
 const KEEP_APART: [number, number][] = [[37, 41], [38, 40], [44, 46], [43, 47], [61, 67], [62, 66], [63, 65], [50, 58], [51, 57], [52, 56]];
 const MIN_GAP = 0.012;
+/** The inner lips, upper and lower; closer than CLOSED_LIPS (face units) they are a closed mouth's. */
+const INNER_LIPS: [number, number][] = [[61, 67], [62, 66], [63, 65]];
+const CLOSED_LIPS = 0.05;
 const MIN_GAP_PX = 0.75;
 
 /** Landmark positions after the blend: `base` is the pose before the expression (index →
@@ -171,6 +174,16 @@ export function applyBlend(b: Blend, base: Map<number, Pair>, neutral: Map<numbe
     if (p) q.set(id, [p[0] + m[0], p[1] + m[1]]);
   }
   const gap = Math.max(MIN_GAP, MIN_GAP_PX / f.iod);
+  // A closed mouth's inner lips (a hair apart) move across together: one sliding past the
+  // other folds the sliver of photo between them.
+  for (const [up, low] of INNER_LIPS) {
+    const [a, c, na, nc] = [q.get(up), q.get(low), neutral.get(up), neutral.get(low)];
+    if (!a || !c || !na || !nc || Math.hypot(na[0] - nc[0], na[1] - nc[1]) > CLOSED_LIPS * f.iod) continue;
+    const [sa, sc] = [toFace(f, na), toFace(f, nc)];
+    const shift = (a[0] - sa[0] + c[0] - sc[0]) / 2;
+    q.set(up, [sa[0] + shift, a[1]]);
+    q.set(low, [sc[0] + shift, c[1]]);
+  }
   for (const [up, low] of KEEP_APART) {
     const a = q.get(up);
     const c = q.get(low);
