@@ -134,12 +134,9 @@ impl Mouth {
                     continue;
                 }
                 let (tu, tl) = (lerp(&fd.up, s), lerp(&fd.lo, s));
-                if t <= tu || t >= tl {
-                    continue;
-                }
                 let (su, sl) = (lerp(&fs.up, s), lerp(&fs.lo, s));
                 let hs = (sl - su).max(0.0);
-                if tl - tu <= hs + OPENED_PX {
+                if t <= tu || t >= tl || tl - tu <= hs + OPENED_PX {
                     continue;
                 }
                 // Depth below the upper lip and above the lower one; each lip carries half of

@@ -10,6 +10,10 @@ interface UnitTable {
   name: string;
   moves: Record<string, Move>;
   toward?: Record<string, [number, number]>;
+  /** A unit that pulls the mouth corners down first undoes a smile the photo already has
+   * (its weight: how much of it); one that smiles or opens the mouth (negative) holds that
+   * back in a blend. */
+  relaxesSmile?: number;
 }
 export type Side = 'both' | 'left' | 'right';
 export interface ExpressionDef {
@@ -95,6 +99,9 @@ export interface Blend {
   moves: Map<number, Move>;
   /** landmark → [target landmark, fraction of the way there] */
   toward: Map<number, [number, number]>;
+  /** Mouth corner (48: the person's right, 54: left) → how much of the photo's own smile
+   * is undone there (0–1). */
+  relax?: Map<number, number>;
 }
 
 /** One action unit's table on the given side(s), scaled by `weight`, added into `out`.
@@ -114,6 +121,12 @@ export function addUnit(out: Blend, au: string, weight: number, side: Side = 'bo
     else {
       if (side !== 'left') add(id, m);
       if (side !== 'right') add(MIRROR[id], [-m[0], m[1]]);
+    }
+  }
+  if (t.relaxesSmile) {
+    out.relax ??= new Map();
+    for (const [corner, on] of [[48, side !== 'left'], [54, side !== 'right']] as [number, boolean][]) {
+      if (on) out.relax.set(corner, (out.relax.get(corner) ?? 0) + t.relaxesSmile * weight);
     }
   }
   for (const [k, [target, frac]] of Object.entries(t.toward ?? {})) {
@@ -157,6 +170,58 @@ const INNER_LIPS: [number, number][] = [[61, 67], [62, 66], [63, 65]];
 const CLOSED_LIPS = 0.05;
 const MIN_GAP_PX = 0.75;
 
+/** How far relaxed lips close (the rest of the gap darkens into the seam between closed
+ * lips, in the core): more folds the photo between them when Sad combines with Disgust,
+ * and bends RBF's map past its fold at the mouth. */
+const LIPS_CLOSE = 0.55;
+/** A smile's height at a mouth corner up to which nothing is undone (face units). */
+const RESTING_SMILE = 0.02;
+/** One side of the mouth, from its corner: the corners (outer, inner), the lip points next
+ * to it (moved half as far), and its inner-lip pairs (upper, lower, and the outer lip point
+ * below each lower one), the middle pair shared by both sides. */
+const MOUTH_SIDE: Record<number, { corners: number[]; near: number[]; pairs: [number, number, number, number][] }> = {
+  48: { corners: [48, 60], near: [49, 59, 61, 67], pairs: [[61, 67, 58, 1], [62, 66, 57, 0.7]] },
+  54: { corners: [54, 64], near: [53, 55, 63, 65], pairs: [[63, 65, 56, 1], [62, 66, 57, 0.7]] },
+};
+
+/**
+ * Undo `w` of the smile the photo has at `corner` (in `q`, face units), before a unit pulls
+ * that corner down: the corner comes down to the level of the middle of the mouth, and the
+ * lips close over the teeth a smile showed (the lower lip comes up most of the way). A
+ * sad face made from a smiling photo then reads as sad, not as a pained grin.
+ */
+function relaxSmile(q: Map<number, Pair>, neutral: Map<number, Pair>, f: FaceFrame, corner: number, w: number): void {
+  const side = MOUTH_SIDE[corner];
+  const n = (i: number) => (neutral.has(i) ? toFace(f, neutral.get(i)!) : null);
+  const c = n(corner);
+  const mid = [n(62), n(66)].every(Boolean) ? (n(62)![1] + n(66)![1]) / 2 : [n(51), n(57)].every(Boolean) ? (n(51)![1] + n(57)![1]) / 2 : null;
+  if (!c || mid === null) return;
+  const move = (i: number, dv: number) => {
+    const p = q.get(i);
+    if (p) q.set(i, [p[0], p[1] + dv]);
+  };
+  const down = w * Math.max(0, mid - c[1] - RESTING_SMILE);
+  for (const i of side.corners) move(i, down);
+  for (const i of side.near) move(i, down / 2);
+}
+
+/** After the units' moves: the lips on `corner`'s side close over the teeth (`w` of the
+ * way; the lower lip comes up most of it, the lip below with it). */
+function closeLips(q: Map<number, Pair>, corner: number, w: number): void {
+  const move = (i: number, dv: number) => {
+    const p = q.get(i);
+    if (p) q.set(i, [p[0], p[1] + dv]);
+  };
+  for (const [up, low, below, share] of MOUTH_SIDE[corner].pairs) {
+    const [a, b] = [q.get(up), q.get(low)];
+    if (!a || !b) continue;
+    const close = w * share * Math.max(0, b[1] - a[1] - CLOSED_LIPS / 2);
+    move(up, 0.35 * close);
+    move(low, -0.65 * close);
+    move(below, -0.65 * close);
+  }
+}
+
 /** Landmark positions after the blend: `base` is the pose before the expression (index →
  * position), `neutral` the landmarks' source positions (they fix the face frame and the
  * blink targets). Landmarks absent from `base` are ignored. */
@@ -169,10 +234,13 @@ export function applyBlend(b: Blend, base: Map<number, Pair>, neutral: Map<numbe
     const t = q.get(target);
     if (p && t) q.set(id, [p[0] + (t[0] - p[0]) * frac, p[1] + (t[1] - p[1]) * frac]);
   }
+  const relax = [...(b.relax ?? [])].map(([c, w]) => [c, Math.min(1, w)] as const).filter(([, w]) => w > 0);
+  for (const [corner, w] of relax) relaxSmile(q, neutral, f, corner, w);
   for (const [id, m] of b.moves) {
     const p = q.get(id);
     if (p) q.set(id, [p[0] + m[0], p[1] + m[1]]);
   }
+  for (const [corner, w] of relax) closeLips(q, corner, w * LIPS_CLOSE);
   const gap = Math.max(MIN_GAP, MIN_GAP_PX / f.iod);
   // A closed mouth's inner lips (a hair apart) move across together: one sliding past the
   // other folds the sliver of photo between them.
