@@ -375,3 +375,34 @@ describe('an opening mouth', () => {
     r.free();
   });
 });
+
+describe('Sad on a smiling photo', () => {
+  it('relaxes the smile: the corners come down past the middle of the mouth and the lips cover much of the teeth', () => {
+    const doc = posed('sad', 'piecewise');
+    const pose = doc.keyframes[1].positions!;
+    const at = (l: number, p: Pair[]) => p[doc.anchors.findIndex((a) => a.landmark === l)];
+    const src = doc.anchors.map((a) => [a.x, a.y] as Pair);
+    const mid = (p: Pair[]) => (at(62, p)[1] + at(66, p)[1]) / 2;
+    // The photo smiles: its corners sit above the middle of the mouth; Sad puts them below.
+    expect(at(48, src)[1]).toBeLessThan(mid(src) - 1);
+    expect(at(48, pose)[1]).toBeGreaterThan(mid(pose) + 2);
+    expect(at(54, pose)[1]).toBeGreaterThan(mid(pose) + 2);
+    // Teeth: bright pixels in the mouth, before and after.
+    const r = core.Recipe.parse(JSON.stringify(doc));
+    const w = r.createWarper(new Uint8Array(photo.data));
+    w.render(r.positionsAt(1)).free();
+    const out = w.output();
+    const bright = (d: Uint8Array | Buffer) => {
+      let n = 0;
+      for (let y = 135; y < 160; y++) for (let x = 195; x < 255; x++) {
+        const i = (y * 512 + x) * 4;
+        if (d[i] + d[i + 1] + d[i + 2] > 600) n++;
+      }
+      return n;
+    };
+    // Measured: 352 bright pixels in the photo, 259 after (the lips close 55 % of the way).
+    expect(bright(out)).toBeLessThan(0.8 * bright(photo.data));
+    w.free();
+    r.free();
+  });
+});
