@@ -41,6 +41,22 @@ function closedMouth(): Pair[] {
   return out;
 }
 
+/** Marie Curie's face, cut from the Solvay photo and upscaled ×3 (tests/fixtures/README.md). */
+function curiePhoto(): PNG {
+  const im = PNG.sync.read(readFileSync(fixture('solvay1927.png')));
+  const [cx, cy, R, S] = [486, 258, 75, 3];
+  const N = 2 * R * S;
+  const out = new PNG({ width: N, height: N });
+  const at = (x: number, y: number, c: number) => im.data[(Math.min(im.height - 1, Math.max(0, y)) * im.width + Math.min(im.width - 1, Math.max(0, x))) * 4 + c];
+  for (let y = 0; y < N; y++) for (let x = 0; x < N; x++) {
+    const sx = cx - R + (x + 0.5) / S - 0.5, sy = cy - R + (y + 0.5) / S - 0.5;
+    const x0 = Math.floor(sx), y0 = Math.floor(sy), fx = sx - x0, fy = sy - y0;
+    for (let c = 0; c < 4; c++) out.data[(y * N + x) * 4 + c] = Math.round((at(x0, y0, c) * (1 - fx) + at(x0 + 1, y0, c) * fx) * (1 - fy) + (at(x0, y0 + 1, c) * (1 - fx) + at(x0 + 1, y0 + 1, c) * fx) * fy);
+  }
+  return out;
+}
+const CURIE: Pair[] = JSON.parse(readFileSync(fixture('solvay-curie-landmarks.json'), 'utf8'));
+
 function render(doc: RecipeDoc) {
   const r = core.Recipe.parse(JSON.stringify(doc));
   const w = r.createWarper(new Uint8Array(photo.data));
@@ -91,12 +107,36 @@ describe('rbf renders the map it fitted', () => {
 });
 
 describe('rbf stays local, and smooth at the mouth', () => {
-  // Winks are the lids' job (a separate fix): here the expressions that move brows, mouth
-  // and jaw. Measured on this layout: 0.3–2.2 % of changed pixels lie beyond 3 sigma of
-  // every moved anchor (12–36 % before still anchors were narrowed and sigma went by
-  // region); the smallest Jacobian determinant around the mouth 0.11–0.65 (−0.45 on a big
-  // smile before, with 26 folded pixels).
+  // Winks are the lids' job (their folds are redrawn piecewise, whose triangles reach past
+  // the lids' small sigmas): here the expressions that move brows, mouth and jaw. Measured
+  // on this layout: 0–0.5 % of changed pixels lie beyond 3 sigma of every moved anchor
+  // (0.3–2.2 % before the Gaussians were tapered to zero at 3 sigma, 12–36 % before still
+  // anchors were narrowed and sigma went by region); the smallest Jacobian determinant
+  // around the mouth 0.11–0.65 (−0.45 on a big smile before, with 26 folded pixels).
   const faceOnly = NAMED.filter((k) => !k.startsWith('wink'));
+  const curie = curiePhoto();
+  it.each(faceOnly)('%s on Marie Curie: the motion stays within 3 sigma of the moved anchors', (expression) => {
+    const doc = placeAnchors(emptyDoc(450, 450, 'curie'), landmarksToAnchors(CURIE, 450, 450), false);
+    const src = doc.anchors.map((a) => [a.x, a.y] as Pair);
+    const pose = expressionPose(doc.anchors, src, [{ expression, intensity: 1 }]);
+    const r = core.Recipe.parse(JSON.stringify({ ...doc, method: 'rbf', keyframes: [{}, { positions: pose }] }));
+    const w = r.createWarper(new Uint8Array(curie.data));
+    w.render(r.positionsAt(1)).free();
+    const out = w.output();
+    const sig = w.sigmas();
+    const moved = src.map((_, i) => i).filter((i) => pose[i][0] !== src[i][0] || pose[i][1] !== src[i][1]);
+    let changedPx = 0, far = 0;
+    for (let y = 0; y < 450; y++) for (let x = 0; x < 450; x++) {
+      const k = (y * 450 + x) * 4;
+      if (out[k] === curie.data[k] && out[k + 1] === curie.data[k + 1] && out[k + 2] === curie.data[k + 2]) continue;
+      changedPx++;
+      if (moved.every((i) => Math.hypot(x - pose[i][0], y - pose[i][1]) > 3 * sig[i])) far++;
+    }
+    expect(changedPx).toBeGreaterThan(3000);
+    expect(far / changedPx).toBeLessThan(0.01);
+    w.free();
+    r.free();
+  });
   it.each(faceOnly)('%s: no fold, the motion stays near the moved anchors, no dimple at the mouth', (expression) => {
     const doc = posed(expression, 'rbf');
     const r = core.Recipe.parse(JSON.stringify(doc));
@@ -116,7 +156,7 @@ describe('rbf stays local, and smooth at the mouth', () => {
       changedPx++;
       if (moved.every((i) => Math.hypot(x - pose[i][0], y - pose[i][1]) > 3 * sig[i])) far++;
     }
-    expect(far / changedPx).toBeLessThan(0.05);
+    expect(far / changedPx).toBeLessThan(0.01);
     const mouth = pose.filter((_, i) => (doc.anchors[i].landmark ?? -1) >= 48);
     const box = [Math.min(...mouth.map((p) => p[0])) - 8, Math.max(...mouth.map((p) => p[0])) + 8, Math.min(...mouth.map((p) => p[1])) - 8, Math.max(...mouth.map((p) => p[1])) + 8];
     let minDet = Infinity;
@@ -245,7 +285,6 @@ describe('closing eyes, and expressions combined', () => {
   };
   // Marie Curie from the Solvay photo (a 450² crop, tests/fixtures/README.md): another face,
   // old, in black and white, with a closed mouth, as Find face placed its landmarks.
-  const CURIE: Pair[] = JSON.parse(readFileSync(new URL('../fixtures/solvay-curie-landmarks.json', import.meta.url), 'utf8'));
   const faces: [string, Pair[], number][] = [['the astronaut', LM, 512], ['a group-photo-sized face', smallFace(0.65, [300, 260]), 512], ['a closed mouth', closedMouth(), 512], ['Marie Curie', CURIE, 450]];
 
   for (const [face, lm, side] of faces) {
@@ -306,23 +345,9 @@ describe('a dropping jaw', () => {
 });
 
 describe('an opening mouth', () => {
-  /** Marie Curie's face, cut from the Solvay photo and upscaled ×3 (tests/fixtures/README.md). */
-  function curiePhoto(): PNG {
-    const im = PNG.sync.read(readFileSync(fixture('solvay1927.png')));
-    const [cx, cy, R, S] = [486, 258, 75, 3];
-    const N = 2 * R * S;
-    const out = new PNG({ width: N, height: N });
-    const at = (x: number, y: number, c: number) => im.data[(Math.min(im.height - 1, Math.max(0, y)) * im.width + Math.min(im.width - 1, Math.max(0, x))) * 4 + c];
-    for (let y = 0; y < N; y++) for (let x = 0; x < N; x++) {
-      const sx = cx - R + (x + 0.5) / S - 0.5, sy = cy - R + (y + 0.5) / S - 0.5;
-      const x0 = Math.floor(sx), y0 = Math.floor(sy), fx = sx - x0, fy = sy - y0;
-      for (let c = 0; c < 4; c++) out.data[(y * N + x) * 4 + c] = Math.round((at(x0, y0, c) * (1 - fx) + at(x0 + 1, y0, c) * fx) * (1 - fy) + (at(x0, y0 + 1, c) * (1 - fx) + at(x0 + 1, y0 + 1, c) * fx) * fy);
-    }
-    return out;
-  }
   const faces: [string, PNG, Pair[]][] = [
     ['the astronaut (teeth showing)', photo, LM],
-    ['Marie Curie (mouth closed)', curiePhoto(), JSON.parse(readFileSync(fixture('solvay-curie-landmarks.json'), 'utf8'))],
+    ['Marie Curie (mouth closed)', curiePhoto(), CURIE],
   ];
   for (const [face, img, lm] of faces) {
     it.each(['piecewise', 'smooth', 'rbf'])(`${face}: a jaw drop opens a dark gap between the lips, the upper teeth keep their size (%s)`, (method) => {

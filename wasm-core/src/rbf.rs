@@ -1,7 +1,7 @@
 //! Gaussian radial basis function warps, fitted as backward maps (destination → source).
 //!
 //! * `Form::Displacement` (method `rbf`): q(p) = p + Σᵢ wᵢ gᵢ(|p − dstᵢ|), with
-//!   gᵢ(r) = exp(−r² / 2σᵢ²). The weights make every anchor land exactly; far from all
+//!   gᵢ(r) = exp(−r² / 2σᵢ²) (tapered to zero between 2σᵢ and 3σᵢ: `kernel`). The weights make every anchor land exactly; far from all
 //!   anchors the displacement fades to zero, so hair, neck and background stay still.
 //! * `Form::Paper` (method `rbf-paper`, Lin & Huang's Equation 5): an affine part plus
 //!   Gaussians that interpolate every anchor's residual from it. The affine part is fitted
@@ -23,12 +23,40 @@ use crate::linalg::{condition, Lu, Mat};
 use crate::piecewise::Affine;
 use glam::DVec2;
 
+/// The Gaussian is brought smoothly to zero between `TAPER_FROM` and `TAPER_TO` sigmas
+/// (in r²/σ²: 4 to 9), so an anchor moves nothing beyond 3σ: the locality the paper asks of
+/// RBF. An untapered Gaussian still moves pixels 3–4σ away by a few hundredths of a pixel,
+/// enough to change them (measured: up to 5 % of the pixels an expression changed lay
+/// beyond 3σ of every moved anchor). Inside 2σ the kernel is the Gaussian; between, it
+/// differs from it by less than its value there, 0.135 of the peak at most.
+pub const TAPER_FROM: f64 = 2.0;
+pub const TAPER_TO: f64 = 3.0;
+
+/// The taper at r²/σ² = `q`: 1 up to 2σ, 0 from 3σ, a quintic smoothstep (C2) between.
+#[inline]
+pub fn taper(q: f64) -> f64 {
+    const A: f64 = TAPER_FROM * TAPER_FROM;
+    const B: f64 = TAPER_TO * TAPER_TO;
+    if q <= A {
+        1.0
+    } else if q >= B {
+        0.0
+    } else {
+        let s = (q - A) / (B - A);
+        1.0 - s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+    }
+}
+
+/// The RBF kernel at squared distance `d2` for sigma² `s2`: the tapered Gaussian.
+#[inline]
+pub fn kernel(d2: f64, s2: f64) -> f64 {
+    (-0.5 * d2 / s2).exp() * taper(d2 / s2)
+}
+
 /// Fits whose system is worse conditioned than this are refused (`SINGULAR_SYSTEM`).
 pub const MAX_CONDITION: f64 = 1e12;
 /// Above this the fit is kept but reported as ill-conditioned (the UI warns).
 pub const WARN_CONDITION: f64 = 1e6;
-/// Gaussian tails below this many pixels of displacement are not evaluated.
-const TAIL_PX: f64 = 1e-3;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Form {
@@ -142,8 +170,7 @@ impl RbfField {
         let mut g = Mat::zeros(n);
         for i in 0..n {
             for j in 0..n {
-                let k = 0.5 / (sigma[j] * sigma[j]);
-                g.set(i, j, (-(dst[i].distance_squared(dst[j])) * k).exp());
+                g.set(i, j, kernel(dst[i].distance_squared(dst[j]), sigma[j] * sigma[j]));
             }
             g.set(i, i, 1.0 + smoothing);
         }
@@ -174,58 +201,21 @@ impl RbfField {
     pub fn map_point(&self, p: DVec2) -> DVec2 {
         let mut q = self.affine.apply(p);
         for i in 0..self.centers.len() {
-            let g = (-(p.distance_squared(self.centers[i])) * 0.5 / (self.sigma[i] * self.sigma[i])).exp();
+            let g = kernel(p.distance_squared(self.centers[i]), self.sigma[i] * self.sigma[i]);
             q.x += self.wx[i] * g;
             q.y += self.wy[i] * g;
         }
         q
     }
 
-    /// Fill `map` (2 floats per pixel) with the backward map of a `w`×`h` frame.
-    /// The Gaussian is separable, so each centre costs one multiply-add per pixel of its
-    /// support (the box where its weight times the kernel exceeds `TAIL_PX`).
+    /// Fill `map` (2 floats per pixel) with the backward map of a `w`×`h` frame, pixel by
+    /// pixel (a reference for tests; frames render through `rbf_render`).
     pub fn fill_map(&self, w: u32, h: u32, map: &mut Vec<f64>) {
-        let (wu, hu) = (w as usize, h as usize);
         map.clear();
-        map.resize(2 * wu * hu, 0.0);
-        let m = self.affine.m;
-        for y in 0..hu {
-            for x in 0..wu {
-                let i = 2 * (y * wu + x);
-                map[i] = m[0] * x as f64 + m[1] * y as f64 + m[2];
-                map[i + 1] = m[3] * x as f64 + m[4] * y as f64 + m[5];
-            }
-        }
-        let mut ex = vec![0.0f64; wu];
-        for i in 0..self.centers.len() {
-            let (c, s) = (self.centers[i], self.sigma[i]);
-            let wmax = self.wx[i].abs().max(self.wy[i].abs());
-            if wmax < TAIL_PX {
-                continue;
-            }
-            let r = s * (2.0 * (wmax / TAIL_PX).ln()).sqrt();
-            let x0 = ((c.x - r).floor().max(0.0)) as usize;
-            let x1 = ((c.x + r).ceil().min(wu as f64 - 1.0)).max(-1.0) as isize;
-            let y0 = ((c.y - r).floor().max(0.0)) as usize;
-            let y1 = ((c.y + r).ceil().min(hu as f64 - 1.0)).max(-1.0) as isize;
-            if x1 < x0 as isize || y1 < y0 as isize {
-                continue;
-            }
-            let (x1, y1) = (x1 as usize, y1 as usize);
-            let k = 0.5 / (s * s);
-            for x in x0..=x1 {
-                let d = x as f64 - c.x;
-                ex[x] = (-d * d * k).exp();
-            }
-            for y in y0..=y1 {
-                let d = y as f64 - c.y;
-                let ey = (-d * d * k).exp();
-                let (ax, ay) = (self.wx[i] * ey, self.wy[i] * ey);
-                let row = &mut map[2 * (y * wu + x0)..2 * (y * wu + x1 + 1)];
-                for (px, e) in row.chunks_exact_mut(2).zip(&ex[x0..=x1]) {
-                    px[0] += ax * e;
-                    px[1] += ay * e;
-                }
+        for y in 0..h {
+            for x in 0..w {
+                let q = self.map_point(DVec2::new(x as f64, y as f64));
+                map.extend([q.x, q.y]);
             }
         }
     }

@@ -74,7 +74,8 @@ fn reach(f: &RbfField, i: usize, w: usize, h: usize) -> Option<Box> {
     if wmax < TAIL_PX {
         return None;
     }
-    let r = f.sigma[i] * (2.0 * (wmax / TAIL_PX).ln()).sqrt();
+    // Nothing beyond the taper's end (3σ), and tails under TAIL_PX are left out.
+    let r = f.sigma[i] * (2.0 * (wmax / TAIL_PX).ln()).sqrt().min(crate::rbf::TAPER_TO);
     let c = f.centers[i];
     let (x0, x1) = ((c.x - r).floor().max(0.0), (c.x + r).ceil().min(w as f64 - 1.0));
     let (y0, y1) = ((c.y - r).floor().max(0.0), (c.y + r).ceil().min(h as f64 - 1.0));
@@ -96,27 +97,43 @@ fn support(f: &RbfField, w: usize, h: usize) -> Option<Box> {
 fn displacement(f: &RbfField, w: usize, h: usize, b: Box) -> (Vec<f32>, Vec<f32>) {
     let (bw, bh) = (b.2 - b.0 + 1, b.3 - b.1 + 1);
     let (mut dx, mut dy) = (vec![0f32; bw * bh], vec![0f32; bw * bh]);
-    let mut ex = vec![0f32; bw];
+    let (mut ex, mut qx) = (vec![0f32; bw], vec![0f64; bw]);
     for i in 0..f.centers.len() {
         let Some((x0, y0, x1, y1)) = reach(f, i, w, h) else { continue };
         let (x0, y0, x1, y1) = (x0.max(b.0), y0.max(b.1), x1.min(b.2), y1.min(b.3));
         if x0 > x1 || y0 > y1 {
             continue;
         }
-        let (c, k) = (f.centers[i], 0.5 / (f.sigma[i] * f.sigma[i]));
+        let (c, s2) = (f.centers[i], f.sigma[i] * f.sigma[i]);
+        let k = 0.5 / s2;
         for x in x0..=x1 {
             let d = x as f64 - c.x;
             ex[x - b.0] = (-d * d * k).exp() as f32;
+            qx[x - b.0] = d * d / s2;
         }
+        let inner = crate::rbf::TAPER_FROM * crate::rbf::TAPER_FROM;
         for y in y0..=y1 {
             let d = y as f64 - c.y;
+            let qy = d * d / s2;
             let ey = (-d * d * k).exp();
             let (ax, ay) = ((f.wx[i] * ey) as f32, (f.wy[i] * ey) as f32);
             let row = (y - b.1) * bw;
-            let (rx, ry) = (&mut dx[row + x0 - b.0..=row + x1 - b.0], &mut dy[row + x0 - b.0..=row + x1 - b.0]);
-            for ((px, py), e) in rx.iter_mut().zip(ry.iter_mut()).zip(&ex[x0 - b.0..=x1 - b.0]) {
-                *px += ax * e;
-                *py += ay * e;
+            // Within 2σ the Gaussian is untapered: one multiply-add per pixel there; the
+            // columns either side get the taper.
+            let half = ((inner - qy).max(0.0) * s2).sqrt();
+            let (lo, hi) = ((c.x - half).ceil().max(x0 as f64), (c.x + half).floor().min(x1 as f64));
+            let (lo, hi) = if qy <= inner && lo <= hi { (lo as usize, hi as usize) } else { (x1 + 1, x1) };
+            for x in (x0..lo.min(x1 + 1)).chain((hi + 1).max(x0)..=x1) {
+                let (j, t) = (x - b.0, crate::rbf::taper(qx[x - b.0] + qy) as f32);
+                dx[row + j] += ax * ex[j] * t;
+                dy[row + j] += ay * ex[j] * t;
+            }
+            if lo <= hi {
+                let (rx, ry) = (&mut dx[row + lo - b.0..=row + hi - b.0], &mut dy[row + lo - b.0..=row + hi - b.0]);
+                for ((px, py), e) in rx.iter_mut().zip(ry.iter_mut()).zip(&ex[lo - b.0..=hi - b.0]) {
+                    *px += ax * e;
+                    *py += ay * e;
+                }
             }
         }
     }
