@@ -85,6 +85,84 @@ fn eval_pieces(p: &Pieces, b: [f64; 3]) -> (f64, f64) {
     (x, y)
 }
 
+/// Source positions (1/256 px) of the pixels `x0…` of row `y` in a triangle with barycentric
+/// map `m` and pieces `pc`. Along a row the barycentric coordinates are affine in x, so
+/// within each run of one sub-triangle (the smallest coordinate changes at most twice on a
+/// row) the displacement is a cubic in x: it is evaluated exactly at the run's first four
+/// pixels and stepped by forward differences after that (three additions per component
+/// per pixel, instead of twenty multiply-adds).
+fn span_positions(m: &[f64; 6], pc: &Pieces, x0: u32, y: u32, fxs: &mut [i32], fys: &mut [i32]) {
+    let len = fxs.len();
+    let yy = y as f64;
+    let b_at = |i: usize| {
+        let x = (x0 as usize + i) as f64;
+        let (b1, b2) = (m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5]);
+        [1.0 - b1 - b2, b1, b2]
+    };
+    let smallest = |b: [f64; 3]| if b[0] <= b[1] && b[0] <= b[2] { 0 } else if b[1] <= b[2] { 1 } else { 2 };
+    // `as` saturates; below zero it truncates towards 0, where sampling clamps to the edge
+    // either way.
+    let put = |fxs: &mut [i32], fys: &mut [i32], i: usize, (dx, dy): (f64, f64)| {
+        let xx = (x0 as usize + i) as f64;
+        fxs[i] = ((xx + dx) * 256.0 + 0.5) as i32;
+        fys[i] = ((yy + dy) * 256.0 + 0.5) as i32;
+    };
+    // Where the smallest coordinate can change: where two of them are equal (b is affine in
+    // the pixel index: b(i) = b(0) + i·step).
+    let (b0, db) = (b_at(0), [-(m[0] + m[3]), m[0], m[3]]);
+    let mut cuts: [usize; 4] = [len; 4];
+    let mut nc = 0;
+    for (a, c) in [(0, 1), (0, 2), (1, 2)] {
+        let d = db[a] - db[c];
+        if d != 0.0 {
+            let x = (b0[c] - b0[a]) / d;
+            if x > 0.0 && x < len as f64 {
+                cuts[nc] = x.ceil() as usize;
+                nc += 1;
+            }
+        }
+    }
+    cuts[..nc].sort_unstable();
+    let mut i = 0;
+    let mut next = 0;
+    while i < len {
+        // The run of pixels up to the next place the sub-triangle may change; a pixel that
+        // rounding puts on the other side is settled by checking the run's ends.
+        while next < nc && cuts[next] <= i {
+            next += 1;
+        }
+        let mut end = if next < nc { cuts[next] } else { len };
+        let k = smallest(b_at(i));
+        if end > i + 1 && smallest(b_at(end - 1)) != k {
+            end = i + 1;
+            while end < len && smallest(b_at(end)) == k {
+                end += 1;
+            }
+        }
+        if end - i < 5 {
+            for j in i..end {
+                put(fxs, fys, j, eval_pieces(pc, b_at(j)));
+            }
+        } else {
+            let f: [(f64, f64); 4] = std::array::from_fn(|j| eval_pieces(pc, b_at(i + j)));
+            let diff = |c: fn(&(f64, f64)) -> f64| {
+                let v = f.map(|p| c(&p));
+                [v[0], v[1] - v[0], v[2] - 2.0 * v[1] + v[0], v[3] - 3.0 * v[2] + 3.0 * v[1] - v[0]]
+            };
+            let (mut ax, mut ay) = (diff(|p| p.0), diff(|p| p.1));
+            for j in i..end {
+                put(fxs, fys, j, (ax[0], ay[0]));
+                for d in [&mut ax, &mut ay] {
+                    d[0] += d[1];
+                    d[1] += d[2];
+                    d[2] += d[3];
+                }
+            }
+        }
+        i = end;
+    }
+}
+
 /// Barycentric coordinates (b1, b2) of p in triangle t, as b = M·(x, y, 1); b0 = 1 − b1 − b2.
 fn barycentric_map(t: [DVec2; 3]) -> Option<[f64; 6]> {
     let (a, b, c) = (t[0], t[1], t[2]);
@@ -265,19 +343,7 @@ impl<'m> Smooth<'m> {
             let Some((m, pc)) = &self.patches[ti] else { continue };
             raster_spans(*d, self.mesh.outer[ti], w, h, |y, x0, x1| {
                 let len = (x1 - x0 + 1) as usize;
-                let yy = y as f64;
-                // Barycentric coordinates step linearly along the row.
-                let (mut b1, mut b2) = (m[0] * x0 as f64 + m[1] * yy + m[2], m[3] * x0 as f64 + m[4] * yy + m[5]);
-                for i in 0..len {
-                    let xx = (x0 as usize + i) as f64;
-                    let (dx, dy) = eval_pieces(pc, [1.0 - b1 - b2, b1, b2]);
-                    // `as` saturates; below zero it truncates towards 0, where sampling clamps
-                    // to the edge either way.
-                    fxs[i] = ((xx + dx) * 256.0 + 0.5) as i32;
-                    fys[i] = ((yy + dy) * 256.0 + 0.5) as i32;
-                    b1 += m[0];
-                    b2 += m[3];
-                }
+                span_positions(m, pc, x0, y, &mut fxs[..len], &mut fys[..len]);
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
                 // The photo's own pixels where the position is the pixel's own.
                 span.copy_from_slice(&img.data[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4]);
@@ -354,6 +420,29 @@ mod tests {
             let (x, y) = eval_pieces(&pc, bb);
             assert!((x - eval(&px, bb)).abs() < 1e-12 && (y - eval(&py, bb)).abs() < 1e-12, "at {bb:?}");
         }
+    }
+
+    #[test]
+    fn rows_stepped_by_forward_differences_are_the_patches_pixel_by_pixel() {
+        let (src, mesh) = grid_mesh();
+        let mut rnd = crate::resample::xorshift(11);
+        let dst: Vec<DVec2> = src.iter().map(|p| *p + DVec2::new((rnd() % 700) as f64 / 100.0 - 3.5, (rnd() % 700) as f64 / 100.0 - 3.5)).collect();
+        let s = Smooth::new(&mesh, &src, &dst);
+        let mut checked = 0;
+        for (m, pc) in s.patches.iter().flatten() {
+            for y in [3u32, 17, 40, 66, 90] {
+                let (mut fx, mut fy) = (vec![0i32; 120], vec![0i32; 120]);
+                span_positions(m, pc, 0, y, &mut fx, &mut fy);
+                for x in 0..120usize {
+                    let (b1, b2) = (m[0] * x as f64 + m[1] * y as f64 + m[2], m[3] * x as f64 + m[4] * y as f64 + m[5]);
+                    let (dx, dy) = eval_pieces(pc, [1.0 - b1 - b2, b1, b2]);
+                    let (ex, ey) = (((x as f64 + dx) * 256.0 + 0.5) as i32, ((y as f64 + dy) * 256.0 + 0.5) as i32);
+                    assert!((fx[x] - ex).abs() <= 1 && (fy[x] - ey).abs() <= 1, "row {y}, x {x}: {} {} against {ex} {ey}", fx[x], fy[x]);
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000);
     }
 
     #[test]
