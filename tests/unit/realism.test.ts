@@ -108,8 +108,9 @@ describe('rbf renders the map it fitted', () => {
 
 describe('rbf stays local, and smooth at the mouth', () => {
   // Winks are the lids' job (their folds are redrawn piecewise, whose triangles reach past
-  // the lids' small sigmas): here the expressions that move brows, mouth and jaw. Measured
-  // on this layout: 0–0.5 % of changed pixels lie beyond 3 sigma of every moved anchor
+  // the lids' small sigmas; so is a big smile's squint): here the expressions that move
+  // brows, mouth and jaw. Measured on this layout: 0–0.5 % of changed pixels lie beyond 3
+  // sigma of every moved anchor (2.1–2.8 % on a big smile, whose squinting lids are redrawn)
   // (0.3–2.2 % before the Gaussians were tapered to zero at 3 sigma, 12–36 % before still
   // anchors were narrowed and sigma went by region); the smallest Jacobian determinant
   // around the mouth 0.11–0.65 (−0.45 on a big smile before, with 26 folded pixels).
@@ -121,7 +122,9 @@ describe('rbf stays local, and smooth at the mouth', () => {
     const pose = expressionPose(doc.anchors, src, [{ expression, intensity: 1 }]);
     const r = core.Recipe.parse(JSON.stringify({ ...doc, method: 'rbf', keyframes: [{}, { positions: pose }] }));
     const w = r.createWarper(new Uint8Array(curie.data));
-    w.render(r.positionsAt(1)).free();
+    const info = w.render(r.positionsAt(1));
+    const redrawn = info.piecewiseTriangles;
+    info.free();
     const out = w.output();
     const sig = w.sigmas();
     const moved = src.map((_, i) => i).filter((i) => pose[i][0] !== src[i][0] || pose[i][1] !== src[i][1]);
@@ -133,7 +136,9 @@ describe('rbf stays local, and smooth at the mouth', () => {
       if (moved.every((i) => Math.hypot(x - pose[i][0], y - pose[i][1]) > 3 * sig[i])) far++;
     }
     expect(changedPx).toBeGreaterThan(3000);
-    expect(far / changedPx).toBeLessThan(0.01);
+    // Where RBF folds (lids squeezed by a big smile's cheeks) the folds are redrawn by the
+    // piecewise map, seamlessly, on triangles reaching past the lids' small sigmas.
+    expect(far / changedPx).toBeLessThan(redrawn > 0 ? 0.05 : 0.01);
     w.free();
     r.free();
   });
@@ -156,7 +161,7 @@ describe('rbf stays local, and smooth at the mouth', () => {
       changedPx++;
       if (moved.every((i) => Math.hypot(x - pose[i][0], y - pose[i][1]) > 3 * sig[i])) far++;
     }
-    expect(far / changedPx).toBeLessThan(0.01);
+    expect(far / changedPx).toBeLessThan(info.piecewiseTriangles > 0 ? 0.05 : 0.01);
     const mouth = pose.filter((_, i) => (doc.anchors[i].landmark ?? -1) >= 48);
     const box = [Math.min(...mouth.map((p) => p[0])) - 8, Math.max(...mouth.map((p) => p[0])) + 8, Math.min(...mouth.map((p) => p[1])) - 8, Math.max(...mouth.map((p) => p[1])) + 8];
     let minDet = Infinity;
@@ -429,5 +434,47 @@ describe('Sad on a smiling photo', () => {
     expect(bright(out)).toBeLessThan(0.8 * bright(photo.data));
     w.free();
     r.free();
+  });
+});
+
+describe('an RBF wink', () => {
+  it.each([['the astronaut', 'astronaut.png', LM], ['Marie Curie', null, CURIE]] as const)('%s: the lids are drawn as piecewise draws them, with no seam where the two maps meet', (_face, file, lm) => {
+    const img = file ? PNG.sync.read(readFileSync(fixture(file))) : curiePhoto();
+    const side = img.width;
+    const doc = placeAnchors(emptyDoc(side, side, 'f'), landmarksToAnchors(lm as Pair[], side, side), false);
+    const src = doc.anchors.map((a) => [a.x, a.y] as Pair);
+    const iod = Math.hypot(lm[36][0] - lm[45][0], lm[36][1] - lm[45][1]);
+    for (const wink of ['wink-left', 'wink-right']) {
+      const pose = expressionPose(doc.anchors, src, [{ expression: wink, intensity: 1 }]);
+      const frame = (method: string) => {
+        const r = core.Recipe.parse(JSON.stringify({ ...doc, method, keyframes: [{}, { positions: pose }] }));
+        const w = r.createWarper(new Uint8Array(img.data));
+        const info = w.render(r.positionsAt(1));
+        const out = { px: new Uint8Array(w.output()), folds: info.foldPixels, redrawn: info.piecewiseTriangles };
+        info.free();
+        w.free();
+        r.free();
+        return out;
+      };
+      const [pw, rbf] = [frame('piecewise'), frame('rbf')];
+      expect(rbf.folds).toBe(0);
+      expect(rbf.redrawn).toBeGreaterThan(0);
+      // Around the closing eye (its landmarks' box and 0.3 eye distances more): measured
+      // 0–0.11 levels mean, 52 at most; 0.9–2.8 mean and up to 148 (a white wedge at the
+      // lid's corner, a seam across it) when only the triangles holding folds were redrawn.
+      const eye = (wink === 'wink-left' ? lm.slice(42, 48) : lm.slice(36, 42)) as Pair[];
+      const [x0, x1] = [Math.min(...eye.map((p) => p[0])) - 0.3 * iod, Math.max(...eye.map((p) => p[0])) + 0.3 * iod];
+      const [y0, y1] = [Math.min(...eye.map((p) => p[1])) - 0.3 * iod, Math.max(...eye.map((p) => p[1])) + 0.3 * iod];
+      let sum = 0, n = 0, worst = 0;
+      for (let y = Math.floor(y0); y < y1; y++) for (let x = Math.floor(x0); x < x1; x++) {
+        const i = (y * side + x) * 4;
+        const d = (Math.abs(pw.px[i] - rbf.px[i]) + Math.abs(pw.px[i + 1] - rbf.px[i + 1]) + Math.abs(pw.px[i + 2] - rbf.px[i + 2])) / 3;
+        sum += d;
+        n++;
+        worst = Math.max(worst, d);
+      }
+      expect(sum / n, wink).toBeLessThan(0.5);
+      expect(worst, wink).toBeLessThan(64);
+    }
   });
 });

@@ -33,7 +33,7 @@ pub fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
 /// covered by the lid, not repeated in rings), provided the pose folds no triangle of the
 /// mesh (an anchor dragged through another folds whatever draws it: the RBF frame and its
 /// report stay). Returns the fold pixels left and how many triangles were redrawn.
-pub fn redraw_folds_piecewise(mesh: &Mesh, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> (u32, u32) {
+pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> (u32, u32) {
     let (w, h) = (img.width, img.height);
     let count = |m: &[u8]| m.iter().filter(|&&v| v != 0).count() as u32;
     let pw = Piecewise::new(mesh, src, dst, w, h);
@@ -54,11 +54,56 @@ pub fn redraw_folds_piecewise(mesh: &Mesh, src: &[DVec2], dst: &[DVec2], img: &R
             hit
         })
         .collect();
+    let which = grow_past_seams(mesh, dst, field, &pw, which);
     for (y, x0, x1) in pw.render_triangles(img, out, filter, &which) {
         let row = y as usize * w as usize;
         fold_mask[row + x0 as usize..=row + x1 as usize].fill(0);
     }
     (count(fold_mask), which.iter().filter(|&&b| b).count() as u32)
+}
+
+/// Where the piecewise map and the RBF map differ by more than this (px) along an edge of the
+/// redrawn region, a seam would show (a lid's outer corner tore into a white wedge).
+const SEAM_PX: f64 = 0.25;
+const ROUNDS: usize = 4;
+
+/// The redrawn triangles, grown across every edge along which the two maps disagree by more
+/// than `SEAM_PX` (the neighbour is redrawn too), a few rounds at most. Where they agree the
+/// region stays as it is, so the RBF frame keeps its locality elsewhere.
+fn grow_past_seams(mesh: &Mesh, dst: &[DVec2], field: &RbfField, pw: &Piecewise, mut which: Vec<bool>) -> Vec<bool> {
+    let mut by_edge: std::collections::HashMap<(u32, u32), Vec<usize>> = std::collections::HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            by_edge.entry((a.min(b), a.max(b))).or_default().push(t);
+        }
+    }
+    for _ in 0..ROUNDS {
+        let mut grown = false;
+        let mut next = which.clone();
+        for (edge, ts) in &by_edge {
+            let (inside, outside): (Vec<usize>, Vec<usize>) = ts.iter().partition(|&&t| which[t]);
+            if inside.is_empty() || outside.is_empty() {
+                continue;
+            }
+            let (a, b) = (dst[edge.0 as usize], dst[edge.1 as usize]);
+            let seam = [0.25, 0.5, 0.75].iter().any(|&s| {
+                let p = a + (b - a) * s;
+                pw.map_point(p).is_some_and(|q| q.distance(field.map_point(p)) > SEAM_PX)
+            });
+            if seam {
+                for &t in &outside {
+                    next[t] = true;
+                }
+                grown = true;
+            }
+        }
+        which = next;
+        if !grown {
+            break;
+        }
+    }
+    which
 }
 
 /// Gaussian tails below this displacement (px) are left out: the rendered map is within a

@@ -281,7 +281,7 @@ impl Warper {
                 if folds > 0 {
                     self.ensure_mesh()?;
                     if let Some(mesh) = self.mesh.as_ref() {
-                        let (left, redrawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                        let (left, redrawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
                         folds = left;
                         report.piecewise_triangles = redrawn;
                     }
