@@ -20,6 +20,7 @@ const usage = (methods, filters) => `usage:
   facewarp render RECIPE.json [--image IN] --out DIR/                 every frame as DIR/frame-0000.png …
   facewarp render RECIPE.json [--image IN] --sprite --out SHEET.png   all frames in PNG sheets + SHEET.json layout
   (render: --quiet silences the progress of long renders; --filter F overrides the recipe's; - reads the recipe from stdin;
+   a photo of another shape than the recipe's is refused unless --stretch;
    a morph recipe reads its second photo from morph.image.src beside the recipe, or --image2 IN2)
   facewarp morph --image A --anchors A.json --image2 B --anchors2 B.json [--t T] [--method M] [--filter F]
                  [--align scale|face] [--dissolve EASING] [--seconds S] [--recipe-out R.json] --out OUT.png|OUT.gif|DIR/
@@ -130,7 +131,7 @@ async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, image2: { type: 'string' }, filter: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false } },
+    options: { out: { type: 'string' }, t: { type: 'string', default: '0' }, image: { type: 'string' }, image2: { type: 'string' }, filter: { type: 'string' }, dither: { type: 'string', default: 'ordered' }, sprite: { type: 'boolean', default: false }, quiet: { type: 'boolean', default: false }, stretch: { type: 'boolean', default: false } },
   });
   quiet = values.quiet;
   if (positionals.length !== 1) throw new UsageError('render needs exactly one recipe file');
@@ -157,6 +158,13 @@ async function writeFrames(core, parsed, img, img2, values) {
   const { t, kind } = values;
   let recipe = parsed;
   const stated = `${recipe.width}×${recipe.height}`;
+  const shapes = (recipe.width / recipe.height) / (img.width / img.height);
+  if (Math.abs(shapes - 1) > 0.01 && !values.stretch) {
+    throw new CliError(
+      'ASPECT_MISMATCH',
+      `the recipe is for a ${stated} photo and the photo is ${img.width}×${img.height}: their shapes differ by ${(Math.abs(shapes - 1) * 100).toFixed(1)} %, so scaling would stretch the face. Give the photo the recipe was made for (turned upright: its EXIF orientation is applied), or --stretch to scale across and down separately`,
+    );
+  }
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
   let source;
   try {
