@@ -3,7 +3,7 @@
 //   facewarp warp --image in.png --from src.json --to dst.json --method piecewise --out out.png
 //   facewarp render recipe.json --out frame.png --t 0.5
 //   facewarp morph --image a.png --anchors a.json --image2 b.png --anchors2 b.json --t 0.5 --out m.png
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import { basename, join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { loadCoreNode } from '../web/src/core/node.js';
@@ -14,6 +14,7 @@ import { frameSource } from '../web/src/worker/source.js';
 import { exportOrder, frameFileName, gifLoops, sheetName, spriteGrid, spriteLayout } from '../web/src/worker/export/layout.js';
 
 const usage = (methods, filters) => `usage:
+  facewarp --version
   facewarp warp --image IN --from SRC.json --to DST.json [--method M] [--filter F] [--sigma S] [--smoothing L] [--no-pin] --out OUT.png
   facewarp render RECIPE.json [--image IN] [--t T] --out OUT.png       one frame at time T (0…1)
   facewarp render RECIPE.json [--image IN] [--dither none|ordered] --out OUT.gif   the whole animation
@@ -328,7 +329,10 @@ try {
   if (command === 'warp') await warpCommand(rest);
   else if (command === 'render') await renderCommand(rest);
   else if (command === 'morph') await morphCommand(rest);
-  else if (command === undefined || command === '--help' || command === '-h') {
+  else if (command === '--version' || command === '-v') {
+    const pkg = JSON.parse(readFileSync(new URL('../package.json', import.meta.url), 'utf8'));
+    process.stdout.write(`facewarp ${pkg.version}\n`);
+  } else if (command === undefined || command === '--help' || command === '-h') {
     process.stdout.write(`${USAGE}\n`);
     process.exit(command === undefined ? 2 : 0);
   } else throw new UsageError(`unknown command "${command}"`);
