@@ -90,26 +90,62 @@ test('video, PNG frames and a sprite sheet', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
 
-  // WebM (VP9 through WebCodecs): the browser itself plays it back with the right size and length.
-  const video = page.getByRole('button', { name: 'Download video' });
-  await expect(video).toBeVisible();
-  const vd = page.waitForEvent('download', { timeout: 60_000 });
-  await video.click();
-  const webm = readFileSync((await (await vd).path())!);
-  expect((await vd).suggestedFilename()).toBe('astronaut.webm');
-  expect(webm.readUInt32BE(0)).toBe(0x1a45dfa3);
-  const meta = await page.evaluate(async (b64) => {
-    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const v = document.createElement('video');
-    v.src = URL.createObjectURL(new Blob([bytes], { type: 'video/webm' }));
-    await new Promise((r, j) => { v.onloadedmetadata = r; v.onerror = () => j(new Error('video did not load')); });
-    if (!Number.isFinite(v.duration)) { v.currentTime = 1e6; await new Promise((r) => (v.ontimeupdate = r)); }
-    return { w: v.videoWidth, h: v.videoHeight, duration: v.duration };
-  }, webm.toString('base64'));
-  expect(meta.w).toBe(512);
-  expect(meta.h).toBe(512);
-  expect(meta.duration).toBeGreaterThan(2.8); // 76 frames at 25 fps = 3.04 s
-  expect(meta.duration).toBeLessThan(3.3);
+  // MP4 (H.264) and WebM (VP9), through WebCodecs and Mediabunny: the right container, and
+  // the browser itself plays each back with the right size and length, its first frame the
+  // photo (the animation starts on the neutral pose).
+  const played: Record<string, { w: number; h: number; duration: number; first: number[] }> = {};
+  for (const [label, ext, type] of [['Download MP4', 'mp4', 'video/mp4'], ['Download WebM', 'webm', 'video/webm']] as const) {
+    const button = page.getByRole('button', { name: label });
+    await expect(button).toBeVisible();
+    const vd = page.waitForEvent('download', { timeout: 60_000 });
+    await button.click();
+    const bytes = readFileSync((await (await vd).path())!);
+    expect((await vd).suggestedFilename()).toBe(`astronaut.${ext}`);
+    if (ext === 'webm') expect(bytes.readUInt32BE(0)).toBe(0x1a45dfa3);
+    else {
+      // ISO BMFF: ftyp first, then (fast start) moov before the media data.
+      expect(bytes.toString('latin1', 4, 8)).toBe('ftyp');
+      const boxes: string[] = [];
+      for (let at = 0; at + 8 <= bytes.length && boxes.length < 8;) {
+        const size = bytes.readUInt32BE(at);
+        boxes.push(bytes.toString('latin1', at + 4, at + 8));
+        if (size < 8) break;
+        at += size;
+      }
+      expect(boxes).toContain('moov');
+      expect(boxes.indexOf('moov')).toBeLessThan(boxes.indexOf('mdat'));
+    }
+    played[ext] = await page.evaluate(async ([b64, mime]) => {
+      const data = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const v = document.createElement('video');
+      v.muted = true;
+      v.src = URL.createObjectURL(new Blob([data], { type: mime }));
+      await new Promise((r, j) => { v.onloadeddata = r; v.onerror = () => j(new Error('video did not load')); });
+      // The first frame as the player shows it (decoded and presented, not just loaded).
+      await new Promise<void>((r) => { v.requestVideoFrameCallback(() => r()); v.currentTime = 0.001; });
+      const c = document.createElement('canvas');
+      [c.width, c.height] = [v.videoWidth, v.videoHeight];
+      const g = c.getContext('2d')!;
+      g.drawImage(v, 0, 0);
+      const px = g.getImageData(0, 0, c.width, c.height).data;
+      const first: number[] = [];
+      for (let i = 0; i < px.length; i += 4 * 97) first.push(px[i], px[i + 1], px[i + 2]);
+      if (!Number.isFinite(v.duration)) { v.currentTime = 1e6; await new Promise((r) => (v.ontimeupdate = r)); }
+      return { w: v.videoWidth, h: v.videoHeight, duration: v.duration, first };
+    }, [bytes.toString('base64'), type] as const);
+  }
+  for (const [ext, m] of Object.entries(played)) {
+    expect([ext, m.w, m.h]).toEqual([ext, 512, 512]);
+    expect(m.duration, ext).toBeGreaterThan(2.8); // 76 frames at 25 fps = 3.04 s
+    expect(m.duration, ext).toBeLessThan(3.3);
+    let diff = 0, n = 0;
+    for (let k = 0, i = 0; i < photo.data.length; i += 4 * 97, k += 3) {
+      for (let c = 0; c < 3; c++) diff += Math.abs(m.first[k + c] - photo.data[i + c]);
+      n += 3;
+    }
+    // Within the codec's loss of the photo (a frame of the warp would differ in the face only).
+    expect(diff / n, ext).toBeLessThan(6);
+  }
 
   // PNG frames in a zip: one file per frame; the first is the photo, bit for bit.
   const zd = page.waitForEvent('download', { timeout: 60_000 });

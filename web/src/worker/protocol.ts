@@ -4,7 +4,7 @@
 // way: a photo, then a recipe (JSON, parsed and set up by the core in the worker), then
 // poses to render, by time along the recipe or by explicit anchor positions.
 
-export type ExportKind = 'gif' | 'webm' | 'frames' | 'sprite';
+export type ExportKind = 'gif' | 'mp4' | 'webm' | 'frames' | 'sprite';
 
 export interface ExportJob {
   kind: ExportKind;

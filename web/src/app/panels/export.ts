@@ -10,7 +10,7 @@ import { baseName, download } from '../download.ts';
 import { estimateGif, estimateText } from '../estimate.ts';
 import { PanelDom } from './dom.ts';
 
-const KIND_LABEL: Record<ExportKind, string> = { gif: 'GIF', webm: 'video', frames: 'PNG frames', sprite: 'sprite sheet' };
+const KIND_LABEL: Record<ExportKind, string> = { gif: 'GIF', mp4: 'MP4 video', webm: 'WebM video', frames: 'PNG frames', sprite: 'sprite sheet' };
 
 export function exportPanel(app: AppContext): { update(): void } {
   const { editor, session, messages } = app;
@@ -22,6 +22,7 @@ export function exportPanel(app: AppContext): { update(): void } {
   const gifSize = dom.one<HTMLSelectElement>('#gif-size');
   const dither = dom.one<HTMLSelectElement>('#dither');
   const webm = dom.one<HTMLButtonElement>('#webm');
+  const mp4 = dom.one<HTMLButtonElement>('#mp4');
   const progress = dom.one<HTMLProgressElement>('#gif-progress');
   const cancel = dom.one<HTMLButtonElement>('#gif-cancel');
   const estimate = dom.one('#gif-estimate');
@@ -220,11 +221,14 @@ export function exportPanel(app: AppContext): { update(): void } {
     for (const [name, bytes, type] of await embedFilesOf(embedNames())) download(name, type, bytes.buffer as ArrayBuffer);
   });
 
-  // Video only where WebCodecs can encode it (feature-detected, hidden otherwise).
+  // Each video format only where WebCodecs can encode it (feature-detected, hidden
+  // otherwise; the export itself checks again at its size).
   if (typeof VideoEncoder !== 'undefined') {
-    VideoEncoder.isConfigSupported({ codec: 'vp09.00.10.08', width: 512, height: 512, bitrate: 4e6, framerate: 25 })
-      .then((r) => { webm.hidden = !r.supported; })
-      .catch(() => {});
+    for (const [button, codec] of [[webm, 'vp09.00.10.08'], [mp4, 'avc1.42001f']] as const) {
+      VideoEncoder.isConfigSupported({ codec, width: 512, height: 512, bitrate: 4e6, framerate: 25 })
+        .then((r) => { button.hidden = !r.supported; })
+        .catch(() => {});
+    }
   }
 
   app.services.runExport = runExport;

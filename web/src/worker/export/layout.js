@@ -14,13 +14,13 @@ export const FRAME_PATTERN = 'frame-NNNN.png';
  * The frame indices an export writes, in order: GIF and video play one cycle (ping-pong
  * comes back down, so the way back is rendered again); frames and sprite sheets hold each
  * frame once.
- * @param {'gif' | 'webm' | 'frames' | 'sprite'} kind
+ * @param {'gif' | 'mp4' | 'webm' | 'frames' | 'sprite'} kind
  * @param {number} frameCount
  * @param {ArrayLike<number>} playbackOrder
  * @returns {number[]}
  */
 export function exportOrder(kind, frameCount, playbackOrder) {
-  return kind === 'gif' || kind === 'webm' ? Array.from(playbackOrder) : Array.from({ length: frameCount }, (_, k) => k);
+  return kind === 'gif' || kind === 'mp4' || kind === 'webm' ? Array.from(playbackOrder) : Array.from({ length: frameCount }, (_, k) => k);
 }
 
 /**

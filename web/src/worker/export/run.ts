@@ -29,7 +29,8 @@ async function photoAt(photo: SessionPhoto, size: number): Promise<ExportImage> 
 async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink> {
   switch (kind) {
     case 'gif': return (await import('./gif.ts')).gifSink(input);
-    case 'webm': return (await import('./webm.ts')).webmSink(input);
+    case 'mp4':
+    case 'webm': return (await import('./video.ts')).videoSink(input, kind);
     case 'frames': return (await import('./frames.ts')).framesSink(input);
     case 'sprite': return (await import('./sprite.ts')).spriteSink(input);
   }
@@ -40,8 +41,8 @@ async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink>
 export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, photo2: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
   if (!photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
   let img = await photoAt(photo, job.size);
-  if (job.kind === 'webm' && (img.width % 2 || img.height % 2)) {
-    // VP9 in WebCodecs wants even sides.
+  if ((job.kind === 'webm' || job.kind === 'mp4') && (img.width % 2 || img.height % 2)) {
+    // VP9 and H.264 in WebCodecs want even sides.
     img = await photoAt(photo, job.size - 1);
   }
   let recipe = Recipe.parse(job.recipe);

@@ -1,0 +1,60 @@
+// Video, MP4 (H.264/AVC) or WebM (VP9), encoded by WebCodecs and muxed by Mediabunny
+// (MPL-2.0; the successor of webm-muxer and mp4-muxer, by their author). This module and
+// Mediabunny load only when a video export starts. Mediabunny picks the codec string (the
+// AVC level) and the bitrate for the frame size, and waits for the encoder between frames,
+// so memory stays flat while the frames stream in.
+import { FacewarpError } from '../../errors.ts';
+import { onWhite, opaque } from './pixels.ts';
+import type { Sink, SinkInput } from './sink.ts';
+
+export type Container = 'mp4' | 'webm';
+
+const CODEC = { mp4: 'avc', webm: 'vp9' } as const;
+const TYPE = { mp4: 'video/mp4', webm: 'video/webm' } as const;
+const NAME = { mp4: 'MP4 (H.264)', webm: 'WebM (VP9)' } as const;
+
+export async function videoSink(input: SinkInput, container: Container): Promise<Sink> {
+  const img = input.image;
+  const clear = opaque(img.rgba);
+  if (typeof VideoEncoder === 'undefined') throw new FacewarpError('VIDEO_UNSUPPORTED', 'this browser cannot encode video (no WebCodecs)');
+  const mb = await import('mediabunny');
+  const codec = CODEC[container];
+  const settings = { width: img.width, height: img.height, quality: mb.QUALITY_HIGH, frameRate: input.fps };
+  if (!(await mb.canEncodeVideo(codec, settings))) throw new FacewarpError('VIDEO_UNSUPPORTED', `this browser cannot encode ${NAME[container]} video at ${img.width}×${img.height}`);
+  const target = new mb.BufferTarget();
+  const output = new mb.Output({
+    // MP4 with its index (moov) first, so it plays while it downloads.
+    format: container === 'mp4' ? new mb.Mp4OutputFormat({ fastStart: 'in-memory' }) : new mb.WebMOutputFormat(),
+    target,
+  });
+  let failure: unknown = null;
+  const source = new mb.VideoSampleSource({ codec, quality: mb.QUALITY_HIGH, keyFrameInterval: 2 });
+  output.addVideoTrack(source, { frameRate: input.fps });
+  await output.start();
+  let done = false;
+  return {
+    add: async (f, index) => {
+      if (failure) throw failure;
+      const sample = new mb.VideoSample(clear ? f.rgba() : onWhite(f.rgba()), {
+        format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: index / input.fps, duration: 1 / input.fps,
+      });
+      try {
+        await source.add(sample);
+      } catch (e) {
+        failure = e;
+        throw e;
+      } finally {
+        sample.close();
+      }
+    },
+    finish: async () => {
+      await output.finalize();
+      done = true;
+      if (!target.buffer) throw new FacewarpError('VIDEO_UNSUPPORTED', 'the video could not be written');
+      return [{ name: `${input.name}.${container}`, type: TYPE[container], bytes: target.buffer }];
+    },
+    close: () => {
+      if (!done) void output.cancel().catch(() => {});
+    },
+  };
+}
