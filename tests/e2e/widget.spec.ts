@@ -2,6 +2,7 @@
 // click starts, interactive drags, the single-file build, and errors that stay local.
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
+import { PNG } from 'pngjs';
 
 const BUILD = 'http://127.0.0.1:4174';
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self' blob:";
@@ -320,4 +321,52 @@ test('a morph recipe: the second photo beside the recipe (or src2), first frame 
   }
   await expect.poll(() => page.evaluate(() => (window as unknown as { errors: Record<string, string> }).errors.none)).toMatch(/^NO_SECOND_PHOTO: .*src2/);
   expect(await page.evaluate(() => Object.keys((window as unknown as { errors: Record<string, string> }).errors))).toEqual(['none']);
+});
+
+test('the photo shows as the poster before the first frame; alt names it; the controls take the host page’s colours', async ({ page }) => {
+  await page.route(`${BUILD}/poster-test.html`, (route) => route.fulfill({
+    contentType: 'text/html',
+    headers: { 'Content-Security-Policy': CSP },
+    body: `<!doctype html><meta charset="utf-8"><link rel="icon" href="/favicon.svg"><title>poster</title><link rel="stylesheet" href="/poster-test.css">
+      <script type="module" src="/widget/face-warp.js"></script>
+      <face-warp id="named" alt="Eileen smiling" controls src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json" style="width:256px"></face-warp>
+      <face-warp id="plain" src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json" style="width:256px"></face-warp>`,
+  }));
+  await page.route(`${BUILD}/poster-test.css`, (route) => route.fulfill({ contentType: 'text/css', body: 'face-warp { --face-warp-button-bg: rgb(200, 30, 40); --face-warp-button-fg: rgb(255, 255, 255); }' }));
+  // The engine takes 2 s to arrive: the photo is there meanwhile.
+  await page.route('**/widget/facewarp_core_bg.wasm', async (route) => {
+    await new Promise((r) => setTimeout(r, 2000));
+    await route.continue();
+  });
+  await page.goto(`${BUILD}/poster-test.html`);
+  const sample = PNG.sync.read(readFileSync(new URL('../../public/samples/astronaut.png', import.meta.url)));
+  await expect.poll(() => page.evaluate(() => {
+    const c = document.getElementById('plain')!.shadowRoot!.querySelector('canvas')!;
+    return c.width;
+  }), { timeout: 1500 }).toBe(sample.width);
+  const state = await page.evaluate(() => {
+    const el = document.getElementById('plain') as unknown as { frameCount: number; shadowRoot: ShadowRoot };
+    const c = el.shadowRoot.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    return { frames: el.frameCount, px: Array.from(d.filter((_, i) => i % 4000 === 0)) };
+  });
+  // No frame from the engine yet, and the canvas holds the photo.
+  expect(state.frames).toBe(0);
+  const want = Array.from(sample.data.filter((_, i) => i % 4000 === 0));
+  expect(state.px).toEqual(want);
+  // Once ready: the accessible names.
+  await expect.poll(() => page.evaluate(() => (document.getElementById('plain') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
+  const label = (id: string) => page.evaluate((i) => document.getElementById(i)!.shadowRoot!.querySelector('canvas')!.getAttribute('aria-label'), id);
+  expect(await label('named')).toBe('Eileen smiling');
+  const recipeName = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8')).name;
+  expect(await label('plain')).toBe(`Animation: ${recipeName}`);
+  await page.evaluate(() => document.getElementById('named')!.setAttribute('alt', 'Eileen, surprised'));
+  expect(await label('named')).toBe('Eileen, surprised');
+  // The controls' colours from the host page's custom properties.
+  const colours = await page.evaluate(() => {
+    const b = document.getElementById('named')!.shadowRoot!.querySelector('[part=play-button]')!;
+    const s = getComputedStyle(b);
+    return [s.backgroundColor, s.color];
+  });
+  expect(colours).toEqual(['rgb(200, 30, 40)', 'rgb(255, 255, 255)']);
 });

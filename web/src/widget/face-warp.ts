@@ -35,7 +35,7 @@ export class FaceWarpElement extends HTMLElement {
     currentEngine()?.client.injectClose();
   }
 
-  static observedAttributes = ['src', 'src2', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
+  static observedAttributes = ['alt', 'src', 'src2', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
 
   private root: ShadowRoot;
   private canvas: HTMLCanvasElement;
@@ -199,7 +199,8 @@ export class FaceWarpElement extends HTMLElement {
 
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
     if (old === value) return;
-    if (name === 'controls') this.controlsEl.hidden = !this.showControls();
+    if (name === 'alt') this.label();
+    else if (name === 'controls') this.controlsEl.hidden = !this.showControls();
     else if (name === 'interactive' || name === 'play-on' || name === 'autoplay') {
       this.controlsEl.hidden = !this.showControls();
       this.layoutHandles();
@@ -219,6 +220,22 @@ export class FaceWarpElement extends HTMLElement {
       this.loadQueued = false;
       void this.load();
     });
+  }
+
+  private poster(photo: ImageData): void {
+    this.canvas.width = photo.width;
+    this.canvas.height = photo.height;
+    this.style.aspectRatio = `${photo.width} / ${photo.height}`;
+    this.canvas.getContext('2d')!.putImageData(photo, 0, 0);
+    this.message.hidden = true;
+    this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
+  }
+
+  /** The accessible name: `alt`, else the recipe's name, else what it is. */
+  private label(): void {
+    const alt = this.getAttribute('alt');
+    const name = this.summary?.name;
+    this.canvas.setAttribute('aria-label', alt !== null ? alt : name ? `Animation: ${name}` : 'Facial expression animation');
   }
 
   private emit(type: string, detail: Record<string, unknown>): void {
@@ -286,7 +303,11 @@ export class FaceWarpElement extends HTMLElement {
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
-      const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), readPhoto(srcUrl), eng.client.whenReady()]);
+      const photoRead = readPhoto(srcUrl);
+      // The photo as the poster as soon as it is decoded, while the engine and the recipe
+      // get ready for the first frame.
+      photoRead.then((p) => { if (token === this.loadToken) this.poster(p); }, () => {});
+      const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), photoRead, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
       const photo2 = url2 ? await readPhoto(url2) : null;
@@ -297,7 +318,7 @@ export class FaceWarpElement extends HTMLElement {
       this.summary = r;
       this.canvas.width = photo.width;
       this.canvas.height = photo.height;
-      this.canvas.setAttribute('aria-label', r.name ? `Animation: ${r.name}` : 'Facial expression animation');
+      this.label();
       this.style.aspectRatio = `${photo.width} / ${photo.height}`;
       this.message.hidden = true;
       this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;

@@ -1,5 +1,7 @@
 // The widget's look, inside its shadow root (a constructed stylesheet: no <style> element,
-// so a strict style-src policy is no obstacle). Hosts style it through its parts.
+// so a strict style-src policy is no obstacle). Hosts style it through its parts, and the
+// controls' colours through custom properties: --face-warp-button-bg, --face-warp-button-fg,
+// --face-warp-controls-shade, --face-warp-accent (the scrubber and the dragged point).
 
 export const css = `
 :host { display: inline-block; position: relative; max-width: 100%; line-height: 0; contain: content; }
@@ -8,12 +10,12 @@ export const css = `
 canvas { display: block; width: 100%; height: auto; border-radius: inherit; touch-action: none; }
 :host([interactive]) canvas { cursor: grab; }
 [part=message] { line-height: 1.35; font: 13px/1.35 system-ui, sans-serif; color: #7f1d1d; background: #fee2e2; border: 1px solid #fca5a5; padding: 0.6em 0.8em; border-radius: 6px; min-width: 12em; }
-[part=controls] { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; align-items: center; padding: 6px; background: linear-gradient(transparent, rgb(0 0 0 / 0.45)); line-height: 1; }
-[part=play-button] { font: 600 12px system-ui, sans-serif; padding: 4px 10px; border-radius: 999px; border: 0; background: #fff; color: #111; cursor: pointer; }
-[part=scrubber] { flex: 1; min-width: 0; }
+[part=controls] { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; align-items: center; padding: 6px; background: linear-gradient(transparent, var(--face-warp-controls-shade, rgb(0 0 0 / 0.45))); line-height: 1; }
+[part=play-button] { font: 600 12px system-ui, sans-serif; padding: 4px 10px; border-radius: 999px; border: 0; background: var(--face-warp-button-bg, #fff); color: var(--face-warp-button-fg, #111); cursor: pointer; }
+[part=scrubber] { flex: 1; min-width: 0; accent-color: var(--face-warp-accent, auto); }
 [part=handles] { position: absolute; inset: 0; pointer-events: none; opacity: 0; transition: opacity 0.15s; }
 :host([interactive]:hover) [part=handles], :host([interactive]:focus-within) [part=handles], [part=handles].dragging { opacity: 1; }
 [part=handle] { position: absolute; width: 10px; height: 10px; margin: -6.5px 0 0 -6.5px; border-radius: 50%; background: rgb(250 204 21 / 0.9); border: 1.5px solid #111; box-shadow: 0 0 0 1px rgb(255 255 255 / 0.6); }
-[part=handle].active { background: #f97316; }
+[part=handle].active { background: var(--face-warp-accent, #f97316); }
 [hidden] { display: none !important; }
 `;

@@ -24,6 +24,11 @@ export type FaceWarpEventMap = {
 };
 
 export declare class FaceWarpElement extends HTMLElement {
+  /* Attributes without a property of their own: `alt` (the accessible name; default the
+   * recipe's name), `play-on`, `wasm-url`. Styling: the parts frame, canvas, controls,
+   * play-button, scrubber, handles, handle, message, and the custom properties
+   * --face-warp-button-bg, --face-warp-button-fg, --face-warp-controls-shade,
+   * --face-warp-accent. */
   /** The photo (attribute `src`): http(s):, blob: or data:image/… URLs. */
   src: string;
   /** A morph recipe's second photo (attribute `src2`); else the recipe's morph.image.src. */
