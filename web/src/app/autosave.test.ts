@@ -26,11 +26,11 @@ function setup(opts: { outcome?: 'saved' | 'conflict'; encode?: () => Promise<Bl
     store, channel, project: () => project,
     encode: opts.encode ?? (async () => new Blob(['png'])),
     notice: (text, actions = []) => notices.push({ text, actions: actions.map((a) => a.label), run: Object.fromEntries(actions.map((a) => [a.label, a.run])) }),
-    reload: vi.fn(), download: vi.fn(), delayMs: 5, now: () => 1000, tab: 'me',
+    reload: vi.fn(), download: vi.fn(), delayMs: 5, now: () => 1000, tab: 'me', persist: vi.fn(async () => true),
   };
   const a = new Autosave(deps);
   return {
-    a, store, saved, notices, posted,
+    a, store, saved, notices, posted, persist: deps.persist,
     setProject: (p: Project) => (project = p),
     setOutcome: (o: 'saved' | 'conflict') => (outcome = o),
     fromOtherTab: (m: unknown) => listener?.({ data: m } as MessageEvent),
@@ -38,6 +38,18 @@ function setup(opts: { outcome?: 'saved' | 'conflict'; encode?: () => Promise<Bl
 }
 
 describe('Autosave', () => {
+  it('asks the browser to keep its storage once, after the first save', async () => {
+    const s = setup();
+    expect(s.persist).not.toHaveBeenCalled();
+    s.a.schedule();
+    await vi.waitFor(() => expect(s.saved).toHaveLength(1));
+    expect(s.persist).toHaveBeenCalledTimes(1);
+    s.setProject({ doc: emptyDoc(10, 10, 'b.png'), photo: { name: 'b.png', width: 10, height: 10, data: new Uint8ClampedArray(400) } });
+    s.a.schedule();
+    await vi.waitFor(() => expect(s.saved).toHaveLength(2));
+    expect(s.persist).toHaveBeenCalledTimes(1);
+  });
+
   it('saves a change after a short pause, once, and says the tab saved it', async () => {
     const s = setup();
     s.a.schedule();

@@ -38,6 +38,9 @@ export interface AutosaveDeps {
   delayMs?: number;
   now?: () => number;
   tab?: string;
+  /** Ask the browser to keep this site's storage (not evict it under pressure): once,
+   * after the first save of a person's edit. */
+  persist?: () => Promise<unknown>;
 }
 
 export class Autosave {
@@ -51,6 +54,7 @@ export class Autosave {
   unsaved = false;
   /** Saving failed (told once, until it works again). */
   broken = false;
+  private askedToPersist = false;
   /**
    * The saved project could not be read at start (storage failed), so this tab does not
    * know what it would overwrite: nothing is saved until storage has been read and either
@@ -158,6 +162,10 @@ export class Autosave {
       }
       this.lastSavedAt = savedAt;
       this.deps.channel?.postMessage({ type: 'saved', tab: this.tab, savedAt });
+      if (!this.askedToPersist && this.deps.persist) {
+        this.askedToPersist = true;
+        void this.deps.persist().catch(() => {});
+      }
       if (this.deps.project().doc === d) this.unsaved = false;
       if (this.broken || this.conflict) this.deps.notice(this.conflict ? 'Saved this tab’s version.' : 'Saving works again.');
       this.broken = false;

@@ -41,6 +41,7 @@ async function main(messages: Messages): Promise<void> {
     notice: (text, actions) => messages.notice(text, actions),
     reload: () => location.reload(),
     download: () => services.exportRecipe(),
+    persist: async () => navigator.storage?.persist?.(),
   });
   await Promise.all([loadCore(wasmUrl), session.whenReady()]);
   const saved = await openSaved(autosave, messages);
