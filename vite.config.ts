@@ -1,5 +1,6 @@
 import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
+import { offline } from './scripts/vite-offline.mjs';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 
@@ -23,6 +24,8 @@ export default defineConfig({
     },
   },
   worker: { format: 'es' },
+  // dist/sw.js: the app opens and works offline (web/src/offline/sw.js).
+  plugins: [offline({ publicDir: here('./public'), source: here('./web/src/offline/sw.js') })],
   server: {
     host: '127.0.0.1',
     port: 5173,

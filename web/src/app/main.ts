@@ -9,6 +9,7 @@ import { Commands, type Services } from './commands.ts';
 import type { AppContext, Stats } from './context.ts';
 import { Editor, type Project } from './editor.ts';
 import { Messages } from './messages.ts';
+import { registerOffline } from './offline.ts';
 import { openSample, openSaved } from './open.ts';
 import { hintsPanel } from './panels/hints.ts';
 import { foldsPanel } from './panels/folds.ts';
@@ -104,6 +105,7 @@ async function main(messages: Messages): Promise<void> {
   // Open on the animation playing (unless the person prefers less motion).
   await session.player.seek(0);
   markReady();
+  registerOffline((text, actions) => messages.notice(text, actions), () => autosave.flush());
   if (!matchMedia('(prefers-reduced-motion: reduce)').matches) session.player.play();
 }
 
