@@ -117,6 +117,9 @@ async function warpCommand(argv) {
 
 /** What `--out` asks for: one PNG, a GIF, a folder of frames (or, with --sprite, sheets). */
 function outputKind(out) {
+  if (/\.(mp4|webm|mov|mkv)$/i.test(out)) {
+    throw new UsageError('video is made by the app (it encodes with the browser\'s WebCodecs; Node has no video encoder): the command line writes a .gif, .png frames (DIR/) or a --sprite sheet');
+  }
   const kind = /\.gif$/i.test(out) ? 'gif' : /\.png$/i.test(out) ? 'png' : out.endsWith('/') ? 'frames' : null;
   if (!kind) throw new UsageError('--out must end in .png (one frame), .gif (the animation) or / (a folder of PNG frames)');
   return kind;

@@ -177,3 +177,25 @@ test('video, PNG frames and a sprite sheet', async ({ page }) => {
     expect(Array.from(sheet.data.subarray(i, i + 3))).toEqual(Array.from(photo.data.subarray(j, j + 3)));
   }
 });
+
+test('where the device can share files, the exported GIF or MP4 is offered to its share sheet', async ({ page }) => {
+  // A phone's share sheet, stood in for: canShare says yes to files, share records them.
+  await page.addInitScript(() => {
+    const shared: { name: string; type: string; size: number }[][] = [];
+    (window as unknown as { shared: typeof shared }).shared = shared;
+    Object.defineProperty(navigator, 'canShare', { value: (d: { files?: File[] }) => !!d.files?.length });
+    Object.defineProperty(navigator, 'share', { value: async (d: { files: File[] }) => { shared.push(d.files.map((f) => ({ name: f.name, type: f.type, size: f.size }))); } });
+  });
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const share = page.getByRole('button', { name: 'Share' });
+  await expect(share).toBeHidden();
+  for (const [label, name, type] of [['Download GIF', 'astronaut.gif', 'image/gif'], ['Download MP4', 'astronaut.mp4', 'video/mp4']] as const) {
+    const download = page.waitForEvent('download', { timeout: 60_000 });
+    await page.getByRole('button', { name: label }).click();
+    await download;
+    await expect(share).toBeVisible();
+    await share.click();
+    await expect.poll(() => page.evaluate(() => (window as unknown as { shared: { name: string; type: string; size: number }[][] }).shared.at(-1))).toEqual([{ name, type, size: expect.any(Number) }]);
+  }
+});

@@ -102,3 +102,13 @@ describe('the CLI reads photos as the app does', () => {
     expect(r.stderr).toContain('[UNSUPPORTED_FORMAT]');
   });
 });
+
+describe('video from the command line', () => {
+  it('says video is the app’s, and what the command line writes instead', () => {
+    for (const out of ['anim.mp4', 'anim.webm']) {
+      const r = cli('render', join(tmp, 'r.json'), '--image', join(root, 'tests', 'fixtures', 'astronaut.png'), '--out', join(tmp, out));
+      expect(r.status).toBe(2);
+      expect(r.stderr).toMatch(/video is made by the app .*WebCodecs.*\.gif/);
+    }
+  });
+});
