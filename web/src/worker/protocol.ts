@@ -20,7 +20,8 @@ export interface ExportJob {
 export interface ExportFile {
   name: string;
   type: string;
-  bytes: ArrayBuffer;
+  /** The file: bytes (transferred), or a Blob for files made in parts (passed by reference). */
+  bytes: ArrayBuffer | Blob;
 }
 
 export interface ExportResult {

@@ -119,7 +119,7 @@ export function exportPanel(app: AppContext): { update(): void } {
       for (const f of res.files) download(f.name, f.type, f.bytes);
       lastFiles = res.files.map((f) => new File([f.bytes], f.name, { type: f.type }));
       share.hidden = !(typeof navigator.canShare === 'function' && navigator.canShare({ files: lastFiles }));
-      const size = res.files.reduce((n, f) => n + f.bytes.byteLength, 0);
+      const size = res.files.reduce((n, f) => n + (f.bytes instanceof Blob ? f.bytes.size : f.bytes.byteLength), 0);
       messages.status(`Saved ${res.files.map((f) => f.name).join(' and ')}: ${res.frames} frames, ${res.width}×${res.height}, ${Math.round(size / 1024)} KB.`);
     } catch (e) {
       if (await session.recoverFrom(e)) {

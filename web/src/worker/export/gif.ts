@@ -1,6 +1,7 @@
 // GIF: one global palette from the photo (a morph: both photos), frames streamed into the core's encoder (gif.rs).
 import { GifEncoder, gifDelay } from '../../core/index.ts';
 import { gifLoops } from './layout.js';
+import { FileParts } from './parts.ts';
 import { onWhite, opaque } from './pixels.ts';
 import type { Sink, SinkInput } from './sink.ts';
 
@@ -11,8 +12,8 @@ export function gifSink(input: SinkInput): Sink {
   const gif = new GifEncoder(img.width, img.height, clear ? source : onWhite(source), input.dither, gifLoops(input.loopMode, input.loopCount));
   const delay = gifDelay(input.fps);
   // The file leaves wasm memory frame by frame (a long export would otherwise keep its
-  // whole file, and wasm memory never shrinks).
-  const parts: Uint8Array[] = [];
+  // whole file, and wasm memory never shrinks), into a Blob made in parts.
+  const parts = new FileParts();
   return {
     add: async (frame) => {
       // An opaque photo's frames go to the encoder without leaving wasm memory.
@@ -22,13 +23,7 @@ export function gifSink(input: SinkInput): Sink {
     },
     finish: async () => {
       parts.push(gif.finish());
-      const file = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
-      let at = 0;
-      for (const p of parts) {
-        file.set(p, at);
-        at += p.length;
-      }
-      return [{ name: `${input.name}.gif`, type: 'image/gif', bytes: file.buffer as ArrayBuffer }];
+      return [{ name: `${input.name}.gif`, type: 'image/gif', bytes: parts.finish('image/gif') }];
     },
     close: () => gif.free(),
   };

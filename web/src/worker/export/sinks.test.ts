@@ -9,6 +9,8 @@ import { spriteSink } from './sprite.ts';
 import type { Frame, SinkInput } from './sink.ts';
 
 let core: Awaited<ReturnType<typeof loadCoreNode>>;
+/** An export file's bytes, whether it came as bytes or as a Blob made in parts. */
+const bytesOf = async (f: { bytes: ArrayBuffer | Blob }) => new Uint8Array(f.bytes instanceof Blob ? await f.bytes.arrayBuffer() : f.bytes);
 beforeAll(async () => {
   core = await loadCoreNode();
 });
@@ -60,7 +62,7 @@ describe('export sinks', () => {
     const [file] = await sink.finish();
     sink.close();
     expect(file).toMatchObject({ name: 'face.gif', type: 'image/gif' });
-    const gif = new GifReader(new Uint8Array(file.bytes));
+    const gif = new GifReader(await bytesOf(file));
     // Played 3 times: the file says "repeat twice" (NETSCAPE2.0 counts repeats).
     expect([gif.width, gif.height, gif.numFrames(), gif.loopCount()]).toEqual([W, H, order.length, 2]);
     const px = new Uint8Array(W * H * 4);
@@ -74,7 +76,7 @@ describe('export sinks', () => {
     await sink.add({ rgba: () => clear, addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, 0, 0);
     const [file] = await sink.finish();
     sink.close();
-    const gif = new GifReader(new Uint8Array(file.bytes));
+    const gif = new GifReader(await bytesOf(file));
     expect(gif.loopCount()).toBe(null);
     const px = new Uint8Array(W * H * 4);
     gif.decodeAndBlitFrameRGBA(0, px);
@@ -86,7 +88,7 @@ describe('export sinks', () => {
     for (const [i, k] of [0, 1, 2, 3, 4, 3, 2].entries()) await sink.add({ rgba: () => solid(10 * k), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, i, k);
     const [file] = await sink.finish();
     expect(file.name).toBe('face-frames.zip');
-    const zip = unzipSync(new Uint8Array(file.bytes));
+    const zip = unzipSync(await bytesOf(file));
     expect(Object.keys(zip).sort()).toEqual(['frame-0000.png', 'frame-0001.png', 'frame-0002.png', 'frame-0003.png', 'frame-0004.png', 'frames.json']);
     expect(zip['frame-0003.png'][0]).toBe(30);
     expect(JSON.parse(strFromU8(zip['frames.json']))).toEqual({ frames: 5, width: W, height: H, pattern: 'frame-NNNN.png' });
@@ -106,7 +108,7 @@ describe('export sinks', () => {
     const at = (x: number, y: number) => Array.from(s.rgba.subarray((y * s.w + x) * 4, (y * s.w + x) * 4 + 4));
     expect(at(W + 3, H + 2)).toEqual([160, 160, 160, 200]); // frame 4: column 1, row 1
     expect(at(2 * W + 1, H + 1)).toEqual([0, 0, 0, 0]); // the empty cell
-    const layout = JSON.parse(new TextDecoder().decode(json.bytes));
+    const layout = JSON.parse(new TextDecoder().decode(await bytesOf(json)));
     expect(layout).toMatchObject({ image: 'face-sprites.png', sheets: ['face-sprites.png'], frameWidth: W, frameHeight: H, columns: 3, rows: 2, fps: 20, loop: 'ping-pong' });
     expect(layout.frames[4]).toEqual({ sheet: 0, x: W, y: H, w: W, h: H });
   });
@@ -128,7 +130,7 @@ describe('export sinks', () => {
     const files = await sink.finish();
     expect(files.map((f) => f.name)).toEqual(['face-sprites-1.png', 'face-sprites-2.png', 'face-sprites-3.png', 'face-sprites.json']);
     expect(encoded.map((e) => [e.w, e.h, e.first])).toEqual([[4096, 3900, 0], [4096, 3900, 104], [4096, 3900, 208 % 251]]);
-    const layout = JSON.parse(new TextDecoder().decode(files[3].bytes));
+    const layout = JSON.parse(new TextDecoder().decode(await bytesOf(files[3])));
     expect(layout.sheets).toEqual(['face-sprites-1.png', 'face-sprites-2.png', 'face-sprites-3.png']);
     expect(layout.frames[250]).toEqual({ sheet: 2, x: (250 - 208) % 8 * w, y: Math.floor((250 - 208) / 8) * h, w, h });
   });
