@@ -454,6 +454,26 @@ async function browserBench() {
       await page.getByRole('button', { name: 'Pause' }).click();
       results.browser.play1000 = { baseMB: base, samples, fps: shown / ((Date.now() - t0) / 1000) };
     }
+    // Exporting those 1000 frames at 1024² as a GIF: the tab's memory every 2 s while it
+    // runs. The file grows as a Blob made in parts (the worker holds one 16 MB batch), so the
+    // tab should not grow with the frame count.
+    {
+      await page.locator('#loop').selectOption('once');
+      await page.waitForTimeout(500);
+      const base = rendererMB();
+      const samples = [];
+      const dl = page.waitForEvent('download', { timeout: 900_000 });
+      let done = false;
+      void dl.then(() => (done = true), () => (done = true));
+      const t0 = Date.now();
+      await page.getByRole('button', { name: 'Download GIF' }).click();
+      while (!done) {
+        await page.waitForTimeout(2000);
+        samples.push({ s: (Date.now() - t0) / 1000, mb: rendererMB() });
+      }
+      const file = await (await dl).path();
+      results.browser.export1000 = { baseMB: base, samples, ms: Date.now() - t0, bytes: file ? statSync(file).size : 0 };
+    }
     // Face detection on the 512² astronaut (the sample): the first press loads the model,
     // later ones only detect. Medians of 5 detections after that.
     {
@@ -532,6 +552,12 @@ console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFram
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
 {
   const p = results.browser.play1000;
+  const e = results.browser.export1000;
+  if (e) {
+    const peak = Math.max(...e.samples.map((x) => x.mb));
+    const at = (f) => e.samples[Math.min(e.samples.length - 1, Math.floor(f * e.samples.length))]?.mb ?? 0;
+    console.log(`  exporting 1000 frames at 1024² as a GIF (${(e.ms / 1000).toFixed(0)} s, ${(e.bytes / 2 ** 20).toFixed(0)} MB): tab memory ${e.baseMB.toFixed(0)} MB before, ${at(0.25).toFixed(0)} / ${at(0.5).toFixed(0)} / ${at(0.75).toFixed(0)} MB at a quarter, half and three quarters, peak ${peak.toFixed(0)} MB`);
+  }
   if (p) console.log(`  playing 1000 frames at 1024²: tab memory ${p.baseMB.toFixed(0)} MB before, then ${p.samples.map((x) => `${x.s.toFixed(0)} s: ${x.mb.toFixed(0)} MB (cache ${x.cacheMB.toFixed(0)})`).join(', ')}; ${p.fps.toFixed(1)} frames/s shown (the recipe's 25)`);
 }
 console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);

@@ -1,8 +1,8 @@
-//! The recipe (about 550 lines with its tests, on purpose: with `configure`, the one recipe →
+//! The recipe (about 630 lines with its tests, on purpose: with `configure`, the one recipe →
 //! warper mapping, sigma by face region included; the format is read, checked
 //! field by field and written in one place, so the reader and the writer cannot drift
 //! apart): a versioned JSON document describing one animation (photo size, anchors,
-//! keyframes, method, timing). The app, the CLI and the widget all read and write it
+//! keyframes, method, timing, and a second photo to morph into). The app, the CLI and the widget all read and write it
 //! through this module; its JSON Schema is `public/schema/recipe.v1.json`, and the tests
 //! check that the two agree.
 //!
