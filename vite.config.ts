@@ -24,6 +24,10 @@ export default defineConfig({
     },
   },
   worker: { format: 'es' },
+  // The dev server pre-bundles the packages the app loads lazily (in its workers, on Find
+  // face or an export) at start: found later, they make it re-bundle and reload the page
+  // mid-session.
+  optimizeDeps: { include: ['@vladmandic/face-api', 'mediabunny', 'fflate'] },
   // dist/sw.js: the app opens and works offline (web/src/offline/sw.js).
   plugins: [offline({ publicDir: here('./public'), source: here('./web/src/offline/sw.js') })],
   server: {

@@ -12,6 +12,7 @@
 const VERSION = '__VERSION__';
 const PRECACHE = /** @type {string[]} */ (JSON.parse('__PRECACHE__'));
 const CACHE = `facewarp-app-${VERSION}`;
+const LISTED = new Set(PRECACHE.filter((f) => f !== './'));
 const MODEL = 'facewarp-face-model';
 
 self.addEventListener('install', (event) => {
@@ -47,17 +48,14 @@ self.addEventListener('fetch', (event) => {
     })());
     return;
   }
+  // Only this version's own files; anything else on the site (another page, a widget's
+  // files in some folder) is none of this worker's business and goes to the network as if
+  // it were not here.
+  const own = req.mode === 'navigate' ? path === '' || path === 'index.html' : LISTED.has(path);
+  if (!own) return;
   event.respondWith((async () => {
     const cache = await caches.open(CACHE);
-    const hit = await cache.match(req, { ignoreSearch: req.mode === 'navigate' });
-    if (hit) return hit;
-    if (req.mode === 'navigate') {
-      try {
-        return await fetch(req);
-      } catch {
-        return (await cache.match('./')) ?? Response.error();
-      }
-    }
-    return fetch(req);
+    const hit = await cache.match(req.mode === 'navigate' ? './' : req, { ignoreSearch: req.mode === 'navigate' });
+    return hit ?? fetch(req);
   })());
 });
