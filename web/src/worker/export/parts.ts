@@ -34,3 +34,43 @@ export class FileParts {
     return new Blob([this.blob], { type });
   }
 }
+
+/** Bytes from the start of a file kept apart (a muxer writes its index there at the end). */
+const HEAD = 1024 * 1024;
+
+/**
+ * A file a muxer writes at positions (Mediabunny's StreamTarget): written in order, except
+ * that the first megabyte may be written again later (an MP4's index reserved at the start
+ * and filled in at the end, a WebM's segment size). That megabyte is kept apart; the rest
+ * goes into a `FileParts`, so the file grows as a Blob and not in the worker's memory.
+ */
+export class PositionedFile {
+  private readonly head = new Uint8Array(HEAD);
+  /** How far into the head anything was written. */
+  private headLength = 0;
+  private readonly rest = new FileParts();
+
+  write(data: Uint8Array, position: number): void {
+    let at = position;
+    let bytes = data;
+    if (at < HEAD) {
+      const n = Math.min(bytes.length, HEAD - at);
+      this.head.set(bytes.subarray(0, n), at);
+      this.headLength = Math.max(this.headLength, at + n);
+      at += n;
+      bytes = bytes.subarray(n);
+      if (bytes.length === 0) return;
+    }
+    // Past the head, only appending.
+    if (this.headLength < HEAD || at !== HEAD + this.rest.size) throw new Error(`the file was written out of order (at byte ${at})`);
+    this.rest.push(bytes.slice());
+  }
+
+  get size(): number {
+    return this.rest.size > 0 ? HEAD + this.rest.size : this.headLength;
+  }
+
+  finish(type: string): Blob {
+    return new Blob([this.head.slice(0, this.headLength) as BlobPart, this.rest.finish(type)], { type });
+  }
+}

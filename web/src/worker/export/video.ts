@@ -1,9 +1,13 @@
 // Video, MP4 (H.264/AVC) or WebM (VP9), encoded by WebCodecs and muxed by Mediabunny
 // (MPL-2.0; the successor of webm-muxer and mp4-muxer, by their author). This module and
 // Mediabunny load only when a video export starts. Mediabunny picks the codec string (the
-// AVC level) and the bitrate for the frame size, and waits for the encoder between frames,
-// so memory stays flat while the frames stream in.
+// AVC level) and the bitrate for the frame size, and waits for the encoder between frames.
+// The file streams out as it is written (Mediabunny's StreamTarget into a PositionedFile: a
+// Blob made in parts, its first megabyte kept apart for the index the muxer writes there at
+// the end), so memory stays flat however many frames there are. The MP4 reserves room for
+// its index at the start (fast start: it plays while it downloads).
 import { FacewarpError } from '../../errors.ts';
+import { PositionedFile } from './parts.ts';
 import { onWhite, opaque } from './pixels.ts';
 import type { Sink, SinkInput } from './sink.ts';
 
@@ -21,15 +25,16 @@ export async function videoSink(input: SinkInput, container: Container): Promise
   const codec = CODEC[container];
   const settings = { width: img.width, height: img.height, quality: mb.QUALITY_HIGH, frameRate: input.fps };
   if (!(await mb.canEncodeVideo(codec, settings))) throw new FacewarpError('VIDEO_UNSUPPORTED', `this browser cannot encode ${NAME[container]} video at ${img.width}×${img.height}`);
-  const target = new mb.BufferTarget();
+  const file = new PositionedFile();
+  const target = new mb.StreamTarget(new WritableStream({ write: (chunk) => file.write(chunk.data, chunk.position) }));
   const output = new mb.Output({
-    // MP4 with its index (moov) first, so it plays while it downloads.
-    format: container === 'mp4' ? new mb.Mp4OutputFormat({ fastStart: 'in-memory' }) : new mb.WebMOutputFormat(),
+    format: container === 'mp4' ? new mb.Mp4OutputFormat({ fastStart: 'reserve' }) : new mb.WebMOutputFormat(),
     target,
   });
   let failure: unknown = null;
   const source = new mb.VideoSampleSource({ codec, quality: mb.QUALITY_HIGH, keyFrameInterval: 2 });
-  output.addVideoTrack(source, { frameRate: input.fps });
+  // The MP4's reserved index needs the frame count: the export's (ping-pong comes back down).
+  output.addVideoTrack(source, { frameRate: input.fps, maximumPacketCount: input.playbackOrder.length });
   await output.start();
   let done = false;
   return {
@@ -50,8 +55,7 @@ export async function videoSink(input: SinkInput, container: Container): Promise
     finish: async () => {
       await output.finalize();
       done = true;
-      if (!target.buffer) throw new FacewarpError('VIDEO_UNSUPPORTED', 'the video could not be written');
-      return [{ name: `${input.name}.${container}`, type: TYPE[container], bytes: target.buffer }];
+      return [{ name: `${input.name}.${container}`, type: TYPE[container], bytes: file.finish(TYPE[container]) }];
     },
     close: () => {
       if (!done) void output.cancel().catch(() => {});
