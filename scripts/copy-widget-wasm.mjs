@@ -3,4 +3,5 @@
 import { copyFileSync } from 'node:fs';
 copyFileSync(new URL('../web/src/core/pkg/facewarp_core_bg.wasm', import.meta.url), new URL('../dist/widget/facewarp_core_bg.wasm', import.meta.url));
 copyFileSync(new URL('../web/src/widget/types/face-warp.d.ts', import.meta.url), new URL('../dist/widget/face-warp.d.ts', import.meta.url));
-console.log('dist/widget/facewarp_core_bg.wasm, dist/widget/face-warp.d.ts');
+copyFileSync(new URL('../web/src/widget/types/custom-elements.json', import.meta.url), new URL('../dist/widget/custom-elements.json', import.meta.url));
+console.log('dist/widget/facewarp_core_bg.wasm, dist/widget/face-warp.d.ts, dist/widget/custom-elements.json');

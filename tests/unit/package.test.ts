@@ -32,7 +32,7 @@ beforeAll(() => {
 describe('the npm package', () => {
   it('holds what it needs and none of the repository besides', () => {
     const list = execFileSync('tar', ['-tzf', tarball], { encoding: 'utf8' }).split('\n').filter(Boolean);
-    for (const f of ['package/cli/facewarp.js', 'package/web/src/core/pkg/facewarp_core_bg.wasm', 'package/dist/widget/face-warp.js', 'package/dist/widget/face-warp.worker.js', 'package/dist/widget/facewarp_core_bg.wasm', 'package/dist/widget/face-warp.single.js', 'package/dist/widget/face-warp.d.ts', 'package/public/schema/recipe.v1.json']) {
+    for (const f of ['package/cli/facewarp.js', 'package/web/src/core/pkg/facewarp_core_bg.wasm', 'package/dist/widget/face-warp.js', 'package/dist/widget/face-warp.worker.js', 'package/dist/widget/facewarp_core_bg.wasm', 'package/dist/widget/face-warp.single.js', 'package/dist/widget/face-warp.d.ts', 'package/dist/widget/custom-elements.json', 'package/public/schema/recipe.v1.json']) {
       expect(list, f).toContain(f);
     }
     expect(list.filter((f) => /wasm-core\/|tests\/|\.rs$|fixtures/.test(f))).toEqual([]);
