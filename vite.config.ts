@@ -11,6 +11,8 @@ export const STRICT_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-ev
 // The app lives in web/; public/ holds the sample photo and its recipe, served as-is.
 export default defineConfig({
   root: 'web',
+  // Relative URLs in the build: the app works from any folder of a site, not only its root.
+  base: './',
   publicDir: '../public',
   build: {
     outDir: '../dist',

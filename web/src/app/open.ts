@@ -1,5 +1,5 @@
 // Opening a project at start: the one saved in this browser, or the sample. The sample's
-// files resolve against this module's URL's site (public/samples/), so nothing is fetched
+// files are beside the page (public/samples/), wherever the app is served from, so nothing is fetched
 // from anywhere else.
 import { Recipe } from '../core/index.ts';
 import { setMorph, type RecipeDoc } from '../editor/document.ts';
@@ -10,7 +10,8 @@ import type { Autosave } from './autosave.ts';
 import type { Photo, Project } from './editor.ts';
 import type { Messages } from './messages.ts';
 
-const SAMPLE_RECIPE = '/samples/astronaut.recipe.json';
+/** Beside the page (public/samples/), wherever the app is served from. */
+const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';
 
 /** A recipe document scaled to a photo size, its shape kept (the core's pixel-centre rule). */
 export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc {
@@ -18,13 +19,14 @@ export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc
 }
 
 export async function openSample(): Promise<Project> {
-  const res = await fetch(SAMPLE_RECIPE);
+  const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
+  const res = await fetch(recipeUrl);
   if (!res.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
   const text = await res.text();
   Recipe.parse(text).free();
   let d = JSON.parse(text) as RecipeDoc;
   const name = d.image.src ?? 'sample.png';
-  const img = await fetch(new URL(name, new URL(SAMPLE_RECIPE, location.href)));
+  const img = await fetch(new URL(name, recipeUrl));
   if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
   const file = await img.blob();
   const photo = await loadPhoto(file, name, MAX_WORKING_SIZE);
