@@ -1,6 +1,7 @@
-//! `smooth`: a C1 local warp over the same mesh as `piecewise` (about 420 lines, half of
-//! them tests: the patch construction, the pixel loop's form of it and the C1 checks at a
-//! sliver belong beside each other). The displacement from each
+//! `smooth`: a C1 local warp over the same mesh as `piecewise` (about 510 lines, half of
+//! them tests: the patch construction, the pixel loop's form of it (stepped along each row
+//! by forward differences) and the C1 checks at a sliver belong beside each other, each
+//! test checking the others' exactness). The displacement from each
 //! destination point back to the source is interpolated by Clough–Tocher cubic patches on
 //! the destination triangles (each split at its centroid into three cubic Bézier pieces,
 //! joined with continuous first derivatives), so the warp has no creases along triangle

@@ -1,6 +1,7 @@
-//! The JavaScript boundary: the only module with `#[wasm_bindgen]` (about 420 lines: the
+//! The JavaScript boundary: the only module with `#[wasm_bindgen]` (about 445 lines: the
 //! whole product API, `RenderInfo`, `Warper`, `Recipe` and the lists, in one file so the
-//! bindings read as one surface; the GIF encoder and the diagnostics are files of their own).
+//! bindings read as one surface; the GIF encoder, the morph and the diagnostics are files of
+//! their own).
 //!
 //! Big data lives behind handles (`Warper`, `Recipe`); the photo is copied in once and
 //! each frame is rendered into a buffer that wasm owns, read from JS through

@@ -316,12 +316,8 @@ export class FaceWarpElement extends HTMLElement {
       const r = await this.sendSession();
       if (token !== this.loadToken) return;
       this.summary = r;
-      this.canvas.width = photo.width;
-      this.canvas.height = photo.height;
+      // The canvas already has the photo's size (the poster); sizing it again would clear it.
       this.label();
-      this.style.aspectRatio = `${photo.width} / ${photo.height}`;
-      this.message.hidden = true;
-      this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
       this.pose = r.pose;
       this.dragPose = null;
       this.moving = r.moving;
