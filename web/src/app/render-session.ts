@@ -131,7 +131,8 @@ export class RenderSession {
     this.photoShown = p;
     this.appliedKey = '';
     await this.client.setPhoto(p.width, p.height, p.data);
-    if (p2 !== this.photo2Shown || p2) {
+    // The worker keeps the second photo across a new first photo: sent when it changes.
+    if (p2 !== this.photo2Shown) {
       this.photo2Shown = p2;
       await this.client.setPhoto2(p2 && { width: p2.width, height: p2.height, data: p2.data });
     }
@@ -185,6 +186,8 @@ export class RenderSession {
       this.client.terminate();
       this.client = this.connect();
       this.appliedKey = '';
+      // A new worker has neither photo.
+      this.photo2Shown = null;
       await this.client.whenReady();
       await this.showPhoto();
       this.emit('restarted', {});
