@@ -25,7 +25,7 @@ pub const FORMAT: &str = "facewarp-recipe";
 pub const VERSION: u64 = 1;
 /// Recipes larger than this are refused before parsing.
 pub const MAX_RECIPE_BYTES: usize = 10 * 1024 * 1024;
-pub const MAX_KEYFRAMES: usize = 100;
+pub const MAX_KEYFRAMES: usize = 1000;
 pub const MAX_FRAMES: u32 = 1000;
 /// GIF delays are in centiseconds and browsers slow anything under 2 cs, hence 50 fps.
 pub const MAX_FPS: f64 = 50.0;

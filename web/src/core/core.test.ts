@@ -3,7 +3,7 @@ import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from './node.js';
-import { MAX_RECIPE_BYTES } from './limits.ts';
+import { MAX_KEYFRAMES, MAX_RECIPE_BYTES } from './limits.ts';
 
 type Core = Awaited<ReturnType<typeof loadCoreNode>>;
 let core: Core;
@@ -160,6 +160,14 @@ describe('Recipe', () => {
     expect(() => core.Recipe.parse(justOver)).toThrow(expect.objectContaining({ code: 'BAD_RECIPE', message: expect.stringContaining(`limit is ${MAX_RECIPE_BYTES}`) }));
     const atLimit = `${' '.repeat(MAX_RECIPE_BYTES - sample.length)}${sample}`;
     expect(() => core.Recipe.parse(atLimit).free()).not.toThrow();
+  });
+
+  it('holds as many keyframes as the page says (core/limits.ts), and refuses one more', () => {
+    const doc = JSON.parse(sample);
+    const pose = doc.keyframes[1];
+    const withPoses = (n: number) => JSON.stringify({ ...doc, keyframes: [doc.keyframes[0], ...Array.from({ length: n - 1 }, () => ({ ...pose, duration: 0.01, hold: 0 }))] });
+    expect(() => core.Recipe.parse(withPoses(MAX_KEYFRAMES)).free()).not.toThrow();
+    expect(() => core.Recipe.parse(withPoses(MAX_KEYFRAMES + 1))).toThrow(expect.objectContaining({ code: 'BAD_RECIPE', message: expect.stringContaining(`1 to ${MAX_KEYFRAMES} keyframes`) }));
   });
 
   it('reads the sample and interpolates between keyframes', () => {

@@ -241,6 +241,16 @@ export function applyBlend(b: Blend, base: Map<number, Pair>, neutral: Map<numbe
     if (p) q.set(id, [p[0] + m[0], p[1] + m[1]]);
   }
   for (const [corner, w] of relax) closeLips(q, corner, w * LIPS_CLOSE);
+  keepFaceShape(q, neutral, f);
+  const out = new Map<number, Pair>();
+  for (const [id, p] of q) out.set(id, fromFace(f, p));
+  return out;
+}
+
+/** What every moved face keeps (presets, the camera, a matched photo), on positions `q` in
+ * face units: a closed mouth's inner lips move across together, and lids and lips never
+ * cross (KEEP_APART). `neutral` holds the landmarks' source positions (pixels). */
+export function keepFaceShape(q: Map<number, Pair>, neutral: Map<number, Pair>, f: FaceFrame): void {
   const gap = Math.max(MIN_GAP, MIN_GAP_PX / f.iod);
   // A closed mouth's inner lips (a hair apart) move across together: one sliding past the
   // other folds the sliver of photo between them.
@@ -255,15 +265,17 @@ export function applyBlend(b: Blend, base: Map<number, Pair>, neutral: Map<numbe
   for (const [up, low] of KEEP_APART) {
     const a = q.get(up);
     const c = q.get(low);
-    if (a && c && a[1] > c[1] - gap) {
+    const [na, nc] = [neutral.get(up), neutral.get(low)];
+    // Never further apart than the photo has them (a still pair stays still), and never
+    // closer than the engine's half pixel.
+    const own = na && nc ? toFace(f, nc)[1] - toFace(f, na)[1] : gap;
+    const g = Math.max(Math.min(gap, own), MIN_GAP_PX / f.iod);
+    if (a && c && a[1] > c[1] - g) {
       const mid = (a[1] + c[1]) / 2;
-      q.set(up, [a[0], Math.min(a[1], mid - gap / 2)]);
-      q.set(low, [c[0], Math.max(c[1], mid + gap / 2)]);
+      q.set(up, [a[0], Math.min(a[1], mid - g / 2)]);
+      q.set(low, [c[0], Math.max(c[1], mid + g / 2)]);
     }
   }
-  const out = new Map<number, Pair>();
-  for (const [id, p] of q) out.set(id, fromFace(f, p));
-  return out;
 }
 
 /** New positions for a pose: every anchor placed on a landmark moves by the blend, the

@@ -1,0 +1,140 @@
+// Someone else's expression on the photo: a performer's landmarks (a camera frame) or another
+// photo's (Match a photo) become displacements in the face-normalised frame the presets use
+// (eye centres, inter-ocular unit), and those move the photo's landmark anchors in the photo's
+// own face frame. Pure functions, no DOM, unit-tested in retarget.test.ts.
+//
+// Head motion is ignored: each frame is first aligned to the performer's neutral by the
+// similarity (Procrustes) of the stable points (the eye corners), so the head's
+// position, roll and distance cancel; a small turn's sideways shift of the nose and mouth is
+// taken away too. Only what moves against those points (brows, lids, lips, jaw) reaches the
+// photo. A nod still moves the mouth a little up or down (there is no depth to tell it from
+// an expression).
+import type { AnchorDoc, Pair } from '../editor/document.ts';
+import { faceFrame, fromFace, keepFaceShape, toFace, type FaceFrame } from './presets.ts';
+
+/** Points that an expression hardly moves and a head turn hardly shifts: the eye corners.
+ * (The nose stands out from the face: a turn shifts it sideways, and a fit that followed it
+ * would turn the whole face.) */
+export const STABLE = [36, 39, 42, 45];
+
+/** x' = a·x + b·y + c, y' = d·x + e·y + f. */
+export type Affine = [number, number, number, number, number, number];
+
+export const applyAffine = (m: Affine, [x, y]: Pair): Pair => [m[0] * x + m[1] * y + m[2], m[3] * x + m[4] * y + m[5]];
+
+/** The least-squares similarity (rotation, uniform scale, translation; no reflection)
+ * taking `from[i]` to `to[i]` over `use`: Procrustes in closed form. */
+export function fitSimilarity(from: Pair[], to: Pair[], use: number[] = STABLE): Affine {
+  const n = use.length;
+  let fx = 0, fy = 0, tx = 0, ty = 0;
+  for (const i of use) {
+    fx += from[i][0] / n;
+    fy += from[i][1] / n;
+    tx += to[i][0] / n;
+    ty += to[i][1] / n;
+  }
+  let sxx = 0, sxy = 0, ss = 0;
+  for (const i of use) {
+    const [ax, ay] = [from[i][0] - fx, from[i][1] - fy];
+    const [bx, by] = [to[i][0] - tx, to[i][1] - ty];
+    sxx += ax * bx + ay * by;
+    sxy += ax * by - ay * bx;
+    ss += ax * ax + ay * ay;
+  }
+  const a = ss > 0 ? sxx / ss : 1;
+  const b = ss > 0 ? sxy / ss : 0;
+  return [a, -b, tx - a * fx + b * fy, b, a, ty - b * fx - a * fy];
+}
+
+/** Parts of the face that stand out from the eye line, each with its midline points: a head
+ * turn shifts such a part sideways as a whole, an expression hardly ever does (it changes
+ * the part's shape), so each part's sideways shift along its midline is taken away. */
+const PARTS: { points: number[]; midline: number[] }[] = [
+  { points: range(27, 35), midline: [28, 29, 30, 33] },
+  { points: range(48, 67), midline: [51, 57, 62, 66] },
+];
+function range(a: number, b: number): number[] {
+  return Array.from({ length: b - a + 1 }, (_, i) => a + i);
+}
+
+const asMap = (pts: Pair[]) => new Map(pts.map((p, i) => [i, p] as [number, Pair]));
+
+/** The mean of several sets of 68 landmarks (a neutral held over a few frames). */
+export function meanLandmarks(sets: Pair[][]): Pair[] {
+  if (!sets.length) throw new Error('no landmarks to average');
+  return sets[0].map((_, i) => [sets.reduce((s, l) => s + l[i][0], 0) / sets.length, sets.reduce((s, l) => s + l[i][1], 0) / sets.length] as Pair);
+}
+
+/**
+ * The performer's expression: each landmark's displacement from `neutral`, in the neutral's
+ * face units (u across the face, v down it), after `current` is aligned to `neutral` by the
+ * similarity of the stable points (position, roll and scale of the head cancel), with the
+ * nose's and the mouth's sideways shift as a whole taken away (a head turn's).
+ */
+export function expressionDeltas(current: Pair[], neutral: Pair[]): Pair[] {
+  if (current.length !== 68 || neutral.length !== 68) throw new Error('a performance needs 68 landmarks per frame');
+  const m = fitSimilarity(current, neutral);
+  const f = faceFrame(asMap(neutral));
+  const d = current.map((p, i): Pair => {
+    const a = toFace(f, applyAffine(m, p));
+    const n = toFace(f, neutral[i]);
+    return [a[0] - n[0], a[1] - n[1]];
+  });
+  for (const part of PARTS) {
+    const shift = part.midline.reduce((s, i) => s + d[i][0], 0) / part.midline.length;
+    for (const i of part.points) d[i] = [d[i][0] - shift, d[i][1]];
+  }
+  return d;
+}
+
+/** The photo's face frame and its landmark anchors (landmark → anchor index, source position). */
+export interface PhotoFace {
+  frame: FaceFrame;
+  index: Map<number, number>;
+  neutral: Map<number, Pair>;
+}
+
+/** The photo's face, from the anchors Find face placed. Throws if it cannot be measured. */
+export function photoFace(anchors: AnchorDoc[]): PhotoFace {
+  const index = new Map<number, number>();
+  const neutral = new Map<number, Pair>();
+  anchors.forEach((a, i) => {
+    if (a.landmark === undefined || index.has(a.landmark)) return;
+    index.set(a.landmark, i);
+    neutral.set(a.landmark, [a.x, a.y]);
+  });
+  if (index.size === 0) throw new Error('no anchor sits on a face landmark: use Find face first');
+  return { frame: faceFrame(neutral), index, neutral };
+}
+
+/**
+ * The photo's pose for an expression given as `deltas` (68 displacements in face units):
+ * each landmark anchor moves from its place in `base` (a pose; the neutral by default) by
+ * `intensity` × its delta in the photo's face frame; lids and lips keep their order; every
+ * other anchor stays where `base` has it.
+ */
+export function retargetPose(anchors: AnchorDoc[], deltas: Pair[], intensity: number, base: Pair[] = anchors.map((a) => [a.x, a.y]), face: PhotoFace = photoFace(anchors)): Pair[] {
+  const f = face.frame;
+  const q = new Map<number, Pair>();
+  for (const [lm, i] of face.index) {
+    const b = toFace(f, base[i]);
+    const d = deltas[lm] ?? [0, 0];
+    q.set(lm, [b[0] + intensity * d[0], b[1] + intensity * d[1]]);
+  }
+  keepFaceShape(q, face.neutral, f);
+  const out = base.map((p) => [p[0], p[1]] as Pair);
+  for (const [lm, i] of face.index) out[i] = fromFace(f, q.get(lm)!);
+  return out;
+}
+
+/**
+ * Match a photo: the expression of the face found on another photo (`target`, 68 landmarks)
+ * as deltas for this photo, whose own face was found at `own` (68 landmarks). The target is
+ * brought onto `own` by the similarity of the stable points; what differs then is the
+ * expression (for the same person; another person's face shape comes along too).
+ */
+export function matchDeltas(own: Pair[], target: Pair[]): Pair[] {
+  return expressionDeltas(target, own);
+}
+
+export { fromFace, toFace };
