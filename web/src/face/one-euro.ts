@@ -40,16 +40,15 @@ export class OneEuro {
   /** The filtered values at time `t` (seconds). Returns a new array. */
   filter(values: ArrayLike<number>, t: number): Float64Array {
     const n = values.length;
-    if (!this.x || this.x.length !== n || !(t > this.t)) {
-      // The first value (or one out of order) is taken as it is.
-      const first = !this.x || this.x.length !== n;
-      if (first) {
-        this.x = Float64Array.from(values);
-        this.dx = new Float64Array(n);
-        this.t = t;
-      }
+    if (!this.x || !this.dx || this.x.length !== n) {
+      // The first value is taken as it is.
+      this.x = Float64Array.from(values);
+      this.dx = new Float64Array(n);
+      this.t = t;
       return Float64Array.from(this.x);
     }
+    // A value out of order (or at the same time) changes nothing.
+    if (!(t > this.t)) return Float64Array.from(this.x);
     const dt = t - this.t;
     this.t = t;
     const ad = alpha(this.s.dCutoff ?? 1, dt);
@@ -57,8 +56,8 @@ export class OneEuro {
     for (let i = 0; i < n; i++) {
       const prev = this.x[i];
       const d = (values[i] - prev) / dt;
-      const dHat = this.dx![i] + ad * (d - this.dx![i]);
-      this.dx![i] = dHat;
+      const dHat = this.dx[i] + ad * (d - this.dx[i]);
+      this.dx[i] = dHat;
       const a = alpha(this.s.minCutoff + this.s.beta * Math.abs(dHat), dt);
       out[i] = prev + a * (values[i] - prev);
     }
