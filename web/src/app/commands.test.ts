@@ -15,10 +15,13 @@ function setup() {
   for (const [x, y] of [[80, 80], [120, 80], [100, 100]]) d = addAnchor(d, x, y);
   const editor = new Editor({ doc: d, photo: { name: 'p.png', width: 200, height: 200, data: new Uint8ClampedArray(200 * 200 * 4) } }, validate);
   let exporting = false;
+  const cam = { on: false, live: false, recording: false };
   const services = {
     ready: () => true, togglePlay: vi.fn(), zoomBy: vi.fn(), fit: vi.fn(), newProject: vi.fn(), forget: vi.fn(),
     exportRecipe: vi.fn(), embed: vi.fn(), help: vi.fn(), exporting: () => exporting, runExport: vi.fn(async () => {}), cancelExport: vi.fn(),
     findFace: vi.fn(), finding: () => false, cancelFind: vi.fn(), photoOpened: vi.fn(() => false), autoFind: () => false, focusAnchor: vi.fn(), poseFolds: () => false, fixFolds: vi.fn(), combineExpression: vi.fn(), notice: vi.fn(),
+    intensity: () => 1, useCamera: vi.fn(async () => {}), cameraOn: () => cam.on, cameraLive: () => cam.live, recording: () => cam.recording,
+    takeNeutral: vi.fn(), record: vi.fn(), stopRecording: vi.fn(async () => {}), matchPhoto: vi.fn(),
   } satisfies Services;
   const commands = new Commands({ editor, services });
   const key = (k: string, o: { mod?: boolean; shift?: boolean; alt?: boolean; target?: unknown } = {}) => {
@@ -27,10 +30,24 @@ function setup() {
     return { handled, prevented: e.preventDefault.mock.calls.length > 0 };
   };
   const handle = (id: number, view = 'destination') => ({ tagName: 'BUTTON', dataset: { anchor: String(id), view } });
-  return { editor, services, commands, key, handle, setExporting: (v: boolean) => (exporting = v) };
+  return { editor, services, commands, key, handle, cam, setExporting: (v: boolean) => (exporting = v) };
 }
 
 describe('commands', () => {
+  it('offers the camera’s steps only when each can act: Take neutral with the camera on, Record once live, Stop while recording', () => {
+    const { commands, cam, setExporting } = setup();
+    const on = (id: string) => commands.isEnabled(id);
+    expect([on('use-camera'), on('take-neutral'), on('record'), on('record-stop'), on('match-photo')]).toEqual([true, false, false, false, true]);
+    cam.on = true;
+    expect([on('take-neutral'), on('record')]).toEqual([true, false]);
+    cam.live = true;
+    expect([on('record'), on('record-stop')]).toEqual([true, false]);
+    cam.recording = true;
+    expect([on('record'), on('record-stop')]).toEqual([false, true]);
+    setExporting(true);
+    expect(on('use-camera')).toBe(false);
+  });
+
   it('each command is defined once, with a label', () => {
     const ids = COMMANDS.map((c) => c.id);
     expect(new Set(ids).size).toBe(ids.length);

@@ -42,6 +42,19 @@ export interface Services {
   /** Scale the edited pose down until it no longer folds (one undo step). */
   fixFolds(): Promise<void>;
   notice(text: string): void;
+  /** The Intensity setting (0–1.5), for expressions, the camera and Match a photo. */
+  intensity(): number;
+  /** Start the camera mode, or end it. */
+  useCamera(): Promise<void>;
+  cameraOn(): boolean;
+  /** The camera drives the photo (the performer's neutral is taken). */
+  cameraLive(): boolean;
+  recording(): boolean;
+  takeNeutral(): void;
+  record(): void;
+  stopRecording(): Promise<void>;
+  /** Ask for a photo whose face's expression becomes a pose. */
+  matchPhoto(): void;
 }
 
 export interface CommandContext {
@@ -241,6 +254,11 @@ export const COMMANDS: Command[] = [
   { id: 'find-face', label: 'Find face', enabled: ({ services }) => !services.finding(), run: ({ services }) => services.findFace() },
   { id: 'find-cancel', label: 'Cancel', enabled: ({ editor, services }) => services.finding() || editor.faces.length > 0, run: ({ services }) => services.cancelFind() },
   { id: 'fix-folds', label: 'Fix folds', enabled: ({ services }) => services.ready() && services.poseFolds(), run: ({ services }) => services.fixFolds() },
+  { id: 'use-camera', label: 'Use camera', enabled: ({ services }) => services.ready() && !services.exporting(), run: ({ services }) => services.useCamera() },
+  { id: 'take-neutral', label: 'Take neutral', enabled: ({ services }) => services.cameraOn(), run: ({ services }) => services.takeNeutral() },
+  { id: 'record', label: 'Record', enabled: ({ services }) => services.cameraLive() && !services.recording(), run: ({ services }) => services.record() },
+  { id: 'record-stop', label: 'Stop', enabled: ({ services }) => services.recording(), run: ({ services }) => services.stopRecording() },
+  { id: 'match-photo', label: 'Match a photo…', enabled: ({ services }) => services.ready() && !services.finding(), run: ({ services }) => services.matchPhoto() },
   { id: 'combine-expression', label: 'Combine another', enabled: ({ editor }) => !!editor.currentExpression()?.mix.at(-1)?.expression, run: ({ services }) => services.combineExpression() },
 ];
 

@@ -3,6 +3,7 @@
 import type { Commands, Services } from './commands.ts';
 import type { Editor } from './editor.ts';
 import type { Messages } from './messages.ts';
+import type { CameraStats } from './performer.ts';
 import type { RenderSession } from './render-session.ts';
 
 /** Read by `npm run bench` and the tests (first frame time, frames drawn, detection time). */
@@ -16,6 +17,8 @@ export interface Stats {
   workerWasmBytes: () => Promise<number>;
   /** Bytes of frames the player holds now (within its budget). */
   cacheBytes: () => number;
+  /** The camera's figures, once its panel is up. */
+  camera?: CameraStats;
 }
 
 export interface AppContext {

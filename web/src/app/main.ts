@@ -13,6 +13,7 @@ import { registerOffline } from './offline.ts';
 import { openSample, openSaved } from './open.ts';
 import { hintsPanel } from './panels/hints.ts';
 import { foldsPanel } from './panels/folds.ts';
+import { cameraPanel } from './panels/camera.ts';
 import { chipsPanel } from './panels/chips.ts';
 import { exportPanel } from './panels/export.ts';
 import { facePanel } from './panels/face.ts';
@@ -69,7 +70,7 @@ async function main(messages: Messages): Promise<void> {
   hintsPanel(app);
   foldsPanel(app);
   photoPanel(app, autosave, openSample);
-  const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app), morphPanel(app)];
+  const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app), morphPanel(app), cameraPanel(app)];
 
   messages.idle = () => {
     const r = session.recipe;

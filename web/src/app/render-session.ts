@@ -15,7 +15,7 @@ import { Emitter } from './emitter.ts';
 
 export interface SessionEvents {
   /** A frame to show: the edited pose (`pose`, or `preview` while dragging), or an animation frame. */
-  frame: { image: ImageData; label: string; kind: 'pose' | 'preview' | 'animation'; result?: FrameResult; k?: number };
+  frame: { image: ImageData; label: string; kind: 'pose' | 'preview' | 'animation' | 'live'; result?: FrameResult; k?: number };
   /** The engine's mesh and sigmas for the current anchors. */
   mesh: Record<string, never>;
   playing: { playing: boolean };
@@ -250,6 +250,18 @@ export class RenderSession {
     }, unchanged);
     old?.free();
     this.emit('source', {});
+  }
+
+  /** Show the camera's pose `positions` at working size (the newest wins: an older one still
+   * waiting resolves to null). Resolves once the frame is on the preview. */
+  async showLive(positions: Pair[]): Promise<FrameResult | null> {
+    if (this.player.playing) this.player.pause();
+    await this.ensureRecipe(this.editor.committed);
+    const f = await this.client.renderLatest({ positions: new Float64Array(positions.flat()) }, false);
+    if (!f) return null;
+    this.showing = 'pose';
+    this.emit('frame', { image: frameImage(f), label: `live@${this.editor.version}`, kind: 'live', result: f });
+    return f;
   }
 
   /** A frame of anchors at `positions` (half size where it can), outside the latest-wins

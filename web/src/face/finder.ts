@@ -40,7 +40,7 @@ export function findFaces(photo: { width: number; height: number; data: Uint8Cla
     else {
       stop();
       if ('faces' in m) settle(m.faces);
-      else fail(new FacewarpError('ERROR', m.error));
+      else if ('error' in m) fail(new FacewarpError('ERROR', m.error));
     }
   };
   const onError = (ev: ErrorEvent) => {

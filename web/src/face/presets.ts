@@ -2,7 +2,7 @@
 // mirror the one-sided tables, blend expressions with intensities, and turn the result
 // into anchor positions. Pure functions, no DOM, unit-tested in presets.test.ts.
 
-import facs from './facs.json';
+import facs from './facs.json' with { type: 'json' };
 import type { AnchorDoc, Pair } from '../editor/document.ts';
 
 type Move = [number, number];

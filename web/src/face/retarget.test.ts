@@ -6,7 +6,7 @@ import { landmarksToAnchors } from './anchors.ts';
 import { OneEuro, SMOOTHING } from './one-euro.ts';
 import { performanceDoc, simplifyTrack, type TrackPose } from './performance.ts';
 import { faceFrame, fromFace, toFace } from './presets.ts';
-import { STABLE, applyAffine, expressionDeltas, fitSimilarity, matchDeltas, meanLandmarks, retargetPose } from './retarget.ts';
+import { MODEL_SEES, STABLE, applyAffine, expressionDeltas, fitSimilarity, matchDeltas, meanLandmarks, retargetPose } from './retarget.ts';
 
 const LM: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/astronaut-landmarks.json', import.meta.url), 'utf8'));
 const CURIE: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/solvay-curie-landmarks.json', import.meta.url), 'utf8'));
@@ -34,18 +34,18 @@ function smile(pts: Pair[], k = 0.1): Pair[] {
 describe('the performer, normalised', () => {
   it('reads no expression from the neutral itself, however the head is held', () => {
     for (const [deg, s, t] of [[0, 1, [0, 0]], [20, 1.6, [40, -25]], [-35, 0.6, [-80, 10]]] as [number, number, Pair][]) {
-      const d = expressionDeltas(transform(LM, deg, s, t), LM);
+      const d = expressionDeltas(transform(LM, deg, s, t), LM, null);
       for (const p of d) expect(Math.hypot(p[0], p[1])).toBeLessThan(1e-9);
     }
   });
 
   it('reads a smile the same whatever the roll, scale and place of the head', () => {
-    const want = expressionDeltas(smile(LM), LM);
+    const want = expressionDeltas(smile(LM), LM, null);
     expect(want[54][0]).toBeCloseTo(0.06, 6);
     expect(want[54][1]).toBeCloseTo(-0.1, 6);
     expect(want[48][0]).toBeCloseTo(-0.06, 6);
     for (const [deg, s, t] of [[25, 1.7, [40, -30]], [-40, 0.5, [3, 90]]] as [number, number, Pair][]) {
-      const d = expressionDeltas(transform(smile(LM), deg, s, t), LM);
+      const d = expressionDeltas(transform(smile(LM), deg, s, t), LM, null);
       d.forEach((p, i) => {
         expect(p[0]).toBeCloseTo(want[i][0], 9);
         expect(p[1]).toBeCloseTo(want[i][1], 9);
@@ -56,9 +56,9 @@ describe('the performer, normalised', () => {
   it('subtracts the performer’s neutral: another face shape is not an expression', () => {
     // A performer whose face is shaped differently (a wider mouth, at rest), then smiling.
     const theirs = LM.map((p, i): Pair => (i >= 48 && i <= 67 ? [220 + (p[0] - 220) * 1.15, p[1] + 3] : p));
-    const rest = expressionDeltas(theirs, theirs);
+    const rest = expressionDeltas(theirs, theirs, null);
     expect(Math.max(...rest.map((p) => Math.hypot(p[0], p[1])))).toBeLessThan(1e-9);
-    const d = expressionDeltas(transform(smile(theirs, 0.08), 10, 1.2, [5, 5]), theirs);
+    const d = expressionDeltas(transform(smile(theirs, 0.08), 10, 1.2, [5, 5]), theirs, null);
     expect(d[54][1]).toBeCloseTo(-0.08, 6);
     expect(Math.hypot(...d[8])).toBeLessThan(1e-9);
   });
@@ -73,7 +73,7 @@ describe('the performer, normalised', () => {
       const a = (deg * Math.PI) / 180;
       return fromFace(f, [q[0] * Math.cos(a) + depth(i) * Math.sin(a), q[1]]);
     });
-    const turned = expressionDeltas(yaw(10), LM);
+    const turned = expressionDeltas(yaw(10), LM, null);
     const worstMouth = Math.max(...[48, 54, 51, 57].map((i) => Math.hypot(...turned[i])));
     // Without the fit of the stable points (eye centres only) the turn reads far larger.
     const f0 = faceFrame(lmMap(yaw(10)));
@@ -82,6 +82,15 @@ describe('the performer, normalised', () => {
     // Against a modest smile (0.1): a fifth of it at most (what is left is the turn's
     // foreshortening of the eye line, read as a slightly nearer face).
     expect(worstMouth).toBeLessThan(0.02);
+  });
+
+  it('scales each part’s move by how much of it the face model sees (mouth corners most)', () => {
+    const exact = expressionDeltas(transform(smile(LM), 12, 1.3, [4, 4]), LM, null);
+    const read = expressionDeltas(transform(smile(LM), 12, 1.3, [4, 4]), LM);
+    expect(read[54][1] / exact[54][1]).toBeCloseTo(1 / MODEL_SEES[54], 9);
+    expect(MODEL_SEES[54]).toBeLessThan(0.5);
+    // The eyelids (which the model hardly sees) are not blown up.
+    expect(MODEL_SEES[37]).toBe(1);
   });
 
   it('averages a neutral over frames', () => {
@@ -100,7 +109,7 @@ describe('retargeting onto the photo', () => {
     // The photo: Marie Curie's face, turned and twice as large as the performer's.
     const photo = transform(CURIE, 30, 2, [300, 300]);
     const anchors = anchorsOn(photo);
-    const deltas = expressionDeltas(smile(LM), LM);
+    const deltas = expressionDeltas(smile(LM), LM, null);
     const f = faceFrame(lmMap(photo));
     const at = (k: number) => retargetPose(anchors, deltas, k);
     const corner = anchors.findIndex((a) => a.landmark === 54);
@@ -137,7 +146,7 @@ describe('match a photo', () => {
   it('gives back the expression of a photo of the same face, wherever it sits in that photo', () => {
     const own = LM;
     const target = transform(smile(LM, 0.12), -15, 2.5, [100, 40]);
-    const d = matchDeltas(own, target);
+    const d = matchDeltas(own, target, null);
     expect(d[54][1]).toBeCloseTo(-0.12, 6);
     expect(d[48][0]).toBeCloseTo(-0.072, 6);
     expect(Math.hypot(...d[30])).toBeLessThan(1e-9);

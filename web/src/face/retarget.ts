@@ -57,6 +57,25 @@ function range(a: number, b: number): number[] {
   return Array.from({ length: b - a + 1 }, (_, i) => a + i);
 }
 
+/**
+ * How much of each part's move the face model sees: face-api's 68-landmark net pulls its
+ * points toward an average face, so it reports only part of how far a mouth corner or a brow
+ * went. Measured on the astronaut and on Marie Curie, each warped by every named expression
+ * by known amounts and cut as a webcam frames a face (the model's move along the true move,
+ * over the true move's size; the two faces agreed within 0.13): mouth corners 0.43, brows 0.40,
+ * jaw 0.63, outer lips 0.75, inner lips 0.69. Eyelids: 0.05 (the model hardly sees a blink; no
+ * gain brings back what it does not see, so they are left as they are). Moves read from the
+ * model are divided by these.
+ */
+export const MODEL_SEES: readonly number[] = Array.from({ length: 68 }, (_, i) => {
+  if (i <= 16) return 0.63;
+  if (i <= 26) return 0.4;
+  if (i <= 47) return 1;
+  if (i === 48 || i === 54 || i === 60 || i === 64) return 0.43;
+  if (i <= 59) return 0.75;
+  return 0.69;
+});
+
 const asMap = (pts: Pair[]) => new Map(pts.map((p, i) => [i, p] as [number, Pair]));
 
 /** The mean of several sets of 68 landmarks (a neutral held over a few frames). */
@@ -69,9 +88,10 @@ export function meanLandmarks(sets: Pair[][]): Pair[] {
  * The performer's expression: each landmark's displacement from `neutral`, in the neutral's
  * face units (u across the face, v down it), after `current` is aligned to `neutral` by the
  * similarity of the stable points (position, roll and scale of the head cancel), with the
- * nose's and the mouth's sideways shift as a whole taken away (a head turn's).
+ * nose's and the mouth's sideways shift as a whole taken away (a head turn's), and each
+ * move divided by how much of it the face model sees (`sees`; null for exact landmarks).
  */
-export function expressionDeltas(current: Pair[], neutral: Pair[]): Pair[] {
+export function expressionDeltas(current: Pair[], neutral: Pair[], sees: readonly number[] | null = MODEL_SEES): Pair[] {
   if (current.length !== 68 || neutral.length !== 68) throw new Error('a performance needs 68 landmarks per frame');
   const m = fitSimilarity(current, neutral);
   const f = faceFrame(asMap(neutral));
@@ -84,7 +104,7 @@ export function expressionDeltas(current: Pair[], neutral: Pair[]): Pair[] {
     const shift = part.midline.reduce((s, i) => s + d[i][0], 0) / part.midline.length;
     for (const i of part.points) d[i] = [d[i][0] - shift, d[i][1]];
   }
-  return d;
+  return sees ? d.map(([u, v], i) => [u / sees[i], v / sees[i]]) : d;
 }
 
 /** The photo's face frame and its landmark anchors (landmark → anchor index, source position). */
@@ -133,8 +153,8 @@ export function retargetPose(anchors: AnchorDoc[], deltas: Pair[], intensity: nu
  * brought onto `own` by the similarity of the stable points; what differs then is the
  * expression (for the same person; another person's face shape comes along too).
  */
-export function matchDeltas(own: Pair[], target: Pair[]): Pair[] {
-  return expressionDeltas(target, own);
+export function matchDeltas(own: Pair[], target: Pair[], sees: readonly number[] | null = MODEL_SEES): Pair[] {
+  return expressionDeltas(target, own, sees);
 }
 
 export { fromFace, toFace };

@@ -76,6 +76,8 @@ export interface FrameResult {
   secondPhotoFolds: number;
   /** Rendered at half size (a drag preview). */
   preview: boolean;
+  /** The engine's time for this frame (ms), without the copy to the page. */
+  renderMs?: number;
 }
 
 /** A pose: a time along the session's recipe (t ∈ [0, 1]), or every anchor's position (and,

@@ -133,7 +133,9 @@ function summaryOf(r: Recipe): RecipeSummary {
 /** Render one pose on `w` (a Warper, or a morph's frames at time `t`) and package the
  * pixels (transferred) with what the render found. */
 function frameOf(w: Warper | FrameSource, size: { width: number; height: number }, positions: Float64Array, t: number, preview: boolean): FrameResult {
+  const t0 = performance.now();
   const info = w.render(positions, t);
+  const renderMs = performance.now() - t0;
   const frame = {
     width: size.width,
     height: size.height,
@@ -144,6 +146,7 @@ function frameOf(w: Warper | FrameSource, size: { width: number; height: number 
     illConditioned: info.illConditioned,
     secondPhotoFolds: info.secondPhotoFolds,
     preview,
+    renderMs,
   };
   info.free();
   return frame;

@@ -215,6 +215,7 @@ export function facePanel(app: AppContext): { update(): void } {
   });
 
   app.services.findFace = findFace;
+  app.services.intensity = () => Number(intensity.value) / 100;
   app.services.finding = () => finding;
   app.services.cancelFind = () => {
     if (job) job.cancel();

@@ -36,6 +36,7 @@ export function timelinePanel(app: AppContext): { update(): void } {
     const k = editor.poseKey(d);
     // Keyframe markers, positioned by time; holds drawn as bars.
     for (const old of [...strip.querySelectorAll('.kf, .hold')]) old.remove();
+    strip.classList.toggle('dense', d.keyframes.length > 24);
     d.keyframes.forEach((kf, i) => {
       const left = total > 0 ? (starts[i] / total) * 100 : 0;
       if ((kf.hold ?? 0) > 0 && total > 0) {
