@@ -168,3 +168,95 @@ test('a still performer keeps the photo still: under half a pixel of jitter afte
     await browser.close();
   }
 });
+
+test('the camera off when the tab hides: its light goes out, and the page says so', async () => {
+  test.setTimeout(120_000);
+  const browser = await launch(join(tmpdir(), 'facewarp-performer-still.y4m'));
+  try {
+    const page = await browser.newPage();
+    await openOnCurie(page);
+    await page.getByRole('button', { name: 'Use camera' }).click();
+    await expect(page.locator('#camera-status')).toContainText('Live', { timeout: 30_000 });
+    expect(await liveTracks(page)).toBe(1);
+    await page.evaluate(() => {
+      Object.defineProperty(document, 'visibilityState', { value: 'hidden', configurable: true });
+      document.dispatchEvent(new Event('visibilitychange'));
+    });
+    await expect(page.locator('#camera-status')).toContainText('turned off when this tab was hidden');
+    expect(await liveTracks(page)).toBe(0);
+    await expect(page.getByRole('button', { name: 'Use camera' })).toHaveAttribute('aria-pressed', 'false');
+    await expect(page.locator('#self-view')).toBeHidden();
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a refused, missing, busy or absent camera each say so, and the project stays as it was', async ({ page }) => {
+  test.setTimeout(120_000);
+  await openOnCurie(page);
+  const version = await page.locator('body').getAttribute('data-version');
+  const before = await exportRecipe(page);
+  const alert = page.locator('#alert');
+  // This browser has no camera and no one to allow one: the real refusal first.
+  await page.getByRole('button', { name: 'Use camera' }).click();
+  await expect(alert).toContainText(/\((CAMERA_DENIED|NO_CAMERA)\)/, { timeout: 20_000 });
+  for (const [name, code, words] of [['NotAllowedError', 'CAMERA_DENIED', 'allow the camera for this site'], ['NotFoundError', 'NO_CAMERA', 'No camera was found'], ['NotReadableError', 'CAMERA_BUSY', 'another app']] as const) {
+    await page.evaluate((n) => {
+      navigator.mediaDevices.getUserMedia = () => Promise.reject(new DOMException('refused', n));
+    }, name);
+    await page.getByRole('button', { name: 'Use camera' }).click();
+    await expect(alert).toContainText(words);
+    await expect(alert).toContainText(`(${code})`);
+    await expect(page.getByRole('button', { name: 'Use camera' })).toHaveAttribute('aria-pressed', 'false');
+  }
+  expect(await page.locator('body').getAttribute('data-version')).toBe(version);
+  expect(await exportRecipe(page)).toEqual(before);
+  // Where the browser has no getUserMedia the control says why.
+  await page.addInitScript(() => Object.defineProperty(navigator, 'mediaDevices', { value: undefined }));
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(page.getByRole('button', { name: 'Use camera' })).toHaveAttribute('title', /getUserMedia|secure page/);
+  await page.getByRole('button', { name: 'Use camera' }).click();
+  await expect(alert).toContainText('(CAMERA_UNSUPPORTED)');
+});
+
+test('Match a photo: the photo warped to a known pose gives that pose back on the landmark anchors', async ({ page }) => {
+  test.setTimeout(120_000);
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.getByLabel('Upload photo').setInputFiles(fixture('astronaut.png'));
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+  // The known pose: Surprise at 100 % (brows up, the jaw open).
+  await page.getByLabel('Expression').selectOption('surprise');
+  const known = await exportRecipe(page);
+  const core = await loadCoreNode();
+  const photo = png('astronaut.png');
+  const r = core.Recipe.parse(JSON.stringify(known));
+  const w = r.createWarper(new Uint8Array(photo.data));
+  w.render(r.positionsAt(1)).free();
+  const warped = new PNG({ width: photo.width, height: photo.height });
+  warped.data = Buffer.from(w.output());
+  w.free();
+  r.free();
+  // A new pose from the neutral, matched to the warped photo.
+  await page.getByRole('button', { name: 'Keyframe 1: neutral' }).click();
+  const chooser = page.waitForEvent('filechooser');
+  await page.getByRole('button', { name: 'Match a photo' }).click();
+  await (await chooser).setFiles({ name: 'surprised.png', mimeType: 'image/png', buffer: PNG.sync.write(warped) });
+  await expect(page.locator('#notice')).toContainText('now has the expression of the face in surprised.png', { timeout: 60_000 });
+  const matched = await exportRecipe(page);
+  const k = matched.keyframes.findIndex((kf) => kf.name?.startsWith('matched'));
+  expect(k).toBeGreaterThan(0);
+  const errs: number[] = [];
+  let moved = 0;
+  known.anchors.forEach((a, i) => {
+    if (a.landmark === undefined) return;
+    const want = known.keyframes[1].positions![i];
+    const got = matched.keyframes[k].positions![i];
+    errs.push(Math.hypot(got[0] - want[0], got[1] - want[1]));
+    moved = Math.max(moved, Math.hypot(want[0] - a.x, want[1] - a.y));
+  });
+  errs.sort((a, b) => a - b);
+  console.log(`match: the pose moved anchors up to ${moved.toFixed(1)} px; error median ${errs[errs.length >> 1].toFixed(2)} px, 90th ${errs[Math.floor(errs.length * 0.9)].toFixed(2)}, worst ${errs.at(-1)!.toFixed(2)} px`);
+  expect(errs[errs.length >> 1]).toBeLessThan(1);
+});

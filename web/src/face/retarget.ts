@@ -90,10 +90,12 @@ export function meanLandmarks(sets: Pair[][]): Pair[] {
  * similarity of the stable points (position, roll and scale of the head cancel), with the
  * nose's and the mouth's sideways shift as a whole taken away (a head turn's), and each
  * move divided by how much of it the face model sees (`sees`; null for exact landmarks).
+ * `stable`: the points the alignment fits (the eye corners unless said otherwise; none:
+ * `current` is already aligned).
  */
-export function expressionDeltas(current: Pair[], neutral: Pair[], sees: readonly number[] | null = MODEL_SEES): Pair[] {
+export function expressionDeltas(current: Pair[], neutral: Pair[], sees: readonly number[] | null = MODEL_SEES, stable: number[] = STABLE): Pair[] {
   if (current.length !== 68 || neutral.length !== 68) throw new Error('a performance needs 68 landmarks per frame');
-  const m = fitSimilarity(current, neutral);
+  const m: Affine = stable.length ? fitSimilarity(current, neutral, stable) : [1, 0, 0, 0, 1, 0];
   const f = faceFrame(asMap(neutral));
   const d = current.map((p, i): Pair => {
     const a = toFace(f, applyAffine(m, p));

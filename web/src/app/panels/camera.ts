@@ -11,7 +11,8 @@ import type { DetectedFace } from '../../face/detect.ts';
 import { findFaces } from '../../face/finder.ts';
 import type { SmoothingLevel } from '../../face/one-euro.ts';
 import { performanceDoc } from '../../face/performance.ts';
-import { matchDeltas, retargetPose } from '../../face/retarget.ts';
+import { matchPhoto } from '../../face/match.ts';
+import { retargetPose } from '../../face/retarget.ts';
 import { LiveTracker, type TrackedFrame } from '../../face/tracker.ts';
 import { loadPhoto } from '../../photo/decode.ts';
 import { cameraMissing, closeCamera, openCamera } from '../camera.ts';
@@ -57,9 +58,10 @@ export function cameraPanel(app: AppContext): { update(): void } {
     useButton.setAttribute('aria-description', missing);
   }
 
-  function say(text: string): void {
+  /** What the mode is doing: in full beside its buttons, in a word or two on the self-view. */
+  function say(text: string, short = text): void {
     status.textContent = text;
-    caption.textContent = text;
+    caption.textContent = short;
   }
 
   const intensity = () => app.services.intensity();
@@ -113,9 +115,9 @@ export function cameraPanel(app: AppContext): { update(): void } {
     const pose = p.frame(f.landmarks, f.capturedAt / 1000);
     stats.expression = p.expression;
     drawMarks(f);
-    if (!f.landmarks) say(p.state === 'live' ? 'No face in view: the photo keeps its last expression. Come back into the frame.' : 'Looking for your face: face the camera, in good light.');
-    else if (p.state === 'neutral') say(`Hold still with a relaxed face: taking your neutral (${p.neutralProgress} of ${NEUTRAL_FRAMES})…`);
-    else if (!p.recording) say('Live: your expression drives the photo. Record makes a take into the timeline.');
+    if (!f.landmarks) say(p.state === 'live' ? 'No face in view: the photo keeps its last expression. Come back into the frame.' : 'Looking for your face: face the camera, in good light.', 'No face in view');
+    else if (p.state === 'neutral') say(`Hold still with a relaxed face: taking your neutral (${p.neutralProgress} of ${NEUTRAL_FRAMES})…`, 'Hold still: neutral…');
+    else if (!p.recording) say('Live: your expression drives the photo. Record makes a take into the timeline.', 'Live');
     if (!pose || !f.landmarks) {
       app.commands.refresh();
       return;
@@ -128,7 +130,10 @@ export function cameraPanel(app: AppContext): { update(): void } {
       push(stats.shownAt, now);
       stats.pose = pose;
       if (!p.shown(pose, f.capturedAt / 1000)) void stopRecording('The take reached the longest animation a recipe holds (39 s) and was stopped.');
-      else if (p.recording) say(`Recording… ${((f.capturedAt / 1000) - recordStart).toFixed(1)} s. Stop puts the take into the timeline.`);
+      else if (p.recording) {
+        const secs = (f.capturedAt / 1000 - recordStart).toFixed(1);
+        say(`Recording… ${secs} s. Stop puts the take into the timeline.`, `● Recording ${secs} s`);
+      }
       app.commands.refresh();
     }, (e) => {
       messages.error(e, 'The live preview failed: ');
@@ -176,7 +181,9 @@ export function cameraPanel(app: AppContext): { update(): void } {
       selfView.hidden = !selfBox.checked;
       app.doc.body.classList.add('camera-on');
       messages.clearError();
-      say('Looking for your face: face the camera, in good light.');
+      say('Looking for your face: face the camera, in good light.', 'Looking for your face…');
+      // On a phone the preview is above the controls: bring it into view.
+      if (window.matchMedia?.('(max-width: 760px)').matches) selfView.closest('.pane')?.scrollIntoView({ block: 'start', behavior: 'smooth' });
       watchFrames();
     } catch (e) {
       say('');
@@ -215,7 +222,7 @@ export function cameraPanel(app: AppContext): { update(): void } {
     if (!performer || performer.state !== 'live') return;
     recordStart = lastCapture / 1000;
     performer.record(recordStart);
-    say('Recording… Stop puts the take into the timeline.');
+    say('Recording… Stop puts the take into the timeline.', '● Recording');
     app.commands.refresh();
   }
 
@@ -304,7 +311,7 @@ export function cameraPanel(app: AppContext): { update(): void } {
     return new Promise((resolve) => dialog.addEventListener('close', () => resolve(dialog.returnValue === '' || dialog.returnValue === 'cancel' ? null : faces[Number(dialog.returnValue)] ?? null), { once: true }));
   }
 
-  async function matchPhoto(file: File): Promise<void> {
+  async function matchFile(file: File): Promise<void> {
     const d = editor.committed;
     const photo = editor.photo;
     try {
@@ -327,7 +334,14 @@ export function cameraPanel(app: AppContext): { update(): void } {
         own.set(photo, mine);
       }
       if (editor.committed !== d) return void say('The project changed meanwhile: press Match a photo again.');
-      const deltas = matchDeltas(mine.landmarks, target.landmarks);
+      // Each landmark's patch is looked for around where the model put it (the anchors'
+      // own places on this photo; the model's where a landmark has no anchor).
+      const centres = mine.landmarks.map((p, l) => {
+        const a = d.anchors.find((x) => x.landmark === l);
+        return a ? ([a.x, a.y] as [number, number]) : p;
+      });
+      const stills = d.anchors.filter((a) => a.landmark === undefined).map((a) => [a.x, a.y] as [number, number]);
+      const { deltas, found } = matchPhoto(photo, mine.landmarks, centres, other, target.landmarks, stills);
       let next = d;
       let k = editor.poseKey(d);
       if (k === 0) {
@@ -341,7 +355,7 @@ export function cameraPanel(app: AppContext): { update(): void } {
       if (!editor.commit(next)) return;
       const moved = pose.reduce((m, p, i) => Math.max(m, Math.hypot(p[0] - positionsOf(d, 0)[i][0], p[1] - positionsOf(d, 0)[i][1])), 0);
       say('');
-      messages.notice(`Pose ${k + 1} now has the expression of the face in ${file.name} (at ${Math.round(intensity() * 100)} % Intensity; anchors moved up to ${moved.toFixed(1)} px). Undo goes back.`);
+      messages.notice(`Pose ${k + 1} now has the expression of the face in ${file.name} (at ${Math.round(intensity() * 100)} % Intensity; anchors moved up to ${moved.toFixed(1)} px; ${found.filter(Boolean).length} of 68 points found by their own patch of skin, the rest where the face model put them). Undo goes back.`);
     } catch (e) {
       say('');
       messages.error(e, 'Match a photo: ');
@@ -351,7 +365,7 @@ export function cameraPanel(app: AppContext): { update(): void } {
   matchInput.addEventListener('change', () => {
     const f = matchInput.files?.[0];
     matchInput.value = '';
-    if (f) void matchPhoto(f);
+    if (f) void matchFile(f);
   });
 
   app.services.useCamera = useCamera;
@@ -360,7 +374,7 @@ export function cameraPanel(app: AppContext): { update(): void } {
   app.services.recording = () => performer?.recording ?? false;
   app.services.takeNeutral = () => {
     performer?.takeNeutral();
-    say(`Hold still with a relaxed face: taking your neutral (0 of ${NEUTRAL_FRAMES})…`);
+    say(`Hold still with a relaxed face: taking your neutral (0 of ${NEUTRAL_FRAMES})…`, 'Hold still: neutral…');
     app.commands.refresh();
   };
   app.services.record = record;
