@@ -505,8 +505,66 @@ async function browserBench() {
   }
 }
 
+/**
+ * Live camera puppeteering with Chromium's fake camera: a performer (the astronaut's face,
+ * its mouth corners smiling and relaxing every two seconds, with sensor
+ * noise) drives the sample photo (512²). Printed separately: the face model's time per
+ * frame, the engine's time per warped frame, the delay from a camera frame's capture to its
+ * warped frame on the preview, and the warped frames shown per second.
+ */
+async function cameraBench() {
+  const { performerFrames, writeY4m } = await import('../tests/helpers/performer.js');
+  const core = await loadCoreNode();
+  const src = PNG.sync.read(readFileSync(join(root, 'tests/fixtures/astronaut.png')));
+  const lm = JSON.parse(readFileSync(join(root, 'tests/fixtures/astronaut-landmarks.json'), 'utf8'));
+  const recipe = { format: 'facewarp-recipe', version: 1, image: { width: 512, height: 512 }, method: 'piecewise', pinning: { corners: true, border: 2 }, anchors: lm.map(([x, y]) => ({ x, y })), keyframes: [{}] };
+  // 30 frames a second (a webcam's rate), so the shown rate can pass the target's 25.
+  const poses = Array.from({ length: 120 }, (_, j) => {
+    const k = 0.5 - 0.5 * Math.cos((2 * Math.PI * j) / 60);
+    return new Float64Array(lm.flatMap(([x, y], i) => (i === 48 ? [x - 4 * k, y - 4 * k] : i === 54 ? [x + 4 * k, y - 4 * k] : [x, y])));
+  });
+  const file = join(mkdtempSync(join(tmpdir(), 'fw-cam-')), 'performer.y4m');
+  writeY4m(file, 320, 320, 30, performerFrames(core, src, recipe, poses, { x: 96, y: 20, side: 256 }, 320, 5));
+  if (!statSync(join(root, 'dist', 'index.html'), { throwIfNoEntry: false })) execFileSync('npm', ['run', 'build:web', '--silent'], { cwd: root, stdio: 'inherit' });
+  const server = spawn(join(root, 'node_modules', '.bin', 'vite'), ['preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
+  try {
+    await new Promise((r) => setTimeout(r, 2500));
+    const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--use-fake-device-for-media-stream', '--use-fake-ui-for-media-stream', `--use-file-for-fake-video-capture=${file}`] });
+    const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+    await page.goto('http://127.0.0.1:4173/');
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+    await page.evaluate(() => new Promise((r) => { const q = indexedDB.deleteDatabase('facewarp'); q.onsuccess = q.onerror = q.onblocked = () => r(); }));
+    await page.reload();
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+    await page.getByRole('button', { name: 'Pause' }).click();
+    // The sample's anchors are placed by hand: Use camera finds the face first.
+    await page.getByRole('button', { name: 'Use camera' }).click();
+    await page.getByRole('button', { name: 'Replace anchors' }).click({ timeout: 60_000 });
+    await page.waitForFunction(() => document.getElementById('camera-status').textContent.startsWith('Live'), null, { timeout: 60_000 });
+    await page.waitForTimeout(2000);
+    const secs = 8;
+    const t0 = await page.evaluate(() => performance.now());
+    await page.waitForTimeout(secs * 1000);
+    const s = await page.evaluate((from) => {
+      const c = window.__facewarp.camera;
+      const n = c.shownAt.filter((t) => t >= from).length;
+      return { n, landmarkMs: c.landmarkMs.slice(-n), renderMs: c.renderMs.slice(-n), latencyMs: c.latencyMs.slice(-n), detections: c.detections, span: performance.now() - from };
+    }, t0);
+    const pct = (xs, q) => [...xs].sort((a, b) => a - b)[Math.min(xs.length - 1, Math.floor(q * xs.length))];
+    results.camera = {
+      fps: s.n / (s.span / 1000),
+      landmarkMs: median(s.landmarkMs), renderMs: median(s.renderMs),
+      latencyMs: median(s.latencyMs), latencyP95Ms: pct(s.latencyMs, 0.95),
+      detections: s.detections, photo: '512×512 (the sample)', camera: '320×320 at 30 fps (fake)',
+    };
+    await browser.close();
+  } finally {
+    server.kill();
+  }
+}
+
 results.machine = { cores: cpus().length, cpu: cpus()[0]?.model, node: process.version };
-// `-- --only gif` (or core, frames, native, sizes, browser; comma-separated) runs a part.
+// `-- --only gif` (or core, frames, native, sizes, browser, camera; comma-separated) runs a part.
 const only = process.argv.includes('--only') ? process.argv[process.argv.indexOf('--only') + 1].split(',') : null;
 const want = (part) => !only || only.includes(part);
 if (want('core')) await coreBench();
@@ -515,6 +573,7 @@ if (want('gif')) await gifBench();
 if (want('native')) nativeBench();
 if (want('sizes')) sizes();
 if (want('browser')) await browserBench();
+if (want('camera')) await cameraBench();
 if (only) {
   console.log(JSON.stringify(results, null, 1));
   process.exit(0);
@@ -562,6 +621,10 @@ for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${
 }
 console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);
 console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² astronaut: ${results.browser.faceDetectMs?.toFixed(0)} ms per detection (first press, model load included: ${results.browser.faceFirstMs?.toFixed(0)} ms)`);
+{
+  const c = results.camera;
+  if (c) console.log(`  live camera, ${c.photo} driven by a ${c.camera} camera: ${c.fps.toFixed(1)} warped frames/s shown (target ≥ 25); face model ${c.landmarkMs.toFixed(1)} ms/frame, engine ${c.renderMs.toFixed(1)} ms/frame, camera frame → warped frame on screen ${c.latencyMs.toFixed(0)} ms median, ${c.latencyP95Ms.toFixed(0)} ms 95th percentile (target ≤ 100); the detector ran on ${c.detections} frame(s) (the face was tracked on the others)`);
+}
 console.log(`memory copy of a 1024² RGBA frame inside wasm: ${results.memcpyMs.toFixed(2)} ms`);
 for (const r of results.solve) console.log(`${r.step} alone, ${r.anchors} anchors (wasm): ${r.ms.toFixed(2)} ms`);
 console.log(`GIF export at 256² (render + encode, streamed): ${results.scaling.frames.map((f) => `${f.x} frames ${f.ms.toFixed(0)} ms, wasm memory ${f.wasmMemoryMB.toFixed(1)} MB`).join('; ')}`);
