@@ -260,3 +260,54 @@ test('Match a photo: the photo warped to a known pose gives that pose back on th
   console.log(`match: the pose moved anchors up to ${moved.toFixed(1)} px; error median ${errs[errs.length >> 1].toFixed(2)} px, 90th ${errs[Math.floor(errs.length * 0.9)].toFixed(2)}, worst ${errs.at(-1)!.toFixed(2)} px`);
   expect(errs[errs.length >> 1]).toBeLessThan(1);
 });
+
+test('on the built app (strict CSP): the camera drives the photo, a take records and exports, and every request stays on the origin', async () => {
+  test.setTimeout(180_000);
+  const browser = await launch(join(tmpdir(), 'facewarp-performer-smile.y4m'));
+  try {
+    const page = await browser.newPage();
+    const urls: string[] = [];
+    page.on('request', (r) => urls.push(r.url()));
+    const BUILD = 'http://127.0.0.1:4174';
+    await page.goto(`${BUILD}/`);
+    await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+    await page.getByLabel('Upload photo').setInputFiles({ name: 'curie.png', mimeType: 'image/png', buffer: curiePng() });
+    await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+    await recordTake(page, 3);
+    await exportRecipe(page);
+    const download = page.waitForEvent('download', { timeout: 90_000 });
+    await page.getByRole('button', { name: 'Download GIF' }).click();
+    await download;
+    expect(urls.filter((u) => !u.startsWith(`${BUILD}/`) && !u.startsWith('data:') && !u.startsWith('blob:'))).toEqual([]);
+    expect(urls.some((u) => u.endsWith('/face/face_landmark_68_model.bin'))).toBe(true);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('Match a photo with several faces: the person picks one, as with Find face', async ({ page }) => {
+  test.setTimeout(120_000);
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await page.getByLabel('Upload photo').setInputFiles(fixture('astronaut.png'));
+  await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+  const before = await page.locator('body').getAttribute('data-version');
+  const chooser = page.waitForEvent('filechooser');
+  await page.getByRole('button', { name: 'Match a photo' }).click();
+  await (await chooser).setFiles(fixture('solvay1927.png'));
+  const dialog = page.getByRole('dialog', { name: 'several faces' });
+  await expect(dialog).toBeVisible({ timeout: 90_000 });
+  const faces = dialog.getByRole('button', { name: /^Face \d+ of \d+$/ });
+  expect(await faces.count()).toBeGreaterThan(10);
+  // Cancel changes nothing; picking a face makes the pose.
+  await dialog.getByRole('button', { name: 'Cancel' }).click();
+  await expect(page.locator('#camera-status')).toContainText('No face picked');
+  expect(await page.locator('body').getAttribute('data-version')).toBe(before);
+  const again = page.waitForEvent('filechooser');
+  await page.getByRole('button', { name: 'Match a photo' }).click();
+  await (await again).setFiles(fixture('solvay1927.png'));
+  await expect(dialog).toBeVisible({ timeout: 90_000 });
+  await dialog.getByRole('button', { name: 'Face 3 of', exact: false }).click();
+  await expect(page.locator('#notice')).toContainText('now has the expression of the face in solvay1927.png', { timeout: 60_000 });
+  expect(await page.locator('body').getAttribute('data-version')).not.toBe(before);
+});

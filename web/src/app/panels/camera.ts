@@ -14,7 +14,7 @@ import { performanceDoc } from '../../face/performance.ts';
 import { matchPhoto } from '../../face/match.ts';
 import { retargetPose } from '../../face/retarget.ts';
 import { LiveTracker, type TrackedFrame } from '../../face/tracker.ts';
-import { loadPhoto } from '../../photo/decode.ts';
+import { DEFAULT_WORKING_SIZE, loadPhoto } from '../../photo/decode.ts';
 import { cameraMissing, closeCamera, openCamera } from '../camera.ts';
 import type { AppContext } from '../context.ts';
 import type { Photo } from '../editor.ts';
@@ -316,7 +316,8 @@ export function cameraPanel(app: AppContext): { update(): void } {
     const photo = editor.photo;
     try {
       if (!d.anchors.some((a) => a.landmark !== undefined)) throw new FacewarpError('NO_FACE', 'Match a photo moves the anchors Find face places: use Find face on this photo first');
-      const other = await loadPhoto(file, file.name, Math.max(photo.width, photo.height));
+      // At least the working size a new photo gets: the small faces of a group photo stay findable.
+      const other = await loadPhoto(file, file.name, Math.max(DEFAULT_WORKING_SIZE, photo.width, photo.height));
       const theirs = await facesOn(other, 'the photo to match');
       if (!theirs) return void say('Match a photo cancelled.');
       if (!theirs.length) throw new FacewarpError('NO_FACE', `no face was found on ${file.name}: a frontal, well-lit face is found most easily`);
