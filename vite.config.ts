@@ -1,6 +1,7 @@
 import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
 import { offline } from './scripts/vite-offline.mjs';
+import { preloadEngine } from './scripts/vite-preload.mjs';
 
 const here = (p: string) => fileURLToPath(new URL(p, import.meta.url));
 
@@ -31,7 +32,8 @@ export default defineConfig({
   // mid-session.
   optimizeDeps: { include: ['@vladmandic/face-api', 'mediabunny', 'fflate'] },
   // dist/sw.js: the app opens and works offline (web/src/offline/sw.js).
-  plugins: [offline({ publicDir: here('./public'), source: here('./web/src/offline/sw.js') })],
+  // The engine's wasm and the sample are asked for beside the scripts (scripts/vite-preload.mjs).
+  plugins: [offline({ publicDir: here('./public'), source: here('./web/src/offline/sw.js') }), preloadEngine()],
   server: {
     host: '127.0.0.1',
     port: 5173,

@@ -374,7 +374,23 @@ async function browserBench() {
     const page = await ctx.newPage();
     await page.goto('http://127.0.0.1:4173/');
     await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
-    results.browser.firstFrameMs = await page.evaluate(() => window.__facewarp.firstFrameMs);
+    // The first warped frame after navigation, and when each step before it finished: the
+    // median of five fresh visits (a new browser profile each: nothing cached but the HTTP
+    // cache's own).
+    {
+      const visits = [];
+      for (let k = 0; k < 5; k++) {
+        const c = await browser.newContext();
+        const p = await c.newPage();
+        await p.goto('http://127.0.0.1:4173/');
+        await p.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+        visits.push(await p.evaluate(() => window.__facewarp.boot));
+        await c.close();
+      }
+      visits.sort((a, b) => a.firstFrame - b.firstFrame);
+      results.browser.boot = visits[2];
+    }
+    results.browser.firstFrameMs = results.browser.boot.firstFrame;
     // A 1024×1024 photo at the default working size, then a 3-second scripted drag.
     const dir = mkdtempSync(join(tmpdir(), 'fw-bench-'));
     const big = new PNG({ width: 1024, height: 1024 });
@@ -607,7 +623,11 @@ console.log(`  widget worker ${ws.workerBytes} B (${ws.workerGzip} gzip); the ap
 const fs2 = results.faceSizes;
 console.log(`face model (loaded only by Find face): code ${fs2.codeBytes} B (${fs2.codeGzip} gzip), weights + tfjs wasm ${fs2.modelBytes} B (${fs2.modelGzip} gzip)`);
 console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.sizes.wasmGzip) / 1024).toFixed(0)} KB gzip (target ≤ 250 KB; the page's scripts, its worker and the wasm: ${results.sizes.firstJsBytes} B of JS)`);
-console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation`);
+{
+  const b = results.browser.boot ?? {};
+  const at = (k) => (b[k] === undefined ? '?' : b[k].toFixed(0));
+  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, page built ${at('built')}, first frame ${at('firstFrame')}`);
+}
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
 {
   const p = results.browser.play1000;

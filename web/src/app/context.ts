@@ -9,6 +9,8 @@ import type { RenderSession } from './render-session.ts';
 /** Read by `npm run bench` and the tests (first frame time, frames drawn, detection time). */
 export interface Stats {
   firstFrameMs: number;
+  /** When each step of the start finished (ms after navigation): core, worker, saved, project, firstFrame. */
+  boot: Record<string, number>;
   framesDrawn: number;
   detectMs: number;
   injectWorkerCrash: () => Promise<void>;

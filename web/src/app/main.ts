@@ -45,16 +45,29 @@ async function main(messages: Messages): Promise<void> {
     download: () => services.exportRecipe(),
     persist: async () => navigator.storage?.persist?.(),
   });
-  await Promise.all([loadCore(wasmUrl), session.whenReady()]);
-  const saved = await openSaved(autosave, messages);
-  const start: Project = saved ?? (await openSample());
+  const boot: Record<string, number> = { main: performance.now() };
+  const mark = (k: string) => (boot[k] = performance.now());
+  // All at once: the engine compiles (here and in the worker) while the project is read and
+  // its photo decoded.
+  const core = Promise.all([loadCore(wasmUrl).then(() => mark('core')), session.whenReady().then(() => mark('worker'))]);
+  core.catch(() => {});
+  // The sample is fetched and decoded meanwhile too (it opens unless a saved project does).
+  const sample = openSample(core);
+  sample.catch(() => {});
+  const saved = await openSaved(autosave, messages, core);
+  mark('saved');
+  const start: Project = saved ?? (await sample);
+  await core;
+  mark('project');
   const editor: Editor = new Editor(start, (d) => Recipe.parse(JSON.stringify(d)).free());
   // A saved project was saved because it was edited: New asks before discarding it, after a
   // reload as before one.
   editor.dirty = saved !== null;
   session.follow(editor);
+  // The photo and recipe go to the worker, and the first pose is rendered, while the page is built.
+  session.prime();
   const stats: Stats = {
-    firstFrameMs: 0, framesDrawn: 0, detectMs: 0,
+    firstFrameMs: 0, framesDrawn: 0, detectMs: 0, boot,
     injectWorkerCrash: () => session.worker.injectCrash(),
     injectWorkerClose: () => session.worker.injectClose(),
     workerWasmBytes: () => session.worker.wasmBytes(),
@@ -69,7 +82,7 @@ async function main(messages: Messages): Promise<void> {
   chipsPanel(app);
   hintsPanel(app);
   foldsPanel(app);
-  photoPanel(app, autosave, openSample);
+  photoPanel(app, autosave, () => openSample());
   const panels = [inspectorPanel(app), timelinePanel(app), facePanel(app), exportPanel(app), morphPanel(app), cameraPanel(app)];
 
   messages.idle = () => {
@@ -89,6 +102,7 @@ async function main(messages: Messages): Promise<void> {
   const markReady = () => {
     if (document.body.dataset.ready) return;
     stats.firstFrameMs = performance.now();
+    mark('firstFrame');
     document.body.dataset.ready = 'true';
   };
   session.on('frame', ({ kind }) => { if (kind !== 'animation') markReady(); });
@@ -98,6 +112,7 @@ async function main(messages: Messages): Promise<void> {
   commands.bindButtons(document);
   commands.bindKeys(document);
   editor.start();
+  mark('built');
   await session.settled();
   ready = true;
   for (const p of panels) p.update();

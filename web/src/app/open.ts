@@ -18,24 +18,27 @@ export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc
   return JSON.parse(Recipe.scaleDocument(JSON.stringify(d), width, height)) as RecipeDoc;
 }
 
-export async function openSample(): Promise<Project> {
+/** The sample. `core` resolves when the engine is loaded: the files are fetched and the
+ * photo decoded meanwhile (the start does both at once). */
+export async function openSample(core: Promise<unknown> = Promise.resolve()): Promise<Project> {
   const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
   const res = await fetch(recipeUrl);
   if (!res.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
   const text = await res.text();
-  Recipe.parse(text).free();
   let d = JSON.parse(text) as RecipeDoc;
-  const name = d.image.src ?? 'sample.png';
+  const name = typeof d.image?.src === 'string' ? d.image.src : 'sample.png';
   const img = await fetch(new URL(name, recipeUrl));
   if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
   const file = await img.blob();
   const photo = await loadPhoto(file, name, MAX_WORKING_SIZE);
+  await core;
+  Recipe.parse(text).free();
   if (photo.width !== d.image.width || photo.height !== d.image.height) d = scaleDoc(d, photo.width, photo.height);
   return { doc: d, photo: { ...photo, file } };
 }
 
 /** The project saved in this browser, or null (none, or unreadable: then set aside, said so). */
-export async function openSaved(autosave: Autosave, messages: Messages): Promise<Project | null> {
+export async function openSaved(autosave: Autosave, messages: Messages, core: Promise<unknown> = Promise.resolve()): Promise<Project | null> {
   const unreadable = async () => {
     await setAside().catch(() => {});
     messages.notice('A saved project could not be read; it was kept aside (not overwritten). Opening the sample.');
@@ -66,9 +69,10 @@ export async function openSaved(autosave: Autosave, messages: Messages): Promise
   }
   if (!saved) return null;
   try {
+    const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
+    await core;
     Recipe.parse(saved.recipe).free();
     const d = JSON.parse(saved.recipe) as RecipeDoc;
-    const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
     if (photo.width !== d.image.width || photo.height !== d.image.height) throw new Error('photo and recipe sizes differ');
     // A morph's second photo; a project saved without it keeps its first photo and drops the morph.
     let photo2: Photo | undefined;

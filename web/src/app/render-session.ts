@@ -101,6 +101,38 @@ export class RenderSession {
     });
   }
 
+  /** Start on the editor's project at once (before the page is built): its photo and recipe
+   * to the worker, its pose rendered. The editor's `start` then finds them there. */
+  prime(): void {
+    const p = this.editor.photo;
+    const p2 = this.editor.photo2 ?? null;
+    const d = this.editor.doc;
+    // Sent one after the other without waiting for each answer: the worker takes them in
+    // order while this thread builds the page.
+    this.photoShown = p;
+    this.photo2Shown = p2;
+    this.appliedKey = settingsKey(d, p);
+    const sent = Promise.all([this.client.setPhoto(p.width, p.height, p.data), p2 ? this.client.setPhoto2({ width: p2.width, height: p2.height, data: p2.data }) : null]);
+    const loaded = this.client.loadRecipe(JSON.stringify(d), null);
+    const v = this.editor.version;
+    const frame = this.client.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, false);
+    this.catchingUp = Promise.all([sent, loaded, frame]).then(([, { mesh }, f]) => {
+      this.mesh = mesh;
+      this.editor.engineSigmas = mesh.sigmas;
+      this.emit('mesh', {});
+      if (!f) return;
+      this.showing = 'pose';
+      this.lastFrame = f;
+      this.emit('frame', { image: frameImage(f), label: `pose@${v}`, kind: 'pose', result: f });
+      this.emit('rendered', {});
+    }, async (e) => {
+      // Said again, and shown, by the editor's start (which finds nothing sent).
+      this.photoShown = this.photo2Shown = null;
+      this.appliedKey = '';
+      if (!(await this.recoverFrom(e))) this.emit('error', { error: e });
+    });
+  }
+
   /** Resolves when the last committed change has reached the worker and been rendered. */
   settled(): Promise<void> {
     return this.catchingUp;
@@ -205,7 +237,8 @@ export class RenderSession {
 
   /** After a committed change: the photo if it changed, a new animation, the pose. */
   private async afterChange(photoChanged: boolean): Promise<void> {
-    if (photoChanged) await this.showPhoto();
+    // (Already there when `prime` sent it.)
+    if (photoChanged && (this.photoShown !== this.editor.photo || this.photo2Shown !== (this.editor.photo2 ?? null))) await this.showPhoto();
     this.newPlayerSource();
     this.player.pause();
     await this.refreshPose();
