@@ -364,6 +364,49 @@ function rendererMB() {
   return kb / 1024;
 }
 
+/**
+ * A 3-second drag scripted inside the page (one pointermove per animation frame), so the
+ * figure measures the app, not the round trips of the test driver: the frames shown per
+ * second, the pointer moves per second, and the sizes the preview was shown at (frames per
+ * size).
+ */
+async function scriptedDrag(page, method) {
+  await page.getByLabel('Warp method').selectOption(method);
+  await page.waitForTimeout(500);
+  const { frames, secs, moves, sizes } = await page.evaluate(() => new Promise((resolve) => {
+    const handle = [...document.querySelectorAll('[data-view="destination"] [data-anchor]')][20];
+    const vp = handle.closest('.viewport');
+    const preview = document.getElementById('preview');
+    const r = handle.getBoundingClientRect();
+    const x0 = r.left + r.width / 2, y0 = r.top + r.height / 2;
+    const ev = (type, x, y, target) => target.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 7, pointerType: 'mouse', isPrimary: true, clientX: x, clientY: y, button: 0, buttons: type === 'pointerup' ? 0 : 1 }));
+    ev('pointerdown', x0, y0, handle);
+    const start = window.__facewarp.framesDrawn;
+    const sizes = {};
+    let seen = start;
+    const t0 = performance.now();
+    let i = 0;
+    const step = () => {
+      const t = performance.now() - t0;
+      if (window.__facewarp.framesDrawn !== seen) {
+        seen = window.__facewarp.framesDrawn;
+        const k = `${preview.width}×${preview.height}`;
+        sizes[k] = (sizes[k] ?? 0) + 1;
+      }
+      if (t >= 3000) {
+        ev('pointerup', x0, y0, vp);
+        resolve({ frames: window.__facewarp.framesDrawn - start, secs: t / 1000, moves: i, sizes });
+        return;
+      }
+      i++;
+      ev('pointermove', x0 + 12 * Math.sin(i / 10), y0 + 8 * Math.cos(i / 13), vp);
+      requestAnimationFrame(step);
+    };
+    requestAnimationFrame(step);
+  }));
+  return { fps: frames / secs, moves: moves / secs, sizes };
+}
+
 async function browserBench() {
   const server = spawn(join(root, 'node_modules', '.bin', 'vite'), ['preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
   try {
@@ -405,36 +448,33 @@ async function browserBench() {
     await page.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
     await page.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
     for (const method of ['piecewise', 'rbf']) {
-      await page.getByLabel('Warp method').selectOption(method);
-      await page.waitForTimeout(500);
-      // The drag is scripted inside the page (one pointermove per animation frame), so the
-      // figure measures the app, not the round trips of the test driver.
-      const { frames, secs, moves } = await page.evaluate(() => new Promise((resolve) => {
-        const handle = [...document.querySelectorAll('[data-view="destination"] [data-anchor]')][20];
-        const vp = handle.closest('.viewport');
-        const r = handle.getBoundingClientRect();
-        const x0 = r.left + r.width / 2, y0 = r.top + r.height / 2;
-        const ev = (type, x, y, target) => target.dispatchEvent(new PointerEvent(type, { bubbles: true, cancelable: true, pointerId: 7, pointerType: 'mouse', isPrimary: true, clientX: x, clientY: y, button: 0, buttons: type === 'pointerup' ? 0 : 1 }));
-        ev('pointerdown', x0, y0, handle);
-        const start = window.__facewarp.framesDrawn;
-        const t0 = performance.now();
-        let i = 0;
-        const step = () => {
-          const t = performance.now() - t0;
-          if (t >= 3000) {
-            ev('pointerup', x0, y0, vp);
-            resolve({ frames: window.__facewarp.framesDrawn - start, secs: t / 1000, moves: i });
-            return;
-          }
-          i++;
-          ev('pointermove', x0 + 12 * Math.sin(i / 10), y0 + 8 * Math.cos(i / 13), vp);
-          requestAnimationFrame(step);
-        };
-        requestAnimationFrame(step);
-      }));
-      const i = moves;
-      results.browser[`dragFps_${method}`] = frames / secs;
-      results.browser[`dragPointerEvents_${method}`] = i / secs;
+      const d = await scriptedDrag(page, method);
+      results.browser[`dragFps_${method}`] = d.fps;
+      results.browser[`dragPointerEvents_${method}`] = d.moves;
+      results.browser[`dragSizes_${method}`] = d.sizes;
+    }
+    // The same drag on a 2048² photo at the 2048 px working size (its previews are 1024²).
+    {
+      const big2 = new PNG({ width: 2048, height: 2048 });
+      big2.data = Buffer.from(photo(2048));
+      writeFileSync(join(dir, 'face2048.png'), PNG.sync.write(big2));
+      const p3 = await ctx.newPage();
+      await p3.goto('http://127.0.0.1:4173/');
+      await p3.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+      await p3.getByRole('button', { name: 'Pause' }).click();
+      await p3.getByLabel('Find faces in new photos').uncheck();
+      await p3.getByLabel('Working size').selectOption('2048');
+      await p3.getByLabel('Upload photo').setInputFiles(join(dir, 'face2048.png'));
+      await p3.waitForFunction(() => document.getElementById('source').width === 2048, null, { timeout: 60_000 });
+      await p3.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
+      await p3.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
+      for (const method of ['piecewise', 'rbf']) {
+        const d = await scriptedDrag(p3, method);
+        results.browser[`drag2048Fps_${method}`] = d.fps;
+        results.browser[`drag2048Sizes_${method}`] = d.sizes;
+      }
+      await p3.getByLabel('Working size').selectOption('1024');
+      await p3.close();
     }
     // The worker's wasm memory after editing (both drags) at 1024², then after exporting 300
     // frames at the working size (streamed into the encoder, so it should not grow).
@@ -628,7 +668,9 @@ console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.
   const at = (k) => (b[k] === undefined ? '?' : b[k].toFixed(0));
   console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, page built ${at('built')}, first frame ${at('firstFrame')}`);
 }
-for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; half-size previews while moving)`);
+const sizesOf = (o) => Object.entries(o ?? {}).map(([k, n]) => `${n} at ${k}`).join(', ');
+for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 60; ${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; previews shown: ${sizesOf(results.browser[`dragSizes_${m}`])})`);
+for (const m of ['piecewise', 'rbf']) console.log(`  drag at 2048×2048: ${m} ${results.browser[`drag2048Fps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 30; previews shown: ${sizesOf(results.browser[`drag2048Sizes_${m}`])})`);
 {
   const p = results.browser.play1000;
   const e = results.browser.export1000;

@@ -366,3 +366,16 @@ test('Resampling: bicubic by default, the choice changes the preview and is save
   await page.getByRole('button', { name: 'Undo' }).click();
   await expect(page.getByLabel('Resampling')).toHaveValue('bicubic');
 });
+
+test('while dragging, the preview is the photo at full size (up to 1024²), not a half-size stand-in', async ({ page }) => {
+  const c = await centre(page, 'Anchor 21');
+  await page.mouse.move(c.x, c.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 6; i++) await page.mouse.move(c.x, c.y + i * 2);
+  // Still held: the frames shown are the drag's previews, at the photo's own size.
+  await expect.poll(() => page.evaluate(() => (document.getElementById('preview') as HTMLCanvasElement).dataset.frame?.startsWith('preview@')), { timeout: 10_000 }).toBe(true);
+  expect(await canvasSize(page)).toEqual({ width: 512, height: 512 });
+  await page.mouse.up();
+  await showPose(page);
+  expect(await canvasSize(page)).toEqual({ width: 512, height: 512 });
+});

@@ -1,5 +1,5 @@
-// Render sessions inside the worker: each holds a photo (full size, and half size for
-// previews while dragging), the recipe that sets its warp up, and for a morph recipe the
+// Render sessions inside the worker: each holds a photo (full size; a photo past 1024² also
+// at half size, for its previews while dragging), the recipe that sets its warp up, and for a morph recipe the
 // second photo and the Morph over both (full size only). The app uses session 0;
 // each widget has its own. The recipe → warper settings and the scaling are the core's
 // (`Recipe.configure`, `Recipe.scaledTo`, `scalePositions`); nothing here restates them.
@@ -42,7 +42,10 @@ export function sessionOf(n: number): Session {
   return s;
 }
 
-/** Box-filter halving, for the drag preview. */
+/** Photos up to this many pixels (1024²) preview at full size while dragging. */
+export const FULL_PREVIEW_PIXELS = 1024 * 1024;
+
+/** Box-filter halving, for the drag preview of a photo past FULL_PREVIEW_PIXELS. */
 function halve(src: Uint8Array, w: number, h: number): { w: number; h: number; data: Uint8Array } {
   const hw = Math.max(1, w >> 1);
   const hh = Math.max(1, h >> 1);
@@ -166,8 +169,13 @@ export const sessionHandlers: Handlers = {
     const rgba = new Uint8Array(req.rgba);
     s.photo = { width: req.width, height: req.height, rgba };
     s.full = new Warper(req.width, req.height, rgba);
-    const small = halve(rgba, req.width, req.height);
-    s.half = new Warper(small.w, small.h, small.data);
+    // Drag previews render at full size up to FULL_PREVIEW_PIXELS; a larger photo previews
+    // at half size (a 2048² photo as 1024²) and only it keeps a half-size copy.
+    s.half = null;
+    if (req.width * req.height > FULL_PREVIEW_PIXELS) {
+      const small = halve(rgba, req.width, req.height);
+      s.half = new Warper(small.w, small.h, small.data);
+    }
     // Anchors placed for another photo are not this one's: the page sends the new recipe.
     if (s.recipe && (s.recipe.width !== req.width || s.recipe.height !== req.height)) {
       s.recipe.free();
