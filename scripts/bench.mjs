@@ -463,7 +463,7 @@ async function browserBench() {
       await p3.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
       await p3.getByRole('button', { name: 'Pause' }).click();
       await p3.getByLabel('Find faces in new photos').uncheck();
-      await p3.getByLabel('Working size').selectOption('2048');
+      await p3.locator('#working-size').selectOption('2048');
       await p3.getByLabel('Upload photo').setInputFiles(join(dir, 'face2048.png'));
       await p3.waitForFunction(() => document.getElementById('source').width === 2048, null, { timeout: 60_000 });
       await p3.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
@@ -473,7 +473,7 @@ async function browserBench() {
         results.browser[`drag2048Fps_${method}`] = d.fps;
         results.browser[`drag2048Sizes_${method}`] = d.sizes;
       }
-      await p3.getByLabel('Working size').selectOption('1024');
+      await p3.locator('#working-size').selectOption('1024');
       await p3.close();
     }
     // The worker's wasm memory after editing (both drags) at 1024², then after exporting 300

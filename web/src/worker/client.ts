@@ -210,11 +210,21 @@ export class RenderClient {
     if (this.busy.has(session) || !job) return;
     this.queued.delete(session);
     this.busy.add(session);
-    this.render(job.pose, job.preview, session)
-      .then(job.resolve, job.reject)
-      .finally(() => {
-        this.busy.delete(session);
-        this.pump(session);
-      });
+    // The next pose goes to the worker the moment this one's frame arrives, before the
+    // page paints it: the worker renders while the page draws.
+    const next = () => {
+      this.busy.delete(session);
+      this.pump(session);
+    };
+    this.render(job.pose, job.preview, session).then(
+      (f) => {
+        next();
+        job.resolve(f);
+      },
+      (e) => {
+        next();
+        job.reject(e);
+      },
+    );
   }
 }
