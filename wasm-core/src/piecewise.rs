@@ -61,6 +61,8 @@ pub fn cross(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 /// The warp for one destination pose of a fixed mesh (borrowed: a frame copies none of it).
 pub struct Piecewise<'m> {
     mesh: &'m Mesh,
+    /// The rows drawn (a band of the frame; all of them unless `in_rows` says otherwise).
+    rows: (u32, u32),
     /// Destination → source map per triangle; None where the destination triangle is degenerate.
     affines: Vec<Option<Affine>>,
     dst_tris: Vec<[DVec2; 3]>,
@@ -102,7 +104,13 @@ impl<'m> Piecewise<'m> {
         let still_area: f64 = dst_tris.iter().zip(&still).filter(|(_, &s)| s).map(|(d, _)| cross(d[0], d[1], d[2]).abs() / 2.0).sum();
         let mostly_moving = still_area < 0.25 * w as f64 * h as f64;
         let covers = mostly_moving && all_maps && covers_frame(src, dst, w, h);
-        Piecewise { mesh, affines, dst_tris, still, folded, covers }
+        Piecewise { mesh, rows: (0, h), affines, dst_tris, still, folded, covers }
+    }
+
+    /// Draw only the rows `lo..hi` (the rest of `out` is left as it is).
+    pub fn in_rows(mut self, lo: u32, hi: u32) -> Self {
+        self.rows = (lo.min(hi), hi.min(self.rows.1));
+        self
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
@@ -121,13 +129,14 @@ impl<'m> Piecewise<'m> {
     /// by row span; otherwise (pins off, anchors on the frame's edge) it is copied whole
     /// first, so pixels outside every triangle keep it, and still triangles cost nothing.
     pub fn render(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
-        let (w, h) = (img.width, img.height);
+        let w = img.width;
         let stride = w as usize * 4;
         if !self.covers {
-            out.copy_from_slice(&img.data);
+            let band = self.rows.0 as usize * stride..self.rows.1 as usize * stride;
+            out[band.clone()].copy_from_slice(&img.data[band]);
         } else {
             for ((d, outer), _) in self.dst_tris.iter().zip(&self.mesh.outer).zip(&self.still).filter(|(_, &s)| s) {
-                raster_spans(*d, *outer, w, h, |y, x0, x1| {
+                raster_spans_in(*d, *outer, w, self.rows, |y, x0, x1| {
                     let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
                     out[r.clone()].copy_from_slice(&img.data[r]);
                 });
@@ -143,7 +152,7 @@ impl<'m> Piecewise<'m> {
     /// Draw triangle `t` over `out`: through its map when it moves, as the photo when it is
     /// still (nothing when its destination is degenerate); `span` hears every pixel row drawn.
     fn draw(&self, t: usize, img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
-        let (w, h) = (img.width, img.height);
+        let w = img.width;
         let stride = w as usize * 4;
         let Some(aff) = &self.affines[t] else { return };
         // The map in 1/2²⁴ px, rounded half up (`floor` is one wasm instruction, `round` a
@@ -153,7 +162,7 @@ impl<'m> Piecewise<'m> {
         let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
         let m = aff.m.map(fix);
         let still = self.still[t];
-        raster_spans(self.dst_tris[t], self.mesh.outer[t], w, h, |y, x0, x1| {
+        raster_spans_in(self.dst_tris[t], self.mesh.outer[t], w, self.rows, |y, x0, x1| {
             span(y, x0, x1);
             let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
             if still {
@@ -241,7 +250,9 @@ fn ceil_div(a: i64, b: i64) -> i64 {
 /// centres it owns under the exact fill rule, clipped to the `w`×`h` image.
 /// `outer[k]` marks edge `d[k]→d[k+1]` as part of the mesh's outer boundary: a pixel
 /// centre exactly on such an edge has no other triangle to go to, so it is included.
-pub fn raster_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32, mut span: impl FnMut(u32, u32, u32)) {
+/// (`rows`: the rows `rows.0..rows.1` only, a band of the frame, one worker's share; the
+/// whole frame is `(0, height)`.)
+pub fn raster_spans_in(d: [DVec2; 3], outer: [bool; 3], w: u32, rows: (u32, u32), mut span: impl FnMut(u32, u32, u32)) {
     let mut v = d.map(snap);
     let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0);
     if area == 0 {
@@ -256,8 +267,8 @@ pub fn raster_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32, mut span: i
     let edges = [(v[0], v[1], incl[0]), (v[1], v[2], incl[1]), (v[2], v[0], incl[2])];
     let min_y = v.iter().map(|p| p.1).min().unwrap_or(0);
     let max_y = v.iter().map(|p| p.1).max().unwrap_or(0);
-    let mut y_lo = ceil_div(min_y, FP).max(0);
-    let mut y_hi = floor_div(max_y, FP).min(h as i64 - 1);
+    let mut y_lo = ceil_div(min_y, FP).max(rows.0 as i64);
+    let mut y_hi = floor_div(max_y, FP).min(rows.1 as i64 - 1);
     // A horizontal edge (E = dx (py − a.y)) admits whole rows or none: it narrows the rows.
     for &(a, b, inclusive) in &edges {
         let dx = b.0 - a.0;
@@ -417,7 +428,7 @@ mod tests {
             }
             let outer = [rnd() % 2 == 0, rnd() % 2 == 0, rnd() % 2 == 0];
             let mut got = Vec::new();
-            raster_spans(d, outer, w, h, |y, x0, x1| got.push((y, x0, x1)));
+            raster_spans_in(d, outer, w, (0, h), |y, x0, x1| got.push((y, x0, x1)));
             assert_eq!(got, reference_spans(d, outer, w, h), "triangle {d:?}, outer {outer:?}");
         }
     }
@@ -443,7 +454,7 @@ mod tests {
             // Alternate the winding so both orientations are exercised.
             let t = if k % 2 == 0 { [c, ring[k], ring[(k + 1) % ring.len()]] } else { [ring[(k + 1) % ring.len()], ring[k], c] };
             let outer = if k % 2 == 0 { [false, true, false] } else { [true, false, false] };
-            raster_spans(t, outer, w, h, |y, x0, x1| {
+            raster_spans_in(t, outer, w, (0, h), |y, x0, x1| {
                 for x in x0..=x1 {
                     count[(y * w + x) as usize] += 1;
                 }

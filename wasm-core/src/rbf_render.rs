@@ -10,7 +10,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::piecewise::{raster_spans, Piecewise};
+use crate::piecewise::{raster_spans_in, Piecewise};
 use crate::rbf::RbfField;
 use crate::resample::{sample_row, Filter};
 use glam::DVec2;
@@ -33,10 +33,10 @@ pub fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
 /// covered by the lid, not repeated in rings), provided the pose folds no triangle of the
 /// mesh (an anchor dragged through another folds whatever draws it: the RBF frame and its
 /// report stay). Returns the fold pixels left and how many triangles were redrawn.
-pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> (u32, u32) {
+pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32)) -> (u32, u32) {
     let (w, h) = (img.width, img.height);
     let count = |m: &[u8]| m.iter().filter(|&&v| v != 0).count() as u32;
-    let pw = Piecewise::new(mesh, src, dst, w, h);
+    let pw = Piecewise::new(mesh, src, dst, w, h).in_rows(rows.0, rows.1);
     if !pw.folded.is_empty() {
         return (count(fold_mask), 0);
     }
@@ -47,7 +47,7 @@ pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst:
         .enumerate()
         .map(|(t, tri)| {
             let mut hit = false;
-            raster_spans(tri.map(|i| dst[i as usize]), mesh.outer[t], w, h, |y, x0, x1| {
+            raster_spans_in(tri.map(|i| dst[i as usize]), mesh.outer[t], w, rows, |y, x0, x1| {
                 let row = y as usize * w as usize;
                 hit = hit || fold_mask[row + x0 as usize..=row + x1 as usize].iter().any(|&m| m != 0);
             });
@@ -222,14 +222,21 @@ pub fn max_map_error(f: &RbfField, w: usize, h: usize) -> f64 {
 
 /// Render `f` into `out`; returns the pixels where the map folds (Jacobian determinant ≤ 0
 /// by forward differences), which are also marked in `fold_mask`.
-pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter) -> u32 {
+pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32)) -> u32 {
     let (w, h) = (img.width as usize, img.height as usize);
     let a = f.affine.m;
-    out.copy_from_slice(&img.data);
-    let Some(b) = support(f, w, h) else { return 0 };
+    let stride = w * 4;
+    let (lo, hi) = (rows.0 as usize, (rows.1 as usize).min(h));
+    out[lo * stride..hi * stride].copy_from_slice(&img.data[lo * stride..hi * stride]);
+    let Some(mut b) = support(f, w, h) else { return 0 };
+    // Only this band's rows of the support.
+    b.1 = b.1.max(lo);
+    b.3 = b.3.min(hi.saturating_sub(1));
+    if b.1 > b.3 || hi == 0 {
+        return 0;
+    }
     let (dx, dy) = displacement(f, w, h, b);
     let (bw, bh) = (b.2 - b.0 + 1, b.3 - b.1 + 1);
-    let stride = w * 4;
     let (mut fxs, mut fys) = (vec![0i32; bw], vec![0i32; bw]);
     for y in b.1..=b.3 {
         // Source positions in the resampler's 1/256 px grid; the affine part exact in f64

@@ -19,7 +19,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::piecewise::{cross, raster_spans};
+use crate::piecewise::{cross, raster_spans_in};
 use crate::resample::{sample_row, Filter};
 use glam::DVec2;
 use std::collections::HashMap;
@@ -336,13 +336,14 @@ impl<'m> Smooth<'m> {
 
     /// Render into `out` (holding a copy of the photo): every moving triangle's pixels
     /// resampled through the patches (where folds overlap, the later one shows).
-    pub fn render(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
-        let (w, h) = (img.width, img.height);
+    /// Render the rows `rows.0..rows.1` (the whole frame: `(0, height)`).
+    pub fn render(&self, img: &RgbaImage, out: &mut [u8], filter: Filter, rows: (u32, u32)) {
+        let w = img.width;
         let stride = w as usize * 4;
         let (mut fxs, mut fys) = (vec![0i32; w as usize], vec![0i32; w as usize]);
         for (ti, d) in self.dst_tris.iter().enumerate() {
             let Some((m, pc)) = &self.patches[ti] else { continue };
-            raster_spans(*d, self.mesh.outer[ti], w, h, |y, x0, x1| {
+            raster_spans_in(*d, self.mesh.outer[ti], w, rows, |y, x0, x1| {
                 let len = (x1 - x0 + 1) as usize;
                 span_positions(m, pc, x0, y, &mut fxs[..len], &mut fys[..len]);
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];

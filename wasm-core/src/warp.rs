@@ -53,6 +53,8 @@ pub struct Warper {
     fold_marks: bool,
     /// The inner lips' anchors, when the mouth's inside is redrawn as it opens (`mouth.rs`).
     mouth: Option<crate::mouth::Mouth>,
+    /// The band of rows a render draws (`set_rows`); None: the whole frame.
+    rows: Option<(u32, u32)>,
 }
 
 impl Warper {
@@ -63,6 +65,7 @@ impl Warper {
             fold_mask: vec![0; n / 4],
             fold_marks: false,
             mouth: None,
+            rows: None,
             image,
             method: Method::Piecewise,
             pinning: Pinning::default(),
@@ -215,9 +218,27 @@ impl Warper {
         Ok(RbfField::fit(crate::rbf::Form::Displacement, &self.src, &self.src, &self.sigma, self.smoothing)?.condition)
     }
 
+    /// Render only the rows `lo..hi` from now on (a band of the frame: one worker's share of
+    /// it); the rest of the output is left as it was. The piecewise, smooth and RBF methods
+    /// draw just the band; the global ones, and the mouth's inside, draw everything.
+    pub fn set_rows(&mut self, lo: u32, hi: u32) -> Result<()> {
+        let h = self.image.height;
+        if !(lo < hi && hi <= h) {
+            return Err(CoreError::BadParameter(format!("a band of rows needs 0 ≤ first < end ≤ {h}, got {lo}..{hi}")));
+        }
+        self.rows = if (lo, hi) == (0, h) { None } else { Some((lo, hi)) };
+        Ok(())
+    }
+
+    /// The rows `render` draws (all of them unless `set_rows` said otherwise).
+    pub fn rows(&self) -> (u32, u32) {
+        self.rows.unwrap_or((0, self.image.height))
+    }
+
     /// Render one frame with the user anchors at `dst` (pins stay put).
     pub fn render(&mut self, dst: &[DVec2]) -> Result<Report> {
         let (w, h) = (self.image.width, self.image.height);
+        let rows = self.rows();
         let n_user = self.user_src.len();
         if dst.len() != n_user {
             return Err(CoreError::AnchorCountMismatch { expected: n_user, got: dst.len() });
@@ -262,26 +283,27 @@ impl Warper {
         match method {
             Method::Piecewise => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
-                let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h);
+                let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h).in_rows(rows.0, rows.1);
                 pw.render(&self.image, &mut self.out, self.filter);
                 report.folded_triangles = pw.folded;
             }
             Method::Smooth => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let sm = crate::smooth::Smooth::new(mesh, &self.src, &all_dst);
-                self.out.copy_from_slice(&self.image.data);
-                sm.render(&self.image, &mut self.out, self.filter);
+                let band = rows.0 as usize * w as usize * 4..rows.1 as usize * w as usize * 4;
+                self.out[band.clone()].copy_from_slice(&self.image.data[band]);
+                sm.render(&self.image, &mut self.out, self.filter, rows);
                 report.folded_triangles = sm.folded;
             }
             Method::Rbf(form) => {
                 let field = self.fit_frame(form, &all_dst)?;
                 report.condition = field.condition;
                 report.affine_from = field.affine_from.describe();
-                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows);
                 if folds > 0 {
                     self.ensure_mesh()?;
                     if let Some(mesh) = self.mesh.as_ref() {
-                        let (left, redrawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter);
+                        let (left, redrawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows);
                         folds = left;
                         report.piecewise_triangles = redrawn;
                     }

@@ -419,3 +419,43 @@ fn a_moving_face_stays_sharp_with_the_default_filter() {
     }
     assert_eq!(Warper::new(img.clone()).filter(), Filter::Bicubic);
 }
+
+/// A frame drawn band by band (each band by a warper of its own, as the page's worker pool
+/// draws it) is the frame drawn whole, byte for byte, for every local method and filter,
+/// with folds and without.
+#[test]
+fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
+    let img = fixture("astronaut.png");
+    let (w, h) = (img.width, img.height);
+    let mut rng = Rng(11);
+    let src = random_anchors(&mut rng, 40, w, h, 40.0, 30.0);
+    for amount in [4.0, 25.0] {
+        let dst = moved(&mut rng, &src, amount);
+        for method in [Method::Piecewise, Method::Smooth, Method::Rbf(facewarp_core::RbfForm::Displacement)] {
+            for filter in [Filter::Bilinear, Filter::Bicubic] {
+                let mut whole = Warper::new(img.clone());
+                whole.set_method(method);
+                whole.set_filter(filter);
+                whole.set_anchors(&src, &[]).unwrap();
+                whole.render(&dst).unwrap();
+                let want = whole.output().to_vec();
+                let mut got = vec![0u8; want.len()];
+                for (lo, hi) in [(0, 97), (97, 300), (300, h)] {
+                    let mut band = Warper::new(img.clone());
+                    band.set_method(method);
+                    band.set_filter(filter);
+                    band.set_anchors(&src, &[]).unwrap();
+                    band.set_rows(lo, hi).unwrap();
+                    band.render(&dst).unwrap();
+                    let r = lo as usize * w as usize * 4..hi as usize * w as usize * 4;
+                    got[r.clone()].copy_from_slice(&band.output()[r]);
+                }
+                let differ = want.iter().zip(&got).filter(|(a, b)| a != b).count();
+                assert_eq!(differ, 0, "{method:?} {filter:?}, moves up to {amount} px: {differ} bytes differ");
+            }
+        }
+    }
+    let mut bad = Warper::new(img.clone());
+    assert!(bad.set_rows(10, 10).is_err());
+    assert!(bad.set_rows(0, h + 1).is_err());
+}

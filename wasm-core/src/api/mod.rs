@@ -176,6 +176,13 @@ impl Warper {
         Ok(())
     }
 
+    /// Draw only the rows `lo..hi` from now on (one worker's band of the frame; `0, height`:
+    /// all of them). Rows outside the band keep whatever the output held.
+    #[wasm_bindgen(js_name = setRows)]
+    pub fn set_rows(&mut self, lo: u32, hi: u32) -> Result<(), JsValue> {
+        self.inner.set_rows(lo, hi).map_err(js_error)
+    }
+
     #[wasm_bindgen(getter)]
     pub fn filter(&self) -> String {
         self.inner.filter().name().to_string()
