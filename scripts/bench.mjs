@@ -562,6 +562,54 @@ async function browserBench() {
 }
 
 /**
+ * The render-worker pool against one worker, on a 1024² photo: a light frame (the sample's
+ * recipe scaled: most of the frame still) and a heavy one (68 face-like anchors all moving,
+ * bicubic), each method's median time per frame on the page's clock, and the engine's part
+ * of it (the slowest band's); and each worker's wasm memory. The page is told to use two
+ * workers (`facewarp.renderWorkers`), whatever its default.
+ */
+async function poolBench() {
+  if (!statSync(join(root, 'dist', 'index.html'), { throwIfNoEntry: false })) execFileSync('npm', ['run', 'build:web', '--silent'], { cwd: root, stdio: 'inherit' });
+  const server = spawn(join(root, 'node_modules', '.bin', 'vite'), ['preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
+  try {
+    await new Promise((r) => setTimeout(r, 2500));
+    const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking'] });
+    const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+    await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
+    await page.waitForTimeout(0);
+    await page.goto('http://127.0.0.1:4173/');
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+    const dir = mkdtempSync(join(tmpdir(), 'fw-pool-'));
+    const big = new PNG({ width: 1024, height: 1024 });
+    big.data = Buffer.from(photo(1024));
+    writeFileSync(join(dir, 'face1024.png'), PNG.sync.write(big));
+    await page.getByRole('button', { name: 'Pause' }).click();
+    await page.getByLabel('Find faces in new photos').uncheck();
+    await page.getByLabel('Upload photo').setInputFiles(join(dir, 'face1024.png'));
+    await page.waitForFunction(() => document.getElementById('source').width === 1024);
+    const { src, dst } = anchors(68, 1024);
+    const pts = (a) => Array.from({ length: a.length / 2 }, (_, i) => [a[2 * i], a[2 * i + 1]]);
+    const heavy = { format: 'facewarp-recipe', version: 1, image: { width: 1024, height: 1024 }, method: 'piecewise', pinning: { corners: true, border: 2 }, anchors: pts(src).map(([x, y]) => ({ x, y })), keyframes: [{ name: 'neutral' }, { name: 'pose', positions: pts(dst), duration: 1 }] };
+    results.pool = { workers: 2, rows: [] };
+    for (const [label, file] of [['sample recipe (light)', join(root, 'public', 'samples', 'astronaut.recipe.json')], ['68 anchors all moving (heavy)', { name: 'heavy.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(heavy)) }]]) {
+      await page.getByLabel('Import recipe').setInputFiles(file);
+      await page.waitForTimeout(800);
+      for (const method of ['piecewise', 'smooth', 'rbf']) {
+        await page.getByLabel('Warp method').selectOption(method);
+        await page.waitForTimeout(400);
+        const one = await page.evaluate(() => window.__facewarp.timeFrames(30, false));
+        const pool = await page.evaluate(() => window.__facewarp.timeFrames(30, true));
+        results.pool.rows.push({ recipe: label, method, one, pool });
+      }
+    }
+    results.pool.wasmMB = (await page.evaluate(() => window.__facewarp.poolWasmBytes())).map((b) => b / 2 ** 20);
+    await browser.close();
+  } finally {
+    server.kill();
+  }
+}
+
+/**
  * Live camera puppeteering with Chromium's fake camera: a performer (the astronaut's face,
  * its mouth corners smiling and relaxing every two seconds, with sensor
  * noise) drives the sample photo (512²). Printed separately: the face model's time per
@@ -620,7 +668,7 @@ async function cameraBench() {
 }
 
 results.machine = { cores: cpus().length, cpu: cpus()[0]?.model, node: process.version };
-// `-- --only gif` (or core, frames, native, sizes, browser, camera; comma-separated) runs a part.
+// `-- --only gif` (or core, frames, native, sizes, browser, camera, pool; comma-separated) runs a part.
 const only = process.argv.includes('--only') ? process.argv[process.argv.indexOf('--only') + 1].split(',') : null;
 const want = (part) => !only || only.includes(part);
 if (want('core')) await coreBench();
@@ -630,6 +678,7 @@ if (want('native')) nativeBench();
 if (want('sizes')) sizes();
 if (want('browser')) await browserBench();
 if (want('camera')) await cameraBench();
+if (want('pool')) await poolBench();
 if (only) {
   console.log(JSON.stringify(results, null, 1));
   process.exit(0);
@@ -683,6 +732,14 @@ for (const m of ['piecewise', 'rbf']) console.log(`  drag at 2048×2048: ${m} ${
 }
 console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);
 console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² astronaut: ${results.browser.faceDetectMs?.toFixed(0)} ms per detection (first press, model load included: ${results.browser.faceFirstMs?.toFixed(0)} ms)`);
+{
+  const p = results.pool;
+  if (p) {
+    console.log(`  render-worker pool (${p.workers} workers, each a band of rows) against one worker, 1024², ms per frame on the page's clock (engine's part, the slowest band's); target pool ≤ 0.6 × one:`);
+    for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} ×`);
+    console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
+  }
+}
 {
   const c = results.camera;
   if (c) console.log(`  live camera, ${c.photo} driven by a ${c.camera} camera: ${c.fps.toFixed(1)} warped frames/s shown (target ≥ 25); face model ${c.landmarkMs.toFixed(1)} ms/frame, engine ${c.renderMs.toFixed(1)} ms/frame, camera frame → warped frame on screen ${c.latencyMs.toFixed(0)} ms median, ${c.latencyP95Ms.toFixed(0)} ms 95th percentile (target ≤ 100); the detector ran on ${c.detections} frame(s) (the face was tracked on the others)`);

@@ -19,6 +19,12 @@ export interface Stats {
   workerWasmBytes: () => Promise<number>;
   /** Bytes of frames the player holds now (within its budget). */
   cacheBytes: () => number;
+  /** The benchmark's: median ms of `n` frames of the edited pose, by the pool or by one worker. */
+  timeFrames: (n: number, pooled: boolean) => Promise<{ ms: number; engineMs: number }>;
+  /** Frames drawn in bands by the pool so far. */
+  bandedFrames: () => number;
+  /** Each render worker's wasm memory (bytes). */
+  poolWasmBytes: () => Promise<number[]>;
   /** The camera's figures, once its panel is up. */
   camera?: CameraStats;
 }

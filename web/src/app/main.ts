@@ -30,8 +30,23 @@ import { RenderSession } from './render-session.ts';
  * would carry it. */
 const appWorker = () => new Worker(new URL('../worker/render.worker.ts', import.meta.url), { type: 'module' });
 
+/**
+ * How many render workers may draw a frame (each a band of its rows): one per core, up to
+ * four. Heavy frames are drawn in bands, light ones by one worker (render-session.ts says
+ * when). The tests set `facewarp.renderWorkers` to try another count.
+ */
+function renderWorkers(): number {
+  let asked = 0;
+  try {
+    asked = Number(localStorage.getItem('facewarp.renderWorkers')) || 0;
+  } catch {
+    // No storage: the default.
+  }
+  return Math.round(Math.max(1, Math.min(8, asked || Math.min(4, navigator.hardwareConcurrency || 1))));
+}
+
 async function main(messages: Messages): Promise<void> {
-  const session = new RenderSession(appWorker, wasmUrl);
+  const session = new RenderSession(appWorker, wasmUrl, renderWorkers());
   let ready = false;
   // Each panel adds the services it provides (zoom, export, Find face…) before any runs.
   const services = { ready: () => ready, notice: (t: string) => messages.notice(t) } as Services;
@@ -72,6 +87,9 @@ async function main(messages: Messages): Promise<void> {
     injectWorkerClose: () => session.worker.injectClose(),
     workerWasmBytes: () => session.worker.wasmBytes(),
     cacheBytes: () => session.player.cacheBytes,
+    timeFrames: (n, pooled) => session.timeFrames(n, pooled),
+    poolWasmBytes: () => session.poolWasmBytes(),
+    bandedFrames: () => session.bandedFrames,
   };
   (window as unknown as { __facewarp: Stats }).__facewarp = stats;
   const commands = new Commands({ editor, services });
@@ -121,6 +139,8 @@ async function main(messages: Messages): Promise<void> {
   // Open on the animation playing (unless the person prefers less motion).
   await session.player.seek(0);
   markReady();
+  // The pool's other workers start now that the first frame is up.
+  session.startPool();
   registerOffline((text, actions) => messages.notice(text, actions), () => autosave.flush());
   if (!matchMedia('(prefers-reduced-motion: reduce)').matches) session.player.play();
 }

@@ -7,7 +7,7 @@ import { codeOf } from '../errors.ts';
 import { positionsOf, sources, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient, type WorkerLike } from '../worker/client.ts';
-import type { FrameResult, MeshInfo } from '../worker/protocol.ts';
+import { FULL_PREVIEW_PIXELS, type FrameResult, type MeshInfo, type Pose } from '../worker/protocol.ts';
 
 export type { FrameResult, MeshInfo };
 import type { Editor, Photo } from './editor.ts';
@@ -29,6 +29,44 @@ export interface SessionEvents {
   rendered: Record<string, never>;
 }
 
+/**
+ * Cuts for the next frame's bands: each band's time spread evenly over its rows (the cost
+ * per row, piecewise constant), cut again so each band takes an equal share; no band under
+ * 8 rows. Exported for tests.
+ */
+/** The engine time (ms) from which a frame is drawn in bands: `facewarp.bandFromMs` for
+ * tests and the benchmark, else 6 ms (a light frame's halves gain less than the pool's
+ * messages and the putting together cost, measured on two cores). */
+function bandFrom(): number {
+  try {
+    const v = globalThis.localStorage?.getItem('facewarp.bandFromMs');
+    if (v !== null && v !== undefined && Number.isFinite(Number(v))) return Number(v);
+  } catch {
+    // No storage: the default.
+  }
+  return 6;
+}
+
+export function balance(cuts: number[], times: number[]): number[] {
+  const n = times.length;
+  const total = times.reduce((a, b) => a + Math.max(0.01, b), 0);
+  const out = [cuts[0]];
+  let band = 0;
+  let spent = 0;
+  for (let k = 1; k < n; k++) {
+    const want = (k * total) / n;
+    while (band < n - 1 && spent + Math.max(0.01, times[band]) < want) spent += Math.max(0.01, times[band++]);
+    const t = Math.max(0.01, times[band]);
+    const y = cuts[band] + ((want - spent) / t) * (cuts[band + 1] - cuts[band]);
+    out.push(Math.round(y));
+  }
+  out.push(cuts[n]);
+  // At least 8 rows each, in order.
+  for (let k = 1; k < n; k++) out[k] = Math.max(out[k], out[k - 1] + 8);
+  for (let k = n - 1; k >= 1; k--) out[k] = Math.min(out[k], out[k + 1] - 8);
+  return out;
+}
+
 const frameImage = (f: FrameResult) => new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
 
 /** The settings that shape the warp (not the poses): a new recipe goes to the worker when
@@ -39,6 +77,13 @@ function settingsKey(d: RecipeDoc, photo: Photo | null): string {
 
 export class RenderSession {
   private client: RenderClient;
+  /** More render workers (one per core beyond the first): each holds the photo and the
+   * recipe too, and draws its band of every frame's rows; worker 0 (`client`) draws the
+   * first band and does everything else (exports, thumbnails of morphs, the hooks). */
+  private helpers: RenderClient[] = [];
+  /** The newest pose waiting for the pool, and whether a frame is being drawn. */
+  private latest: { pose: Pose; preview: boolean; resolve: (f: FrameResult | null) => void; reject: (e: unknown) => void } | null = null;
+  private drawing = false;
   private readonly events = new Emitter<SessionEvents>();
   private appliedKey = '';
   private playerKey = '';
@@ -62,6 +107,8 @@ export class RenderSession {
   constructor(
     private readonly makeWorker: () => WorkerLike,
     private readonly wasm: string | ArrayBuffer,
+    /** Render workers in all (1: no pool). */
+    private readonly poolSize = 1,
   ) {
     this.client = this.connect();
     this.player = new Player(
@@ -77,6 +124,128 @@ export class RenderSession {
   /** A new worker, watched: one found dead (closed without a word) is replaced. */
   private connect(): RenderClient {
     return new RenderClient(this.makeWorker(), this.wasm, { onDead: (e) => void this.recoverFrom(e) });
+  }
+
+  private connectHelpers(): RenderClient[] {
+    return Array.from({ length: Math.max(0, this.poolSize - 1) }, () => this.connect());
+  }
+
+  /** Whether the pool's other workers have been started (after the first frame). */
+  private poolStarted = false;
+  /** The recipe the workers hold (for a worker that joins later). */
+  private recipeText: string | null = null;
+
+  /**
+   * Start the pool's other workers, once the first frame is up (at the start they would
+   * compile their engines on the cores the first frame needs). Each gets the photo and the
+   * recipe now; frames are drawn in bands from then on, when they are heavy enough to gain.
+   */
+  startPool(): void {
+    if (this.poolStarted || this.poolSize < 2) return;
+    this.poolStarted = true;
+    this.helpers = this.connectHelpers();
+    this.syncHelpers(this.helpers);
+  }
+
+  private syncHelpers(helpers: RenderClient[]): void {
+    const p = this.photoShown;
+    for (const h of helpers) {
+      if (p) void h.setPhoto(p.width, p.height, p.data).catch(() => {});
+      if (this.recipeText) void h.loadRecipe(this.recipeText, null).catch(() => {});
+    }
+  }
+
+  /** The engine's time for a whole frame, as the last frame measured it (ms): frames lighter
+   * than `bandFromMs` go to worker 0 alone (measured here: the pool's messages and the
+   * putting together cost more than a light frame's halves save). */
+  private engineMs = 0;
+  private readonly bandFromMs = bandFrom();
+
+  /** Every worker of the pool: worker 0 first. */
+  private get all(): RenderClient[] {
+    return [this.client, ...this.helpers];
+  }
+
+  /**
+   * One frame of the committed recipe's warp at `pose`, drawn by the pool: each worker its
+   * band of rows, put together here. Worker 0 alone draws what cannot be banded (a morph,
+   * a half-size preview of a photo past 1024²; the global methods come back whole).
+   */
+  private async renderFrame(pose: Pose, preview: boolean, force = false): Promise<FrameResult> {
+    const p = this.photoShown;
+    const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || !!this.editor.committed.morph || p.height < 2 * this.all.length || (!force && this.engineMs < this.bandFromMs);
+    if (whole) {
+      const f = await this.client.render(pose, preview);
+      if (!f.preview || !this.helpers.length) this.engineMs = f.renderMs ?? 0;
+      return f;
+    }
+    const n = this.all.length;
+    const cuts = this.bandCuts(p.height, n);
+    const parts = await Promise.all(this.all.map((c, i) => c.render(pose, preview, 0, [cuts[i], cuts[i + 1]])));
+    const full = parts.find((f) => !f.rows);
+    if (full) return full;
+    this.bandedFrames++;
+    this.engineMs = parts.reduce((a, f) => a + (f.renderMs ?? 0), 0);
+    // The next frame's bands, so each worker takes an equal share of the time (the moving
+    // part of a face is a few rows of the frame: equal bands would leave one worker idle).
+    this.cuts = balance(cuts, parts.map((f) => f.renderMs ?? 1));
+    const pixels = new Uint8Array(p.width * p.height * 4);
+    for (const f of parts) pixels.set(new Uint8Array(f.pixels), f.rows![0] * p.width * 4);
+    const folded = new Set<number>();
+    for (const f of parts) for (const t of f.foldedTriangles) folded.add(t);
+    return {
+      width: p.width,
+      height: p.height,
+      pixels: pixels.buffer,
+      foldedTriangles: Uint32Array.from(folded),
+      foldPixels: parts.reduce((s, f) => s + f.foldPixels, 0),
+      condition: Math.max(...parts.map((f) => f.condition)),
+      illConditioned: parts.some((f) => f.illConditioned),
+      secondPhotoFolds: 0,
+      preview: parts[0].preview,
+      renderMs: Math.max(...parts.map((f) => f.renderMs ?? 0)),
+    };
+  }
+
+  /** Frames drawn in bands so far (the tests', the benchmark's). */
+  bandedFrames = 0;
+  /** Where the bands of the last frame were cut (rows, worker 0's first), if it was banded. */
+  private cuts: number[] | null = null;
+
+  /** The bands' cuts for a frame `height` rows high over `n` workers: the last frame's,
+   * balanced by its times, or equal bands. */
+  private bandCuts(height: number, n: number): number[] {
+    const c = this.cuts;
+    if (c && c.length === n + 1 && c[n] === height) return c;
+    return Array.from({ length: n + 1 }, (_, i) => Math.round((i * height) / n));
+  }
+
+  /** The newest pose wins: a pose waiting behind the frame being drawn is replaced (its
+   * caller gets null); the next goes to the pool the moment a frame is back. */
+  private renderLatest(pose: Pose, preview: boolean): Promise<FrameResult | null> {
+    return new Promise((resolve, reject) => {
+      this.latest?.resolve(null);
+      this.latest = { pose, preview, resolve, reject };
+      this.pumpLatest();
+    });
+  }
+
+  private pumpLatest(): void {
+    const job = this.latest;
+    if (this.drawing || !job) return;
+    this.latest = null;
+    this.drawing = true;
+    const next = () => {
+      this.drawing = false;
+      this.pumpLatest();
+    };
+    this.renderFrame(job.pose, job.preview).then((f) => {
+      next();
+      job.resolve(f);
+    }, (e) => {
+      next();
+      job.reject(e);
+    });
   }
 
   /** Follow `editor` from now on: its changes go to the worker and the player. */
@@ -112,10 +281,12 @@ export class RenderSession {
     this.photoShown = p;
     this.photo2Shown = p2;
     this.appliedKey = settingsKey(d, p);
-    const sent = Promise.all([this.client.setPhoto(p.width, p.height, p.data), p2 ? this.client.setPhoto2({ width: p2.width, height: p2.height, data: p2.data }) : null]);
-    const loaded = this.client.loadRecipe(JSON.stringify(d), null);
+    const sent = Promise.all([...this.all.map((c) => c.setPhoto(p.width, p.height, p.data)), p2 ? this.client.setPhoto2({ width: p2.width, height: p2.height, data: p2.data }) : null]);
+    const text = JSON.stringify(d);
+    this.recipeText = text;
+    const loaded = Promise.all(this.all.map((c) => c.loadRecipe(text, null))).then(([first]) => first);
     const v = this.editor.version;
-    const frame = this.client.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, false);
+    const frame = this.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, false);
     this.catchingUp = Promise.all([sent, loaded, frame]).then(([, { mesh }, f]) => {
       this.mesh = mesh;
       this.editor.engineSigmas = mesh.sigmas;
@@ -162,8 +333,9 @@ export class RenderSession {
     const p2 = this.editor.photo2 ?? null;
     this.photoShown = p;
     this.appliedKey = '';
-    await this.client.setPhoto(p.width, p.height, p.data);
+    await Promise.all(this.all.map((c) => c.setPhoto(p.width, p.height, p.data)));
     // The worker keeps the second photo across a new first photo: sent when it changes.
+    // (Only worker 0 draws morphs.)
     if (p2 !== this.photo2Shown) {
       this.photo2Shown = p2;
       await this.client.setPhoto2(p2 && { width: p2.width, height: p2.height, data: p2.data });
@@ -176,7 +348,9 @@ export class RenderSession {
     if (key === this.appliedKey) return;
     this.appliedKey = key;
     try {
-      const { mesh } = await this.client.loadRecipe(JSON.stringify(d), null);
+      const text = JSON.stringify(d);
+      this.recipeText = text;
+      const [{ mesh }] = await Promise.all(this.all.map((c) => c.loadRecipe(text, null)));
       this.mesh = mesh;
       this.editor.engineSigmas = mesh.sigmas;
       this.emit('mesh', {});
@@ -192,7 +366,7 @@ export class RenderSession {
     const v = this.editor.version;
     try {
       await this.ensureRecipe(d);
-      const f = await this.client.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, preview);
+      const f = await this.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, preview);
       if (!f) return;
       this.showing = 'pose';
       if (!f.preview) this.lastFrame = f;
@@ -215,12 +389,13 @@ export class RenderSession {
     const code = codeOf(e);
     if (code !== 'ENGINE_CRASHED' && code !== 'WORKER_FAILED') return Promise.resolve(false);
     this.recovering ??= (async () => {
-      this.client.terminate();
+      for (const c of this.all) c.terminate();
       this.client = this.connect();
+      this.helpers = this.poolStarted ? this.connectHelpers() : [];
       this.appliedKey = '';
       // A new worker has neither photo.
       this.photo2Shown = null;
-      await this.client.whenReady();
+      await Promise.all(this.all.map((c) => c.whenReady()));
       await this.showPhoto();
       this.emit('restarted', {});
       this.newPlayerSource();
@@ -278,7 +453,7 @@ export class RenderSession {
         // Positions first: `r` is freed when the next edit replaces it.
         const positions = r.positionsAt(times[k] ?? 0);
         await this.ensureRecipe(this.editor.committed);
-        return frameImage(await this.client.render({ positions, t: times[k] ?? 0 }));
+        return frameImage(await this.renderFrame({ positions, t: times[k] ?? 0 }, false));
       },
     }, unchanged);
     old?.free();
@@ -290,7 +465,7 @@ export class RenderSession {
   async showLive(positions: Pair[]): Promise<FrameResult | null> {
     if (this.player.playing) this.player.pause();
     await this.ensureRecipe(this.editor.committed);
-    const f = await this.client.renderLatest({ positions: new Float64Array(positions.flat()) }, false);
+    const f = await this.renderLatest({ positions: new Float64Array(positions.flat()) }, false);
     if (!f) return null;
     this.showing = 'pose';
     this.emit('frame', { image: frameImage(f), label: `live@${this.editor.version}`, kind: 'live', result: f });
@@ -301,15 +476,46 @@ export class RenderSession {
    * pose rendering: for thumbnails. The worker's recipe is the committed document's. */
   async renderStill(positions: Pair[]): Promise<ImageData> {
     await this.ensureRecipe(this.editor.committed);
-    return frameImage(await this.client.render({ positions: new Float64Array(positions.flat()), t: this.editor.mix }, true));
+    return frameImage(await this.renderFrame({ positions: new Float64Array(positions.flat()), t: this.editor.mix }, true));
   }
 
   /** How much the committed recipe folds at `positions` (folded triangles and pixels), in a
    * full render at working size (not shown). */
   async foldsAt(positions: Pair[]): Promise<number> {
     await this.ensureRecipe(this.editor.committed);
-    const f = await this.client.render({ positions: new Float64Array(positions.flat()), t: this.editor.mix }, false);
+    const f = await this.renderFrame({ positions: new Float64Array(positions.flat()), t: this.editor.mix }, false);
     return f.foldedTriangles.length + f.foldPixels + f.secondPhotoFolds;
+  }
+
+  /** The benchmark's: the median time (ms, on the page's clock) of `n` frames of the edited
+   * pose, drawn by the pool or by worker 0 alone, and the engine's part of it (the slowest
+   * band's, for the pool). */
+  async timeFrames(n: number, pooled: boolean): Promise<{ ms: number; engineMs: number }> {
+    const d = this.editor.committed;
+    await this.ensureRecipe(d);
+    const pose = { positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix };
+    const ts: number[] = [];
+    const es: number[] = [];
+    for (let i = 0; i < n + 3; i++) {
+      const t0 = performance.now();
+      const f = await (pooled ? this.renderFrame(pose, false, true) : this.client.render(pose, false));
+      if (i >= 3) {
+        ts.push(performance.now() - t0);
+        es.push(f.renderMs ?? 0);
+      }
+    }
+    const med = (xs: number[]) => xs.sort((a, b) => a - b)[xs.length >> 1];
+    return { ms: med(ts), engineMs: med(es) };
+  }
+
+  /** Each pool worker's wasm memory (bytes). */
+  poolWasmBytes(): Promise<number[]> {
+    return Promise.all(this.all.map((c) => c.wasmBytes()));
+  }
+
+  /** How many render workers draw each frame. */
+  get poolWorkers(): number {
+    return this.all.length;
   }
 
   /** Play, or pause; from the edited pose, playback starts at the current frame. */

@@ -160,8 +160,8 @@ export class RenderClient {
   }
 
   /** Render now (in order with other calls); for animation frames. */
-  render(pose: Pose, preview = false, session = 0): Promise<FrameResult> {
-    return this.call('render', { pose, preview, session });
+  render(pose: Pose, preview = false, session = 0, rows?: [number, number]): Promise<FrameResult> {
+    return this.call('render', { pose, preview, session, ...(rows ? { rows } : {}) });
   }
 
   /** Bytes of the worker's WebAssembly memory (its high-water mark: wasm memory never shrinks). */

@@ -78,7 +78,13 @@ export interface FrameResult {
   preview: boolean;
   /** The engine's time for this frame (ms), without the copy to the page. */
   renderMs?: number;
+  /** The rows `pixels` holds (lo..hi) when they are a band of the frame; absent: all. */
+  rows?: [number, number];
 }
+
+/** Photos up to this many pixels (1024²) preview at full size while dragging; a larger one
+ * at half size. */
+export const FULL_PREVIEW_PIXELS = 1024 * 1024;
 
 /** A pose: a time along the session's recipe (t ∈ [0, 1]), or every anchor's position (and,
  * for a morph recipe, the morph's time `t`; 0 when absent). */
@@ -98,7 +104,9 @@ export interface Api {
    * `method` overrides the recipe's (the widget's attribute). */
   /** `method` and `filter` override the recipe's (the widget's attributes); null keeps it. */
   recipe: { req: { session: number; recipe: string; method: string | null; filter?: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo; morph: MorphInfo | null } };
-  render: { req: { session: number; pose: Pose; preview: boolean }; res: FrameResult };
+  /** `rows`: draw only rows lo..hi (one worker's band of the frame; the answer then holds
+   * only those rows, and says so). A frame that cannot be drawn in bands comes whole. */
+  render: { req: { session: number; pose: Pose; preview: boolean; rows?: [number, number] }; res: FrameResult };
   /** Resolves to null when cancelled. Progress messages arrive meanwhile. */
   export: { req: { session: number; job: ExportJob }; res: ExportResult | null };
   cancel: { req: { target: number }; res: null };

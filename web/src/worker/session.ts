@@ -6,7 +6,7 @@
 import { Recipe, scalePositions, Warper } from '../core/index.ts';
 import { FacewarpError } from '../errors.ts';
 import type { Handlers } from './serve.ts';
-import type { FrameResult, MeshInfo, MorphInfo, Pose, RecipeSummary } from './protocol.ts';
+import { FULL_PREVIEW_PIXELS, type FrameResult, type MeshInfo, type MorphInfo, type Pose, type RecipeSummary } from './protocol.ts';
 import { frameSource, type FrameSource } from './source.js';
 
 export interface SessionPhoto {
@@ -42,8 +42,8 @@ export function sessionOf(n: number): Session {
   return s;
 }
 
-/** Photos up to this many pixels (1024²) preview at full size while dragging. */
-export const FULL_PREVIEW_PIXELS = 1024 * 1024;
+/** The methods a frame can be drawn by in bands of rows (`Warper.setRows`). */
+const BANDED = new Set(['piecewise', 'smooth', 'rbf', 'rbf-paper']);
 
 /** Box-filter halving, for the drag preview of a photo past FULL_PREVIEW_PIXELS. */
 function halve(src: Uint8Array, w: number, h: number): { w: number; h: number; data: Uint8Array } {
@@ -135,14 +135,17 @@ function summaryOf(r: Recipe): RecipeSummary {
 
 /** Render one pose on `w` (a Warper, or a morph's frames at time `t`) and package the
  * pixels (transferred) with what the render found. */
-function frameOf(w: Warper | FrameSource, size: { width: number; height: number }, positions: Float64Array, t: number, preview: boolean): FrameResult {
+function frameOf(w: Warper | FrameSource, size: { width: number; height: number }, positions: Float64Array, t: number, preview: boolean, rows: [number, number] | null = null): FrameResult {
   const t0 = performance.now();
   const info = w.render(positions, t);
   const renderMs = performance.now() - t0;
+  // A band: only its rows leave the worker.
+  const pixels = rows ? (w as Warper).outputView().slice(rows[0] * size.width * 4, rows[1] * size.width * 4).buffer : (w.output().buffer as ArrayBuffer);
   const frame = {
+    ...(rows ? { rows } : {}),
     width: size.width,
     height: size.height,
-    pixels: w.output().buffer as ArrayBuffer,
+    pixels,
     foldedTriangles: preview ? new Uint32Array(0) : info.foldedTriangles,
     foldPixels: info.foldPixels,
     condition: info.condition,
@@ -247,7 +250,11 @@ export const sessionHandlers: Handlers = {
         if (e instanceof WebAssembly.RuntimeError) throw e;
       }
     }
-    return frameOf(s.full, s.full, positions, t, req.preview);
+    // One band of the frame, for the local methods (the global ones draw every pixel).
+    const band = req.rows && BANDED.has(s.full.method) ? req.rows : null;
+    s.full.setRows(band ? band[0] : 0, band ? band[1] : s.full.height);
+    const f = frameOf(s.full, s.full, positions, t, req.preview, band);
+    return f;
   },
   close: (req) => {
     const s = sessions.get(req.session);
