@@ -407,6 +407,23 @@ async function scriptedDrag(page, method) {
   return { fps: frames / secs, moves: moves / secs, sizes };
 }
 
+/**
+ * Pause the app on `page` and open a 1024×1024 photo in it (a new project). The automatic
+ * Find face is turned off: a synthetic photo has no face, and the search would compete.
+ * Returns the folder the photo was written to.
+ */
+async function open1024(page) {
+  const dir = mkdtempSync(join(tmpdir(), 'fw-bench-'));
+  const big = new PNG({ width: 1024, height: 1024 });
+  big.data = Buffer.from(photo(1024));
+  writeFileSync(join(dir, 'face1024.png'), PNG.sync.write(big));
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByLabel('Find faces in new photos').uncheck();
+  await page.getByLabel('Upload photo').setInputFiles(join(dir, 'face1024.png'));
+  await page.waitForFunction(() => document.getElementById('source').width === 1024);
+  return dir;
+}
+
 async function browserBench() {
   const server = spawn(join(root, 'node_modules', '.bin', 'vite'), ['preview', '--port', '4173', '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
   try {
@@ -435,16 +452,7 @@ async function browserBench() {
     }
     results.browser.firstFrameMs = results.browser.boot.firstFrame;
     // A 1024×1024 photo at the default working size, then a 3-second scripted drag.
-    const dir = mkdtempSync(join(tmpdir(), 'fw-bench-'));
-    const big = new PNG({ width: 1024, height: 1024 });
-    big.data = Buffer.from(photo(1024));
-    writeFileSync(join(dir, 'face1024.png'), PNG.sync.write(big));
-    await page.getByRole('button', { name: 'Pause' }).click();
-    // A new photo is a new project: the sample's recipe is imported onto it (scaled), and the
-    // automatic Find face is turned off (a synthetic photo has no face, and it would compete).
-    await page.getByLabel('Find faces in new photos').uncheck();
-    await page.getByLabel('Upload photo').setInputFiles(join(dir, 'face1024.png'));
-    await page.waitForFunction(() => document.getElementById('source').width === 1024);
+    const dir = await open1024(page);
     await page.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
     await page.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
     for (const method of ['piecewise', 'rbf']) {
@@ -576,17 +584,9 @@ async function poolBench() {
     const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking'] });
     const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
     await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
-    await page.waitForTimeout(0);
     await page.goto('http://127.0.0.1:4173/');
     await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
-    const dir = mkdtempSync(join(tmpdir(), 'fw-pool-'));
-    const big = new PNG({ width: 1024, height: 1024 });
-    big.data = Buffer.from(photo(1024));
-    writeFileSync(join(dir, 'face1024.png'), PNG.sync.write(big));
-    await page.getByRole('button', { name: 'Pause' }).click();
-    await page.getByLabel('Find faces in new photos').uncheck();
-    await page.getByLabel('Upload photo').setInputFiles(join(dir, 'face1024.png'));
-    await page.waitForFunction(() => document.getElementById('source').width === 1024);
+    await open1024(page);
     const { src, dst } = anchors(68, 1024);
     const pts = (a) => Array.from({ length: a.length / 2 }, (_, i) => [a[2 * i], a[2 * i + 1]]);
     const heavy = { format: 'facewarp-recipe', version: 1, image: { width: 1024, height: 1024 }, method: 'piecewise', pinning: { corners: true, border: 2 }, anchors: pts(src).map(([x, y]) => ({ x, y })), keyframes: [{ name: 'neutral' }, { name: 'pose', positions: pts(dst), duration: 1 }] };
