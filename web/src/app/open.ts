@@ -18,16 +18,29 @@ export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc
   return JSON.parse(Recipe.scaleDocument(JSON.stringify(d), width, height)) as RecipeDoc;
 }
 
+/** A file of this site, asked for again (twice, a moment apart) when the request itself
+ * fails (the local server busy at start): then a coded message. */
+async function fetchAgain(url: URL): Promise<Response> {
+  for (let attempt = 0; ; attempt++) {
+    try {
+      return await fetch(url);
+    } catch (e) {
+      if (attempt >= 2) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample (${url.pathname.split('/').pop()}: ${messageOf(e)})`);
+      await new Promise((r) => setTimeout(r, 200 * (attempt + 1)));
+    }
+  }
+}
+
 /** The sample. `core` resolves when the engine is loaded: the files are fetched and the
  * photo decoded meanwhile (the start does both at once). */
 export async function openSample(core: Promise<unknown> = Promise.resolve()): Promise<Project> {
   const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
-  const res = await fetch(recipeUrl);
+  const res = await fetchAgain(recipeUrl);
   if (!res.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
   const text = await res.text();
   let d = JSON.parse(text) as RecipeDoc;
   const name = typeof d.image?.src === 'string' ? d.image.src : 'sample.png';
-  const img = await fetch(new URL(name, recipeUrl));
+  const img = await fetchAgain(new URL(name, recipeUrl));
   if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
   const file = await img.blob();
   const photo = await loadPhoto(file, name, MAX_WORKING_SIZE);
