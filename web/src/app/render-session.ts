@@ -35,8 +35,8 @@ export interface SessionEvents {
  * 8 rows. Exported for tests.
  */
 /** The engine time (ms) from which a frame is drawn in bands: `facewarp.bandFromMs` for
- * tests and the benchmark, else 6 ms (a light frame's halves gain less than the pool's
- * messages and the putting together cost, measured on two cores). */
+ * tests (0: every frame, whatever its method), else 6 ms (a light frame's halves gain less
+ * than the pool's messages and the putting together cost, measured on two cores). */
 function bandFrom(): number {
   try {
     const v = globalThis.localStorage?.getItem('facewarp.bandFromMs');
@@ -173,7 +173,13 @@ export class RenderSession {
    */
   private async renderFrame(pose: Pose, preview: boolean, force = false): Promise<FrameResult> {
     const p = this.photoShown;
-    const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || !!this.editor.committed.morph || p.height < 2 * this.all.length || (!force && this.engineMs < this.bandFromMs);
+    // Measured (`npm run bench -- --only pool`, two workers on two cores): heavy piecewise and
+    // smooth frames take 0.72–0.84 of one worker's time in bands; RBF frames 0.90–1.15 (its
+    // work sits in the face's few rows, and each band fits the field again), so they stay whole.
+    const always = force || this.bandFromMs <= 0;
+    const method = this.editor.committed.method ?? 'piecewise';
+    const gains = always || ((method === 'piecewise' || method === 'smooth') && this.engineMs >= this.bandFromMs);
+    const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || !!this.editor.committed.morph || p.height < 2 * this.all.length || !gains;
     if (whole) {
       const f = await this.client.render(pose, preview);
       if (!f.preview || !this.helpers.length) this.engineMs = f.renderMs ?? 0;
