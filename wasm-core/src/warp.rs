@@ -1,4 +1,6 @@
-//! `Warper`: one photo, one anchor set, any method. Holds the derived state (pins,
+//! `Warper`: one photo, one anchor set, any method (about 420 lines: its settings, their
+//! checks and the one render that dispatches to every method belong to one type; each method's
+//! drawing is a file of its own). Holds the derived state (pins,
 //! sigmas, mesh) and the output buffer, so a piecewise frame allocates nothing new once the
 //! buffers exist (RBF and smooth frames allocate their rows and support box per frame).
 
@@ -228,6 +230,12 @@ impl Warper {
         }
         self.rows = if (lo, hi) == (0, h) { None } else { Some((lo, hi)) };
         Ok(())
+    }
+
+    /// Whether `set_rows` narrows what a render draws (the local methods; a global one draws
+    /// every row whatever the band).
+    pub fn draws_bands(&self) -> bool {
+        self.method.is_local()
     }
 
     /// The rows `render` draws (all of them unless `set_rows` said otherwise).

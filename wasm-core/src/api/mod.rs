@@ -183,6 +183,12 @@ impl Warper {
         self.inner.set_rows(lo, hi).map_err(js_error)
     }
 
+    /// Whether `setRows` narrows what a render draws (the method is a local one).
+    #[wasm_bindgen(getter, js_name = drawsBands)]
+    pub fn draws_bands(&self) -> bool {
+        self.inner.draws_bands()
+    }
+
     #[wasm_bindgen(getter)]
     pub fn filter(&self) -> String {
         self.inner.filter().name().to_string()

@@ -31,22 +31,26 @@ import { RenderSession } from './render-session.ts';
 const appWorker = () => new Worker(new URL('../worker/render.worker.ts', import.meta.url), { type: 'module' });
 
 /**
- * How many render workers may draw a frame (each a band of its rows): one per core, up to
- * four. Heavy frames are drawn in bands, light ones by one worker (render-session.ts says
- * when). The tests set `facewarp.renderWorkers` to try another count.
+ * The render pool's settings: how many workers may draw a frame (each a band of its rows),
+ * one per core up to four, and from what engine time a frame is drawn in bands
+ * (render-session.ts says why 6 ms). The tests set `facewarp.renderWorkers` and
+ * `facewarp.bandFromMs` to try others.
  */
-function renderWorkers(): number {
-  let asked = 0;
-  try {
-    asked = Number(localStorage.getItem('facewarp.renderWorkers')) || 0;
-  } catch {
-    // No storage: the default.
-  }
-  return Math.round(Math.max(1, Math.min(8, asked || Math.min(4, navigator.hardwareConcurrency || 1))));
+function poolSettings(): [workers: number, bandFromMs: number] {
+  const asked = (key: string): number | null => {
+    try {
+      const v = localStorage.getItem(key);
+      return v !== null && Number.isFinite(Number(v)) ? Number(v) : null;
+    } catch {
+      return null; // No storage: the defaults.
+    }
+  };
+  const workers = asked('facewarp.renderWorkers') || Math.min(4, navigator.hardwareConcurrency || 1);
+  return [Math.round(Math.max(1, Math.min(8, workers))), asked('facewarp.bandFromMs') ?? 6];
 }
 
 async function main(messages: Messages): Promise<void> {
-  const session = new RenderSession(appWorker, wasmUrl, renderWorkers());
+  const session = new RenderSession(appWorker, wasmUrl, ...poolSettings());
   let ready = false;
   // Each panel adds the services it provides (zoom, export, Find face…) before any runs.
   const services = { ready: () => ready, notice: (t: string) => messages.notice(t) } as Services;

@@ -1,3 +1,5 @@
+// (About 500 lines: the page's one link to its render workers, the pool's bands among them;
+// the band maths, `balance`, and the newest-wins queue, `newestWins`, are small pure pieces.)
 // The page's side of rendering: follows the Editor and keeps the render worker in step
 // with it (the photo, the recipe, the pose being edited, latest wins while dragging), plays
 // the animation through the Player, and starts a new worker when one dies, from the
@@ -6,7 +8,7 @@ import { Recipe } from '../core/index.ts';
 import { codeOf } from '../errors.ts';
 import { positionsOf, sources, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
-import { RenderClient, type WorkerLike } from '../worker/client.ts';
+import { RenderClient, newestWins, type WorkerLike } from '../worker/client.ts';
 import { FULL_PREVIEW_PIXELS, type FrameResult, type MeshInfo, type Pose } from '../worker/protocol.ts';
 
 export type { FrameResult, MeshInfo };
@@ -34,19 +36,6 @@ export interface SessionEvents {
  * per row, piecewise constant), cut again so each band takes an equal share; no band under
  * 8 rows. Exported for tests.
  */
-/** The engine time (ms) from which a frame is drawn in bands: `facewarp.bandFromMs` for
- * tests (0: every frame, whatever its method), else 6 ms (a light frame's halves gain less
- * than the pool's messages and the putting together cost, measured on two cores). */
-function bandFrom(): number {
-  try {
-    const v = globalThis.localStorage?.getItem('facewarp.bandFromMs');
-    if (v !== null && v !== undefined && Number.isFinite(Number(v))) return Number(v);
-  } catch {
-    // No storage: the default.
-  }
-  return 6;
-}
-
 export function balance(cuts: number[], times: number[]): number[] {
   const n = times.length;
   const total = times.reduce((a, b) => a + Math.max(0.01, b), 0);
@@ -81,9 +70,12 @@ export class RenderSession {
    * recipe too, and draws its band of every frame's rows; worker 0 (`client`) draws the
    * first band and does everything else (exports, thumbnails of morphs, the hooks). */
   private helpers: RenderClient[] = [];
-  /** The newest pose waiting for the pool, and whether a frame is being drawn. */
-  private latest: { pose: Pose; preview: boolean; resolve: (f: FrameResult | null) => void; reject: (e: unknown) => void } | null = null;
-  private drawing = false;
+  /** The newest pose wins (`newestWins`): a pose waiting behind the frame being drawn is
+   * replaced (its caller gets null). */
+  private readonly drawNewest = newestWins((j: { pose: Pose; preview: boolean }) => this.renderFrame(j.pose, j.preview));
+  private renderLatest(pose: Pose, preview: boolean): Promise<FrameResult | null> {
+    return this.drawNewest({ pose, preview });
+  }
   private readonly events = new Emitter<SessionEvents>();
   private appliedKey = '';
   private playerKey = '';
@@ -109,6 +101,10 @@ export class RenderSession {
     private readonly wasm: string | ArrayBuffer,
     /** Render workers in all (1: no pool). */
     private readonly poolSize = 1,
+    /** The engine time (ms) from which a piecewise or smooth frame is drawn in bands (0: every
+     * frame, whatever its method; the tests'). Measured on two cores: a light frame's halves
+     * gain less than the pool's messages and the putting together cost. */
+    private readonly bandFromMs = 6,
   ) {
     this.client = this.connect();
     this.player = new Player(
@@ -159,7 +155,6 @@ export class RenderSession {
    * than `bandFromMs` go to worker 0 alone (measured here: the pool's messages and the
    * putting together cost more than a light frame's halves save). */
   private engineMs = 0;
-  private readonly bandFromMs = bandFrom();
 
   /** Every worker of the pool: worker 0 first. */
   private get all(): RenderClient[] {
@@ -182,7 +177,8 @@ export class RenderSession {
     const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || !!this.editor.committed.morph || p.height < 2 * this.all.length || !gains;
     if (whole) {
       const f = await this.client.render(pose, preview);
-      if (!f.preview || !this.helpers.length) this.engineMs = f.renderMs ?? 0;
+      // (A half-size preview says nothing of a whole frame's time.)
+      if (f.width === p?.width) this.engineMs = f.renderMs ?? 0;
       return f;
     }
     const n = this.all.length;
@@ -226,34 +222,6 @@ export class RenderSession {
     return Array.from({ length: n + 1 }, (_, i) => Math.round((i * height) / n));
   }
 
-  /** The newest pose wins: a pose waiting behind the frame being drawn is replaced (its
-   * caller gets null); the next goes to the pool the moment a frame is back. */
-  private renderLatest(pose: Pose, preview: boolean): Promise<FrameResult | null> {
-    return new Promise((resolve, reject) => {
-      this.latest?.resolve(null);
-      this.latest = { pose, preview, resolve, reject };
-      this.pumpLatest();
-    });
-  }
-
-  private pumpLatest(): void {
-    const job = this.latest;
-    if (this.drawing || !job) return;
-    this.latest = null;
-    this.drawing = true;
-    const next = () => {
-      this.drawing = false;
-      this.pumpLatest();
-    };
-    this.renderFrame(job.pose, job.preview).then((f) => {
-      next();
-      job.resolve(f);
-    }, (e) => {
-      next();
-      job.reject(e);
-    });
-  }
-
   /** Follow `editor` from now on: its changes go to the worker and the player. */
   follow(editor: Editor): void {
     this.editor = editor;
@@ -294,9 +262,7 @@ export class RenderSession {
     const v = this.editor.version;
     const frame = this.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, false);
     this.catchingUp = Promise.all([sent, loaded, frame]).then(([, { mesh }, f]) => {
-      this.mesh = mesh;
-      this.editor.engineSigmas = mesh.sigmas;
-      this.emit('mesh', {});
+      this.meshIs(mesh);
       if (!f) return;
       this.showing = 'pose';
       this.lastFrame = f;
@@ -348,6 +314,13 @@ export class RenderSession {
     }
   }
 
+  /** The engine's mesh and sigmas for the recipe just loaded. */
+  private meshIs(mesh: MeshInfo): void {
+    this.mesh = mesh;
+    this.editor.engineSigmas = mesh.sigmas;
+    this.emit('mesh', {});
+  }
+
   /** The worker's recipe follows `d` when the warp settings changed. */
   private async ensureRecipe(d: RecipeDoc): Promise<void> {
     const key = settingsKey(d, this.photoShown);
@@ -357,9 +330,7 @@ export class RenderSession {
       const text = JSON.stringify(d);
       this.recipeText = text;
       const [{ mesh }] = await Promise.all(this.all.map((c) => c.loadRecipe(text, null)));
-      this.mesh = mesh;
-      this.editor.engineSigmas = mesh.sigmas;
-      this.emit('mesh', {});
+      this.meshIs(mesh);
     } catch (e) {
       this.appliedKey = '';
       throw e;

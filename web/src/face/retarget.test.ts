@@ -6,7 +6,7 @@ import { landmarksToAnchors } from './anchors.ts';
 import { OneEuro, SMOOTHING } from './one-euro.ts';
 import { performanceDoc, simplifyTrack, type TrackPose } from './performance.ts';
 import { faceFrame, fromFace, toFace } from './presets.ts';
-import { MODEL_SEES, STABLE, applyAffine, expressionDeltas, fitSimilarity, matchDeltas, meanLandmarks, retargetPose } from './retarget.ts';
+import { MODEL_SEES, STABLE, applyAffine, expressionDeltas, fitSimilarity, meanLandmarks, retargetPose } from './retarget.ts';
 
 const LM: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/astronaut-landmarks.json', import.meta.url), 'utf8'));
 const CURIE: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/solvay-curie-landmarks.json', import.meta.url), 'utf8'));
@@ -146,7 +146,7 @@ describe('match a photo', () => {
   it('gives back the expression of a photo of the same face, wherever it sits in that photo', () => {
     const own = LM;
     const target = transform(smile(LM, 0.12), -15, 2.5, [100, 40]);
-    const d = matchDeltas(own, target, null);
+    const d = expressionDeltas(target, own, null);
     expect(d[54][1]).toBeCloseTo(-0.12, 6);
     expect(d[48][0]).toBeCloseTo(-0.072, 6);
     expect(Math.hypot(...d[30])).toBeLessThan(1e-9);

@@ -149,14 +149,3 @@ export function retargetPose(anchors: AnchorDoc[], deltas: Pair[], intensity: nu
   return out;
 }
 
-/**
- * Match a photo: the expression of the face found on another photo (`target`, 68 landmarks)
- * as deltas for this photo, whose own face was found at `own` (68 landmarks). The target is
- * brought onto `own` by the similarity of the stable points; what differs then is the
- * expression (for the same person; another person's face shape comes along too).
- */
-export function matchDeltas(own: Pair[], target: Pair[], sees: readonly number[] | null = MODEL_SEES): Pair[] {
-  return expressionDeltas(target, own, sees);
-}
-
-export { fromFace, toFace };

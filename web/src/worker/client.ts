@@ -23,7 +23,37 @@ export interface Watchdog {
 
 const WATCHDOG: Watchdog = { silenceMs: 10_000, idlePingMs: 3_000, pingMs: 2_000 };
 const TICK_MS = 500;
-type Job = { pose: Pose; preview: boolean; resolve: (f: FrameResult | null) => void; reject: (e: unknown) => void };
+/**
+ * The newest wins: `draw` runs one job at a time; a job waiting behind the running one is
+ * replaced by a newer one (its caller gets null), and the next goes the moment the running
+ * one's answer is back, before its caller acts on it (the worker draws while the page paints).
+ */
+export function newestWins<J, R>(draw: (job: J) => Promise<R>): (job: J) => Promise<R | null> {
+  let waiting: { job: J; resolve: (r: R | null) => void; reject: (e: unknown) => void } | null = null;
+  let running = false;
+  const pump = (): void => {
+    const w = waiting;
+    if (running || !w) return;
+    waiting = null;
+    running = true;
+    const next = () => {
+      running = false;
+      pump();
+    };
+    draw(w.job).then((r) => {
+      next();
+      w.resolve(r);
+    }, (e) => {
+      next();
+      w.reject(e);
+    });
+  };
+  return (job) => new Promise((resolve, reject) => {
+    waiting?.resolve(null);
+    waiting = { job, resolve, reject };
+    pump();
+  });
+}
 
 /** What `postMessage` needs of a worker (a real one, or a test double). */
 export interface WorkerLike {
@@ -38,8 +68,8 @@ const failed = (message: string): Reply => ({ id: 0, ok: false, error: { code: '
 export class RenderClient {
   private nextId = 1;
   private pending = new Map<number, Pending>();
-  private busy = new Set<number>();
-  private queued = new Map<number, Job>();
+  /** Per session, its newest-wins queue of poses. */
+  private latest = new Map<number, (job: { pose: Pose; preview: boolean }) => Promise<FrameResult | null>>();
   private ready: Promise<unknown>;
   private lastHeard = Date.now();
   private lastTick = Date.now();
@@ -198,33 +228,8 @@ export class RenderClient {
    * behind it (that caller gets null).
    */
   renderLatest(pose: Pose, preview: boolean, session = 0): Promise<FrameResult | null> {
-    return new Promise((resolve, reject) => {
-      this.queued.get(session)?.resolve(null);
-      this.queued.set(session, { pose, preview, resolve, reject });
-      this.pump(session);
-    });
-  }
-
-  private pump(session: number): void {
-    const job = this.queued.get(session);
-    if (this.busy.has(session) || !job) return;
-    this.queued.delete(session);
-    this.busy.add(session);
-    // The next pose goes to the worker the moment this one's frame arrives, before the
-    // page paints it: the worker renders while the page draws.
-    const next = () => {
-      this.busy.delete(session);
-      this.pump(session);
-    };
-    this.render(job.pose, job.preview, session).then(
-      (f) => {
-        next();
-        job.resolve(f);
-      },
-      (e) => {
-        next();
-        job.reject(e);
-      },
-    );
+    let queue = this.latest.get(session);
+    if (!queue) this.latest.set(session, (queue = newestWins(({ pose: p, preview: v }) => this.render(p, v, session))));
+    return queue({ pose, preview });
   }
 }

@@ -42,9 +42,6 @@ export function sessionOf(n: number): Session {
   return s;
 }
 
-/** The methods a frame can be drawn by in bands of rows (`Warper.setRows`). */
-const BANDED = new Set(['piecewise', 'smooth', 'rbf', 'rbf-paper']);
-
 /** Box-filter halving, for the drag preview of a photo past FULL_PREVIEW_PIXELS. */
 function halve(src: Uint8Array, w: number, h: number): { w: number; h: number; data: Uint8Array } {
   const hw = Math.max(1, w >> 1);
@@ -251,10 +248,9 @@ export const sessionHandlers: Handlers = {
       }
     }
     // One band of the frame, for the local methods (the global ones draw every pixel).
-    const band = req.rows && BANDED.has(s.full.method) ? req.rows : null;
+    const band = req.rows && s.full.drawsBands ? req.rows : null;
     s.full.setRows(band ? band[0] : 0, band ? band[1] : s.full.height);
-    const f = frameOf(s.full, s.full, positions, t, req.preview, band);
-    return f;
+    return frameOf(s.full, s.full, positions, t, req.preview, band);
   },
   close: (req) => {
     const s = sessions.get(req.session);
