@@ -1,6 +1,9 @@
 // Frames drawn by a pool of render workers, each its band of rows, put together on the page:
-// what a person sees is the frame one worker draws, pixel for pixel, for every local method.
+// what a person sees is the frame one worker draws, pixel for pixel, for every local method;
+// and a GIF made by the workers side by side is the file one worker makes.
+import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
+import { GifReader } from 'omggif';
 import { grey, openApp, waitShown } from './helpers.ts';
 
 async function framesOf(page: Page, workers: number): Promise<Record<string, number[]>> {
@@ -34,4 +37,32 @@ test('a pool of two render workers shows the frame one worker draws, pixel for p
     // Not a blank frame: the warp changed the photo somewhere.
     expect(new Set(two[method]).size).toBeGreaterThan(50);
   }
+});
+
+test('a GIF made by two workers side by side is the file one worker makes, byte for byte', async ({ page }) => {
+  type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
+  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // Ordered dithering and a transparent-free photo: the frames go straight from the warper.
+  await page.getByLabel('Dithering').selectOption('ordered');
+  const gif = async () => {
+    const download = page.waitForEvent('download', { timeout: 120_000 });
+    await page.getByRole('button', { name: 'Download GIF' }).click();
+    const d = await download;
+    await expect(page.locator('#status')).toContainText('Saved astronaut.gif: 76 frames');
+    return readFileSync((await d.path())!);
+  };
+  const pooled = await gif();
+  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  await page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+  const single = await gif();
+  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  expect(single.length).toBeGreaterThan(100_000);
+  expect(pooled.equals(single)).toBe(true);
+  // A file a decoder reads whole: every frame, the loop.
+  const r = new GifReader(new Uint8Array(pooled));
+  expect([r.width, r.height, r.numFrames(), r.loopCount()]).toEqual([512, 512, 76, 0]);
+  const px = new Uint8Array(512 * 512 * 4);
+  for (let i = 0; i < r.numFrames(); i++) r.decodeAndBlitFrameRGBA(i, px);
 });

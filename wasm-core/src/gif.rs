@@ -128,6 +128,9 @@ pub struct GifWriter {
     prev: Vec<u8>,
     cur: Vec<u8>,
     frames: u32,
+    /// Whether `prev` holds the frame before the next one (written here, or given by
+    /// `follow` to a part that starts mid-file).
+    has_prev: bool,
     /// Bytes handed out by `take_bytes` (the file so far is those plus what the encoder holds).
     taken: usize,
 }
@@ -148,7 +151,7 @@ impl GifWriter {
         if loop_count != 1 {
             encoder.set_repeat(repeat).map_err(gif_err)?;
         }
-        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, taken: 0 })
+        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, has_prev: false, taken: 0 })
     }
 
     pub fn frames(&self) -> u32 {
@@ -184,7 +187,7 @@ impl GifWriter {
         self.palette.map(rgba, self.width, self.dither, &mut cur);
         // The rectangle that differs from the previous frame (all of it for the first).
         let (mut x0, mut y0, mut x1, mut y1) = (0usize, 0usize, w - 1, h - 1);
-        if self.frames > 0 {
+        if self.has_prev {
             let (mut minx, mut miny, mut maxx, mut maxy) = (w, h, 0usize, 0usize);
             for y in 0..h {
                 let (a, b) = (&cur[y * w..(y + 1) * w], &self.prev[y * w..(y + 1) * w]);
@@ -221,6 +224,7 @@ impl GifWriter {
         self.encoder.as_mut().ok_or_else(|| gif_err("already finished"))?.write_frame(&frame).map_err(gif_err)?;
         self.cur = std::mem::replace(&mut self.prev, cur);
         self.frames += 1;
+        self.has_prev = true;
         Ok(())
     }
 
@@ -228,6 +232,49 @@ impl GifWriter {
     pub fn finish(&mut self) -> Result<Vec<u8>> {
         let enc = self.encoder.take().ok_or_else(|| gif_err("already finished"))?;
         enc.into_inner().map_err(gif_err)
+    }
+
+    // A file in parts, written side by side (one render worker each): the first part writes
+    // the header, every later one drops its own and starts from the frame before its first
+    // (`follow`), and all but the last end without the trailer (`finish_part`). Put together
+    // in order, the parts are byte for byte the file one writer makes, because a frame's
+    // bytes depend only on its pixels and the frame before (the changed rectangle).
+
+    /// Drop what is written so far (the header: the size, the palette, the loop count), for a
+    /// part that is not the file's first. Only before the first frame.
+    pub fn drop_header(&mut self) -> Result<()> {
+        if self.frames > 0 || self.has_prev {
+            return Err(gif_err("the header can only be left out before the first frame"));
+        }
+        if let Some(e) = self.encoder.as_mut() {
+            e.get_mut().clear();
+        }
+        Ok(())
+    }
+
+    /// Take `rgba` as the frame shown before the next one, without writing it: a part that
+    /// starts mid-file then writes its first frame as the changed rectangle, as the whole
+    /// file would.
+    pub fn follow(&mut self, rgba: &[u8]) -> Result<()> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        if rgba.len() != w * h * 4 {
+            return Err(CoreError::BadImage(format!("a {}×{} frame needs {} bytes, got {}", w, h, w * h * 4, rgba.len())));
+        }
+        let mut prev = std::mem::take(&mut self.prev);
+        self.palette.map(rgba, self.width, self.dither, &mut prev);
+        self.prev = prev;
+        self.has_prev = true;
+        Ok(())
+    }
+
+    /// The rest of this part's bytes, without the file's trailer (for every part but the
+    /// last, which ends with `finish`).
+    pub fn finish_part(&mut self) -> Result<Vec<u8>> {
+        let mut enc = self.encoder.take().ok_or_else(|| gif_err("already finished"))?;
+        let bytes = std::mem::take(enc.get_mut());
+        // Dropped with an empty buffer: the trailer it writes goes nowhere.
+        drop(enc);
+        Ok(bytes)
     }
 }
 
@@ -303,6 +350,40 @@ mod tests {
         }
         parts.extend(streamed.finish().unwrap());
         assert_eq!(parts, whole.finish().unwrap());
+    }
+
+    #[test]
+    fn a_file_written_in_parts_is_the_same_file() {
+        let (w, h) = (24u32, 16u32);
+        let frame = |k: u32| -> Vec<u8> { (0..w * h).flat_map(|i| [((i + k * 5) * 7 % 256) as u8, (i * 3 % 256) as u8, if k % 4 == 2 { 90 } else { 30 }, 255]).collect() };
+        let make = || GifWriter::new(w, h, Palette::from_rgba(&frame(0), 64), Dither::Ordered, 3).unwrap();
+        let mut whole = make();
+        for k in 0..12 {
+            whole.add_frame(&frame(k), 4).unwrap();
+        }
+        let whole = whole.finish().unwrap();
+        // Cut anywhere, into up to four parts (a part of one frame, the last frame alone).
+        for cuts in [vec![0, 6, 12], vec![0, 1, 2, 11, 12], vec![0, 5, 9, 12], vec![0, 11, 12]] {
+            let mut file = Vec::new();
+            for p in 0..cuts.len() - 1 {
+                let (from, to) = (cuts[p], cuts[p + 1]);
+                let mut g = make();
+                if from > 0 {
+                    g.drop_header().unwrap();
+                    g.follow(&frame(from - 1)).unwrap();
+                }
+                for k in from..to {
+                    g.add_frame(&frame(k), 4).unwrap();
+                    file.extend(g.take_bytes());
+                }
+                file.extend(if to == 12 { g.finish().unwrap() } else { g.finish_part().unwrap() });
+            }
+            assert_eq!(file, whole, "cut at {cuts:?}");
+        }
+        let mut g = make();
+        g.add_frame(&frame(0), 4).unwrap();
+        assert!(g.drop_header().is_err());
+        assert!(g.follow(&frame(0)[4..]).is_err());
     }
 
     #[test]

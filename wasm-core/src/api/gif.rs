@@ -54,6 +54,33 @@ impl GifEncoder {
         self.inner.frames()
     }
 
+    /// A part of a file written by several encoders side by side, not its first: drop the
+    /// header written so far (before the first frame only). Parts put together in order
+    /// are the file one encoder writes.
+    #[wasm_bindgen(js_name = dropHeader)]
+    pub fn drop_header(&mut self) -> Result<(), JsValue> {
+        self.inner.drop_header().map_err(js_error)
+    }
+
+    /// Take these RGBA pixels as the frame before the next one, without writing it (a part
+    /// that starts mid-file).
+    #[wasm_bindgen(js_name = followFrame)]
+    pub fn follow_frame(&mut self, rgba: &[u8]) -> Result<(), JsValue> {
+        self.inner.follow(rgba).map_err(js_error)
+    }
+
+    /// `followFrame` with the last frame `warper` rendered, straight from wasm memory.
+    #[wasm_bindgen(js_name = followWarperFrame)]
+    pub fn follow_warper_frame(&mut self, warper: &Warper) -> Result<(), JsValue> {
+        self.inner.follow(warper.inner.output()).map_err(js_error)
+    }
+
+    /// End a part that is not the file's last: its remaining bytes, without the trailer.
+    #[wasm_bindgen(js_name = finishPart)]
+    pub fn finish_part(&mut self) -> Result<Vec<u8>, JsValue> {
+        self.inner.finish_part().map_err(js_error)
+    }
+
     /// Close the file and return its bytes.
     pub fn finish(&mut self) -> Result<Vec<u8>, JsValue> {
         self.inner.finish().map_err(js_error)

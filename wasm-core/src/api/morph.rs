@@ -109,4 +109,10 @@ impl GifEncoder {
     pub fn add_morph_frame(&mut self, morph: &Morph, delay_cs: u16) -> Result<(), JsValue> {
         self.inner.add_frame(morph.inner.output(), delay_cs).map_err(js_error)
     }
+
+    /// `followFrame` with the last frame `morph` rendered (as `followWarperFrame`).
+    #[wasm_bindgen(js_name = followMorphFrame)]
+    pub fn follow_morph_frame(&mut self, morph: &Morph) -> Result<(), JsValue> {
+        self.inner.follow(morph.inner.output()).map_err(js_error)
+    }
 }

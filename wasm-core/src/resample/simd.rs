@@ -187,9 +187,9 @@ pub unsafe fn shift4(px: *const u32, len: usize, stride: usize, dst: *mut u32, n
     k
 }
 
-/// The interior span loop, eight pixels per iteration, then four if that many are left.
-/// Positions `a + k·d` are in 1/2²⁴ px with the rounding half already added. Returns how
-/// many pixels it wrote (a multiple of 4); the caller does the rest.
+/// The interior span loop, eight pixels per iteration, then four if that many are left,
+/// then the last one to three through [`tail`]. Positions `a + k·d` are in 1/2²⁴ px with
+/// the rounding half already added. Writes all `n` pixels and returns `n`.
 ///
 /// Safety: `px` is an image `stride` pixels wide, every position `a + k·d` (k < n) is
 /// interior (its whole 2×2 block inside), and `dst` has room for `n` pixels.
@@ -209,9 +209,38 @@ pub unsafe fn span4(px: *const u32, stride: usize, dst: *mut u32, n: usize, mut 
     }
     if k + 4 <= n {
         group(px, stride, dst.add(k), ax, ay, dx, dy, fx, fy);
+        (ax, ay) = (ax + 4 * dx, ay + 4 * dy);
         k += 4;
     }
-    k
+    if k < n {
+        tail(px, stride, dst.add(k), n - k, ax, ay, dx, dy);
+    }
+    n
+}
+
+/// The last one to three pixels of a run (positions as in [`span4`]): one group whose
+/// missing lanes repeat the last pixel, so every block read is one the run reads anyway,
+/// stored pixel by pixel. A span's tail costs one group instead of up to three single
+/// pixels (most of a span's overhead where the triangles are small).
+///
+/// Safety: as for [`span4`] with `n = rem`, `1 ≤ rem ≤ 3`.
+#[inline(always)]
+pub unsafe fn tail(px: *const u32, stride: usize, dst: *mut u32, rem: usize, ax: i64, ay: i64, dx: i64, dy: i64) {
+    debug_assert!((1..=3).contains(&rem));
+    let j = |l: usize| l.min(rem - 1) as i64;
+    let (x, y) = (|l: usize| ax.wrapping_add(j(l).wrapping_mul(dx)), |l: usize| ay.wrapping_add(j(l).wrapping_mul(dy)));
+    let at = |l: usize| (y(l) >> 24) as usize * stride + (x(l) >> 24) as usize;
+    let fx = i32x4(x(0) as i32, x(1) as i32, x(2) as i32, x(3) as i32);
+    let fy = i32x4(y(0) as i32, y(1) as i32, y(2) as i32, y(3) as i32);
+    let r = blocks(px, stride, [at(0), at(1), at(2), at(3)], weights(u32x4_shr(fx, 16)), lerp_weights(u32x4_shr(fy, 16)));
+    if rem >= 2 {
+        (dst as *mut u64).write_unaligned(u64x2_extract_lane::<0>(r));
+    } else {
+        dst.write_unaligned(u32x4_extract_lane::<0>(r));
+    }
+    if rem == 3 {
+        dst.add(2).write_unaligned(u32x4_extract_lane::<2>(r));
+    }
 }
 
 /// `filter::sample_filtered` for a pixel whose taps are all inside (bicubic or Lanczos-3):

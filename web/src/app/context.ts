@@ -23,6 +23,10 @@ export interface Stats {
   timeFrames: (n: number, pooled: boolean) => Promise<{ ms: number; engineMs: number }>;
   /** Frames drawn in bands by the pool so far. */
   bandedFrames: () => number;
+  /** The benchmark's: whether a GIF export uses the whole pool (else worker 0 alone). */
+  exportInPool: (on: boolean) => void;
+  /** Exports made by the whole pool so far. */
+  pooledExports: () => number;
   /** Each render worker's wasm memory (bytes). */
   poolWasmBytes: () => Promise<number[]>;
   /** The camera's figures, once its panel is up. */

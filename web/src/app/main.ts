@@ -94,6 +94,8 @@ async function main(messages: Messages): Promise<void> {
     timeFrames: (n, pooled) => session.timeFrames(n, pooled),
     poolWasmBytes: () => session.poolWasmBytes(),
     bandedFrames: () => session.bandedFrames,
+    exportInPool: (on) => void (session.exportInPool = on),
+    pooledExports: () => session.pooledExports,
   };
   (window as unknown as { __facewarp: Stats }).__facewarp = stats;
   const commands = new Commands({ editor, services });

@@ -9,7 +9,8 @@ import { codeOf } from '../errors.ts';
 import { positionsOf, sources, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient, newestWins, type WorkerLike } from '../worker/client.ts';
-import { FULL_PREVIEW_PIXELS, type FrameResult, type MeshInfo, type Pose } from '../worker/protocol.ts';
+import { exportInParts, type ExportHandle } from '../worker/pool-export.ts';
+import { FULL_PREVIEW_PIXELS, type ExportJob, type FrameResult, type MeshInfo, type Pose } from '../worker/protocol.ts';
 
 export type { FrameResult, MeshInfo };
 import type { Editor, Photo } from './editor.ts';
@@ -483,6 +484,28 @@ export class RenderSession {
     }
     const med = (xs: number[]) => xs.sort((a, b) => a - b)[xs.length >> 1];
     return { ms: med(ts), engineMs: med(es) };
+  }
+
+  /** Exports use the whole pool when they can (the benchmark compares with one worker). */
+  exportInPool = true;
+  /** Exports made by the pool so far (the tests'). */
+  pooledExports = 0;
+
+  /**
+   * Export the animation. A GIF of a one-photo recipe is made by every worker of the pool
+   * side by side, each its run of the frames, put together in order (the same file as one
+   * worker's); anything else (a video, frames, a sprite sheet, a morph, whose second photo
+   * only worker 0 holds) by worker 0. Resolves to null if cancelled.
+   */
+  exportAnimation(job: ExportJob, progress: (p: number) => void): ExportHandle {
+    const all = this.all;
+    const morph = !!(JSON.parse(job.recipe) as RecipeDoc).morph;
+    const frames = this.recipe?.frameCount ?? 0;
+    if (this.exportInPool && all.length > 1 && job.kind === 'gif' && !morph && frames >= 2 * all.length) {
+      this.pooledExports++;
+      return exportInParts(all, job, progress);
+    }
+    return this.client.exportAnimation(job, progress);
   }
 
   /** Each pool worker's wasm memory (bytes). */

@@ -15,6 +15,13 @@ export interface ExportJob {
   dither: 'none' | 'ordered';
   /** Base of the output file names. */
   name: string;
+  /**
+   * One part of a GIF made by several workers side by side: part `index` of `of`, a run of
+   * the export's frames (the worker cuts them, `partRange`). The first part holds the
+   * header, the last the trailer; put together in order, the parts are the file one worker
+   * makes. Absent: the whole file.
+   */
+  part?: { index: number; of: number };
 }
 
 export interface ExportFile {

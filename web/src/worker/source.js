@@ -17,6 +17,7 @@
  *   setFilter(name: string): void,
  *   paletteSource(): Uint8Array,
  *   addToGif(gif: any, delay: number): void,
+ *   followInGif(gif: any): void,
  *   secondSources(): Float64Array,
  *   free(): void,
  * }} FrameSource
@@ -45,6 +46,7 @@ export function frameSource(recipe, rgba, second) {
       setFilter: (f) => warper.setFilter(f),
       paletteSource: () => rgba,
       addToGif: (gif, delay) => gif.addWarperFrame(warper, delay),
+      followInGif: (gif) => gif.followWarperFrame(warper),
       secondSources: () => new Float64Array(0),
       free: () => warper.free(),
     };
@@ -60,6 +62,7 @@ export function frameSource(recipe, rgba, second) {
     setFilter: (f) => morph.setFilter(f),
     paletteSource: () => morph.paletteSource(),
     addToGif: (gif, delay) => gif.addMorphFrame(morph, delay),
+    followInGif: (gif) => gif.followMorphFrame(morph),
     secondSources: () => morph.secondSources(),
     free: () => morph.free(),
   };

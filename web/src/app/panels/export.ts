@@ -100,7 +100,7 @@ export function exportPanel(app: AppContext): { update(): void } {
   async function runExport(kind: ExportKind): Promise<void> {
     if (exporting) return;
     const { doc: d, photo } = editor.project;
-    const job = session.worker.exportAnimation({ kind, recipe: JSON.stringify(d), size: longSide(), dither: dither.value as 'none' | 'ordered', name: baseName(photo.name) }, (v) => {
+    const job = session.exportAnimation({ kind, recipe: JSON.stringify(d), size: longSide(), dither: dither.value as 'none' | 'ordered', name: baseName(photo.name) }, (v) => {
       progress.value = v;
       progress.textContent = `${Math.round(v * 100)} %`;
     });

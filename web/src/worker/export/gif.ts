@@ -1,4 +1,5 @@
-// GIF: one global palette from the photo (a morph: both photos), frames streamed into the core's encoder (gif.rs).
+// GIF: one global palette from the photo (a morph: both photos), frames streamed into the
+// core's encoder (gif.rs), the whole file or one part of it (several workers side by side).
 import { GifEncoder, gifDelay } from '../../core/index.ts';
 import { gifLoops } from './layout.js';
 import { FileParts } from './parts.ts';
@@ -10,6 +11,10 @@ export function gifSink(input: SinkInput): Sink {
   const clear = opaque(img.rgba);
   const source = input.palette ?? img.rgba;
   const gif = new GifEncoder(img.width, img.height, clear ? source : onWhite(source), input.dither, gifLoops(input.loopMode, input.loopCount));
+  const { first, last } = input.part ?? { first: true, last: true };
+  // A later part: the first part carries the header (the same palette: every part builds it
+  // from the same pixels).
+  if (!first) gif.dropHeader();
   const delay = gifDelay(input.fps);
   // The file leaves wasm memory frame by frame (a long export would otherwise keep its
   // whole file, and wasm memory never shrinks), into a Blob made in parts.
@@ -21,8 +26,12 @@ export function gifSink(input: SinkInput): Sink {
       else gif.addFrame(onWhite(frame.rgba()), delay);
       parts.push(gif.takeBytes());
     },
+    follow: (frame) => {
+      if (clear) frame.followInGif(gif);
+      else gif.followFrame(onWhite(frame.rgba()));
+    },
     finish: async () => {
-      parts.push(gif.finish());
+      parts.push(last ? gif.finish() : gif.finishPart());
       return [{ name: `${input.name}.gif`, type: 'image/gif', bytes: parts.finish('image/gif') }];
     },
     close: () => gif.free(),

@@ -24,6 +24,26 @@ export function exportOrder(kind, frameCount, playbackOrder) {
 }
 
 /**
+ * The run of an export's `count` frames (export order) that part `index` of `of` writes, as
+ * `[from, to)`: equal runs, the longer ones last. Only formats whose file can be written in
+ * parts are (GIF: `partsAllowed`).
+ * @param {number} count
+ * @param {number} index
+ * @param {number} of
+ * @returns {[number, number]}
+ */
+export function partRange(count, index, of) {
+  return [Math.floor((index * count) / of), Math.floor(((index + 1) * count) / of)];
+}
+
+/** Whether an export of this kind can be made in parts side by side (a GIF's frames need
+ * only the frame before them; a video's encoder and a zip's index are one stream).
+ * @param {'gif' | 'mp4' | 'webm' | 'frames' | 'sprite'} kind */
+export function partsAllowed(kind) {
+  return kind === 'gif';
+}
+
+/**
  * How many times a GIF plays: once for a recipe that plays once, else its loop count
  * (0 = forever).
  * @param {string} loopMode

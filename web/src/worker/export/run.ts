@@ -7,8 +7,8 @@ import type { Job } from '../serve.ts';
 import type { SessionPhoto } from '../session.ts';
 import { frameSource } from '../source.js';
 import type { ExportJob, ExportResult } from '../protocol.ts';
-import { exportOrder } from './layout.js';
-import type { ExportImage, Sink, SinkInput } from './sink.ts';
+import { exportOrder, partRange, partsAllowed } from './layout.js';
+import type { ExportImage, Frame, Sink, SinkInput } from './sink.ts';
 
 /** The photo resized (high-quality, by the browser) so its long side is `size`. */
 async function photoAt(photo: SessionPhoto, size: number): Promise<ExportImage> {
@@ -61,6 +61,14 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
   const times = recipe.frameTimes();
   const playback = Array.from(recipe.playbackOrder());
   const order = exportOrder(job.kind, times.length, playback);
+  // A part (several workers side by side): this worker's run of the frames.
+  const part = job.part;
+  if (part && (!partsAllowed(job.kind) || !(Number.isInteger(part.index) && Number.isInteger(part.of) && part.of >= 1 && part.index >= 0 && part.index < part.of))) {
+    source.free();
+    recipe.free();
+    throw new FacewarpError('BAD_PARAMETER', `a ${job.kind} export cannot be made in parts (part ${part.index} of ${part.of})`);
+  }
+  const [from, to] = part ? partRange(order.length, part.index, part.of) : [0, order.length];
   let sink: Sink | null = null;
   // Frames stream into the sink one at a time (nothing is held per frame), so memory stays
   // flat however long the animation; ping-pong renders the way back again.
@@ -68,19 +76,26 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
     sink = await sinkFor(job.kind, {
       name: job.name, dither: job.dither, fps: recipe.fps, loopMode: recipe.loopMode, loopCount: recipe.loopCount,
       frameCount: times.length, playbackOrder: playback, image: img, palette: source.morph ? source.paletteSource() : undefined,
+      part: { first: !part || part.index === 0, last: !part || part.index === part.of - 1 },
     });
-    for (let i = 0; i < order.length; i++) {
+    const frame = (k: number) => {
+      source.render(recipe.positionsAt(times[k]), times[k]).free();
+      let copy: Uint8Array | null = null;
+      return { rgba: () => (copy ??= source.output()), addToGif: (gif, delay) => source.addToGif(gif, delay), followInGif: (gif) => source.followInGif(gif) } satisfies Frame;
+    };
+    // A part that starts mid-file starts from the frame before its first, as the whole file
+    // would (its first frame is written as what changed since then).
+    if (from > 0 && from < to) sink.follow?.(frame(order[from - 1]));
+    for (let i = from; i < to; i++) {
       await ctl.yield();
       if (ctl.cancelled()) return null;
       ctl.checkEngine();
       const k = order[i];
-      source.render(recipe.positionsAt(times[k]), times[k]).free();
-      let copy: Uint8Array | null = null;
-      await sink.add({ rgba: () => (copy ??= source.output()), addToGif: (gif, delay) => source.addToGif(gif, delay) }, i, k);
-      ctl.progress((i + 1) / (order.length + 1));
+      await sink.add(frame(k), i, k);
+      ctl.progress((i + 1 - from) / (to - from + 1));
     }
     const files = await sink.finish();
-    return { files, width: img.width, height: img.height, frames: order.length };
+    return { files, width: img.width, height: img.height, frames: to - from };
   } finally {
     sink?.close();
     source.free();

@@ -13,11 +13,16 @@ export interface ExportImage {
 export interface Frame {
   rgba(): Uint8Array;
   addToGif(gif: GifEncoder, delayCs: number): void;
+  /** Take this frame as the one before the next (not written): a part's start. */
+  followInGif(gif: GifEncoder): void;
 }
 
 export interface Sink {
   /** `index`: position in the export; `k`: the animation frame. */
   add(frame: Frame, index: number, k: number): Promise<void>;
+  /** A part that starts mid-file: the frame shown just before its first (not written).
+   * Only sinks that can be made in parts (GIF) have it. */
+  follow?(frame: Frame): void;
   finish(): Promise<ExportFile[]>;
   close(): void;
 }
@@ -36,4 +41,7 @@ export interface SinkInput {
   image: ExportImage;
   /** Pixels to build the GIF palette from (a morph's two photos), if not the photo's. */
   palette?: Uint8Array;
+  /** Whether this is the file's first part (with the header) and its last (with the end):
+   * both for a whole file. */
+  part?: { first: boolean; last: boolean };
 }

@@ -2,7 +2,7 @@ import { unzipSync, strFromU8 } from 'fflate';
 import { GifReader } from 'omggif';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../core/node.js';
-import { exportOrder, frameFileName, gifLoops, spriteGrid } from './layout.js';
+import { exportOrder, frameFileName, gifLoops, partRange, partsAllowed, spriteGrid } from './layout.js';
 import { framesSink } from './frames.ts';
 import { gifSink } from './gif.ts';
 import { spriteSink } from './sprite.ts';
@@ -50,6 +50,62 @@ describe('export layout rules (shared with the CLI)', () => {
   });
 });
 
+describe('a GIF made in parts, side by side', () => {
+  it('cuts the frames into runs that cover them once, in order', () => {
+    for (const [count, of] of [[300, 2], [7, 3], [2, 4], [1000, 4], [1, 1]]) {
+      const runs = Array.from({ length: of }, (_, i) => partRange(count, i, of));
+      expect(runs[0][0]).toBe(0);
+      expect(runs[of - 1][1]).toBe(count);
+      for (let i = 1; i < of; i++) expect(runs[i][0]).toBe(runs[i - 1][1]);
+      const sizes = runs.map(([a, b]) => b - a);
+      expect(Math.max(...sizes) - Math.min(...sizes)).toBeLessThanOrEqual(1);
+    }
+    expect(partsAllowed('gif')).toBe(true);
+    for (const k of ['mp4', 'webm', 'frames', 'sprite'] as const) expect(partsAllowed(k)).toBe(false);
+  });
+
+  // Frames that move a block across a textured photo, so every frame's changed rectangle
+  // depends on the frame before it.
+  const moving = (k: number, a = 255) => {
+    const px = new Uint8Array(W * H * 4);
+    for (let y = 0; y < H; y++) for (let x = 0; x < W; x++) {
+      const inBlock = x >= k % 20 && x < (k % 20) + 4 && y >= 3 && y < 9;
+      px.set(inBlock ? [220, 30, 40, a] : [(x * 9) % 256, (y * 13) % 256, 90, a], (y * W + x) * 4);
+    }
+    return px;
+  };
+  async function file(parts: number, a: number): Promise<Uint8Array> {
+    const order = [0, 1, 2, 3, 4, 5, 6, 7, 8, 7, 6, 5, 4, 3, 2, 1];
+    const bytes: Uint8Array[] = [];
+    for (let p = 0; p < parts; p++) {
+      const [from, to] = partRange(order.length, p, parts);
+      const sink = gifSink(input({ frameCount: 9, playbackOrder: order, image: { width: W, height: H, rgba: moving(0, a) }, part: { first: p === 0, last: p === parts - 1 } }));
+      const frame = (k: number): Frame => {
+        const px = moving(k, a);
+        return { rgba: () => px, addToGif: (gif, delay) => gif.addFrame(px, delay), followInGif: (gif) => gif.followFrame(px) };
+      };
+      if (from > 0) sink.follow!(frame(order[from - 1]));
+      for (let i = from; i < to; i++) await sink.add(frame(order[i]), i, order[i]);
+      const [f] = await sink.finish();
+      sink.close();
+      bytes.push(await bytesOf(f));
+    }
+    const out = new Uint8Array(bytes.reduce((n, b) => n + b.length, 0));
+    let at = 0;
+    for (const b of bytes) (out.set(b, at), (at += b.length));
+    return out;
+  }
+
+  it('the parts put together are the file one sink makes, byte for byte (opaque and transparent photos)', async () => {
+    for (const a of [255, 128]) {
+      const whole = await file(1, a);
+      const gif = new GifReader(whole);
+      expect(gif.numFrames()).toBe(16);
+      for (const parts of [2, 3, 4]) expect(Buffer.from(await file(parts, a)).equals(Buffer.from(whole))).toBe(true);
+    }
+  });
+});
+
 describe('export sinks', () => {
   it('GIF: every frame in playback order, played loopCount times, straight from the warper', async () => {
     const order = [0, 1, 2, 3, 4, 3, 2, 1];
@@ -57,7 +113,7 @@ describe('export sinks', () => {
     const warper = new core.Warper(W, H, solid(128));
     for (let i = 0; i < order.length; i++) {
       warper.render(new Float64Array(0)).free();
-      await sink.add({ rgba: () => warper.output(), addToGif: (gif, delay) => gif.addWarperFrame(warper, delay) }, i, order[i]);
+      await sink.add({ rgba: () => warper.output(), addToGif: (gif, delay) => gif.addWarperFrame(warper, delay), followInGif: (gif) => gif.followWarperFrame(warper) }, i, order[i]);
     }
     const [file] = await sink.finish();
     sink.close();
@@ -73,7 +129,7 @@ describe('export sinks', () => {
   it('GIF of a transparent photo: composited onto white', async () => {
     const clear = solid(0, 0);
     const sink = gifSink(input({ loopMode: 'once', image: { width: W, height: H, rgba: clear } }));
-    await sink.add({ rgba: () => clear, addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, 0, 0);
+    await sink.add({ rgba: () => clear, addToGif: () => { throw new Error('not opaque: rgba() expected'); }, followInGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, 0, 0);
     const [file] = await sink.finish();
     sink.close();
     const gif = new GifReader(await bytesOf(file));
@@ -85,7 +141,7 @@ describe('export sinks', () => {
 
   it('PNG frames: each animation frame once, named by its index, with a manifest', async () => {
     const sink = framesSink(input(), async (rgba) => new Uint8Array([rgba[0]]));
-    for (const [i, k] of [0, 1, 2, 3, 4, 3, 2].entries()) await sink.add({ rgba: () => solid(10 * k), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, i, k);
+    for (const [i, k] of [0, 1, 2, 3, 4, 3, 2].entries()) await sink.add({ rgba: () => solid(10 * k), addToGif: () => { throw new Error('not opaque: rgba() expected'); }, followInGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, i, k);
     const [file] = await sink.finish();
     expect(file.name).toBe('face-frames.zip');
     const zip = unzipSync(await bytesOf(file));
@@ -100,7 +156,7 @@ describe('export sinks', () => {
       sheet = { rgba: rgba.slice(), w, h };
       return new Uint8Array([1]);
     });
-    for (let k = 0; k < 5; k++) await sink.add({ rgba: () => solid(40 * k, 200), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, k, k);
+    for (let k = 0; k < 5; k++) await sink.add({ rgba: () => solid(40 * k, 200), addToGif: () => { throw new Error('not opaque: rgba() expected'); }, followInGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, k, k);
     const [png, json] = await sink.finish();
     expect([png.name, json.name]).toEqual(['face-sprites.png', 'face-sprites.json']);
     const s = sheet!;
@@ -123,7 +179,7 @@ describe('export sinks', () => {
     });
     const frame = (k: number) => { const px = new Uint8Array(w * h * 4); px.fill(k % 251); return px; };
     for (let k = 0; k < 300; k++) {
-      await sink.add({ rgba: () => frame(k), addToGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, k, k);
+      await sink.add({ rgba: () => frame(k), addToGif: () => { throw new Error('not opaque: rgba() expected'); }, followInGif: () => { throw new Error('not opaque: rgba() expected'); } } as Frame, k, k);
       // A sheet is encoded as soon as the next begins: never more than one held.
       expect(encoded.length).toBe(Math.floor(k / 104));
     }
