@@ -495,7 +495,7 @@ async function browserBench() {
     const dl = page.waitForEvent('download', { timeout: 600_000 });
     await page.getByRole('button', { name: 'Download GIF' }).click();
     await dl;
-    results.browser.export300Ms = Date.now() - exportStart;
+    results.browser.export300PoolMs = Date.now() - exportStart;
     results.browser.exportWasmMB = (await page.evaluate(() => window.__facewarp.workerWasmBytes())) / 2 ** 20;
     // Playing 1000 frames at 1024²: the tab's memory (its renderer process, the worker
     // included) every 4 s, and the frames shown per second. Frames past the player's budget
@@ -603,6 +603,47 @@ async function poolBench() {
       }
     }
     results.pool.wasmMB = (await page.evaluate(() => window.__facewarp.poolWasmBytes())).map((b) => b / 2 ** 20);
+    await page.close();
+    // A 300-frame GIF at 1024² (the sample's recipe): worker 0 alone, then the whole pool
+    // (its default size, one worker per core up to four) side by side, each its run of the
+    // frames; twice each, alternating, the faster of each pair.
+    {
+      const p = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+      await p.goto('http://127.0.0.1:4173/');
+      await p.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+      await open1024(p);
+      await p.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
+      await p.waitForTimeout(800);
+      await p.locator('#frames').fill('300');
+      await p.locator('#frames').press('Enter');
+      await p.getByLabel('Export size').selectOption('0');
+      await p.getByLabel('Dithering').selectOption('none');
+      const gifMs = async (pooled) => {
+        await p.evaluate((on) => window.__facewarp.exportInPool(on), pooled);
+        const t0 = Date.now();
+        const dl = p.waitForEvent('download', { timeout: 600_000 });
+        await p.getByRole('button', { name: 'Download GIF' }).click();
+        const d = await dl;
+        const ms = Date.now() - t0;
+        await p.waitForFunction(() => document.getElementById('gif-progress').hidden);
+        return { ms, bytes: statSync(await d.path()).size };
+      };
+      const one = [];
+      const pooled = [];
+      for (let i = 0; i < 2; i++) {
+        one.push(await gifMs(false));
+        pooled.push(await gifMs(true));
+      }
+      results.pool.export300 = {
+        workers: (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length,
+        oneMs: Math.min(...one.map((x) => x.ms)),
+        poolMs: Math.min(...pooled.map((x) => x.ms)),
+        sameSize: one.concat(pooled).every((x) => x.bytes === one[0].bytes),
+        bytes: one[0].bytes,
+        runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms) },
+      };
+      await p.close();
+    }
     await browser.close();
   } finally {
     server.kill();
@@ -730,7 +771,7 @@ for (const m of ['piecewise', 'rbf']) console.log(`  drag at 2048×2048: ${m} ${
   }
   if (p) console.log(`  playing 1000 frames at 1024²: tab memory ${p.baseMB.toFixed(0)} MB before, then ${p.samples.map((x) => `${x.s.toFixed(0)} s: ${x.mb.toFixed(0)} MB (cache ${x.cacheMB.toFixed(0)})`).join(', ')}; ${p.fps.toFixed(1)} frames/s shown (the recipe's 25)`);
 }
-console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300Ms / 1000).toFixed(1)} s): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);
+console.log(`  worker wasm memory editing a 1024² photo: ${results.browser.editWasmMB?.toFixed(1)} MB; after a 300-frame GIF export at 1024² (${(results.browser.export300PoolMs / 1000).toFixed(1)} s, the whole pool): ${results.browser.exportWasmMB?.toFixed(1)} MB (target < 64 MB, flat)`);
 console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² astronaut: ${results.browser.faceDetectMs?.toFixed(0)} ms per detection (first press, model load included: ${results.browser.faceFirstMs?.toFixed(0)} ms)`);
 {
   const p = results.pool;
@@ -738,6 +779,8 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
     console.log(`  render-worker pool (${p.workers} workers, each a band of rows) against one worker, 1024², ms per frame on the page's clock (engine's part, the slowest band's); target pool ≤ 0.6 × one:`);
     for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} ×`);
     console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
+    const e = p.export300;
+    if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
   }
 }
 {

@@ -44,11 +44,18 @@ fn sample_factor(pixels: usize) -> i32 {
     (pixels / 25_000).clamp(1, 10) as i32
 }
 
+/// The most pixels the palette is learnt from (1024²): a larger photo gives every `k`-th
+/// pixel. Measured on the astronaut: at 2048² the palette took 3.4 × as long as at 1024²
+/// (0.52 s natively, 1.8 s in an export) for 0.05 dB; 512² pixels would lose 0.9 dB at 1024².
+const PALETTE_PIXELS: usize = 1024 * 1024;
+
 impl Palette {
     /// Build from RGBA pixels (alpha ignored).
     pub fn from_rgba(rgba: &[u8], colors: usize) -> Palette {
         let colors = colors.clamp(2, 256);
-        let opaque: Vec<u8> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+        let n = rgba.len() / 4;
+        let k = n.div_ceil(PALETTE_PIXELS).max(1);
+        let opaque: Vec<u8> = rgba.chunks_exact(4).step_by(k).flat_map(|p| [p[0], p[1], p[2], 255]).collect();
         let nq = NeuQuant::new(sample_factor(opaque.len() / 4), colors, &opaque);
         let rgb = nq.color_map_rgb();
         Palette::from_colors(rgb)
@@ -94,28 +101,78 @@ impl Palette {
 
     /// Map a whole RGBA frame to palette indices.
     pub fn map(&mut self, rgba: &[u8], width: u32, dither: Dither, out: &mut Vec<u8>) {
+        let w = (width as usize).max(1);
         out.clear();
-        out.reserve(rgba.len() / 4);
+        out.resize(rgba.len() / 4, 0);
+        for (y, (row, o)) in rgba.chunks(4 * w).zip(out.chunks_mut(w)).enumerate() {
+            self.map_row(row, 0, y, dither, o);
+        }
+    }
+
+    /// Map the pixels `row` (RGBA), which start at column `x0` of row `y`, into `out`.
+    /// Ordered dithering's threshold follows the pixel's place in the frame.
+    fn map_row(&mut self, row: &[u8], x0: usize, y: usize, dither: Dither, out: &mut [u8]) {
         const BAYER: [[i16; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
         match dither {
             Dither::None => {
-                for p in rgba.chunks_exact(4) {
-                    out.push(self.index(p[0], p[1], p[2]));
+                for (p, o) in row.chunks_exact(4).zip(out.iter_mut()) {
+                    *o = self.index(p[0], p[1], p[2]);
                 }
             }
             Dither::Ordered => {
-                // Row by row, so the threshold needs no division per pixel.
-                for (y, row) in rgba.chunks(4 * (width as usize).max(1)).enumerate() {
-                    // Threshold in [-8, +7] levels, about half a palette step on a photo.
-                    let t = BAYER[y & 3].map(|v| v - 8);
-                    for (x, p) in row.chunks_exact(4).enumerate() {
-                        let f = |v: u8| (v as i16 + t[x & 3]).clamp(0, 255) as u8;
-                        out.push(self.index(f(p[0]), f(p[1]), f(p[2])));
-                    }
+                // Threshold in [-8, +7] levels, about half a palette step on a photo.
+                let t = BAYER[y & 3].map(|v| v - 8);
+                for (x, (p, o)) in row.chunks_exact(4).zip(out.iter_mut()).enumerate() {
+                    let t = t[(x0 + x) & 3];
+                    let f = |v: u8| (v as i16 + t).clamp(0, 255) as u8;
+                    *o = self.index(f(p[0]), f(p[1]), f(p[2]));
                 }
             }
         }
     }
+}
+
+/// A rectangle of pixels, inclusive: (x0, y0, x1, y1).
+pub type Rect = (usize, usize, usize, usize);
+
+/// A frame's photo and, when known, where the frame may differ from it (None inside: nowhere).
+type Over<'a> = Option<(&'a [u8], Option<Option<Rect>>)>;
+
+/// The smallest rectangle outside which `a` and `b` (RGBA, `w` pixels a row) are equal;
+/// None if they are equal everywhere. Whole rows compare as memory; a row that differs is
+/// searched from both ends.
+fn differing_rect(a: &[u8], b: &[u8], w: usize) -> Option<Rect> {
+    let mut r: Option<Rect> = None;
+    for (y, (ra, rb)) in a.chunks_exact(4 * w).zip(b.chunks_exact(4 * w)).enumerate() {
+        if ra == rb {
+            continue;
+        }
+        let (pa, pb) = (ra.chunks_exact(4), rb.chunks_exact(4));
+        let first = pa.clone().zip(pb.clone()).position(|(p, q)| p != q).unwrap_or(0);
+        let last = w - 1 - pa.rev().zip(pb.rev()).position(|(p, q)| p != q).unwrap_or(0);
+        r = Some(match r {
+            None => (first, y, last, y),
+            Some((x0, y0, x1, _)) => (x0.min(first), y0, x1.max(last), y),
+        });
+    }
+    r
+}
+
+fn union(a: Option<Rect>, b: Option<Rect>) -> Option<Rect> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))),
+        (a, None) => a,
+        (None, b) => b,
+    }
+}
+
+/// Where the previous frame may differ from the photo the frames are warped from.
+#[derive(Clone, Copy)]
+enum Known {
+    /// Not known (a frame given without its photo): compare whole frames.
+    Nothing,
+    /// Equal to the photo outside this rectangle (None: equal everywhere).
+    Within(Option<Rect>),
 }
 
 /// Streams frames into a GIF held in memory.
@@ -131,6 +188,12 @@ pub struct GifWriter {
     /// Whether `prev` holds the frame before the next one (written here, or given by
     /// `follow` to a part that starts mid-file).
     has_prev: bool,
+    /// The photo's own indices, for frames given with the photo they are warped from
+    /// (`add_frame_over`), and which photo that is (see `photo_key`).
+    base: Vec<u8>,
+    base_key: Option<(usize, usize, u64)>,
+    /// Where `prev` may differ from that photo.
+    prev_known: Known,
     /// Bytes handed out by `take_bytes` (the file so far is those plus what the encoder holds).
     taken: usize,
 }
@@ -151,7 +214,7 @@ impl GifWriter {
         if loop_count != 1 {
             encoder.set_repeat(repeat).map_err(gif_err)?;
         }
-        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, has_prev: false, taken: 0 })
+        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, has_prev: false, base: Vec::new(), base_key: None, prev_known: Known::Nothing, taken: 0 })
     }
 
     pub fn frames(&self) -> u32 {
@@ -179,27 +242,98 @@ impl GifWriter {
     /// Add one RGBA frame shown for `delay_cs` centiseconds (at least 2: browsers slow
     /// shorter delays down to 10).
     pub fn add_frame(&mut self, rgba: &[u8], delay_cs: u16) -> Result<()> {
+        self.add(rgba, None, delay_cs)
+    }
+
+    /// `add_frame` for a frame warped from `photo` (the same photo every time, as a
+    /// warper's frames are): where the frame is still the photo, the photo's indices are
+    /// used (mapped once), and only where this frame or the last one differs from it is
+    /// compared. The same file as `add_frame`, byte for byte, for much less work when only a
+    /// face moves.
+    /// `changed`: where the frame may differ from the photo, when the caller knows (the
+    /// warper does: `Warper::dirty`); else it is found by comparing.
+    pub fn add_frame_over(&mut self, rgba: &[u8], photo: &[u8], changed: Option<Option<Rect>>, delay_cs: u16) -> Result<()> {
+        self.add(rgba, Some((photo, changed)), delay_cs)
+    }
+
+    fn check(&self, rgba: &[u8]) -> Result<()> {
         let (w, h) = (self.width as usize, self.height as usize);
         if rgba.len() != w * h * 4 {
             return Err(CoreError::BadImage(format!("a {}×{} frame needs {} bytes, got {}", w, h, w * h * 4, rgba.len())));
         }
+        Ok(())
+    }
+
+    /// Which photo this is, cheaply: where it lives, its length, and a few thousand of its
+    /// pixels (a warper's photo stays where it is as long as the warper lives).
+    fn photo_key(photo: &[u8]) -> (usize, usize, u64) {
+        let step = (photo.len() / 4 / 4096).max(1) * 4;
+        let sum = photo.chunks_exact(4).step_by(step / 4).fold(0xcbf2_9ce4_8422_2325u64, |h, p| (h ^ u32::from_le_bytes([p[0], p[1], p[2], p[3]]) as u64).wrapping_mul(0x100_0000_01b3));
+        (photo.as_ptr() as usize, photo.len(), sum)
+    }
+
+    /// The frame's indices into `out`, and where it differs from `photo` when given.
+    fn indices(&mut self, rgba: &[u8], over: Over, out: &mut Vec<u8>) -> Result<Known> {
+        self.check(rgba)?;
+        let Some((photo, changed)) = over else {
+            self.palette.map(rgba, self.width, self.dither, out);
+            return Ok(Known::Nothing);
+        };
+        self.check(photo)?;
+        let key = Self::photo_key(photo);
+        if self.base_key != Some(key) {
+            let mut base = std::mem::take(&mut self.base);
+            self.palette.map(photo, self.width, self.dither, &mut base);
+            self.base = base;
+            self.base_key = Some(key);
+            // A frame before this one was over another photo (or none): compare it whole.
+            self.prev_known = Known::Nothing;
+        }
+        let w = self.width as usize;
+        let r = changed.unwrap_or_else(|| differing_rect(rgba, photo, w));
+        out.clear();
+        out.extend_from_slice(&self.base);
+        if let Some((x0, y0, x1, y1)) = r {
+            for y in y0..=y1 {
+                let (a, b) = (y * w + x0, y * w + x1 + 1);
+                self.palette.map_row(&rgba[4 * a..4 * b], x0, y, self.dither, &mut out[a..b]);
+            }
+        }
+        Ok(Known::Within(r))
+    }
+
+    fn add(&mut self, rgba: &[u8], photo: Over, delay_cs: u16) -> Result<()> {
+        let (w, h) = (self.width as usize, self.height as usize);
         let mut cur = std::mem::take(&mut self.cur);
-        self.palette.map(rgba, self.width, self.dither, &mut cur);
-        // The rectangle that differs from the previous frame (all of it for the first).
+        let known = match self.indices(rgba, photo, &mut cur) {
+            Ok(k) => k,
+            Err(e) => {
+                self.cur = cur;
+                return Err(e);
+            }
+        };
+        // The rectangle that differs from the previous frame (all of it for the first): only
+        // where either frame may differ from the photo, when both are known that way.
         let (mut x0, mut y0, mut x1, mut y1) = (0usize, 0usize, w - 1, h - 1);
         if self.has_prev {
+            let within = match (known, self.prev_known) {
+                (Known::Within(a), Known::Within(b)) => union(a, b),
+                _ => Some((0, 0, w - 1, h - 1)),
+            };
             let (mut minx, mut miny, mut maxx, mut maxy) = (w, h, 0usize, 0usize);
-            for y in 0..h {
-                let (a, b) = (&cur[y * w..(y + 1) * w], &self.prev[y * w..(y + 1) * w]);
-                if a == b {
-                    continue;
+            if let Some((ux0, uy0, ux1, uy1)) = within {
+                for y in uy0..=uy1 {
+                    let (a, b) = (&cur[y * w + ux0..y * w + ux1 + 1], &self.prev[y * w + ux0..y * w + ux1 + 1]);
+                    if a == b {
+                        continue;
+                    }
+                    let first = ux0 + a.iter().zip(b).position(|(p, q)| p != q).unwrap_or(0);
+                    let last = ux1 - a.iter().rev().zip(b.iter().rev()).position(|(p, q)| p != q).unwrap_or(0);
+                    minx = minx.min(first);
+                    maxx = maxx.max(last);
+                    miny = miny.min(y);
+                    maxy = maxy.max(y);
                 }
-                let first = a.iter().zip(b).position(|(p, q)| p != q).unwrap_or(0);
-                let last = w - 1 - a.iter().rev().zip(b.iter().rev()).position(|(p, q)| p != q).unwrap_or(0);
-                minx = minx.min(first);
-                maxx = maxx.max(last);
-                miny = miny.min(y);
-                maxy = maxy.max(y);
             }
             if minx > maxx {
                 // Nothing changed: a 1×1 frame that repeats the pixel keeps the frame count and timing.
@@ -225,6 +359,7 @@ impl GifWriter {
         self.cur = std::mem::replace(&mut self.prev, cur);
         self.frames += 1;
         self.has_prev = true;
+        self.prev_known = known;
         Ok(())
     }
 
@@ -254,15 +389,12 @@ impl GifWriter {
 
     /// Take `rgba` as the frame shown before the next one, without writing it: a part that
     /// starts mid-file then writes its first frame as the changed rectangle, as the whole
-    /// file would.
-    pub fn follow(&mut self, rgba: &[u8]) -> Result<()> {
-        let (w, h) = (self.width as usize, self.height as usize);
-        if rgba.len() != w * h * 4 {
-            return Err(CoreError::BadImage(format!("a {}×{} frame needs {} bytes, got {}", w, h, w * h * 4, rgba.len())));
-        }
+    /// file would. `photo`: as for `add_frame_over`.
+    pub fn follow(&mut self, rgba: &[u8], photo: Option<(&[u8], Option<Option<Rect>>)>) -> Result<()> {
         let mut prev = std::mem::take(&mut self.prev);
-        self.palette.map(rgba, self.width, self.dither, &mut prev);
+        let known = self.indices(rgba, photo, &mut prev);
         self.prev = prev;
+        self.prev_known = known?;
         self.has_prev = true;
         Ok(())
     }
@@ -370,7 +502,7 @@ mod tests {
                 let mut g = make();
                 if from > 0 {
                     g.drop_header().unwrap();
-                    g.follow(&frame(from - 1)).unwrap();
+                    g.follow(&frame(from - 1), None).unwrap();
                 }
                 for k in from..to {
                     g.add_frame(&frame(k), 4).unwrap();
@@ -383,7 +515,76 @@ mod tests {
         let mut g = make();
         g.add_frame(&frame(0), 4).unwrap();
         assert!(g.drop_header().is_err());
-        assert!(g.follow(&frame(0)[4..]).is_err());
+        assert!(g.follow(&frame(0)[4..], None).is_err());
+    }
+
+    #[test]
+    fn frames_over_their_photo_make_the_same_file() {
+        // Frames that are the photo but for a few rectangles (here and there, at the edges,
+        // none at all), with and without dithering, whole and in parts, some given without
+        // their photo and one over another photo: every file is the plain one, byte for byte.
+        let (w, h) = (37u32, 23u32);
+        let mut rnd = crate::resample::xorshift(0x5eed_1234_abcd_0042);
+        let photo: Vec<u8> = (0..w * h).flat_map(|i| [(i * 7 % 256) as u8, (i * 3 % 200) as u8, (i * 11 % 256) as u8, 255]).collect();
+        let other: Vec<u8> = photo.iter().map(|v| v.wrapping_add(40)).collect();
+        let frames: Vec<Vec<u8>> = (0..40)
+            .map(|k| {
+                let mut f = photo.clone();
+                if k % 9 == 4 {
+                    return f;
+                }
+                for _ in 0..(rnd() % 3) {
+                    let (x0, y0) = ((rnd() % w as u64) as u32, (rnd() % h as u64) as u32);
+                    let (x1, y1) = ((x0 + (rnd() % 12) as u32).min(w - 1), (y0 + (rnd() % 9) as u32).min(h - 1));
+                    for y in y0..=y1 {
+                        for x in x0..=x1 {
+                            let i = ((y * w + x) * 4) as usize;
+                            f[i..i + 3].copy_from_slice(&[(rnd() % 256) as u8, 200, (k * 5 % 256) as u8]);
+                        }
+                    }
+                }
+                f
+            })
+            .collect();
+        let photo_of = |k: usize| if k == 20 { None } else if k == 30 { Some(&other) } else { Some(&photo) };
+        // Where each frame differs from its photo, given for some frames (as a warper gives
+        // it: a rectangle a little larger than the change, or the whole frame) and found for the rest.
+        let hint = |k: usize| -> Option<Option<Rect>> {
+            let found = photo_of(k).map(|ph| differing_rect(&frames[k], ph, w as usize))?;
+            match k % 3 {
+                0 => None,
+                1 => Some(found.map(|(x0, y0, x1, y1)| (x0.saturating_sub(2), y0.saturating_sub(1), (x1 + 3).min(w as usize - 1), (y1 + 1).min(h as usize - 1)))),
+                _ => Some(Some((0, 0, w as usize - 1, h as usize - 1))),
+            }
+        };
+        for dither in [Dither::None, Dither::Ordered] {
+            let make = || GifWriter::new(w, h, Palette::from_rgba(&photo, 64), dither, 0).unwrap();
+            let mut plain = make();
+            for f in &frames {
+                plain.add_frame(f, 4).unwrap();
+            }
+            let plain = plain.finish().unwrap();
+            for cuts in [vec![0, 40], vec![0, 13, 21, 31, 40]] {
+                let mut file = Vec::new();
+                for p in 0..cuts.len() - 1 {
+                    let (from, to) = (cuts[p], cuts[p + 1]);
+                    let mut g = make();
+                    if from > 0 {
+                        g.drop_header().unwrap();
+                        g.follow(&frames[from - 1], photo_of(from - 1).map(|v| (v.as_slice(), hint(from - 1)))).unwrap();
+                    }
+                    for k in from..to {
+                        match photo_of(k) {
+                            Some(ph) => g.add_frame_over(&frames[k], ph, hint(k), 4).unwrap(),
+                            None => g.add_frame(&frames[k], 4).unwrap(),
+                        }
+                    }
+                    file.extend(g.take_bytes());
+                    file.extend(if to == 40 { g.finish().unwrap() } else { g.finish_part().unwrap() });
+                }
+                assert_eq!(file, plain, "{dither:?}, cut at {cuts:?}");
+            }
+        }
     }
 
     #[test]

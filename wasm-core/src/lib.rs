@@ -45,7 +45,7 @@ pub use scale::{scale_document, Scale};
 pub use timeline::{Easing, LoopMode};
 pub use method::Method;
 pub use morph::{Align, Morph, MorphSpec};
-pub use warp::{Report, Warper};
+pub use warp::{Dirty as WarpDirty, Report, Warper};
 
 /// Internals the behaviour tests and the benchmark example check against (oracles and
 /// reference samplers); not part of the API.

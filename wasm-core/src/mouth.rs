@@ -120,6 +120,11 @@ fn dark(img: &RgbaImage, f: &Frame) -> [u8; 4] {
 }
 
 impl Mouth {
+    /// The pixels `paint` may draw for pose `dst` in a `w`×`h` frame (None: none).
+    pub fn bounds(&self, dst: &[DVec2], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+        Frame::of(self, dst)?.bounds(w, h)
+    }
+
     /// Redraw the inside of the mouth where pose `dst` opens it wider than `src` (the user
     /// anchors' sources). Returns the pixels drawn.
     pub fn paint(&self, img: &RgbaImage, src: &[DVec2], dst: &[DVec2], out: &mut [u8], filter: Filter) -> u32 {

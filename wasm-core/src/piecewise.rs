@@ -74,6 +74,8 @@ pub struct Piecewise<'m> {
     /// mostly move: then every output pixel is written by a triangle (exactly one without
     /// folds) and no copy of the photo goes underneath.
     covers: bool,
+    /// The still triangles' area in pixels (what `render` copies from the photo when it covers).
+    still_area: f64,
 }
 
 impl<'m> Piecewise<'m> {
@@ -104,7 +106,7 @@ impl<'m> Piecewise<'m> {
         let still_area: f64 = dst_tris.iter().zip(&still).filter(|(_, &s)| s).map(|(d, _)| cross(d[0], d[1], d[2]).abs() / 2.0).sum();
         let mostly_moving = still_area < 0.25 * w as f64 * h as f64;
         let covers = mostly_moving && all_maps && covers_frame(src, dst, w, h);
-        Piecewise { mesh, rows: (0, h), affines, dst_tris, still, folded, covers }
+        Piecewise { mesh, rows: (0, h), affines, dst_tris, still, folded, covers, still_area }
     }
 
     /// Draw only the rows `lo..hi` (the rest of `out` is left as it is).
@@ -121,6 +123,11 @@ impl<'m> Piecewise<'m> {
     /// triangles cover the frame and most of it moves).
     pub fn covers(&self) -> bool {
         self.covers
+    }
+
+    /// The still triangles' area in pixels.
+    pub fn still_area(&self) -> f64 {
+        self.still_area
     }
 
     /// Render into `out` (RGBA, same size as `img`): the photo where nothing moves, then the
@@ -147,6 +154,30 @@ impl<'m> Piecewise<'m> {
                 self.draw(t, img, out, filter, |_, _, _| {});
             }
         }
+    }
+
+    /// Render into `out` that already holds the photo: only the moving triangles, in order
+    /// (what `render` draws over the photo's pixels, so the same frame).
+    pub fn render_over_photo(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
+        for t in 0..self.dst_tris.len() {
+            if !self.still[t] {
+                self.draw(t, img, out, filter, |_, _, _| {});
+            }
+        }
+    }
+
+    /// The pixels the moving triangles cover, as an inclusive rectangle clipped to the
+    /// `w`×`h` frame (None: nothing moves there): outside it, `render` gives the photo.
+    pub fn moving_bounds(&self, w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for (d, _) in self.dst_tris.iter().zip(&self.still).filter(|(_, &s)| !s) {
+            for p in d {
+                (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+            }
+        }
+        let (x0, y0) = (x0.floor().max(0.0), y0.floor().max(0.0));
+        let (x1, y1) = (x1.ceil().min(w as f64 - 1.0), y1.ceil().min(h as f64 - 1.0));
+        (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
     }
 
     /// Draw triangle `t` over `out`: through its map when it moves, as the photo when it is

@@ -57,6 +57,47 @@ pub struct Warper {
     mouth: Option<crate::mouth::Mouth>,
     /// The band of rows a render draws (`set_rows`); None: the whole frame.
     rows: Option<(u32, u32)>,
+    /// Where `out` may differ from the photo (see `Dirty`).
+    dirty: Dirty,
+}
+
+/// Put the photo back into `out` where `dirty` says it may differ from it.
+fn restore_photo(dirty: Dirty, image: &RgbaImage, out: &mut [u8]) {
+    let w = image.width as usize;
+    match dirty {
+        Dirty::Clean => {}
+        Dirty::Unknown => out.copy_from_slice(&image.data),
+        Dirty::Within(x0, y0, x1, y1) => {
+            for y in y0 as usize..=y1 as usize {
+                let r = 4 * (y * w + x0 as usize)..4 * (y * w + x1 as usize + 1);
+                out[r.clone()].copy_from_slice(&image.data[r]);
+            }
+        }
+    }
+}
+
+type Rect = (u32, u32, u32, u32);
+
+fn union(a: Option<Rect>, b: Option<Rect>) -> Option<Rect> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))),
+        (a, None) => a,
+        (None, b) => b,
+    }
+}
+
+/// Where the last frame may differ from the photo. A piecewise frame of the whole photo
+/// knows it (its moving triangles and the mouth's inside); the next one then puts the
+/// photo back only there and draws the moving triangles, instead of copying the photo's
+/// still parts again (most of a face's frame); a GIF compares and maps only there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Dirty {
+    /// Anywhere (a band, another method).
+    Unknown,
+    /// Nowhere: the frame is the photo.
+    Clean,
+    /// Only inside this inclusive rectangle (x0, y0, x1, y1).
+    Within(u32, u32, u32, u32),
 }
 
 impl Warper {
@@ -68,6 +109,7 @@ impl Warper {
             fold_marks: false,
             mouth: None,
             rows: None,
+            dirty: Dirty::Clean,
             image,
             method: Method::Piecewise,
             pinning: Pinning::default(),
@@ -93,6 +135,16 @@ impl Warper {
     }
     pub fn output(&self) -> &[u8] {
         &self.out
+    }
+    /// Where the last frame may differ from the photo.
+    pub fn dirty(&self) -> Dirty {
+        self.dirty
+    }
+
+    /// Put the photo back where the last frame may differ from it.
+    fn restore_photo(&mut self) {
+        restore_photo(self.dirty, &self.image, &mut self.out);
+        self.dirty = Dirty::Clean;
     }
     /// 1 where the last render folded over (RBF/global: per pixel), else 0.
     pub fn fold_mask(&self) -> &[u8] {
@@ -261,7 +313,7 @@ impl Warper {
         }
         if n_user == 0 {
             // No anchors: nothing moves, whatever the method needs otherwise.
-            self.out.copy_from_slice(&self.image.data);
+            self.restore_photo();
             return Ok(Report { condition: 1.0, identity: true, ..Default::default() });
         }
         // Method requirements are checked even for the identity, so errors do not depend on the pose.
@@ -284,15 +336,37 @@ impl Warper {
             }
         }
         if all_dst == self.src {
-            self.out.copy_from_slice(&self.image.data);
+            self.restore_photo();
             return Ok(Report { condition: 1.0, identity: true, ..Default::default() });
         }
         let mut report = Report { condition: 1.0, ..Default::default() };
+        // Where this frame may differ from the photo, when known (a whole piecewise frame).
+        let mut changed: Option<Option<(u32, u32, u32, u32)>> = None;
         match method {
             Method::Piecewise => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h).in_rows(rows.0, rows.1);
-                pw.render(&self.image, &mut self.out, self.filter);
+                if self.rows.is_none() {
+                    // The whole frame: the photo back where the last frame changed it, then
+                    // the moving triangles (the same frame as `render`).
+                    // Whichever copies less of the photo: its still triangles (when the
+                    // triangles cover the frame), or where the last frame changed it. Either
+                    // way the frame is the photo outside the moving triangles.
+                    let restore = match self.dirty {
+                        Dirty::Clean => 0.0,
+                        Dirty::Unknown => w as f64 * h as f64,
+                        Dirty::Within(x0, y0, x1, y1) => (x1 - x0 + 1) as f64 * (y1 - y0 + 1) as f64,
+                    };
+                    if pw.covers() && pw.still_area() < restore {
+                        pw.render(&self.image, &mut self.out, self.filter);
+                    } else {
+                        restore_photo(self.dirty, &self.image, &mut self.out);
+                        pw.render_over_photo(&self.image, &mut self.out, self.filter);
+                    }
+                    changed = Some(pw.moving_bounds(w, h));
+                } else {
+                    pw.render(&self.image, &mut self.out, self.filter);
+                }
                 report.folded_triangles = pw.folded;
             }
             Method::Smooth => {
@@ -328,7 +402,13 @@ impl Warper {
         }
         if let Some(m) = self.mouth.filter(|m| method.is_local() && m.corners.iter().chain(&m.upper).chain(&m.lower).all(|&i| i < n_user)) {
             m.paint(&self.image, &self.user_src, dst, &mut self.out, self.filter);
+            changed = changed.map(|c| union(c, m.bounds(dst, w, h)));
         }
+        self.dirty = match changed {
+            None => Dirty::Unknown,
+            Some(None) => Dirty::Clean,
+            Some(Some((x0, y0, x1, y1))) => Dirty::Within(x0, y0, x1, y1),
+        };
         Ok(report)
     }
 

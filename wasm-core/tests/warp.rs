@@ -459,3 +459,80 @@ fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
     assert!(bad.set_rows(10, 10).is_err());
     assert!(bad.set_rows(0, h + 1).is_err());
 }
+
+/// A whole piecewise frame is drawn over the last one (the photo put back only where that
+/// one changed it, then the moving triangles): every frame of a sequence is the frame a
+/// fresh warper draws, byte for byte, through small moves, folds, the mouth opening (its
+/// inside redrawn), the identity, a band, and other methods in between; and outside the
+/// rectangle the warper reports, the frame is the photo.
+#[test]
+fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
+    use facewarp_core::{Recipe, WarpDirty};
+    let img = fixture("astronaut.png");
+    let (w, h) = (img.width, img.height);
+    let lm: Vec<[f64; 2]> = serde_json::from_str(&std::fs::read_to_string(format!("{}/../tests/fixtures/astronaut-landmarks.json", env!("CARGO_MANIFEST_DIR"))).unwrap()).unwrap();
+    let anchors: Vec<String> = lm.iter().enumerate().map(|(i, p)| format!(r#"{{"x":{},"y":{},"landmark":{i}}}"#, p[0], p[1])).collect();
+    let text = format!(r#"{{"format":"facewarp-recipe","version":1,"image":{{"width":{w},"height":{h}}},"method":"piecewise","anchors":[{}],"keyframes":[{{}}]}}"#, anchors.join(","));
+    let recipe = Recipe::parse(&text).unwrap();
+    let src = recipe.sources();
+    let make = || {
+        let mut wp = Warper::new(img.clone());
+        recipe.configure(&mut wp).unwrap();
+        wp
+    };
+    let mut rng = Rng(5);
+    // The lower lip and jaw down (the mouth opens), the corners up, the brows: then bigger,
+    // a fold, back to the photo, a move elsewhere.
+    let pose = |k: usize, rng: &mut Rng| -> Vec<DVec2> {
+        src.iter().enumerate().map(|(i, p)| match k {
+            0 => *p,
+            1 if (56..=59).contains(&i) || (65..=67).contains(&i) => *p + DVec2::new(0.0, 9.0),
+            1 if i == 48 || i == 54 => *p + DVec2::new(0.0, -3.0),
+            2 if (17..=26).contains(&i) => *p + DVec2::new(0.0, -6.0),
+            3 if (5..=11).contains(&i) || (55..=59).contains(&i) || (65..=67).contains(&i) => *p + DVec2::new(0.0, 18.0),
+            4 if i == 30 => *p + DVec2::new(25.0, 12.0),
+            5 => *p + DVec2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)),
+            _ => *p,
+        }).collect()
+    };
+    let mut over = make();
+    let steps: [(usize, &str); 12] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole")];
+    for (n, &(k, how)) in steps.iter().enumerate() {
+        let dst = pose(k, &mut rng);
+        over.set_method(if how == "rbf" { Method::Rbf(facewarp_core::RbfForm::Displacement) } else { Method::Piecewise });
+        if how == "band" {
+            over.set_rows(100, 300).unwrap();
+        } else {
+            over.set_rows(0, h).unwrap();
+        }
+        over.render(&dst).unwrap();
+        let mut fresh = make();
+        fresh.set_method(over.method());
+        if how == "band" {
+            fresh.set_rows(100, 300).unwrap();
+        }
+        fresh.render(&dst).unwrap();
+        let rows = if how == "band" { 100 * w as usize * 4..300 * w as usize * 4 } else { 0..(w * h * 4) as usize };
+        let differ = over.output()[rows.clone()].iter().zip(&fresh.output()[rows]).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "step {n} (pose {k}, {how}): {differ} bytes differ from a fresh warper's frame");
+        let inside = |x: u32, y: u32| match over.dirty() {
+            WarpDirty::Unknown => true,
+            WarpDirty::Clean => false,
+            WarpDirty::Within(x0, y0, x1, y1) => x >= x0 && x <= x1 && y >= y0 && y <= y1,
+        };
+        if how == "whole" {
+            assert_ne!(over.dirty(), WarpDirty::Unknown, "step {n}: a whole piecewise frame knows where it changed");
+        }
+        for y in 0..h {
+            for x in 0..w {
+                let i = 4 * (y * w + x) as usize;
+                if !inside(x, y) {
+                    assert_eq!(over.output()[i..i + 4], img.data[i..i + 4], "step {n}: ({x}, {y}) outside the reported rectangle is not the photo");
+                }
+            }
+        }
+        if k == 0 && how == "whole" {
+            assert_eq!(over.dirty(), WarpDirty::Clean);
+        }
+    }
+}

@@ -28,11 +28,12 @@ impl GifEncoder {
     }
 
     /// Add the last frame `warper` rendered, straight from wasm memory (no copy out to JS
-    /// and back in); the same file as `addFrame(warper.output(), delayCs)`. Alpha is
+    /// and back in), and only where it differs from the warper's photo mapped and compared;
+    /// the same file as `addFrame(warper.output(), delayCs)`. Alpha is
     /// ignored, as in `addFrame`: composite a transparent photo first and use `addFrame`.
     #[wasm_bindgen(js_name = addWarperFrame)]
     pub fn add_warper_frame(&mut self, warper: &Warper, delay_cs: u16) -> Result<(), JsValue> {
-        self.inner.add_frame(warper.inner.output(), delay_cs).map_err(js_error)
+        self.inner.add_frame_over(warper.inner.output(), &warper.inner.image().data, changed(warper), delay_cs).map_err(js_error)
     }
 
     /// The bytes written since the last call (the file is every `takeBytes()` and then
@@ -66,13 +67,13 @@ impl GifEncoder {
     /// that starts mid-file).
     #[wasm_bindgen(js_name = followFrame)]
     pub fn follow_frame(&mut self, rgba: &[u8]) -> Result<(), JsValue> {
-        self.inner.follow(rgba).map_err(js_error)
+        self.inner.follow(rgba, None).map_err(js_error)
     }
 
     /// `followFrame` with the last frame `warper` rendered, straight from wasm memory.
     #[wasm_bindgen(js_name = followWarperFrame)]
     pub fn follow_warper_frame(&mut self, warper: &Warper) -> Result<(), JsValue> {
-        self.inner.follow(warper.inner.output()).map_err(js_error)
+        self.inner.follow(warper.inner.output(), Some((&warper.inner.image().data, changed(warper)))).map_err(js_error)
     }
 
     /// End a part that is not the file's last: its remaining bytes, without the trailer.
@@ -84,6 +85,15 @@ impl GifEncoder {
     /// Close the file and return its bytes.
     pub fn finish(&mut self) -> Result<Vec<u8>, JsValue> {
         self.inner.finish().map_err(js_error)
+    }
+}
+
+/// Where the warper's last frame may differ from its photo, when it knows.
+fn changed(warper: &Warper) -> Option<Option<crate::gif::Rect>> {
+    match warper.inner.dirty() {
+        crate::WarpDirty::Unknown => None,
+        crate::WarpDirty::Clean => Some(None),
+        crate::WarpDirty::Within(x0, y0, x1, y1) => Some(Some((x0 as usize, y0 as usize, x1 as usize, y1 as usize))),
     }
 }
 

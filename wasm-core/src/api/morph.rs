@@ -113,6 +113,6 @@ impl GifEncoder {
     /// `followFrame` with the last frame `morph` rendered (as `followWarperFrame`).
     #[wasm_bindgen(js_name = followMorphFrame)]
     pub fn follow_morph_frame(&mut self, morph: &Morph) -> Result<(), JsValue> {
-        self.inner.follow(morph.inner.output()).map_err(js_error)
+        self.inner.follow(morph.inner.output(), None).map_err(js_error)
     }
 }
