@@ -68,8 +68,9 @@ test('an export can be cancelled halfway, and the next one completes', async ({ 
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();
   await page.getByLabel('Export size').selectOption('0');
-  // Long enough to be caught halfway (the sample's own 76 frames take well under a second).
-  await page.locator('#frames').fill('400');
+  // Long enough to be caught halfway (the sample's own 76 frames take well under a second,
+  // and the render pool makes 800 in about one).
+  await page.locator('#frames').fill('1000');
   await page.locator('#frames').press('Enter');
   await page.getByRole('button', { name: 'Download GIF' }).click();
   const bar = page.getByRole('progressbar');

@@ -192,8 +192,10 @@ pub struct GifWriter {
     /// (`add_frame_over`), and which photo that is (see `photo_key`).
     base: Vec<u8>,
     base_key: Option<(usize, usize, u64)>,
-    /// Where `prev` may differ from that photo.
+    /// Where `prev`, and `cur` (the frame before it, its buffer reused), may differ from
+    /// that photo.
     prev_known: Known,
+    cur_known: Known,
     /// Bytes handed out by `take_bytes` (the file so far is those plus what the encoder holds).
     taken: usize,
 }
@@ -214,11 +216,16 @@ impl GifWriter {
         if loop_count != 1 {
             encoder.set_repeat(repeat).map_err(gif_err)?;
         }
-        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, has_prev: false, base: Vec::new(), base_key: None, prev_known: Known::Nothing, taken: 0 })
+        Ok(GifWriter { width, height, palette, dither, encoder: Some(encoder), prev: Vec::new(), cur: Vec::new(), frames: 0, has_prev: false, base: Vec::new(), base_key: None, prev_known: Known::Nothing, cur_known: Known::Nothing, taken: 0 })
     }
 
     pub fn frames(&self) -> u32 {
         self.frames
+    }
+
+    /// The global palette's colours (3 bytes each).
+    pub fn palette_rgb(&self) -> &[u8] {
+        &self.palette.rgb
     }
 
     /// Bytes written so far (including those already taken).
@@ -272,8 +279,9 @@ impl GifWriter {
         (photo.as_ptr() as usize, photo.len(), sum)
     }
 
-    /// The frame's indices into `out`, and where it differs from `photo` when given.
-    fn indices(&mut self, rgba: &[u8], over: Over, out: &mut Vec<u8>) -> Result<Known> {
+    /// The frame's indices into `out`, and where it differs from `photo` when given. `was`:
+    /// where `out` already differs from the photo's indices (only there are they put back).
+    fn indices(&mut self, rgba: &[u8], over: Over, out: &mut Vec<u8>, was: Known) -> Result<Known> {
         self.check(rgba)?;
         let Some((photo, changed)) = over else {
             self.palette.map(rgba, self.width, self.dither, out);
@@ -281,18 +289,33 @@ impl GifWriter {
         };
         self.check(photo)?;
         let key = Self::photo_key(photo);
+        let mut was = was;
         if self.base_key != Some(key) {
+            was = Known::Nothing;
             let mut base = std::mem::take(&mut self.base);
             self.palette.map(photo, self.width, self.dither, &mut base);
             self.base = base;
             self.base_key = Some(key);
-            // A frame before this one was over another photo (or none): compare it whole.
+            // The frames before this one were over another photo (or none): compare them
+            // whole, and fill their buffers whole.
             self.prev_known = Known::Nothing;
+            self.cur_known = Known::Nothing;
         }
         let w = self.width as usize;
         let r = changed.unwrap_or_else(|| differing_rect(rgba, photo, w));
-        out.clear();
-        out.extend_from_slice(&self.base);
+        match was {
+            _ if out.len() != self.base.len() => {
+                out.clear();
+                out.extend_from_slice(&self.base);
+            }
+            Known::Nothing => out.copy_from_slice(&self.base),
+            Known::Within(None) => {}
+            Known::Within(Some((x0, y0, x1, y1))) => {
+                for y in y0..=y1 {
+                    out[y * w + x0..=y * w + x1].copy_from_slice(&self.base[y * w + x0..=y * w + x1]);
+                }
+            }
+        }
         if let Some((x0, y0, x1, y1)) = r {
             for y in y0..=y1 {
                 let (a, b) = (y * w + x0, y * w + x1 + 1);
@@ -305,7 +328,7 @@ impl GifWriter {
     fn add(&mut self, rgba: &[u8], photo: Over, delay_cs: u16) -> Result<()> {
         let (w, h) = (self.width as usize, self.height as usize);
         let mut cur = std::mem::take(&mut self.cur);
-        let known = match self.indices(rgba, photo, &mut cur) {
+        let known = match self.indices(rgba, photo, &mut cur, self.cur_known) {
             Ok(k) => k,
             Err(e) => {
                 self.cur = cur;
@@ -357,9 +380,9 @@ impl GifWriter {
         frame.buffer = std::borrow::Cow::Owned(buf);
         self.encoder.as_mut().ok_or_else(|| gif_err("already finished"))?.write_frame(&frame).map_err(gif_err)?;
         self.cur = std::mem::replace(&mut self.prev, cur);
+        self.cur_known = std::mem::replace(&mut self.prev_known, known);
         self.frames += 1;
         self.has_prev = true;
-        self.prev_known = known;
         Ok(())
     }
 
@@ -392,7 +415,7 @@ impl GifWriter {
     /// file would. `photo`: as for `add_frame_over`.
     pub fn follow(&mut self, rgba: &[u8], photo: Option<(&[u8], Option<Option<Rect>>)>) -> Result<()> {
         let mut prev = std::mem::take(&mut self.prev);
-        let known = self.indices(rgba, photo, &mut prev);
+        let known = self.indices(rgba, photo, &mut prev, self.prev_known);
         self.prev = prev;
         self.prev_known = known?;
         self.has_prev = true;

@@ -21,6 +21,23 @@ impl GifEncoder {
         Ok(GifEncoder { inner: crate::gif::GifWriter::new(width, height, palette, dither, loop_count).map_err(js_error)? })
     }
 
+    /// An encoder with this palette (`rgb`: 3 bytes a colour, up to 256 colours; one an
+    /// earlier encoder made, `palette`), which then need not be learnt again.
+    #[wasm_bindgen(js_name = withPalette)]
+    pub fn with_palette(width: u32, height: u32, rgb: &[u8], dither: &str, loop_count: u16) -> Result<GifEncoder, JsValue> {
+        if rgb.is_empty() || rgb.len() % 3 != 0 || rgb.len() > 768 {
+            return Err(js_error(crate::CoreError::BadParameter(format!("a GIF palette is 3 bytes a colour, up to 256 colours, not {} bytes", rgb.len()))));
+        }
+        let dither = crate::gif::Dither::from_name(dither).map_err(js_error)?;
+        let palette = crate::gif::Palette::from_colors(rgb.to_vec());
+        Ok(GifEncoder { inner: crate::gif::GifWriter::new(width, height, palette, dither, loop_count).map_err(js_error)? })
+    }
+
+    /// The palette's colours, 3 bytes each (for `withPalette`).
+    pub fn palette(&self) -> Vec<u8> {
+        self.inner.palette_rgb().to_vec()
+    }
+
     /// Add one RGBA frame shown for `delayCs` centiseconds (raised to at least 2).
     #[wasm_bindgen(js_name = addFrame)]
     pub fn add_frame(&mut self, rgba: &[u8], delay_cs: u16) -> Result<(), JsValue> {

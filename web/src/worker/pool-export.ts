@@ -1,9 +1,11 @@
-// An export made by the render pool side by side (the page's side): each worker renders and
-// encodes its run of the frames (a GIF's part: the core writes the header into the first
-// and the end into the last, and starts each later part from the frame before it), and the
-// parts are put together here in order, as one Blob (by reference, nothing copied). The
-// file is byte for byte the one a single worker makes. Progress is the frames done of all;
-// Cancel, or a part that fails, stops every part.
+// An export made by the render pool side by side (the page's side): the frames are cut into
+// runs, a few per worker, and each worker takes the next run when it is free (one slower
+// worker, or one busy with a preview, does not hold the others up). Each run is a part of
+// the file that the worker renders and encodes (a GIF's part: the core writes the header
+// into the first and the end into the last, and starts each later part from the frame before
+// it), and the parts are put together here in order, as one Blob (by reference, nothing
+// copied). The file is byte for byte the one a single worker makes. Progress is the frames
+// done of all; Cancel, or a part that fails, stops every part.
 import type { RenderClient } from './client.ts';
 import type { ExportJob, ExportResult } from './protocol.ts';
 
@@ -12,35 +14,60 @@ export interface ExportHandle {
   cancel: () => void;
 }
 
-/** `job` made by `clients` (one part each, the first client the first part). */
+/** Runs per worker: enough to even out the workers (frames in the middle of a move cost
+ * more than those at its ends), few enough that what each run costs on its own (its setup,
+ * the frame before it rendered again) stays small. Measured at 1024², 300 frames, two
+ * workers: 3 runs each gave 0.61–0.65 × one worker's time, 2 runs 0.575–0.595. */
+export const RUNS_PER_WORKER = 2;
+
+/** `job` made by `clients` side by side, in `clients.length × RUNS_PER_WORKER` parts. */
 export function exportInParts(clients: RenderClient[], job: ExportJob, progress: (p: number) => void): ExportHandle {
-  const of = clients.length;
+  const of = clients.length * RUNS_PER_WORKER;
   const shares = new Array<number>(of).fill(0);
-  const report = () => progress(shares.reduce((a, b) => a + b, 0) / of);
-  const handles = clients.map((c, index) => c.exportAnimation({ ...job, part: { index, of } }, (p) => {
-    shares[index] = p;
-    report();
-  }));
-  const cancel = () => handles.forEach((h) => h.cancel());
+  const results: (ExportResult | null)[] = new Array(of).fill(null);
+  const running = new Set<{ cancel: () => void }>();
+  let next = 0;
+  let stopped = false;
+  const cancel = () => {
+    stopped = true;
+    for (const h of running) h.cancel();
+  };
+  const worker = async (c: RenderClient): Promise<boolean> => {
+    while (!stopped && next < of) {
+      const index = next++;
+      const h = c.exportAnimation({ ...job, part: { index, of } }, (p) => {
+        shares[index] = p;
+        progress(shares.reduce((a, b) => a + b, 0) / of);
+      });
+      running.add(h);
+      try {
+        const r = await h.done;
+        if (!r) return false;
+        results[index] = r;
+      } catch (e) {
+        // The first failure stops the others (their answers are waited for, so no worker
+        // is still exporting once this settles).
+        cancel();
+        throw e;
+      } finally {
+        running.delete(h);
+      }
+    }
+    return !stopped;
+  };
   const done = (async () => {
-    // The first failure stops the others (their answers are then waited for, so no worker
-    // is still exporting once this settles).
-    const settled = await Promise.allSettled(handles.map((h) => h.done.catch((e) => {
-      cancel();
-      throw e;
-    })));
+    const settled = await Promise.allSettled(clients.map(worker));
     const failed = settled.find((s): s is PromiseRejectedResult => s.status === 'rejected');
     if (failed) throw failed.reason;
-    const parts = settled.map((s) => (s as PromiseFulfilledResult<ExportResult | null>).value);
-    if (parts.some((p) => p === null)) return null;
-    const results = parts as ExportResult[];
-    const first = results[0];
+    if (stopped || results.some((r) => r === null)) return null;
+    const parts = results as ExportResult[];
+    const first = parts[0];
     const files = first.files.map((f, i) => ({
       name: f.name,
       type: f.type,
-      bytes: new Blob(results.map((r) => r.files[i].bytes), { type: f.type }),
+      bytes: new Blob(parts.map((r) => r.files[i].bytes), { type: f.type }),
     }));
-    return { files, width: first.width, height: first.height, frames: results.reduce((n, r) => n + r.frames, 0) };
+    return { files, width: first.width, height: first.height, frames: parts.reduce((n, r) => n + r.frames, 0) };
   })();
   return { done, cancel };
 }

@@ -6,11 +6,20 @@ import { FileParts } from './parts.ts';
 import { onWhite, opaque } from './pixels.ts';
 import type { Sink, SinkInput } from './sink.ts';
 
+/** Palettes learnt, by the pixels they were learnt from (the photo at the export's size,
+ * kept by the worker while the photo is there): learning one takes 0.2–0.5 s at 1024², so a
+ * second export of the same photo, or a second part made by this worker, does not again. */
+const palettes = new WeakMap<Uint8Array, Uint8Array>();
+
 export function gifSink(input: SinkInput): Sink {
   const img = input.image;
   const clear = opaque(img.rgba);
   const source = input.palette ?? img.rgba;
-  const gif = new GifEncoder(img.width, img.height, clear ? source : onWhite(source), input.dither, gifLoops(input.loopMode, input.loopCount));
+  const loops = gifLoops(input.loopMode, input.loopCount);
+  // (A transparent photo's palette is learnt from it on white: keyed by the photo too.)
+  const known = palettes.get(source);
+  const gif = known ? GifEncoder.withPalette(img.width, img.height, known, input.dither, loops) : new GifEncoder(img.width, img.height, clear ? source : onWhite(source), input.dither, loops);
+  if (!known) palettes.set(source, gif.palette());
   const { first, last } = input.part ?? { first: true, last: true };
   // A later part: the first part carries the header (the same palette: every part builds it
   // from the same pixels).

@@ -10,10 +10,21 @@ import type { ExportJob, ExportResult } from '../protocol.ts';
 import { exportOrder, partRange, partsAllowed } from './layout.js';
 import type { ExportImage, Frame, Sink, SinkInput } from './sink.ts';
 
+/** The last export size of each photo (the same pixels again, so its GIF palette is known). */
+const resized = new WeakMap<SessionPhoto, { size: number; image: ExportImage }>();
+
 /** The photo resized (high-quality, by the browser) so its long side is `size`. */
 async function photoAt(photo: SessionPhoto, size: number): Promise<ExportImage> {
   const k = Math.min(1, size / Math.max(photo.width, photo.height));
   if (k === 1) return photo;
+  const last = resized.get(photo);
+  if (last?.size === size) return last.image;
+  const image = await resizedTo(photo, k);
+  resized.set(photo, { size, image });
+  return image;
+}
+
+async function resizedTo(photo: SessionPhoto, k: number): Promise<ExportImage> {
   const width = Math.max(1, Math.round(photo.width * k));
   const height = Math.max(1, Math.round(photo.height * k));
   const bitmap = await createImageBitmap(new ImageData(new Uint8ClampedArray(photo.rgba), photo.width, photo.height), {
@@ -86,13 +97,20 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
     // A part that starts mid-file starts from the frame before its first, as the whole file
     // would (its first frame is written as what changed since then).
     if (from > 0 && from < to) sink.follow?.(frame(order[from - 1]));
+    let reported = -Infinity;
     for (let i = from; i < to; i++) {
       await ctl.yield();
       if (ctl.cancelled()) return null;
       ctl.checkEngine();
       const k = order[i];
       await sink.add(frame(k), i, k);
-      ctl.progress((i + 1 - from) / (to - from + 1));
+      // Ten times a second is enough for a progress bar, and the page's thread, which shares
+      // the cores with the workers, then spends next to nothing on it.
+      const now = performance.now();
+      if (now - reported >= 100) {
+        reported = now;
+        ctl.progress((i + 1 - from) / (to - from + 1));
+      }
     }
     const files = await sink.finish();
     return { files, width: img.width, height: img.height, frames: to - from };
