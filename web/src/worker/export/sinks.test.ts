@@ -96,6 +96,24 @@ describe('a GIF made in parts, side by side', () => {
     return out;
   }
 
+  it('a second GIF of the same photo (its palette kept, not learnt again) is the same file', async () => {
+    const photo = moving(3);
+    const make = async () => {
+      const sink = gifSink(input({ image: { width: W, height: H, rgba: photo } }));
+      for (let k = 0; k < 6; k++) {
+        const px = moving(k);
+        await sink.add({ rgba: () => px, addToGif: (gif, delay) => gif.addFrame(px, delay), followInGif: (gif) => gif.followFrame(px) }, k, k);
+      }
+      const [f] = await sink.finish();
+      sink.close();
+      return bytesOf(f);
+    };
+    const first = await make();
+    expect(Buffer.from(await make()).equals(Buffer.from(first))).toBe(true);
+    // And a palette given is checked: 3 bytes a colour, at most 256.
+    expect(() => core.GifEncoder.withPalette(W, H, new Uint8Array(4), 'none', 0)).toThrow(/3 bytes a colour/);
+  });
+
   it('the parts put together are the file one sink makes, byte for byte (opaque and transparent photos)', async () => {
     for (const a of [255, 128]) {
       const whole = await file(1, a);
