@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Benchmark baseline: OpenCV's remap on a 1024x1024 RGBA frame, one thread, through a map
-that moves every pixel by a fraction of a pixel (nothing is a whole-pixel copy), with
-INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4, edge-replicated. Prints JSON: median ms per
-frame for each. Used by scripts/bench.mjs when Python with OpenCV is present; nothing in
-the app needs it."""
+"""Benchmark baseline: OpenCV's remap on a 1024x1024 RGBA frame, one thread: through the
+identity map (float32 maps, INTER_LINEAR: the baseline the general piecewise path is held
+to), and through a map that moves every pixel by a fraction of a pixel (nothing is a
+whole-pixel copy) with INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4, edge-replicated.
+Prints JSON: median ms per frame for each. Used by scripts/bench.mjs when Python with
+OpenCV is present; nothing in the app needs it."""
 import json, statistics, sys, time
 import cv2
 import numpy as np
@@ -15,13 +16,13 @@ ys, xs = np.mgrid[0:side, 0:side].astype(np.float32)
 mx = xs + 0.3 + 0.2 * np.sin(ys / 50)
 my = ys + 0.4 + 0.2 * np.cos(xs / 40)
 out = {"opencv": cv2.__version__, "side": side}
-for name, interp in [("linear", cv2.INTER_LINEAR), ("cubic", cv2.INTER_CUBIC), ("lanczos4", cv2.INTER_LANCZOS4)]:
+for name, interp, (ax, ay) in [("identityLinear", cv2.INTER_LINEAR, (xs, ys)), ("linear", cv2.INTER_LINEAR, (mx, my)), ("cubic", cv2.INTER_CUBIC, (mx, my)), ("lanczos4", cv2.INTER_LANCZOS4, (mx, my))]:
     for _ in range(3):
-        cv2.remap(img, mx, my, interp, borderMode=cv2.BORDER_REPLICATE)
+        cv2.remap(img, ax, ay, interp, borderMode=cv2.BORDER_REPLICATE)
     times = []
-    for _ in range(9):
+    for _ in range(15):
         t = time.perf_counter()
-        cv2.remap(img, mx, my, interp, borderMode=cv2.BORDER_REPLICATE)
+        cv2.remap(img, ax, ay, interp, borderMode=cv2.BORDER_REPLICATE)
         times.append((time.perf_counter() - t) * 1000)
     out[name] = statistics.median(times)
 print(json.dumps(out))

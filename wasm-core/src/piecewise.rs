@@ -14,7 +14,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::resample::{sample_span, Filter};
+use crate::resample::{sample_span, sample_span_inside, Filter};
 use glam::DVec2;
 
 /// `s = (m[0] x + m[1] y + m[2], m[3] x + m[4] y + m[5])`.
@@ -149,21 +149,43 @@ impl<'m> Piecewise<'m> {
                 });
             }
         }
-        for t in 0..self.dst_tris.len() {
-            if !self.still[t] {
-                self.draw(t, img, out, filter, |_, _, _| {});
+        self.draw_moving(img, out, filter);
+    }
+
+    /// The moving triangles, in order, band of rows by band of rows: a band's rows of the
+    /// photo and of the frame stay in the cache while every triangle crossing it draws its
+    /// spans there (one triangle at a time down the whole frame reads and writes a new
+    /// stretch of memory every row: on a 12×12 grid at 1024² that was most of the time).
+    /// Within a band the triangles keep their order, so where folds overlap the later one
+    /// still shows: the same pixels.
+    fn draw_moving(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
+        const BAND: u32 = 16;
+        let spans: Vec<(usize, i64, i64)> = (0..self.dst_tris.len())
+            .filter(|&t| !self.still[t] && self.affines[t].is_some())
+            .map(|t| {
+                let d = &self.dst_tris[t];
+                let lo = d.iter().map(|p| p.y).fold(f64::MAX, f64::min).floor() as i64;
+                let hi = d.iter().map(|p| p.y).fold(f64::MIN, f64::max).ceil() as i64;
+                (t, lo, hi)
+            })
+            .collect();
+        let (first, last) = self.rows;
+        let mut y = first;
+        while y < last {
+            let band = (y, (y + BAND).min(last));
+            for &(t, lo, hi) in &spans {
+                if hi >= band.0 as i64 && lo < band.1 as i64 {
+                    self.draw_in(t, band, img, out, filter, |_, _, _| {});
+                }
             }
+            y = band.1;
         }
     }
 
     /// Render into `out` that already holds the photo: only the moving triangles, in order
     /// (what `render` draws over the photo's pixels, so the same frame).
     pub fn render_over_photo(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
-        for t in 0..self.dst_tris.len() {
-            if !self.still[t] {
-                self.draw(t, img, out, filter, |_, _, _| {});
-            }
-        }
+        self.draw_moving(img, out, filter);
     }
 
     /// The pixels the moving triangles cover, as an inclusive rectangle clipped to the
@@ -182,7 +204,12 @@ impl<'m> Piecewise<'m> {
 
     /// Draw triangle `t` over `out`: through its map when it moves, as the photo when it is
     /// still (nothing when its destination is degenerate); `span` hears every pixel row drawn.
-    fn draw(&self, t: usize, img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
+    fn draw(&self, t: usize, img: &RgbaImage, out: &mut [u8], filter: Filter, span: impl FnMut(u32, u32, u32)) {
+        self.draw_in(t, self.rows, img, out, filter, span)
+    }
+
+    /// `draw`, in the rows `rows` only (within this warp's own).
+    fn draw_in(&self, t: usize, rows: (u32, u32), img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
         let w = img.width;
         let stride = w as usize * 4;
         let Some(aff) = &self.affines[t] else { return };
@@ -193,14 +220,28 @@ impl<'m> Piecewise<'m> {
         let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
         let m = aff.m.map(fix);
         let still = self.still[t];
-        raster_spans_in(self.dst_tris[t], self.mesh.outer[t], w, self.rows, |y, x0, x1| {
+        // Whether every pixel of the triangle samples a whole 2×2 block of the photo: its
+        // source from column and row 0 (a position off by the span arithmetic's drift, under
+        // 1/16 000 px, still rounds to 0) to short of the last by more than the 1/512 px
+        // rounding. Then no pixel needs clamping, and its spans skip the checks.
+        let (sw, sh) = ((img.width - 1) as f64 - 1.0 / 64.0, (img.height - 1) as f64 - 1.0 / 64.0);
+        let inside = self.dst_tris[t].iter().all(|&p| {
+            let s = aff.apply(p);
+            s.x >= 0.0 && s.y >= 0.0 && s.x < sw && s.y < sh
+        });
+        raster_spans_in(self.dst_tris[t], self.mesh.outer[t], w, rows, |y, x0, x1| {
             span(y, x0, x1);
             let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
             if still {
                 out[r.clone()].copy_from_slice(&img.data[r]);
             } else {
                 let (x, yy) = (x0 as i64, y as i64);
-                sample_span(img, &mut out[r], m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5], m[0], m[3], filter);
+                let (ax, ay) = (m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5]);
+                if inside {
+                    sample_span_inside(img, &mut out[r], ax, ay, m[0], m[3], filter);
+                } else {
+                    sample_span(img, &mut out[r], ax, ay, m[0], m[3], filter);
+                }
             }
         });
     }

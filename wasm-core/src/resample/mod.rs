@@ -22,4 +22,4 @@ mod span;
 pub(crate) use selfcheck::xorshift;
 pub use selfcheck::{kernel_mismatches, KERNEL};
 pub use filter::Filter;
-pub use span::{resample_map, sample, sample_row, sample_span, to_fixed};
+pub use span::{resample_map, sample, sample_row, sample_span, sample_span_inside, to_fixed};

@@ -192,6 +192,48 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
     }
 }
 
+/// `sample_span` for a span whose every position the caller knows to be interior (its
+/// whole 2×2 block inside the image: a triangle whose source lies well inside), so no
+/// position is checked or clamped: the same pixels, without the per-span checks that cost
+/// most of a small triangle's span.
+pub fn sample_span_inside(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, dy: i64, f: Filter) {
+    let n = out.len() / 4;
+    if f != Filter::Bilinear || n == 0 {
+        return sample_span(img, out, ax, ay, dx, dy, f);
+    }
+    debug_assert!({
+        let last = (span_fixed(ax + dx * (n as i64 - 1)), span_fixed(ay + dy * (n as i64 - 1)));
+        interior(img, span_fixed(ax), span_fixed(ay)) && interior(img, last.0, last.1)
+    });
+    let dst = out.as_mut_ptr() as *mut u32;
+    let (mut px, mut py) = (ax + 32768, ay + 32768);
+    let ex = dx - (1 << 24);
+    if ex.unsigned_abs() < 1 << 12 && dy.unsigned_abs() < 1 << 12 {
+        let mut k = 0;
+        while k < n {
+            let l = run_len(px, ex).min(run_len(py, dy)).min(n - k);
+            // SAFETY: k + l ≤ n: `dst + k` has room for l pixels; every position is interior.
+            translate(img, unsafe { dst.add(k) }, l, (px >> 16) as i32, (py >> 16) as i32);
+            px += dx * l as i64;
+            py += dy * l as i64;
+            k += l;
+        }
+        return;
+    }
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    {
+        // SAFETY: every position is interior (the caller's promise); span4 writes n pixels.
+        unsafe { simd::span4(img.packed.as_ptr(), img.width as usize, dst, n, px, py, dx, dy) };
+    }
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    for k in 0..n {
+        // SAFETY: k < n; unaligned store into `out`; the position is interior.
+        unsafe { dst.add(k).write_unaligned(sample_interior(img, (px >> 16) as i32, (py >> 16) as i32).to_le()) };
+        px = px.wrapping_add(dx);
+        py = py.wrapping_add(dy);
+    }
+}
+
 /// Resample the row of pixels (`x0`…, `y`) of `out` (RGBA, holding the photo's pixels)
 /// from per-pixel source positions `fxs[i]`, `fys[i]` (1/256 px), edge-clamped: the same
 /// pixels as [`sample_any`] one by one, four at a time where their blocks are inside.
