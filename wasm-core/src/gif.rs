@@ -507,6 +507,28 @@ mod tests {
         assert_eq!(parts, whole.finish().unwrap());
     }
 
+    /// A file written in parts cut at `cuts` (frame indices, 0 first, the frame count last),
+    /// each by its own writer from `make`: `follow(g, k)` gives a part the frame before its
+    /// first, `add(g, k)` adds frame k. The parts concatenated.
+    fn in_parts(cuts: &[usize], make: impl Fn() -> GifWriter, follow: impl Fn(&mut GifWriter, usize), add: impl Fn(&mut GifWriter, usize)) -> Vec<u8> {
+        let mut file = Vec::new();
+        let last = cuts[cuts.len() - 1];
+        for p in 0..cuts.len() - 1 {
+            let (from, to) = (cuts[p], cuts[p + 1]);
+            let mut g = make();
+            if from > 0 {
+                g.drop_header().unwrap();
+                follow(&mut g, from - 1);
+            }
+            for k in from..to {
+                add(&mut g, k);
+                file.extend(g.take_bytes());
+            }
+            file.extend(if to == last { g.finish().unwrap() } else { g.finish_part().unwrap() });
+        }
+        file
+    }
+
     #[test]
     fn a_file_written_in_parts_is_the_same_file() {
         let (w, h) = (24u32, 16u32);
@@ -519,20 +541,7 @@ mod tests {
         let whole = whole.finish().unwrap();
         // Cut anywhere, into up to four parts (a part of one frame, the last frame alone).
         for cuts in [vec![0, 6, 12], vec![0, 1, 2, 11, 12], vec![0, 5, 9, 12], vec![0, 11, 12]] {
-            let mut file = Vec::new();
-            for p in 0..cuts.len() - 1 {
-                let (from, to) = (cuts[p], cuts[p + 1]);
-                let mut g = make();
-                if from > 0 {
-                    g.drop_header().unwrap();
-                    g.follow(&frame(from - 1), None).unwrap();
-                }
-                for k in from..to {
-                    g.add_frame(&frame(k), 4).unwrap();
-                    file.extend(g.take_bytes());
-                }
-                file.extend(if to == 12 { g.finish().unwrap() } else { g.finish_part().unwrap() });
-            }
+            let file = in_parts(&cuts, make, |g, k| g.follow(&frame(k as u32), None).unwrap(), |g, k| g.add_frame(&frame(k as u32), 4).unwrap());
             assert_eq!(file, whole, "cut at {cuts:?}");
         }
         let mut g = make();
@@ -588,23 +597,15 @@ mod tests {
             }
             let plain = plain.finish().unwrap();
             for cuts in [vec![0, 40], vec![0, 13, 21, 31, 40]] {
-                let mut file = Vec::new();
-                for p in 0..cuts.len() - 1 {
-                    let (from, to) = (cuts[p], cuts[p + 1]);
-                    let mut g = make();
-                    if from > 0 {
-                        g.drop_header().unwrap();
-                        g.follow(&frames[from - 1], photo_of(from - 1).map(|v| (v.as_slice(), hint(from - 1)))).unwrap();
-                    }
-                    for k in from..to {
-                        match photo_of(k) {
-                            Some(ph) => g.add_frame_over(&frames[k], ph, hint(k), 4).unwrap(),
-                            None => g.add_frame(&frames[k], 4).unwrap(),
-                        }
-                    }
-                    file.extend(g.take_bytes());
-                    file.extend(if to == 40 { g.finish().unwrap() } else { g.finish_part().unwrap() });
-                }
+                let file = in_parts(
+                    &cuts,
+                    make,
+                    |g, k| g.follow(&frames[k], photo_of(k).map(|v| (v.as_slice(), hint(k)))).unwrap(),
+                    |g, k| match photo_of(k) {
+                        Some(ph) => g.add_frame_over(&frames[k], ph, hint(k), 4).unwrap(),
+                        None => g.add_frame(&frames[k], 4).unwrap(),
+                    },
+                );
                 assert_eq!(file, plain, "{dither:?}, cut at {cuts:?}");
             }
         }

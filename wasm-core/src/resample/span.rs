@@ -155,16 +155,25 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
     }
     // The run: every position interior, so no per-pixel checks. Exact here (interior
     // positions are far from overflow); the rounding half is added once.
-    let (mut px, mut py) = (ax + dx * lo as i64 + 32768, ay + dy * lo as i64 + 32768);
-    let mut k = lo;
-    // Close to a translation (within 1/4096 px per pixel of one pixel right, nothing down),
-    // the rounded position moves exactly one pixel per pixel at constant fractions for
-    // stretches of 16 pixels or more: those go through the constant-weight pass.
+    // SAFETY: `dst + lo` has room for hi − lo pixels, every one of them interior.
+    unsafe { interior_run(img, dst.add(lo), hi - lo, ax + dx * lo as i64 + 32768, ay + dy * lo as i64 + 32768, dx, dy) };
+}
+
+/// `n` pixels at positions `p + k·d` (1/2²⁴ px, the rounding half already added), every one
+/// interior: close to a translation (within 1/4096 px per pixel of one pixel right, nothing
+/// down), the rounded position moves exactly one pixel per pixel at constant fractions for
+/// stretches of 16 pixels or more, and those go through the constant-weight pass; otherwise
+/// the SIMD span loop.
+///
+/// Safety: `dst` has room for `n` pixels and every position's 2×2 block is inside `img`.
+#[inline(always)]
+unsafe fn interior_run(img: &RgbaImage, dst: *mut u32, n: usize, mut px: i64, mut py: i64, dx: i64, dy: i64) {
+    let mut k = 0;
     let ex = dx - (1 << 24);
     if ex.unsigned_abs() < 1 << 12 && dy.unsigned_abs() < 1 << 12 {
-        while k < hi {
-            let l = run_len(px, ex).min(run_len(py, dy)).min(hi - k);
-            // SAFETY: k + l ≤ hi ≤ n: `dst + k` has room for l pixels.
+        while k < n {
+            let l = run_len(px, ex).min(run_len(py, dy)).min(n - k);
+            // SAFETY: k + l ≤ n: `dst + k` has room for l pixels.
             translate(img, unsafe { dst.add(k) }, l, (px >> 16) as i32, (py >> 16) as i32);
             px += dx * l as i64;
             py += dy * l as i64;
@@ -174,16 +183,13 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
     }
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     {
-        // SAFETY: every position of the run is interior, so each block is inside the
-        // image; span4 writes at most hi − lo pixels from `dst + lo`.
-        let done = unsafe { simd::span4(img.packed.as_ptr(), img.width as usize, dst.add(lo), hi - lo, px, py, dx, dy) };
-        px += dx * done as i64;
-        py += dy * done as i64;
-        k += done;
+        // SAFETY: every position is interior, so each block is inside the image; span4
+        // writes n pixels from `dst`.
+        k = unsafe { simd::span4(img.packed.as_ptr(), img.width as usize, dst, n, px, py, dx, dy) };
     }
-    while k < hi {
+    while k < n {
         let (fx, fy) = ((px >> 16) as i32, (py >> 16) as i32);
-        // SAFETY: k < hi ≤ n; unaligned store into `out`.
+        // SAFETY: k < n; unaligned store into `dst`.
         unsafe { dst.add(k).write_unaligned(sample_interior(img, fx, fy).to_le()) };
         // Wrapping: past a one-pixel run an absurd step may leave i64 (never used).
         px = px.wrapping_add(dx);
@@ -205,33 +211,8 @@ pub fn sample_span_inside(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx:
         let last = (span_fixed(ax + dx * (n as i64 - 1)), span_fixed(ay + dy * (n as i64 - 1)));
         interior(img, span_fixed(ax), span_fixed(ay)) && interior(img, last.0, last.1)
     });
-    let dst = out.as_mut_ptr() as *mut u32;
-    let (mut px, mut py) = (ax + 32768, ay + 32768);
-    let ex = dx - (1 << 24);
-    if ex.unsigned_abs() < 1 << 12 && dy.unsigned_abs() < 1 << 12 {
-        let mut k = 0;
-        while k < n {
-            let l = run_len(px, ex).min(run_len(py, dy)).min(n - k);
-            // SAFETY: k + l ≤ n: `dst + k` has room for l pixels; every position is interior.
-            translate(img, unsafe { dst.add(k) }, l, (px >> 16) as i32, (py >> 16) as i32);
-            px += dx * l as i64;
-            py += dy * l as i64;
-            k += l;
-        }
-        return;
-    }
-    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-    {
-        // SAFETY: every position is interior (the caller's promise); span4 writes n pixels.
-        unsafe { simd::span4(img.packed.as_ptr(), img.width as usize, dst, n, px, py, dx, dy) };
-    }
-    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
-    for k in 0..n {
-        // SAFETY: k < n; unaligned store into `out`; the position is interior.
-        unsafe { dst.add(k).write_unaligned(sample_interior(img, (px >> 16) as i32, (py >> 16) as i32).to_le()) };
-        px = px.wrapping_add(dx);
-        py = py.wrapping_add(dy);
-    }
+    // SAFETY: `out` holds n pixels; every position is interior (the caller's promise).
+    unsafe { interior_run(img, out.as_mut_ptr() as *mut u32, n, ax + 32768, ay + 32768, dx, dy) };
 }
 
 /// Resample the row of pixels (`x0`…, `y`) of `out` (RGBA, holding the photo's pixels)
