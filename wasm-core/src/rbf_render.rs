@@ -33,12 +33,12 @@ pub fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
 /// covered by the lid, not repeated in rings), provided the pose folds no triangle of the
 /// mesh (an anchor dragged through another folds whatever draws it: the RBF frame and its
 /// report stay). Returns the fold pixels left and how many triangles were redrawn.
-pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32)) -> (u32, u32) {
+pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32)) -> (u32, u32, Option<(u32, u32, u32, u32)>) {
     let (w, h) = (img.width, img.height);
     let count = |m: &[u8]| m.iter().filter(|&&v| v != 0).count() as u32;
     let pw = Piecewise::new(mesh, src, dst, w, h).in_rows(rows.0, rows.1);
     if !pw.folded.is_empty() {
-        return (count(fold_mask), 0);
+        return (count(fold_mask), 0, None);
     }
     // Triangles with a fold pixel among their pixels.
     let which: Vec<bool> = mesh
@@ -55,11 +55,13 @@ pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst:
         })
         .collect();
     let which = grow_past_seams(mesh, dst, field, &pw, which);
+    let mut drawn: Option<(u32, u32, u32, u32)> = None;
     for (y, x0, x1) in pw.render_triangles(img, out, filter, &which) {
         let row = y as usize * w as usize;
         fold_mask[row + x0 as usize..=row + x1 as usize].fill(0);
+        drawn = Some(drawn.map_or((x0, y, x1, y), |(a, b, c, d)| (a.min(x0), b.min(y), c.max(x1), d.max(y))));
     }
-    (count(fold_mask), which.iter().filter(|&&b| b).count() as u32)
+    (count(fold_mask), which.iter().filter(|&&b| b).count() as u32, drawn)
 }
 
 /// Where the piecewise map and the RBF map differ by more than this (px) along an edge of the
@@ -220,14 +222,23 @@ pub fn max_map_error(f: &RbfField, w: usize, h: usize) -> f64 {
     worst
 }
 
+/// The pixels a frame of `f` may change in a `w`×`h` frame (inclusive; None: none): outside
+/// them, `render` gives the photo.
+pub fn changed_box(f: &RbfField, w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+    support(f, w as usize, h as usize).map(|b| (b.0 as u32, b.1 as u32, b.2 as u32, b.3 as u32))
+}
+
 /// Render `f` into `out`; returns the pixels where the map folds (Jacobian determinant ≤ 0
-/// by forward differences), which are also marked in `fold_mask`.
-pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32)) -> u32 {
+/// by forward differences), which are also marked in `fold_mask`. `over_photo`: `out`
+/// already holds the photo in these rows (else they are copied from it first).
+pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32), over_photo: bool) -> u32 {
     let (w, h) = (img.width as usize, img.height as usize);
     let a = f.affine.m;
     let stride = w * 4;
     let (lo, hi) = (rows.0 as usize, (rows.1 as usize).min(h));
-    out[lo * stride..hi * stride].copy_from_slice(&img.data[lo * stride..hi * stride]);
+    if !over_photo {
+        out[lo * stride..hi * stride].copy_from_slice(&img.data[lo * stride..hi * stride]);
+    }
     let Some(mut b) = support(f, w, h) else { return 0 };
     // Only this band's rows of the support.
     b.1 = b.1.max(lo);

@@ -381,13 +381,29 @@ impl Warper {
                 let field = self.fit_frame(form, &all_dst)?;
                 report.condition = field.condition;
                 report.affine_from = field.affine_from.describe();
-                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows);
+                // The whole frame: the photo back where the last frame changed it (not a copy
+                // of all of it), then the Gaussians' support redrawn.
+                let whole = self.rows.is_none();
+                if whole {
+                    restore_photo(self.dirty, &self.image, &mut self.out);
+                }
+                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows, whole);
+                let support = crate::rbf_render::changed_box(&field, w, h);
+                if whole {
+                    changed = Some(support);
+                }
                 if folds > 0 {
+                    // (A frame whose redraw could not be done says nothing of where it changed.)
+                    changed = None;
                     self.ensure_mesh()?;
                     if let Some(mesh) = self.mesh.as_ref() {
-                        let (left, redrawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows);
+                        let (left, redrawn, drawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows);
                         folds = left;
                         report.piecewise_triangles = redrawn;
+                        if whole {
+                            // The triangles redrawn piecewise, beside the support.
+                            changed = Some(union(support, drawn));
+                        }
                     }
                 }
                 report.fold_pixels = folds;

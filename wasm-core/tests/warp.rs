@@ -460,11 +460,11 @@ fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
     assert!(bad.set_rows(0, h + 1).is_err());
 }
 
-/// A whole piecewise frame is drawn over the last one (the photo put back only where that
-/// one changed it, then the moving triangles): every frame of a sequence is the frame a
-/// fresh warper draws, byte for byte, through small moves, folds, the mouth opening (its
-/// inside redrawn), the identity, a band, and other methods in between; and outside the
-/// rectangle the warper reports, the frame is the photo.
+/// A whole piecewise or RBF frame is drawn over the last one (the photo put back only where
+/// that one changed it, then the moving triangles or the Gaussians' support): every frame
+/// of a sequence is the frame a fresh warper draws, byte for byte, through small moves,
+/// folds, the mouth opening (its inside redrawn), the identity, a band, and the methods in
+/// turn; and outside the rectangle the warper reports, the frame is the photo.
 #[test]
 fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
     use facewarp_core::{Recipe, WarpDirty};
@@ -496,7 +496,8 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
         }).collect()
     };
     let mut over = make();
-    let steps: [(usize, &str); 12] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole")];
+    let mut rbf_known = 0;
+    let steps: [(usize, &str); 17] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole")];
     for (n, &(k, how)) in steps.iter().enumerate() {
         let dst = pose(k, &mut rng);
         over.set_method(if how == "rbf" { Method::Rbf(facewarp_core::RbfForm::Displacement) } else { Method::Piecewise });
@@ -523,6 +524,9 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
         if how == "whole" {
             assert_ne!(over.dirty(), WarpDirty::Unknown, "step {n}: a whole piecewise frame knows where it changed");
         }
+        if how == "rbf" && matches!(over.dirty(), WarpDirty::Within(..)) {
+            rbf_known += 1;
+        }
         for y in 0..h {
             for x in 0..w {
                 let i = 4 * (y * w + x) as usize;
@@ -535,4 +539,7 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
             assert_eq!(over.dirty(), WarpDirty::Clean);
         }
     }
+    // RBF frames that do not fold know where they changed too (a fold's piecewise redraw
+    // does not say).
+    assert!(rbf_known >= 2, "{rbf_known} RBF frames knew where they changed");
 }
