@@ -372,8 +372,14 @@ impl Warper {
             Method::Smooth => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let sm = crate::smooth::Smooth::new(mesh, &self.src, &all_dst);
-                let band = rows.0 as usize * w as usize * 4..rows.1 as usize * w as usize * 4;
-                self.out[band.clone()].copy_from_slice(&self.image.data[band]);
+                if self.rows.is_none() {
+                    // The whole frame: over the last one, as piecewise.
+                    restore_photo(self.dirty, &self.image, &mut self.out);
+                    changed = Some(sm.changed_bounds(w, h));
+                } else {
+                    let band = rows.0 as usize * w as usize * 4..rows.1 as usize * w as usize * 4;
+                    self.out[band.clone()].copy_from_slice(&self.image.data[band]);
+                }
                 sm.render(&self.image, &mut self.out, self.filter, rows);
                 report.folded_triangles = sm.folded;
             }

@@ -460,8 +460,8 @@ fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
     assert!(bad.set_rows(0, h + 1).is_err());
 }
 
-/// A whole piecewise or RBF frame is drawn over the last one (the photo put back only where
-/// that one changed it, then the moving triangles or the Gaussians' support): every frame
+/// A whole piecewise, smooth or RBF frame is drawn over the last one (the photo put back only
+/// where that one changed it, then the moving triangles or the Gaussians' support): every frame
 /// of a sequence is the frame a fresh warper draws, byte for byte, through small moves,
 /// folds, the mouth opening (its inside redrawn), the identity, a band, and the methods in
 /// turn; and outside the rectangle the warper reports, the frame is the photo.
@@ -497,10 +497,14 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
     };
     let mut over = make();
     let mut rbf_known = 0;
-    let steps: [(usize, &str); 17] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole")];
+    let steps: [(usize, &str); 24] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole"), (1, "smooth"), (2, "smooth"), (5, "smooth"), (1, "band"), (3, "smooth"), (0, "smooth"), (2, "whole")];
     for (n, &(k, how)) in steps.iter().enumerate() {
         let dst = pose(k, &mut rng);
-        over.set_method(if how == "rbf" { Method::Rbf(facewarp_core::RbfForm::Displacement) } else { Method::Piecewise });
+        over.set_method(match how {
+            "rbf" => Method::Rbf(facewarp_core::RbfForm::Displacement),
+            "smooth" => Method::Smooth,
+            _ => Method::Piecewise,
+        });
         if how == "band" {
             over.set_rows(100, 300).unwrap();
         } else {
@@ -521,8 +525,8 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
             WarpDirty::Clean => false,
             WarpDirty::Within(x0, y0, x1, y1) => x >= x0 && x <= x1 && y >= y0 && y <= y1,
         };
-        if how == "whole" {
-            assert_ne!(over.dirty(), WarpDirty::Unknown, "step {n}: a whole piecewise frame knows where it changed");
+        if how == "whole" || how == "smooth" {
+            assert_ne!(over.dirty(), WarpDirty::Unknown, "step {n}: a whole piecewise or smooth frame knows where it changed");
         }
         if how == "rbf" && matches!(over.dirty(), WarpDirty::Within(..)) {
             rbf_known += 1;
