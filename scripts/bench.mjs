@@ -453,14 +453,18 @@ async function browserBench() {
     results.browser.firstFrameMs = results.browser.boot.firstFrame;
     // A 1024×1024 photo at the default working size, then a 3-second scripted drag.
     const dir = await open1024(page);
-    await page.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
-    await page.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
-    for (const method of ['piecewise', 'rbf']) {
-      const d = await scriptedDrag(page, method);
-      results.browser[`dragFps_${method}`] = d.fps;
-      results.browser[`dragPointerEvents_${method}`] = d.moves;
-      results.browser[`dragSizes_${method}`] = d.sizes;
-    }
+    // The sample's recipe on the photo in `p`, then the scripted drag with each method.
+    const drags = async (p, prefix) => {
+      await p.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
+      await p.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
+      for (const method of ['piecewise', 'rbf']) {
+        const d = await scriptedDrag(p, method);
+        results.browser[`${prefix}Fps_${method}`] = d.fps;
+        results.browser[`${prefix}PointerEvents_${method}`] = d.moves;
+        results.browser[`${prefix}Sizes_${method}`] = d.sizes;
+      }
+    };
+    await drags(page, 'drag');
     // The same drag on a 2048² photo at the 2048 px working size (its previews are 1024²).
     {
       const big2 = new PNG({ width: 2048, height: 2048 });
@@ -474,13 +478,7 @@ async function browserBench() {
       await p3.locator('#working-size').selectOption('2048');
       await p3.getByLabel('Upload photo').setInputFiles(join(dir, 'face2048.png'));
       await p3.waitForFunction(() => document.getElementById('source').width === 2048, null, { timeout: 60_000 });
-      await p3.getByLabel('Import recipe').setInputFiles(join(root, 'public', 'samples', 'astronaut.recipe.json'));
-      await p3.waitForFunction(() => document.querySelectorAll('[data-view="destination"] [data-anchor]').length > 20);
-      for (const method of ['piecewise', 'rbf']) {
-        const d = await scriptedDrag(p3, method);
-        results.browser[`drag2048Fps_${method}`] = d.fps;
-        results.browser[`drag2048Sizes_${method}`] = d.sizes;
-      }
+      await drags(p3, 'drag2048');
       await p3.locator('#working-size').selectOption('1024');
       await p3.close();
     }

@@ -158,13 +158,6 @@ fn differing_rect(a: &[u8], b: &[u8], w: usize) -> Option<Rect> {
     r
 }
 
-fn union(a: Option<Rect>, b: Option<Rect>) -> Option<Rect> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))),
-        (a, None) => a,
-        (None, b) => b,
-    }
-}
 
 /// Where the previous frame may differ from the photo the frames are warped from.
 #[derive(Clone, Copy)]
@@ -340,7 +333,7 @@ impl GifWriter {
         let (mut x0, mut y0, mut x1, mut y1) = (0usize, 0usize, w - 1, h - 1);
         if self.has_prev {
             let within = match (known, self.prev_known) {
-                (Known::Within(a), Known::Within(b)) => union(a, b),
+                (Known::Within(a), Known::Within(b)) => crate::image::union_box(a, b),
                 _ => Some((0, 0, w - 1, h - 1)),
             };
             let (mut minx, mut miny, mut maxx, mut maxy) = (w, h, 0usize, 0usize);

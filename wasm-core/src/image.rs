@@ -1,6 +1,29 @@
 //! `RgbaImage`: the photo as the core sees it (RGBA8, row-major, no padding).
 
 use crate::error::{CoreError, Result};
+use glam::DVec2;
+
+/// The smallest box of pixels (inclusive x0, y0, x1, y1) holding these points, clipped to a
+/// `w`×`h` frame; None if it is empty there. Where a frame changed: the moving triangles'
+/// vertices, the mouth's outline.
+pub(crate) fn pixel_box(points: impl IntoIterator<Item = DVec2>, w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in points {
+        (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+    }
+    let (x0, y0) = (x0.floor().max(0.0), y0.floor().max(0.0));
+    let (x1, y1) = (x1.ceil().min(w as f64 - 1.0), y1.ceil().min(h as f64 - 1.0));
+    (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
+}
+
+/// The box holding both (either may be empty).
+pub(crate) fn union_box<T: Ord + Copy>(a: Option<(T, T, T, T)>, b: Option<(T, T, T, T)>) -> Option<(T, T, T, T)> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))),
+        (a, None) => a,
+        (None, b) => b,
+    }
+}
 
 /// Longest side the core accepts. The app downscales to a working size (1024 by default,
 /// 2048 at most) before the core sees a photo; this is the hard ceiling behind it.

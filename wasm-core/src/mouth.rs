@@ -77,12 +77,7 @@ impl Frame {
     }
     /// The pixel box around the contour, clipped to a `w`×`h` frame.
     fn bounds(&self, w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
-        let pts: Vec<DVec2> = self.up.iter().chain(&self.lo).map(|&(s, t)| self.point(s, t)).collect();
-        let (x0, x1) = pts.iter().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.x), b.max(p.x)));
-        let (y0, y1) = pts.iter().fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
-        let (x0, y0) = (x0.floor().max(0.0), y0.floor().max(0.0));
-        let (x1, y1) = (x1.ceil().min(w as f64 - 1.0), y1.ceil().min(h as f64 - 1.0));
-        (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
+        crate::image::pixel_box(self.up.iter().chain(&self.lo).map(|&(s, t)| self.point(s, t)), w, h)
     }
 }
 

@@ -76,6 +76,34 @@ pub struct Piecewise<'m> {
     covers: bool,
     /// The still triangles' area in pixels (what `render` copies from the photo when it covers).
     still_area: f64,
+    /// Per triangle, its map as its spans step it (see `SpanMap`), found once per frame
+    /// (a triangle is drawn band by band); None where it is degenerate.
+    spans: Vec<Option<SpanMap>>,
+}
+
+/// A triangle's destination → source map in 1/2²⁴ px, rounded half up (`floor` is one wasm
+/// instruction, `round` a call): a span's start is then integer arithmetic, off the exact map
+/// by at most (x + y + 1)/2 units, 1/16 000 px at 1024². And whether every pixel of the
+/// triangle samples a whole 2×2 block of the photo: its source from column and row 0 (a
+/// position off by that drift still rounds to 0) to short of the last by more than the
+/// 1/512 px rounding; then no pixel needs clamping, and its spans skip the checks.
+#[derive(Clone, Copy)]
+struct SpanMap {
+    m: [i64; 6],
+    inside: bool,
+}
+
+impl SpanMap {
+    fn new(aff: &Affine, d: &[DVec2; 3], w: u32, h: u32) -> SpanMap {
+        const ONE: f64 = 256.0 * 65536.0;
+        let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
+        let (sw, sh) = ((w - 1) as f64 - 1.0 / 64.0, (h - 1) as f64 - 1.0 / 64.0);
+        let inside = d.iter().all(|&p| {
+            let s = aff.apply(p);
+            s.x >= 0.0 && s.y >= 0.0 && s.x < sw && s.y < sh
+        });
+        SpanMap { m: aff.m.map(fix), inside }
+    }
 }
 
 impl<'m> Piecewise<'m> {
@@ -106,7 +134,8 @@ impl<'m> Piecewise<'m> {
         let still_area: f64 = dst_tris.iter().zip(&still).filter(|(_, &s)| s).map(|(d, _)| cross(d[0], d[1], d[2]).abs() / 2.0).sum();
         let mostly_moving = still_area < 0.25 * w as f64 * h as f64;
         let covers = mostly_moving && all_maps && covers_frame(src, dst, w, h);
-        Piecewise { mesh, rows: (0, h), affines, dst_tris, still, folded, covers, still_area }
+        let spans = affines.iter().zip(&dst_tris).map(|(a, d)| a.as_ref().map(|a| SpanMap::new(a, d, w, h))).collect();
+        Piecewise { mesh, rows: (0, h), affines, dst_tris, still, folded, covers, still_area, spans }
     }
 
     /// Draw only the rows `lo..hi` (the rest of `out` is left as it is).
@@ -191,15 +220,7 @@ impl<'m> Piecewise<'m> {
     /// The pixels the moving triangles cover, as an inclusive rectangle clipped to the
     /// `w`×`h` frame (None: nothing moves there): outside it, `render` gives the photo.
     pub fn moving_bounds(&self, w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for (d, _) in self.dst_tris.iter().zip(&self.still).filter(|(_, &s)| !s) {
-            for p in d {
-                (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
-            }
-        }
-        let (x0, y0) = (x0.floor().max(0.0), y0.floor().max(0.0));
-        let (x1, y1) = (x1.ceil().min(w as f64 - 1.0), y1.ceil().min(h as f64 - 1.0));
-        (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
+        crate::image::pixel_box(self.dst_tris.iter().zip(&self.still).filter(|(_, &s)| !s).flat_map(|(d, _)| *d), w, h)
     }
 
     /// Draw triangle `t` over `out`: through its map when it moves, as the photo when it is
@@ -212,23 +233,8 @@ impl<'m> Piecewise<'m> {
     fn draw_in(&self, t: usize, rows: (u32, u32), img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
         let w = img.width;
         let stride = w as usize * 4;
-        let Some(aff) = &self.affines[t] else { return };
-        // The map in 1/2²⁴ px, rounded half up (`floor` is one wasm instruction, `round` a
-        // call); a span's start is then integer arithmetic, off the exact map by at most
-        // (x + y + 1)/2 units, 1/16 000 px at 1024².
-        const ONE: f64 = 256.0 * 65536.0;
-        let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
-        let m = aff.m.map(fix);
+        let Some(SpanMap { m, inside }) = self.spans[t] else { return };
         let still = self.still[t];
-        // Whether every pixel of the triangle samples a whole 2×2 block of the photo: its
-        // source from column and row 0 (a position off by the span arithmetic's drift, under
-        // 1/16 000 px, still rounds to 0) to short of the last by more than the 1/512 px
-        // rounding. Then no pixel needs clamping, and its spans skip the checks.
-        let (sw, sh) = ((img.width - 1) as f64 - 1.0 / 64.0, (img.height - 1) as f64 - 1.0 / 64.0);
-        let inside = self.dst_tris[t].iter().all(|&p| {
-            let s = aff.apply(p);
-            s.x >= 0.0 && s.y >= 0.0 && s.x < sw && s.y < sh
-        });
         raster_spans_in(self.dst_tris[t], self.mesh.outer[t], w, rows, |y, x0, x1| {
             span(y, x0, x1);
             let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;

@@ -340,15 +340,7 @@ impl<'m> Smooth<'m> {
     /// The pixels `render` draws (its triangles that move), as an inclusive rectangle in a
     /// `w`×`h` frame (None: none): outside it, the frame is the photo.
     pub fn changed_bounds(&self, w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for (d, _) in self.dst_tris.iter().zip(&self.patches).filter(|(_, p)| p.is_some()) {
-            for p in d {
-                (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
-            }
-        }
-        let (x0, y0) = (x0.floor().max(0.0), y0.floor().max(0.0));
-        let (x1, y1) = (x1.ceil().min(w as f64 - 1.0), y1.ceil().min(h as f64 - 1.0));
-        (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
+        crate::image::pixel_box(self.dst_tris.iter().zip(&self.patches).filter(|(_, p)| p.is_some()).flat_map(|(d, _)| *d), w, h)
     }
 
     pub fn render(&self, img: &RgbaImage, out: &mut [u8], filter: Filter, rows: (u32, u32)) {

@@ -8,7 +8,7 @@ use crate::anchors::{self, Pinning, MAX_ANCHORS, MAX_RBF_ANCHORS};
 use crate::error::{CoreError, Result};
 use crate::method::Method;
 use crate::global::GlobalMap;
-use crate::image::RgbaImage;
+use crate::image::{union_box, RgbaImage};
 use crate::mesh::Mesh;
 use crate::piecewise::Piecewise;
 use crate::resample::{resample_map, Filter};
@@ -73,16 +73,6 @@ fn restore_photo(dirty: Dirty, image: &RgbaImage, out: &mut [u8]) {
                 out[r.clone()].copy_from_slice(&image.data[r]);
             }
         }
-    }
-}
-
-type Rect = (u32, u32, u32, u32);
-
-fn union(a: Option<Rect>, b: Option<Rect>) -> Option<Rect> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))),
-        (a, None) => a,
-        (None, b) => b,
     }
 }
 
@@ -408,7 +398,7 @@ impl Warper {
                         report.piecewise_triangles = redrawn;
                         if whole {
                             // The triangles redrawn piecewise, beside the support.
-                            changed = Some(union(support, drawn));
+                            changed = Some(union_box(support, drawn));
                         }
                     }
                 }
@@ -424,7 +414,7 @@ impl Warper {
         }
         if let Some(m) = self.mouth.filter(|m| method.is_local() && m.corners.iter().chain(&m.upper).chain(&m.lower).all(|&i| i < n_user)) {
             m.paint(&self.image, &self.user_src, dst, &mut self.out, self.filter);
-            changed = changed.map(|c| union(c, m.bounds(dst, w, h)));
+            changed = changed.map(|c| union_box(c, m.bounds(dst, w, h)));
         }
         self.dirty = match changed {
             None => Dirty::Unknown,

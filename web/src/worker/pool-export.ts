@@ -32,7 +32,7 @@ export function exportInParts(clients: RenderClient[], job: ExportJob, progress:
     stopped = true;
     for (const h of running) h.cancel();
   };
-  const worker = async (c: RenderClient): Promise<boolean> => {
+  const worker = async (c: RenderClient): Promise<void> => {
     while (!stopped && next < of) {
       const index = next++;
       const h = c.exportAnimation({ ...job, part: { index, of } }, (p) => {
@@ -41,9 +41,7 @@ export function exportInParts(clients: RenderClient[], job: ExportJob, progress:
       });
       running.add(h);
       try {
-        const r = await h.done;
-        if (!r) return false;
-        results[index] = r;
+        results[index] = await h.done;
       } catch (e) {
         // The first failure stops the others (their answers are waited for, so no worker
         // is still exporting once this settles).
@@ -53,7 +51,6 @@ export function exportInParts(clients: RenderClient[], job: ExportJob, progress:
         running.delete(h);
       }
     }
-    return !stopped;
   };
   const done = (async () => {
     const settled = await Promise.allSettled(clients.map(worker));

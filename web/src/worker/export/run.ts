@@ -51,6 +51,11 @@ async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink>
  * the core scales and aligns it). Resolves to null if cancelled. */
 export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, photo2: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
   if (!photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
+  // A part (several workers side by side): only of a GIF, one of `of`.
+  const part = job.part;
+  if (part && (!partsAllowed(job.kind) || !(Number.isInteger(part.index) && Number.isInteger(part.of) && part.of >= 1 && part.index >= 0 && part.index < part.of))) {
+    throw new FacewarpError('BAD_PARAMETER', `a ${job.kind} export cannot be made in parts (part ${part.index} of ${part.of})`);
+  }
   let img = await photoAt(photo, job.size);
   if ((job.kind === 'webm' || job.kind === 'mp4') && (img.width % 2 || img.height % 2)) {
     // VP9 and H.264 in WebCodecs want even sides.
@@ -72,13 +77,7 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
   const times = recipe.frameTimes();
   const playback = Array.from(recipe.playbackOrder());
   const order = exportOrder(job.kind, times.length, playback);
-  // A part (several workers side by side): this worker's run of the frames.
-  const part = job.part;
-  if (part && (!partsAllowed(job.kind) || !(Number.isInteger(part.index) && Number.isInteger(part.of) && part.of >= 1 && part.index >= 0 && part.index < part.of))) {
-    source.free();
-    recipe.free();
-    throw new FacewarpError('BAD_PARAMETER', `a ${job.kind} export cannot be made in parts (part ${part.index} of ${part.of})`);
-  }
+  // This worker's run of the frames (all of them for a whole file).
   const [from, to] = part ? partRange(order.length, part.index, part.of) : [0, order.length];
   let sink: Sink | null = null;
   // Frames stream into the sink one at a time (nothing is held per frame), so memory stays
