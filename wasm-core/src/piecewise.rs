@@ -1,19 +1,15 @@
-//! Piecewise affine warp (the paper's "linear piecewise polynomial"); about 460 lines with
-//! its tests, on purpose: the fixed-point affine maps, the exact rasteriser and the covering
-//! argument rely on each other's exactness and are checked together.
+//! Piecewise affine warp (the paper's "linear piecewise polynomial").
 //!
 //! The source anchors' Delaunay mesh is carried to the destination positions; each
-//! destination triangle is rasterised and every output pixel is mapped through that
-//! triangle's inverse affine map into the source (backward mapping, so no holes).
-//!
-//! Coverage is decided exactly: vertices are snapped to 1/256 px and edge functions are
-//! evaluated in i64, with a tie rule equivalent to nudging each pixel centre by
-//! (ε, ε²). Two triangles that share an edge therefore never both claim a pixel, and
-//! never both miss one. Pixels outside every destination triangle keep the source
-//! pixel (identity), which with the default corner pins means none.
+//! destination triangle is rasterised (`raster.rs`, exactly: two triangles that share an
+//! edge never both claim a pixel, and never both miss one) and every output pixel is mapped
+//! through that triangle's inverse affine map into the source (backward mapping, so no
+//! holes). Pixels outside every destination triangle keep the source pixel (identity),
+//! which with the default corner pins means none.
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
+use crate::raster::raster_spans_in;
 use crate::resample::{sample_span, sample_span_inside, Filter};
 use glam::DVec2;
 
@@ -298,136 +294,6 @@ pub fn covers_frame(src: &[DVec2], dst: &[DVec2], w: u32, h: u32) -> bool {
         && src.iter().zip(dst).all(|(&s, &d)| if on_edge(s) { s == d } else { strictly_inside(s) && strictly_inside(d) })
 }
 
-/// A vertex on the rasteriser's 1/256 px grid. Non-finite or absurd coordinates were
-/// rejected by validation, but stay safe.
-#[inline]
-fn snap(p: DVec2) -> (i64, i64) {
-    let lim = 1e9;
-    ((p.x * FP as f64).round().clamp(-lim, lim) as i64, (p.y * FP as f64).round().clamp(-lim, lim) as i64)
-}
-
-/// Fixed-point unit for vertex snapping: 1/256 px.
-const FP: i64 = 256;
-
-#[inline]
-fn floor_div(a: i64, b: i64) -> i64 {
-    let q = a / b;
-    if (a % b != 0) && ((a < 0) != (b < 0)) {
-        q - 1
-    } else {
-        q
-    }
-}
-
-#[inline]
-fn ceil_div(a: i64, b: i64) -> i64 {
-    -floor_div(-a, b)
-}
-
-/// Call `span(y, x0, x1)` for every pixel row of the triangle `d`, with `x0..=x1` the pixel
-/// centres it owns under the exact fill rule, clipped to the `w`×`h` image.
-/// `outer[k]` marks edge `d[k]→d[k+1]` as part of the mesh's outer boundary: a pixel
-/// centre exactly on such an edge has no other triangle to go to, so it is included.
-/// (`rows`: the rows `rows.0..rows.1` only, a band of the frame, one worker's share; the
-/// whole frame is `(0, height)`.)
-pub fn raster_spans_in(d: [DVec2; 3], outer: [bool; 3], w: u32, rows: (u32, u32), mut span: impl FnMut(u32, u32, u32)) {
-    let mut v = d.map(snap);
-    let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0);
-    if area == 0 {
-        return;
-    }
-    let mut incl = outer;
-    if area < 0 {
-        v.swap(1, 2);
-        // Edges are now (0,2), (2,1), (1,0): the original edges 2, 1 and 0.
-        incl = [outer[2], outer[1], outer[0]];
-    }
-    let edges = [(v[0], v[1], incl[0]), (v[1], v[2], incl[1]), (v[2], v[0], incl[2])];
-    let min_y = v.iter().map(|p| p.1).min().unwrap_or(0);
-    let max_y = v.iter().map(|p| p.1).max().unwrap_or(0);
-    let mut y_lo = ceil_div(min_y, FP).max(rows.0 as i64);
-    let mut y_hi = floor_div(max_y, FP).min(rows.1 as i64 - 1);
-    // A horizontal edge (E = dx (py − a.y)) admits whole rows or none: it narrows the rows.
-    for &(a, b, inclusive) in &edges {
-        let dx = b.0 - a.0;
-        if b.1 == a.1 && dx > 0 {
-            // E ≥ 0: the rows at or below the edge.
-            y_lo = y_lo.max(ceil_div(a.1, FP));
-        } else if b.1 == a.1 {
-            // dx < 0: the rows above it, and the row on it if the edge is inclusive.
-            y_hi = y_hi.min(if inclusive { floor_div(a.1, FP) } else { ceil_div(a.1, FP) - 1 });
-        }
-    }
-    if y_lo > y_hi {
-        return;
-    }
-    // Each sloped edge bounds x by floor(N(y) / D) with N linear in y and D > 0, stepped
-    // row by row (exactly: quotient and remainder).
-    // With py = 256 y and c = dx (py − a.y), E(px) = c − dy (px − a.x) at px = 256 x:
-    //   dy > 0 (E falls with x): x ≤ floor((c + dy a.x) / 256 dy), or < it when the pixel
-    //     on the edge belongs to the neighbour (not an outer edge): floor((… − 1) / 256 dy);
-    //   dy < 0 (E rises with x): x ≥ ceil((−dy a.x − c) / −256 dy).
-    // A triangle has one or two edges of each kind; a missing one is a bound that never binds.
-    let never = |q: i64| FloorStep { q, r: 0, dq: 0, dr: 0, d: 1 };
-    // Held in four variables (not an array indexed at run time) so they stay in registers.
-    let (mut lo0, mut lo1, mut hi0, mut hi1) = (never(0), never(0), never(w as i64 - 1), never(w as i64 - 1));
-    let (mut any_lo, mut any_hi) = (false, false);
-    for &(a, b, inclusive) in &edges {
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        if dy > 0 {
-            let n = dx * (y_lo * FP - a.1) + dy * a.0 - (!inclusive) as i64;
-            let f = FloorStep::new(n, dx * FP, FP * dy);
-            if any_hi { hi1 = f } else { hi0 = f }
-            any_hi = true;
-        } else if dy < 0 {
-            let e = -dy;
-            let d = FP * e;
-            let n = e * a.0 - dx * (y_lo * FP - a.1) + d - 1;
-            let f = FloorStep::new(n, -dx * FP, d);
-            if any_lo { lo1 = f } else { lo0 = f }
-            any_lo = true;
-        }
-    }
-    for y in y_lo..=y_hi {
-        let x_lo = lo0.q.max(lo1.q).max(0);
-        let x_hi = hi0.q.min(hi1.q).min(w as i64 - 1);
-        lo0.step();
-        lo1.step();
-        hi0.step();
-        hi1.step();
-        if x_lo <= x_hi {
-            span(y as u32, x_lo as u32, x_hi as u32);
-        }
-    }
-}
-
-/// floor(N / D) for N = n₀ + k·b at k = 0, 1, 2, …, with D > 0: quotient and remainder
-/// carried from row to row, so a row costs two additions instead of a division.
-#[derive(Clone, Copy)]
-struct FloorStep {
-    q: i64,
-    r: i64,
-    dq: i64,
-    dr: i64,
-    d: i64,
-}
-
-impl FloorStep {
-    fn new(n: i64, b: i64, d: i64) -> FloorStep {
-        let (q, dq) = (floor_div(n, d), floor_div(b, d));
-        FloorStep { q, r: n - q * d, dq, dr: b - dq * d, d }
-    }
-
-    #[inline(always)]
-    fn step(&mut self) {
-        // Branch-free: the carry is data-dependent and badly predicted.
-        self.r += self.dr;
-        let carry = (self.r >= self.d) as i64;
-        self.q += self.dq + carry;
-        self.r -= carry * self.d;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -441,111 +307,5 @@ mod tests {
             assert!(a.apply(from[i]).distance(to[i]) < 1e-12);
         }
         assert!(Affine::from_triangles([DVec2::ZERO, DVec2::ONE, DVec2::splat(2.0)], to).is_none());
-    }
-
-    /// The per-row division form the stepped rasteriser replaced: the spans must agree.
-    fn reference_spans(d: [DVec2; 3], outer: [bool; 3], w: u32, h: u32) -> Vec<(u32, u32, u32)> {
-        let mut v = d.map(|p| ((p.x * FP as f64).round() as i64, (p.y * FP as f64).round() as i64));
-        let area = (v[1].0 - v[0].0) * (v[2].1 - v[0].1) - (v[1].1 - v[0].1) * (v[2].0 - v[0].0);
-        let mut out = Vec::new();
-        if area == 0 {
-            return out;
-        }
-        let mut incl = outer;
-        if area < 0 {
-            v.swap(1, 2);
-            incl = [outer[2], outer[1], outer[0]];
-        }
-        let edges = [(v[0], v[1], incl[0]), (v[1], v[2], incl[1]), (v[2], v[0], incl[2])];
-        let y_lo = ceil_div(v.iter().map(|p| p.1).min().unwrap(), FP).max(0);
-        let y_hi = floor_div(v.iter().map(|p| p.1).max().unwrap(), FP).min(h as i64 - 1);
-        for y in y_lo..=y_hi {
-            let py = y * FP;
-            let (mut x_lo, mut x_hi) = (0i64, w as i64 - 1);
-            for &(a, b, inclusive) in &edges {
-                let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-                let c = dx * (py - a.1);
-                if dy == 0 {
-                    if !(c > 0 || (c == 0 && (dx > 0 || inclusive))) {
-                        x_hi = -1;
-                    }
-                } else if dy > 0 {
-                    let bound = if inclusive { floor_div(c + dy * a.0, FP * dy) } else { ceil_div(c + dy * a.0, FP * dy) - 1 };
-                    x_hi = x_hi.min(bound);
-                } else {
-                    x_lo = x_lo.max(ceil_div(-dy * a.0 - c, FP * -dy));
-                }
-            }
-            if x_lo <= x_hi {
-                out.push((y as u32, x_lo as u32, x_hi as u32));
-            }
-        }
-        out
-    }
-
-    #[test]
-    fn stepped_edges_match_per_row_division() {
-        let mut rnd = crate::resample::xorshift(0x2545_f491_4f6c_dd1d);
-        let (w, h) = (97u32, 61u32);
-        for i in 0..5000 {
-            // Vertices off and on the 1/256 grid and on pixel centres, some outside the image,
-            // thin and tiny triangles included.
-            let coord = |r: u64, span: f64| {
-                let v = (r % 100_000) as f64 / 100_000.0 * span - 0.2 * span;
-                if r % 7 == 0 { v.round() } else { v }
-            };
-            let mut d = [DVec2::ZERO; 3];
-            for p in &mut d {
-                *p = DVec2::new(coord(rnd(), 1.4 * w as f64), coord(rnd(), 1.4 * h as f64));
-            }
-            if i % 5 == 0 {
-                d[2] = d[0] + (d[1] - d[0]) * 0.5 + DVec2::new(0.01, -0.02);
-            }
-            if i % 11 == 0 {
-                d[1].y = d[0].y;
-            }
-            let outer = [rnd() % 2 == 0, rnd() % 2 == 0, rnd() % 2 == 0];
-            let mut got = Vec::new();
-            raster_spans_in(d, outer, w, (0, h), |y, x0, x1| got.push((y, x0, x1)));
-            assert_eq!(got, reference_spans(d, outer, w, h), "triangle {d:?}, outer {outer:?}");
-        }
-    }
-
-    #[test]
-    fn shared_edges_paint_each_pixel_once() {
-        // A fan of triangles around an off-grid centre, with vertices on pixel centres
-        // and off them: every pixel of the square is painted exactly once.
-        let (w, h) = (40u32, 40u32);
-        let c = DVec2::new(17.0, 21.5);
-        let ring = [
-            DVec2::new(0.0, 0.0),
-            DVec2::new(13.25, 0.0),
-            DVec2::new(39.0, 0.0),
-            DVec2::new(39.0, 17.0),
-            DVec2::new(39.0, 39.0),
-            DVec2::new(20.0, 39.0),
-            DVec2::new(0.0, 39.0),
-            DVec2::new(0.0, 10.5),
-        ];
-        let mut count = vec![0u8; (w * h) as usize];
-        for k in 0..ring.len() {
-            // Alternate the winding so both orientations are exercised.
-            let t = if k % 2 == 0 { [c, ring[k], ring[(k + 1) % ring.len()]] } else { [ring[(k + 1) % ring.len()], ring[k], c] };
-            let outer = if k % 2 == 0 { [false, true, false] } else { [true, false, false] };
-            raster_spans_in(t, outer, w, (0, h), |y, x0, x1| {
-                for x in x0..=x1 {
-                    count[(y * w + x) as usize] += 1;
-                }
-            });
-        }
-        // Exactly once everywhere; the outer vertices that sit on pixel centres may be
-        // claimed by both outer edges that meet there (same value: both maps are exact there).
-        let on_vertex = |x: u32, y: u32| ring.iter().any(|p| p.x == x as f64 && p.y == y as f64);
-        for y in 0..h {
-            for x in 0..w {
-                let n = count[(y * w + x) as usize];
-                assert!(n == 1 || (n == 2 && on_vertex(x, y)), "pixel ({x}, {y}) painted {n} times");
-            }
-        }
     }
 }

@@ -10,7 +10,8 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::piecewise::{raster_spans_in, Piecewise};
+use crate::piecewise::Piecewise;
+use crate::raster::raster_spans_in;
 use crate::rbf::RbfField;
 use crate::resample::{sample_row, Filter};
 use glam::DVec2;

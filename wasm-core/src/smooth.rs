@@ -1,4 +1,4 @@
-//! `smooth`: a C1 local warp over the same mesh as `piecewise` (about 510 lines, half of
+//! `smooth`: a C1 local warp over the same mesh as `piecewise` (about 530 lines, half of
 //! them tests: the patch construction, the pixel loop's form of it (stepped along each row
 //! by forward differences) and the C1 checks at a sliver belong beside each other, each
 //! test checking the others' exactness). The displacement from each
@@ -19,7 +19,8 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::piecewise::{cross, raster_spans_in};
+use crate::piecewise::cross;
+use crate::raster::raster_spans_in;
 use crate::resample::{sample_row, Filter};
 use glam::DVec2;
 use std::collections::HashMap;

@@ -1,6 +1,6 @@
-//! `Warper`: one photo, one anchor set, any method (about 420 lines: its settings, their
-//! checks and the one render that dispatches to every method belong to one type; each method's
-//! drawing is a file of its own). Holds the derived state (pins,
+//! `Warper`: one photo, one anchor set, any method (about 530 lines: its settings, their
+//! checks, the one render that dispatches to every method and what it knows of the last
+//! frame, `Dirty`, belong to one type; each method's drawing is a file of its own). Holds the derived state (pins,
 //! sigmas, mesh) and the output buffer, so a piecewise frame allocates nothing new once the
 //! buffers exist (RBF and smooth frames allocate their rows and support box per frame).
 

@@ -16,8 +16,8 @@ impl GifEncoder {
     /// `dither`: "none" | "ordered"; `loopCount`: 0 = forever.
     #[wasm_bindgen(constructor)]
     pub fn new(width: u32, height: u32, palette_source: &[u8], dither: &str, loop_count: u16) -> Result<GifEncoder, JsValue> {
-        let dither = crate::gif::Dither::from_name(dither).map_err(js_error)?;
-        let palette = crate::gif::Palette::from_rgba(palette_source, 256);
+        let dither = crate::Dither::from_name(dither).map_err(js_error)?;
+        let palette = crate::Palette::from_rgba(palette_source, 256);
         Ok(GifEncoder { inner: crate::gif::GifWriter::new(width, height, palette, dither, loop_count).map_err(js_error)? })
     }
 
@@ -28,8 +28,8 @@ impl GifEncoder {
         if rgb.is_empty() || rgb.len() % 3 != 0 || rgb.len() > 768 {
             return Err(js_error(crate::CoreError::BadParameter(format!("a GIF palette is 3 bytes a colour, up to 256 colours, not {} bytes", rgb.len()))));
         }
-        let dither = crate::gif::Dither::from_name(dither).map_err(js_error)?;
-        let palette = crate::gif::Palette::from_colors(rgb.to_vec());
+        let dither = crate::Dither::from_name(dither).map_err(js_error)?;
+        let palette = crate::Palette::from_colors(rgb.to_vec());
         Ok(GifEncoder { inner: crate::gif::GifWriter::new(width, height, palette, dither, loop_count).map_err(js_error)? })
     }
 

@@ -1,4 +1,4 @@
-//! The JavaScript boundary: the only module with `#[wasm_bindgen]` (about 445 lines: the
+//! The JavaScript boundary: the only module with `#[wasm_bindgen]` (about 460 lines: the
 //! whole product API, `RenderInfo`, `Warper`, `Recipe` and the lists, in one file so the
 //! bindings read as one surface; the GIF encoder, the morph and the diagnostics are files of
 //! their own).

@@ -1,5 +1,6 @@
-// (About 500 lines: the page's one link to its render workers, the pool's bands among them;
-// the band maths, `balance`, and the newest-wins queue, `newestWins`, are small pure pieces.)
+// (About 530 lines: the page's one link to its render workers, the pool's bands and exports
+// among them; the band maths, `balance`, the newest-wins queue, `newestWins`, and the pool's
+// exports, `worker/pool-export.ts`, are pieces of their own.)
 // The page's side of rendering: follows the Editor and keeps the render worker in step
 // with it (the photo, the recipe, the pose being edited, latest wins while dragging), plays
 // the animation through the Player, and starts a new worker when one dies, from the
