@@ -4,7 +4,8 @@
 import { Recipe } from '../core/index.ts';
 import { setMorph, type RecipeDoc } from '../editor/document.ts';
 import { FacewarpError, messageOf } from '../errors.ts';
-import { loadPhoto, MAX_WORKING_SIZE } from '../photo/decode.ts';
+import { MAX_WORKING_SIZE } from '../photo/decode.ts';
+import { decodePhoto } from '../photo/decoder.ts';
 import { loadProject, setAside } from '../storage/idb.ts';
 import type { Autosave } from './autosave.ts';
 import type { Photo, Project } from './editor.ts';
@@ -43,7 +44,7 @@ export async function openSample(core: Promise<unknown> = Promise.resolve()): Pr
   const img = await fetchAgain(new URL(name, recipeUrl));
   if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
   const file = await img.blob();
-  const photo = await loadPhoto(file, name, MAX_WORKING_SIZE);
+  const photo = await decodePhoto(file, name, MAX_WORKING_SIZE);
   await core;
   Recipe.parse(text).free();
   if (photo.width !== d.image.width || photo.height !== d.image.height) d = scaleDoc(d, photo.width, photo.height);
@@ -82,7 +83,7 @@ export async function openSaved(autosave: Autosave, messages: Messages, core: Pr
   }
   if (!saved) return null;
   try {
-    const photo = await loadPhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
+    const photo = await decodePhoto(saved.photo, saved.photoName, MAX_WORKING_SIZE);
     await core;
     Recipe.parse(saved.recipe).free();
     const d = JSON.parse(saved.recipe) as RecipeDoc;
@@ -90,7 +91,7 @@ export async function openSaved(autosave: Autosave, messages: Messages, core: Pr
     // A morph's second photo; a project saved without it keeps its first photo and drops the morph.
     let photo2: Photo | undefined;
     if (d.morph && saved.photo2) {
-      const p2 = await loadPhoto(saved.photo2, saved.photo2Name ?? 'second photo', MAX_WORKING_SIZE);
+      const p2 = await decodePhoto(saved.photo2, saved.photo2Name ?? 'second photo', MAX_WORKING_SIZE);
       if (p2.width !== d.morph.image.width || p2.height !== d.morph.image.height) throw new Error('second photo and recipe sizes differ');
       photo2 = { ...p2, png: Promise.resolve(saved.photo2) };
     }

@@ -50,6 +50,30 @@ describe('the performer', () => {
     expect(p.inView).toBe(false);
   });
 
+  it('with smoothing, the photo starts at rest when the neutral is taken, and one jittery frame barely moves it', () => {
+    // A performer whose landmarks shake by up to 0.3 px (the eyes are ~90 px apart) from frame to frame.
+    let seed = 7;
+    const rand = () => ((seed = (seed * 16807) % 2147483647) / 2147483647) * 2 - 1;
+    const jitter = () => frame(0).map((p) => [p[0] + rand() * 0.3, p[1] + rand() * 0.3] as Pair);
+    const smooth = new Performer(anchors, 1, 'medium');
+    const raw = new Performer(anchors, 1, 'off');
+    const frames = Array.from({ length: NEUTRAL_FRAMES + 6 }, jitter);
+    const furthest = (pose: Pair[] | null) => Math.max(...anchors.map((a, i) => Math.hypot(pose![i][0] - a.x, pose![i][1] - a.y)));
+    let worstSmooth = 0;
+    let worstRaw = 0;
+    frames.forEach((lm, j) => {
+      const s = smooth.frame(lm, j / 25);
+      const r = raw.frame(lm, j / 25);
+      if (j === NEUTRAL_FRAMES - 1) expect(furthest(s)).toBeLessThan(1e-6);
+      if (j >= NEUTRAL_FRAMES - 1) {
+        worstSmooth = Math.max(worstSmooth, furthest(s));
+        worstRaw = Math.max(worstRaw, furthest(r));
+      }
+    });
+    expect(worstRaw).toBeGreaterThan(1);
+    expect(worstSmooth).toBeLessThan(worstRaw / 3);
+  });
+
   it('takes the neutral again on request', () => {
     const p = new Performer(anchors, 1, 'off');
     for (let j = 0; j < NEUTRAL_FRAMES; j++) p.frame(frame(0), j / 25);

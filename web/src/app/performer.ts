@@ -99,6 +99,11 @@ export class Performer {
       if (this.collecting.length < NEUTRAL_FRAMES) return null;
       this.neutral = meanLandmarks(this.collecting);
       this.collecting = [];
+      // The smoothing starts from the neutral (no expression), the mean of those frames, not
+      // from this one frame's noise: taken as it is, one frame's jitter (made larger by what
+      // the model does not see) would hold the photo off its rest for a second.
+      this.filter?.reset();
+      this.filter?.filter(new Float64Array(2 * landmarks.length), t);
     }
     const d = expressionDeltas(landmarks, this.neutral);
     const flat = this.filter ? this.filter.filter(d.flat(), t) : d.flat();

@@ -41,6 +41,23 @@ interface BoxFit {
 /** Typical for face-api's tiny detector (its box reaches above the brows). */
 const DEFAULT_FIT: BoxFit = { dx: 0, dy: -0.08, sw: 1.1, sh: 1.15 };
 
+/** How far (in units of the box's width) the landmarks may wander before the crop follows. */
+export const BOX_HOLD = 0.03;
+
+/**
+ * The crop for the next frame: the box made from this frame's landmarks, or the one used for
+ * this frame while that is within `hold` of it (centre and size). The landmark net does not
+ * give quite the same points for a face shifted a little in its crop, so a crop that followed
+ * every frame's noise would walk, and a still face's landmarks with it (a slow drift no
+ * smoothing takes out); held, a still face is read from the same pixels frame after frame.
+ */
+export function followBox(current: Box, proposed: Box, hold = BOX_HOLD): Box {
+  const w = current.width;
+  const moved = Math.hypot(proposed.x + proposed.width / 2 - (current.x + w / 2), proposed.y + proposed.height / 2 - (current.y + current.height / 2));
+  const resized = Math.max(Math.abs(proposed.width / w - 1), Math.abs(proposed.height / current.height - 1));
+  return moved <= hold * w && resized <= hold ? current : proposed;
+}
+
 function boundsOf(pts: Pair[]): Box {
   let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
   for (const [x, y] of pts) {
@@ -105,7 +122,7 @@ export class FaceTracker {
     const f = this.fit;
     const w = lb.width * f.sw;
     const h = lb.height * f.sh;
-    this.box = { x: lb.x + lb.width / 2 + f.dx * lb.width - w / 2, y: lb.y + lb.height / 2 + f.dy * lb.height - h / 2, width: w, height: h };
+    this.box = followBox(box, { x: lb.x + lb.width / 2 + f.dx * lb.width - w / 2, y: lb.y + lb.height / 2 + f.dy * lb.height - h / 2, width: w, height: h });
     return { landmarks, box, detected, ms: performance.now() - t0 };
   }
 

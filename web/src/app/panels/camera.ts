@@ -14,7 +14,8 @@ import { performanceDoc } from '../../face/performance.ts';
 import { matchPhoto } from '../../face/match.ts';
 import { retargetPose } from '../../face/retarget.ts';
 import { LiveTracker, type TrackedFrame } from '../../face/tracker.ts';
-import { DEFAULT_WORKING_SIZE, loadPhoto } from '../../photo/decode.ts';
+import { DEFAULT_WORKING_SIZE } from '../../photo/decode.ts';
+import { decodePhoto } from '../../photo/decoder.ts';
 import { cameraMissing, closeCamera, openCamera } from '../camera.ts';
 import type { AppContext } from '../context.ts';
 import type { Photo } from '../editor.ts';
@@ -317,7 +318,7 @@ export function cameraPanel(app: AppContext): { update(): void } {
     try {
       if (!d.anchors.some((a) => a.landmark !== undefined)) throw new FacewarpError('NO_FACE', 'Match a photo moves the anchors Find face places: use Find face on this photo first');
       // At least the working size a new photo gets: the small faces of a group photo stay findable.
-      const other = await loadPhoto(file, file.name, Math.max(DEFAULT_WORKING_SIZE, photo.width, photo.height));
+      const other = await decodePhoto(file, file.name, Math.max(DEFAULT_WORKING_SIZE, photo.width, photo.height));
       const theirs = await facesOn(other, 'the photo to match');
       if (!theirs) return void say('Match a photo cancelled.');
       if (!theirs.length) throw new FacewarpError('NO_FACE', `no face was found on ${file.name}: a frontal, well-lit face is found most easily`);

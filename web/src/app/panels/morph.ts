@@ -9,7 +9,7 @@ import { FacewarpError } from '../../errors.ts';
 import { secondPhotoAnchors, transferByFaces } from '../../face/anchors.ts';
 import type { DetectedFace } from '../../face/detect.ts';
 import { findFaces } from '../../face/finder.ts';
-import { loadPhoto } from '../../photo/decode.ts';
+import { decodePhoto } from '../../photo/decoder.ts';
 import type { AppContext } from '../context.ts';
 import type { Photo } from '../editor.ts';
 import { PanelDom } from './dom.ts';
@@ -149,7 +149,7 @@ export function morphPanel(app: AppContext): { update(): void } {
     const first = editor.photo;
     let photo: Photo;
     try {
-      photo = { ...(await loadPhoto(file, file.name, Math.max(first.width, first.height))), file };
+      photo = { ...(await decodePhoto(file, file.name, Math.max(first.width, first.height))), file };
     } catch (e) {
       messages.error(e, 'The second photo could not be opened: ');
       return;

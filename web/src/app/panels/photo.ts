@@ -5,7 +5,7 @@ import { Recipe } from '../../core/index.ts';
 import { MAX_RECIPE_BYTES } from '../../core/limits.ts';
 import { emptyDoc, setMorph, type RecipeDoc } from '../../editor/document.ts';
 import { codeOf, FacewarpError, messageOf } from '../../errors.ts';
-import { loadPhoto } from '../../photo/decode.ts';
+import { decodePhoto } from '../../photo/decoder.ts';
 import { decodeText } from '../../text.js';
 import type { Autosave } from '../autosave.ts';
 import type { AppContext } from '../context.ts';
@@ -23,7 +23,7 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
   async function loadFile(file: File | Blob, name: string): Promise<void> {
     let photo: Photo;
     try {
-      photo = { ...(await loadPhoto(file, name, Number(workingSize.value))), file };
+      photo = { ...(await decodePhoto(file, name, Number(workingSize.value))), file };
     } catch (e) {
       messages.error(e);
       return;
@@ -52,7 +52,7 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
     }
     let photo: Photo;
     try {
-      photo = { ...(await loadPhoto(p.file, p.name, want)), file: p.file };
+      photo = { ...(await decodePhoto(p.file, p.name, want)), file: p.file };
     } catch (e) {
       messages.error(e);
       return;
