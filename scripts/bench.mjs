@@ -602,9 +602,10 @@ async function poolBench() {
     }
     results.pool.wasmMB = (await page.evaluate(() => window.__facewarp.poolWasmBytes())).map((b) => b / 2 ** 20);
     await page.close();
-    // A 300-frame GIF at 1024² (the sample's recipe): worker 0 alone, then the whole pool
-    // (its default size, one worker per core up to four) side by side, each its run of the
-    // frames; twice each, alternating, the faster of each pair.
+    // A 300-frame GIF and a zip of 300 PNG frames at 1024² (the sample's recipe): worker 0
+    // alone, then the whole pool (its default size, one worker per core up to four) side by
+    // side, each its runs of the frames; twice each, alternating, the faster of each pair.
+    // And a WebM of the same frames (one worker: one encoder), against the GIF's time.
     {
       const p = await browser.newPage({ viewport: { width: 1280, height: 900 } });
       await p.goto('http://127.0.0.1:4173/');
@@ -616,30 +617,35 @@ async function poolBench() {
       await p.locator('#frames').press('Enter');
       await p.getByLabel('Export size').selectOption('0');
       await p.getByLabel('Dithering').selectOption('none');
-      const gifMs = async (pooled) => {
+      const exportMs = async (button, pooled) => {
         await p.evaluate((on) => window.__facewarp.exportInPool(on), pooled);
         const t0 = Date.now();
         const dl = p.waitForEvent('download', { timeout: 600_000 });
-        await p.getByRole('button', { name: 'Download GIF' }).click();
+        await p.getByRole('button', { name: button }).click();
         const d = await dl;
         const ms = Date.now() - t0;
         await p.waitForFunction(() => document.getElementById('gif-progress').hidden);
         return { ms, bytes: statSync(await d.path()).size };
       };
-      const one = [];
-      const pooled = [];
-      for (let i = 0; i < 2; i++) {
-        one.push(await gifMs(false));
-        pooled.push(await gifMs(true));
+      const workers = (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length;
+      for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames']]) {
+        const one = [];
+        const pooled = [];
+        for (let i = 0; i < 2; i++) {
+          one.push(await exportMs(button, false));
+          pooled.push(await exportMs(button, true));
+        }
+        results.pool[key] = {
+          workers,
+          oneMs: Math.min(...one.map((x) => x.ms)),
+          poolMs: Math.min(...pooled.map((x) => x.ms)),
+          sameSize: one.concat(pooled).every((x) => x.bytes === one[0].bytes),
+          bytes: one[0].bytes,
+          runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms) },
+        };
       }
-      results.pool.export300 = {
-        workers: (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length,
-        oneMs: Math.min(...one.map((x) => x.ms)),
-        poolMs: Math.min(...pooled.map((x) => x.ms)),
-        sameSize: one.concat(pooled).every((x) => x.bytes === one[0].bytes),
-        bytes: one[0].bytes,
-        runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms) },
-      };
+      // (The WebM button shows where this browser encodes VP9.)
+      results.pool.video300 = (await p.locator('#webm').isVisible()) ? await exportMs('WebM', false) : null;
       await p.close();
     }
     await browser.close();
@@ -781,6 +787,10 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
     console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
     const e = p.export300;
     if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
+    const f = p.frames300;
+    if (f) console.log(`  the same 300 frames as a zip of PNGs: one worker ${(f.oneMs / 1000).toFixed(2)} s, ${f.workers} workers side by side ${(f.poolMs / 1000).toFixed(2)} s: ${(f.poolMs / f.oneMs).toFixed(2)} × (${f.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(f.bytes / 2 ** 20).toFixed(1)} MB)`);
+    const v = p.video300;
+    if (v && e) console.log(`  the same frames as a WebM (VP9; one worker, one encoder): ${(v.ms / 1000).toFixed(2)} s, ${(v.ms / e.oneMs).toFixed(2)} × the one-worker GIF (${(v.bytes / 2 ** 20).toFixed(1)} MB)`);
   }
 }
 {

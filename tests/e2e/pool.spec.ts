@@ -66,3 +66,33 @@ test('a GIF made by two workers side by side is the file one worker makes, byte 
   const px = new Uint8Array(512 * 512 * 4);
   for (let i = 0; i < r.numFrames(); i++) r.decodeAndBlitFrameRGBA(i, px);
 });
+
+test('a zip of PNG frames made by two workers side by side holds the files one worker writes, in its order', async ({ page }) => {
+  type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
+  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const zip = async () => {
+    const download = page.waitForEvent('download', { timeout: 120_000 });
+    await page.getByRole('button', { name: 'Download PNG frames' }).click();
+    return readFileSync((await (await download).path())!);
+  };
+  const pooled = await zip();
+  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  await page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+  const single = await zip();
+  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  // Read as a stranger would: the central directory's names in order, and each file's bytes.
+  const { unzipSync } = await import('fflate');
+  const a = unzipSync(new Uint8Array(pooled));
+  const b = unzipSync(new Uint8Array(single));
+  const names = Object.keys(b);
+  expect(names).toHaveLength(40);
+  expect(names[39]).toBe('frames.json');
+  expect(Object.keys(a)).toEqual(names);
+  for (const n of names) expect(Buffer.from(a[n]).equals(Buffer.from(b[n])), n).toBe(true);
+  // The files differ (a moving face), and the zip is as long as one worker's (dates aside,
+  // the same bytes: the unit tests compare them whole).
+  expect(Buffer.from(a['frame-0000.png']).equals(Buffer.from(a['frame-0020.png']))).toBe(false);
+  expect(pooled.length).toBe(single.length);
+});

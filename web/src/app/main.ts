@@ -33,7 +33,7 @@ const appWorker = () => new Worker(new URL('../worker/render.worker.ts', import.
 /**
  * The render pool's settings: how many workers may draw a frame (each a band of its rows),
  * one per core up to four, and from what engine time a frame is drawn in bands
- * (render-session.ts says why 6 ms). The tests set `facewarp.renderWorkers` and
+ * (render-pool.ts says why 6 ms). The tests set `facewarp.renderWorkers` and
  * `facewarp.bandFromMs` to try others.
  */
 function poolSettings(): [workers: number, bandFromMs: number] {
@@ -92,10 +92,10 @@ async function main(messages: Messages): Promise<void> {
     workerWasmBytes: () => session.worker.wasmBytes(),
     cacheBytes: () => session.player.cacheBytes,
     timeFrames: (n, pooled) => session.timeFrames(n, pooled),
-    poolWasmBytes: () => session.poolWasmBytes(),
-    bandedFrames: () => session.bandedFrames,
-    exportInPool: (on) => void (session.exportInPool = on),
-    pooledExports: () => session.pooledExports,
+    poolWasmBytes: () => session.pool.wasmBytes(),
+    bandedFrames: () => session.pool.bandedFrames,
+    exportInPool: (on) => void (session.pool.exportInPool = on),
+    pooledExports: () => session.pool.pooledExports,
   };
   (window as unknown as { __facewarp: Stats }).__facewarp = stats;
   const commands = new Commands({ editor, services });

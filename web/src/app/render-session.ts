@@ -1,21 +1,19 @@
-// (About 530 lines: the page's one link to its render workers, the pool's bands and exports
-// among them; the band maths, `balance`, the newest-wins queue, `newestWins`, and the pool's
-// exports, `worker/pool-export.ts`, are pieces of their own.)
-// The page's side of rendering: follows the Editor and keeps the render worker in step
-// with it (the photo, the recipe, the pose being edited, latest wins while dragging), plays
-// the animation through the Player, and starts a new worker when one dies, from the
-// project the page holds. It draws nothing: frames go out as `frame` events.
+// The page's side of rendering: follows the Editor and keeps the render workers (the pool,
+// render-pool.ts) in step with it (the photo, the recipe, the pose being edited, latest wins
+// while dragging), plays the animation through the Player, and starts new workers when one
+// dies, from the project the page holds. It draws nothing: frames go out as `frame` events.
 import { Recipe } from '../core/index.ts';
 import { codeOf } from '../errors.ts';
 import { positionsOf, sources, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
 import { RenderClient, newestWins, type WorkerLike } from '../worker/client.ts';
-import { exportInParts, type ExportHandle } from '../worker/pool-export.ts';
-import { FULL_PREVIEW_PIXELS, type ExportJob, type FrameResult, type MeshInfo, type Pose } from '../worker/protocol.ts';
+import type { ExportHandle } from '../worker/pool-export.ts';
+import type { ExportJob, FrameResult, MeshInfo, Pose } from '../worker/protocol.ts';
 
 export type { FrameResult, MeshInfo };
 import type { Editor, Photo } from './editor.ts';
 import { Emitter } from './emitter.ts';
+import { RenderPool } from './render-pool.ts';
 
 export interface SessionEvents {
   /** A frame to show: the edited pose (`pose`, or `preview` while dragging), or an animation frame. */
@@ -33,31 +31,6 @@ export interface SessionEvents {
   rendered: Record<string, never>;
 }
 
-/**
- * Cuts for the next frame's bands: each band's time spread evenly over its rows (the cost
- * per row, piecewise constant), cut again so each band takes an equal share; no band under
- * 8 rows. Exported for tests.
- */
-export function balance(cuts: number[], times: number[]): number[] {
-  const n = times.length;
-  const total = times.reduce((a, b) => a + Math.max(0.01, b), 0);
-  const out = [cuts[0]];
-  let band = 0;
-  let spent = 0;
-  for (let k = 1; k < n; k++) {
-    const want = (k * total) / n;
-    while (band < n - 1 && spent + Math.max(0.01, times[band]) < want) spent += Math.max(0.01, times[band++]);
-    const t = Math.max(0.01, times[band]);
-    const y = cuts[band] + ((want - spent) / t) * (cuts[band + 1] - cuts[band]);
-    out.push(Math.round(y));
-  }
-  out.push(cuts[n]);
-  // At least 8 rows each, in order.
-  for (let k = 1; k < n; k++) out[k] = Math.max(out[k], out[k - 1] + 8);
-  for (let k = n - 1; k >= 1; k--) out[k] = Math.min(out[k], out[k + 1] - 8);
-  return out;
-}
-
 const frameImage = (f: FrameResult) => new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
 
 /** The settings that shape the warp (not the poses): a new recipe goes to the worker when
@@ -67,11 +40,9 @@ function settingsKey(d: RecipeDoc, photo: Photo | null): string {
 }
 
 export class RenderSession {
-  private client: RenderClient;
-  /** More render workers (one per core beyond the first): each holds the photo and the
-   * recipe too, and draws its band of every frame's rows; worker 0 (`client`) draws the
-   * first band and does everything else (exports, thumbnails of morphs, the hooks). */
-  private helpers: RenderClient[] = [];
+  /** The render workers: worker 0 does everything, the others draw bands of heavy frames
+   * and runs of exports (render-pool.ts). */
+  readonly pool: RenderPool;
   /** The newest pose wins (`newestWins`): a pose waiting behind the frame being drawn is
    * replaced (its caller gets null). */
   private readonly drawNewest = newestWins((j: { pose: Pose; preview: boolean }) => this.renderFrame(j.pose, j.preview));
@@ -102,13 +73,12 @@ export class RenderSession {
     private readonly makeWorker: () => WorkerLike,
     private readonly wasm: string | ArrayBuffer,
     /** Render workers in all (1: no pool). */
-    private readonly poolSize = 1,
-    /** The engine time (ms) from which a piecewise or smooth frame is drawn in bands (0: every
-     * frame, whatever its method; the tests'). Measured on two cores: a light frame's halves
-     * gain less than the pool's messages and the putting together cost. */
-    private readonly bandFromMs = 6,
+    poolSize = 1,
+    /** The engine time (ms) from which a piecewise or smooth frame is drawn in bands
+     * (render-pool.ts). */
+    bandFromMs = 6,
   ) {
-    this.client = this.connect();
+    this.pool = new RenderPool(() => this.connect(), poolSize, bandFromMs);
     this.player = new Player(
       (image, k) => {
         this.showing = 'frame';
@@ -124,104 +94,20 @@ export class RenderSession {
     return new RenderClient(this.makeWorker(), this.wasm, { onDead: (e) => void this.recoverFrom(e) });
   }
 
-  private connectHelpers(): RenderClient[] {
-    return Array.from({ length: Math.max(0, this.poolSize - 1) }, () => this.connect());
+  /** Worker 0. */
+  private get client(): RenderClient {
+    return this.pool.first;
   }
 
-  /** Whether the pool's other workers have been started (after the first frame). */
-  private poolStarted = false;
-  /** The recipe the workers hold (for a worker that joins later). */
-  private recipeText: string | null = null;
-
-  /**
-   * Start the pool's other workers, once the first frame is up (at the start they would
-   * compile their engines on the cores the first frame needs). Each gets the photo and the
-   * recipe now; frames are drawn in bands from then on, when they are heavy enough to gain.
-   */
+  /** Start the pool's other workers (once the first frame is up). */
   startPool(): void {
-    if (this.poolStarted || this.poolSize < 2) return;
-    this.poolStarted = true;
-    this.helpers = this.connectHelpers();
-    this.syncHelpers(this.helpers);
+    this.pool.start();
   }
 
-  private syncHelpers(helpers: RenderClient[]): void {
-    const p = this.photoShown;
-    for (const h of helpers) {
-      if (p) void h.setPhoto(p.width, p.height, p.data).catch(() => {});
-      if (this.recipeText) void h.loadRecipe(this.recipeText, null).catch(() => {});
-    }
-  }
-
-  /** The engine's time for a whole frame, as the last frame measured it (ms): frames lighter
-   * than `bandFromMs` go to worker 0 alone (measured here: the pool's messages and the
-   * putting together cost more than a light frame's halves save). */
-  private engineMs = 0;
-
-  /** Every worker of the pool: worker 0 first. */
-  private get all(): RenderClient[] {
-    return [this.client, ...this.helpers];
-  }
-
-  /**
-   * One frame of the committed recipe's warp at `pose`, drawn by the pool: each worker its
-   * band of rows, put together here. Worker 0 alone draws what cannot be banded (a morph,
-   * a half-size preview of a photo past 1024²; the global methods come back whole).
-   */
-  private async renderFrame(pose: Pose, preview: boolean, force = false): Promise<FrameResult> {
-    const p = this.photoShown;
-    // Measured (`npm run bench -- --only pool`, two workers on two cores): heavy piecewise and
-    // smooth frames take 0.72–0.84 of one worker's time in bands; RBF frames 0.90–1.15 (its
-    // work sits in the face's few rows, and each band fits the field again), so they stay whole.
-    const always = force || this.bandFromMs <= 0;
-    const method = this.editor.committed.method ?? 'piecewise';
-    const gains = always || ((method === 'piecewise' || method === 'smooth') && this.engineMs >= this.bandFromMs);
-    const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || !!this.editor.committed.morph || p.height < 2 * this.all.length || !gains;
-    if (whole) {
-      const f = await this.client.render(pose, preview);
-      // (A half-size preview says nothing of a whole frame's time.)
-      if (f.width === p?.width) this.engineMs = f.renderMs ?? 0;
-      return f;
-    }
-    const n = this.all.length;
-    const cuts = this.bandCuts(p.height, n);
-    const parts = await Promise.all(this.all.map((c, i) => c.render(pose, preview, 0, [cuts[i], cuts[i + 1]])));
-    const full = parts.find((f) => !f.rows);
-    if (full) return full;
-    this.bandedFrames++;
-    this.engineMs = parts.reduce((a, f) => a + (f.renderMs ?? 0), 0);
-    // The next frame's bands, so each worker takes an equal share of the time (the moving
-    // part of a face is a few rows of the frame: equal bands would leave one worker idle).
-    this.cuts = balance(cuts, parts.map((f) => f.renderMs ?? 1));
-    const pixels = new Uint8Array(p.width * p.height * 4);
-    for (const f of parts) pixels.set(new Uint8Array(f.pixels), f.rows![0] * p.width * 4);
-    const folded = new Set<number>();
-    for (const f of parts) for (const t of f.foldedTriangles) folded.add(t);
-    return {
-      width: p.width,
-      height: p.height,
-      pixels: pixels.buffer,
-      foldedTriangles: Uint32Array.from(folded),
-      foldPixels: parts.reduce((s, f) => s + f.foldPixels, 0),
-      condition: Math.max(...parts.map((f) => f.condition)),
-      illConditioned: parts.some((f) => f.illConditioned),
-      secondPhotoFolds: 0,
-      preview: parts[0].preview,
-      renderMs: Math.max(...parts.map((f) => f.renderMs ?? 0)),
-    };
-  }
-
-  /** Frames drawn in bands so far (the tests', the benchmark's). */
-  bandedFrames = 0;
-  /** Where the bands of the last frame were cut (rows, worker 0's first), if it was banded. */
-  private cuts: number[] | null = null;
-
-  /** The bands' cuts for a frame `height` rows high over `n` workers: the last frame's,
-   * balanced by its times, or equal bands. */
-  private bandCuts(height: number, n: number): number[] {
-    const c = this.cuts;
-    if (c && c.length === n + 1 && c[n] === height) return c;
-    return Array.from({ length: n + 1 }, (_, i) => Math.round((i * height) / n));
+  /** One frame of the committed recipe's warp at `pose`, by the pool. */
+  private renderFrame(pose: Pose, preview: boolean, force = false): Promise<FrameResult> {
+    const d = this.editor.committed;
+    return this.pool.render(pose, preview, { method: d.method ?? 'piecewise', morph: !!d.morph, force });
   }
 
   /** Follow `editor` from now on: its changes go to the worker and the player. */
@@ -257,10 +143,8 @@ export class RenderSession {
     this.photoShown = p;
     this.photo2Shown = p2;
     this.appliedKey = settingsKey(d, p);
-    const sent = Promise.all([...this.all.map((c) => c.setPhoto(p.width, p.height, p.data)), p2 ? this.client.setPhoto2({ width: p2.width, height: p2.height, data: p2.data }) : null]);
-    const text = JSON.stringify(d);
-    this.recipeText = text;
-    const loaded = Promise.all(this.all.map((c) => c.loadRecipe(text, null))).then(([first]) => first);
+    const sent = Promise.all([this.pool.setPhoto(p), p2 ? this.client.setPhoto2({ width: p2.width, height: p2.height, data: p2.data }) : null]);
+    const loaded = this.pool.loadRecipe(JSON.stringify(d));
     const v = this.editor.version;
     const frame = this.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, false);
     this.catchingUp = Promise.all([sent, loaded, frame]).then(([, { mesh }, f]) => {
@@ -307,7 +191,7 @@ export class RenderSession {
     const p2 = this.editor.photo2 ?? null;
     this.photoShown = p;
     this.appliedKey = '';
-    await Promise.all(this.all.map((c) => c.setPhoto(p.width, p.height, p.data)));
+    await this.pool.setPhoto(p);
     // The worker keeps the second photo across a new first photo: sent when it changes.
     // (Only worker 0 draws morphs.)
     if (p2 !== this.photo2Shown) {
@@ -329,9 +213,7 @@ export class RenderSession {
     if (key === this.appliedKey) return;
     this.appliedKey = key;
     try {
-      const text = JSON.stringify(d);
-      this.recipeText = text;
-      const [{ mesh }] = await Promise.all(this.all.map((c) => c.loadRecipe(text, null)));
+      const { mesh } = await this.pool.loadRecipe(JSON.stringify(d));
       this.meshIs(mesh);
     } catch (e) {
       this.appliedKey = '';
@@ -368,13 +250,11 @@ export class RenderSession {
     const code = codeOf(e);
     if (code !== 'ENGINE_CRASHED' && code !== 'WORKER_FAILED') return Promise.resolve(false);
     this.recovering ??= (async () => {
-      for (const c of this.all) c.terminate();
-      this.client = this.connect();
-      this.helpers = this.poolStarted ? this.connectHelpers() : [];
+      this.pool.restart();
       this.appliedKey = '';
       // A new worker has neither photo.
       this.photo2Shown = null;
-      await Promise.all(this.all.map((c) => c.whenReady()));
+      await Promise.all(this.pool.all.map((c) => c.whenReady()));
       await this.showPhoto();
       this.emit('restarted', {});
       this.newPlayerSource();
@@ -487,36 +367,10 @@ export class RenderSession {
     return { ms: med(ts), engineMs: med(es) };
   }
 
-  /** Exports use the whole pool when they can (the benchmark compares with one worker). */
-  exportInPool = true;
-  /** Exports made by the pool so far (the tests'). */
-  pooledExports = 0;
-
-  /**
-   * Export the animation. A GIF of a one-photo recipe is made by every worker of the pool
-   * side by side, each its run of the frames, put together in order (the same file as one
-   * worker's); anything else (a video, frames, a sprite sheet, a morph, whose second photo
-   * only worker 0 holds) by worker 0. Resolves to null if cancelled.
-   */
+  /** Export the animation, by the pool (render-pool.ts says which exports it splits).
+   * Resolves to null if cancelled. */
   exportAnimation(job: ExportJob, progress: (p: number) => void): ExportHandle {
-    const all = this.all;
-    const morph = !!(JSON.parse(job.recipe) as RecipeDoc).morph;
-    const frames = this.recipe?.frameCount ?? 0;
-    if (this.exportInPool && all.length > 1 && job.kind === 'gif' && !morph && frames >= 2 * all.length) {
-      this.pooledExports++;
-      return exportInParts(all, job, progress);
-    }
-    return this.client.exportAnimation(job, progress);
-  }
-
-  /** Each pool worker's wasm memory (bytes). */
-  poolWasmBytes(): Promise<number[]> {
-    return Promise.all(this.all.map((c) => c.wasmBytes()));
-  }
-
-  /** How many render workers draw each frame. */
-  get poolWorkers(): number {
-    return this.all.length;
+    return this.pool.exportAnimation(job, this.recipe?.frameCount ?? 0, progress);
   }
 
   /** Play, or pause; from the edited pose, playback starts at the current frame. */

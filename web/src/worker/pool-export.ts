@@ -3,11 +3,13 @@
 // worker, or one busy with a preview, does not hold the others up). Each run is a part of
 // the file that the worker renders and encodes (a GIF's part: the core writes the header
 // into the first and the end into the last, and starts each later part from the frame before
-// it), and the parts are put together here in order, as one Blob (by reference, nothing
-// copied). The file is byte for byte the one a single worker makes. Progress is the frames
-// done of all; Cancel, or a part that fails, stops every part.
+// it; a zip of frames' part: a zip of its run, the last with the manifest), and the parts
+// are put together here in order, as one Blob (by reference, nothing copied; a zip's parts
+// by `zip-join.ts`, one index for all). The file is byte for byte the one a single worker
+// makes. Progress is the frames done of all; Cancel, or a part that fails, stops every part.
 import type { RenderClient } from './client.ts';
 import type { ExportJob, ExportResult } from './protocol.ts';
+import { joinZips } from './zip-join.ts';
 
 export interface ExportHandle {
   done: Promise<ExportResult | null>;
@@ -21,7 +23,9 @@ export interface ExportHandle {
 export const RUNS_PER_WORKER = 2;
 
 /** `job` made by `clients` side by side, in `clients.length × RUNS_PER_WORKER` parts. */
-export function exportInParts(clients: RenderClient[], job: ExportJob, progress: (p: number) => void): ExportHandle {
+export function exportInParts(clients: RenderClient[], asked: ExportJob, progress: (p: number) => void): ExportHandle {
+  // One date for every part's files (a zip's entries are dated).
+  const job = { ...asked, made: asked.made ?? Date.now() };
   const of = clients.length * RUNS_PER_WORKER;
   const shares = new Array<number>(of).fill(0);
   const results: (ExportResult | null)[] = new Array(of).fill(null);
@@ -59,10 +63,9 @@ export function exportInParts(clients: RenderClient[], job: ExportJob, progress:
     if (stopped || results.some((r) => r === null)) return null;
     const parts = results as ExportResult[];
     const first = parts[0];
-    const files = first.files.map((f, i) => ({
-      name: f.name,
-      type: f.type,
-      bytes: new Blob(parts.map((r) => r.files[i].bytes), { type: f.type }),
+    const files = await Promise.all(first.files.map(async (f, i) => {
+      const each = parts.map((r) => r.files[i].bytes);
+      return { name: f.name, type: f.type, bytes: job.kind === 'frames' ? await joinZips(each.map((b) => new Blob([b])), f.type) : new Blob(each, { type: f.type }) };
     }));
     return { files, width: first.width, height: first.height, frames: parts.reduce((n, r) => n + r.frames, 0) };
   })();

@@ -1,6 +1,8 @@
 // PNG frames in a zip (fflate's streaming Zip: each PNG goes into the zip as it is made,
 // stored, not compressed again, and the zip into a Blob made in parts), with a manifest;
-// each animation frame once.
+// each animation frame once, every file dated when the export was asked for. A part (a run
+// of the frames, by one worker of several) is a zip of its own, the last with the manifest:
+// `zip-join.ts` joins them.
 import { strToU8, Zip, ZipPassThrough } from 'fflate';
 import { FileParts } from './parts.ts';
 import { frameFileName, framesManifest } from './layout.js';
@@ -19,6 +21,7 @@ export function framesSink(input: SinkInput, encode: PngEncoder = pngOf): Sink {
   });
   const put = (name: string, bytes: Uint8Array) => {
     const entry = new ZipPassThrough(name);
+    entry.mtime = input.made;
     zip.add(entry);
     entry.push(bytes, true);
     if (failure) throw failure;
@@ -32,7 +35,7 @@ export function framesSink(input: SinkInput, encode: PngEncoder = pngOf): Sink {
       put(name, await encode(frame.rgba(), width, height));
     },
     finish: async () => {
-      put('frames.json', strToU8(JSON.stringify(framesManifest(input.frameCount, width, height), null, 2)));
+      if (input.part?.last !== false) put('frames.json', strToU8(JSON.stringify(framesManifest(input.frameCount, width, height), null, 2)));
       zip.end();
       if (failure) throw failure;
       return [{ name: `${input.name}-frames.zip`, type: 'application/zip', bytes: parts.finish('application/zip') }];

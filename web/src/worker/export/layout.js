@@ -26,7 +26,7 @@ export function exportOrder(kind, frameCount, playbackOrder) {
 /**
  * The run of an export's `count` frames (export order) that part `index` of `of` writes, as
  * `[from, to)`: equal runs, the longer ones last. Only formats whose file can be written in
- * parts are (GIF: `partsAllowed`).
+ * parts are (GIF, frames: `partsAllowed`).
  * @param {number} count
  * @param {number} index
  * @param {number} of
@@ -37,10 +37,11 @@ export function partRange(count, index, of) {
 }
 
 /** Whether an export of this kind can be made in parts side by side (a GIF's frames need
- * only the frame before them; a video's encoder and a zip's index are one stream).
+ * only the frame before them; a zip's entries none, its parts' indexes are joined; a
+ * video's encoder is one stream, a sprite sheet one image).
  * @param {'gif' | 'mp4' | 'webm' | 'frames' | 'sprite'} kind */
 export function partsAllowed(kind) {
-  return kind === 'gif';
+  return kind === 'gif' || kind === 'frames';
 }
 
 /**

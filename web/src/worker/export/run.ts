@@ -51,7 +51,7 @@ async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink>
  * the core scales and aligns it). Resolves to null if cancelled. */
 export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, photo2: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
   if (!photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
-  // A part (several workers side by side): only of a GIF, one of `of`.
+  // A part (several workers side by side): of a GIF or a zip of frames, one of `of`.
   const part = job.part;
   if (part && (!partsAllowed(job.kind) || !(Number.isInteger(part.index) && Number.isInteger(part.of) && part.of >= 1 && part.index >= 0 && part.index < part.of))) {
     throw new FacewarpError('BAD_PARAMETER', `a ${job.kind} export cannot be made in parts (part ${part.index} of ${part.of})`);
@@ -84,7 +84,7 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
   // flat however long the animation; ping-pong renders the way back again.
   try {
     sink = await sinkFor(job.kind, {
-      name: job.name, dither: job.dither, fps: recipe.fps, loopMode: recipe.loopMode, loopCount: recipe.loopCount,
+      name: job.name, made: job.made ?? Date.now(), dither: job.dither, fps: recipe.fps, loopMode: recipe.loopMode, loopCount: recipe.loopCount,
       frameCount: times.length, playbackOrder: playback, image: img, palette: source.morph ? source.paletteSource() : undefined,
       part: { first: !part || part.index === 0, last: !part || part.index === part.of - 1 },
     });

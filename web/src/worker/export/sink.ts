@@ -41,6 +41,8 @@ export interface SinkInput {
   image: ExportImage;
   /** Pixels to build the GIF palette from (a morph's two photos), if not the photo's. */
   palette?: Uint8Array;
+  /** The date of every file in a zip (ms since 1970). */
+  made: number;
   /** Whether this is the file's first part (with the header) and its last (with the end):
    * both for a whole file. */
   part?: { first: boolean; last: boolean };

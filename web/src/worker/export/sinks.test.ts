@@ -24,7 +24,7 @@ const solid = (v: number, a = 255) => {
   return px;
 };
 const input = (over: Partial<SinkInput> = {}): SinkInput => ({
-  name: 'face', dither: 'none', fps: 20, loopMode: 'ping-pong', loopCount: 3, frameCount: 5, playbackOrder: [0, 1, 2, 3, 4, 3, 2, 1],
+  name: 'face', made: Date.UTC(2026, 11, 23, 12), dither: 'none', fps: 20, loopMode: 'ping-pong', loopCount: 3, frameCount: 5, playbackOrder: [0, 1, 2, 3, 4, 3, 2, 1],
   image: { width: W, height: H, rgba: solid(128) }, ...over,
 });
 
@@ -60,8 +60,8 @@ describe('a GIF made in parts, side by side', () => {
       const sizes = runs.map(([a, b]) => b - a);
       expect(Math.max(...sizes) - Math.min(...sizes)).toBeLessThanOrEqual(1);
     }
-    expect(partsAllowed('gif')).toBe(true);
-    for (const k of ['mp4', 'webm', 'frames', 'sprite'] as const) expect(partsAllowed(k)).toBe(false);
+    for (const k of ['gif', 'frames'] as const) expect(partsAllowed(k)).toBe(true);
+    for (const k of ['mp4', 'webm', 'sprite'] as const) expect(partsAllowed(k)).toBe(false);
   });
 
   // Frames that move a block across a textured photo, so every frame's changed rectangle

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { balance } from './render-session.ts';
+import { balance } from './render-pool.ts';
 
 describe('balancing the bands of a frame between render workers', () => {
   it('moves the cut toward the band that took longer, so both take about as long', () => {

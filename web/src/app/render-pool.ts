@@ -1,0 +1,207 @@
+// The pool of render workers. Worker 0 (`first`) draws whatever cannot be split and does
+// everything else (morphs, whose second photo only it holds; exports of one worker; the
+// benchmark's hooks). The others start after the first frame, hold the photo and the
+// recipe too, and each draws a band of a heavy frame's rows, put together here. What is
+// drawn in bands, where the bands are cut (`balance`), and which exports the whole pool
+// makes (`worker/pool-export.ts` runs them) are decided here and nowhere else. It knows
+// nothing of the Editor: the session tells it the photo, the recipe and the method.
+import type { RecipeDoc } from '../editor/document.ts';
+import type { RenderClient } from '../worker/client.ts';
+import { exportInParts, type ExportHandle } from '../worker/pool-export.ts';
+import { FULL_PREVIEW_PIXELS, type Answer, type ExportJob, type FrameResult, type Pose } from '../worker/protocol.ts';
+import type { Photo } from './editor.ts';
+
+/**
+ * Cuts for the next frame's bands: each band's time spread evenly over its rows (the cost
+ * per row, piecewise constant), cut again so each band takes an equal share; no band under
+ * 8 rows. Exported for tests.
+ */
+export function balance(cuts: number[], times: number[]): number[] {
+  const n = times.length;
+  const total = times.reduce((a, b) => a + Math.max(0.01, b), 0);
+  const out = [cuts[0]];
+  let band = 0;
+  let spent = 0;
+  for (let k = 1; k < n; k++) {
+    const want = (k * total) / n;
+    while (band < n - 1 && spent + Math.max(0.01, times[band]) < want) spent += Math.max(0.01, times[band++]);
+    const t = Math.max(0.01, times[band]);
+    const y = cuts[band] + ((want - spent) / t) * (cuts[band + 1] - cuts[band]);
+    out.push(Math.round(y));
+  }
+  out.push(cuts[n]);
+  // At least 8 rows each, in order.
+  for (let k = 1; k < n; k++) out[k] = Math.max(out[k], out[k - 1] + 8);
+  for (let k = n - 1; k >= 1; k--) out[k] = Math.min(out[k], out[k + 1] - 8);
+  return out;
+}
+
+/** The export kinds the pool makes side by side (each worker a run of the frames, the parts
+ * put together in order): the same file as one worker's. */
+const POOLED_KINDS: ReadonlySet<ExportJob['kind']> = new Set(['gif', 'frames']);
+
+/** What a frame to draw is drawn under: the committed recipe's method, whether it is a morph. */
+export interface FrameContext {
+  method: string;
+  morph: boolean;
+  /** Draw it in bands whatever its method and weight (the benchmark's). */
+  force?: boolean;
+}
+
+export class RenderPool {
+  /** Worker 0. */
+  first: RenderClient;
+  /** The others (none until `start`). */
+  private helpers: RenderClient[] = [];
+  /** Whether the other workers have been started (after the first frame). */
+  private started = false;
+  /** The photo and recipe every worker holds (for workers that join later). */
+  private photo: Photo | null = null;
+  private recipeText: string | null = null;
+  /** The engine's time for a whole frame, as the last frame measured it (ms). */
+  private engineMs = 0;
+  /** Where the bands of the last banded frame were cut (rows, worker 0's first). */
+  private cuts: number[] | null = null;
+  /** Frames drawn in bands so far (the tests', the benchmark's). */
+  bandedFrames = 0;
+  /** Exports use the whole pool when they can (the benchmark compares with one worker). */
+  exportInPool = true;
+  /** Exports made by the pool so far (the tests'). */
+  pooledExports = 0;
+
+  constructor(
+    private readonly connect: () => RenderClient,
+    /** Render workers in all (1: no pool). */
+    private readonly size = 1,
+    /** The engine time (ms) from which a piecewise or smooth frame is drawn in bands (0: every
+     * frame, whatever its method; the tests'). Measured on two cores: a light frame's halves
+     * gain less than the pool's messages and the putting together cost. */
+    private readonly bandFromMs = 6,
+  ) {
+    this.first = connect();
+  }
+
+  /** Every worker: worker 0 first. */
+  get all(): RenderClient[] {
+    return [this.first, ...this.helpers];
+  }
+
+  private connectHelpers(): RenderClient[] {
+    return Array.from({ length: Math.max(0, this.size - 1) }, () => this.connect());
+  }
+
+  /**
+   * Start the other workers, once the first frame is up (at the start they would compile
+   * their engines on the cores the first frame needs). Each gets the photo and the recipe
+   * now; heavy frames are drawn in bands from then on.
+   */
+  start(): void {
+    if (this.started || this.size < 2) return;
+    this.started = true;
+    this.helpers = this.connectHelpers();
+    const p = this.photo;
+    for (const h of this.helpers) {
+      if (p) void h.setPhoto(p.width, p.height, p.data).catch(() => {});
+      if (this.recipeText) void h.loadRecipe(this.recipeText, null).catch(() => {});
+    }
+  }
+
+  /** Every worker stopped and new ones started (after a crash); they hold nothing yet. */
+  restart(): void {
+    for (const c of this.all) c.terminate();
+    this.first = this.connect();
+    this.helpers = this.started ? this.connectHelpers() : [];
+    this.photo = null;
+  }
+
+  /** `p` to every worker (sent at once, in order with what follows). */
+  setPhoto(p: Photo): Promise<void> {
+    this.photo = p;
+    this.cuts = null;
+    return Promise.all(this.all.map((c) => c.setPhoto(p.width, p.height, p.data))).then(() => {});
+  }
+
+  /** The recipe `text` to every worker; resolves to worker 0's answer (its mesh). */
+  loadRecipe(text: string): Promise<Answer<'recipe'>> {
+    this.recipeText = text;
+    return Promise.all(this.all.map((c) => c.loadRecipe(text, null))).then(([first]) => first);
+  }
+
+  /**
+   * One frame at `pose`: each worker its band of rows, put together here, when that gains;
+   * worker 0 alone draws what cannot be banded (a morph, a half-size preview of a photo past
+   * 1024²; the global methods come back whole) and frames too light to gain.
+   */
+  async render(pose: Pose, preview: boolean, ctx: FrameContext): Promise<FrameResult> {
+    const p = this.photo;
+    // Measured (`npm run bench -- --only pool`, two workers on two cores): heavy piecewise and
+    // smooth frames take 0.72–0.84 of one worker's time in bands; RBF frames 0.90–1.15 (its
+    // work sits in the face's few rows, and each band fits the field again), so they stay whole.
+    const always = ctx.force || this.bandFromMs <= 0;
+    const gains = always || ((ctx.method === 'piecewise' || ctx.method === 'smooth') && this.engineMs >= this.bandFromMs);
+    const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || !gains;
+    if (whole) {
+      const f = await this.first.render(pose, preview);
+      // (A half-size preview says nothing of a whole frame's time.)
+      if (f.width === p?.width) this.engineMs = f.renderMs ?? 0;
+      return f;
+    }
+    const n = this.all.length;
+    const cuts = this.bandCuts(p.height, n);
+    const parts = await Promise.all(this.all.map((c, i) => c.render(pose, preview, 0, [cuts[i], cuts[i + 1]])));
+    const full = parts.find((f) => !f.rows);
+    if (full) return full;
+    this.bandedFrames++;
+    this.engineMs = parts.reduce((a, f) => a + (f.renderMs ?? 0), 0);
+    // The next frame's bands, so each worker takes an equal share of the time (the moving
+    // part of a face is a few rows of the frame: equal bands would leave one worker idle).
+    this.cuts = balance(cuts, parts.map((f) => f.renderMs ?? 1));
+    const pixels = new Uint8Array(p.width * p.height * 4);
+    for (const f of parts) pixels.set(new Uint8Array(f.pixels), f.rows![0] * p.width * 4);
+    const folded = new Set<number>();
+    for (const f of parts) for (const t of f.foldedTriangles) folded.add(t);
+    return {
+      width: p.width,
+      height: p.height,
+      pixels: pixels.buffer,
+      foldedTriangles: Uint32Array.from(folded),
+      foldPixels: parts.reduce((s, f) => s + f.foldPixels, 0),
+      condition: Math.max(...parts.map((f) => f.condition)),
+      illConditioned: parts.some((f) => f.illConditioned),
+      secondPhotoFolds: 0,
+      preview: parts[0].preview,
+      renderMs: Math.max(...parts.map((f) => f.renderMs ?? 0)),
+    };
+  }
+
+  /** The bands' cuts for a frame `height` rows high over `n` workers: the last frame's,
+   * balanced by its times, or equal bands. */
+  private bandCuts(height: number, n: number): number[] {
+    const c = this.cuts;
+    if (c && c.length === n + 1 && c[n] === height) return c;
+    return Array.from({ length: n + 1 }, (_, i) => Math.round((i * height) / n));
+  }
+
+  /**
+   * Export the animation of `frames` frames. A GIF or a zip of PNG frames of a one-photo
+   * recipe is made by every worker side by side, each its runs of the frames, put together
+   * in order (the same file as one worker's); anything else by worker 0: a video (one
+   * encoder, one stream: README's "Measured" says what rendering in parallel would gain),
+   * a sprite sheet (one PNG), a morph (only worker 0 holds its second photo). Resolves to
+   * null if cancelled.
+   */
+  exportAnimation(job: ExportJob, frames: number, progress: (p: number) => void): ExportHandle {
+    const all = this.all;
+    const morph = !!(JSON.parse(job.recipe) as RecipeDoc).morph;
+    if (this.exportInPool && all.length > 1 && POOLED_KINDS.has(job.kind) && !morph && frames >= 2 * all.length) {
+      this.pooledExports++;
+      return exportInParts(all, job, progress);
+    }
+    return this.first.exportAnimation(job, progress);
+  }
+
+  /** Each worker's wasm memory (bytes). */
+  wasmBytes(): Promise<number[]> {
+    return Promise.all(this.all.map((c) => c.wasmBytes()));
+  }
+}
