@@ -602,7 +602,7 @@ async function poolBench() {
     }
     results.pool.wasmMB = (await page.evaluate(() => window.__facewarp.poolWasmBytes())).map((b) => b / 2 ** 20);
     await page.close();
-    // A 300-frame GIF and a zip of 300 PNG frames at 1024² (the sample's recipe): worker 0
+    // A 300-frame GIF, a zip of 300 PNG frames and their sprite sheets at 1024² (the sample's recipe): worker 0
     // alone, then the whole pool (its default size, one worker per core up to four) side by
     // side, each its runs of the frames; twice each, alternating, the faster of each pair.
     // And a WebM of the same frames (one worker: one encoder), against the GIF's time.
@@ -617,18 +617,26 @@ async function poolBench() {
       await p.locator('#frames').press('Enter');
       await p.getByLabel('Export size').selectOption('0');
       await p.getByLabel('Dithering').selectOption('none');
+      // From the click to the export's end (its progress bar gone), and the bytes of every
+      // file it downloaded (sprite sheets are several).
       const exportMs = async (button, pooled) => {
         await p.evaluate((on) => window.__facewarp.exportInPool(on), pooled);
+        const paths = [];
+        const on = (d) => paths.push(d.path());
+        p.on('download', on);
         const t0 = Date.now();
-        const dl = p.waitForEvent('download', { timeout: 600_000 });
+        const first = p.waitForEvent('download', { timeout: 600_000 });
         await p.getByRole('button', { name: button }).click();
-        const d = await dl;
+        await first;
+        await p.waitForFunction(() => document.getElementById('gif-progress').hidden, null, { timeout: 600_000 });
         const ms = Date.now() - t0;
-        await p.waitForFunction(() => document.getElementById('gif-progress').hidden);
-        return { ms, bytes: statSync(await d.path()).size };
+        p.off('download', on);
+        let bytes = 0;
+        for (const f of await Promise.all(paths)) bytes += statSync(f).size;
+        return { ms, bytes };
       };
       const workers = (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length;
-      for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames']]) {
+      for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames'], ['sprite300', 'Download sprite sheet']]) {
         const one = [];
         const pooled = [];
         for (let i = 0; i < 2; i++) {
@@ -789,6 +797,8 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
     if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
     const f = p.frames300;
     if (f) console.log(`  the same 300 frames as a zip of PNGs: one worker ${(f.oneMs / 1000).toFixed(2)} s, ${f.workers} workers side by side ${(f.poolMs / 1000).toFixed(2)} s: ${(f.poolMs / f.oneMs).toFixed(2)} × (${f.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(f.bytes / 2 ** 20).toFixed(1)} MB)`);
+    const sp = p.sprite300;
+    if (sp) console.log(`  the same 300 frames as sprite sheets (19 of 4096², 16 frames each): one worker ${(sp.oneMs / 1000).toFixed(2)} s, ${sp.workers} workers side by side ${(sp.poolMs / 1000).toFixed(2)} s: ${(sp.poolMs / sp.oneMs).toFixed(2)} × (${sp.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(sp.bytes / 2 ** 20).toFixed(1)} MB)`);
     const v = p.video300;
     if (v && e) console.log(`  the same frames as a WebM (VP9; one worker, one encoder): ${(v.ms / 1000).toFixed(2)} s, ${(v.ms / e.oneMs).toFixed(2)} × the one-worker GIF (${(v.bytes / 2 ** 20).toFixed(1)} MB)`);
   }

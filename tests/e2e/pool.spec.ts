@@ -96,3 +96,33 @@ test('a zip of PNG frames made by two workers side by side holds the files one w
   expect(Buffer.from(a['frame-0000.png']).equals(Buffer.from(a['frame-0020.png']))).toBe(false);
   expect(pooled.length).toBe(single.length);
 });
+
+test('sprite sheets made by two workers side by side, whole sheets each, are the files one worker writes', async ({ page }) => {
+  type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
+  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // 150 frames of 512²: three sheets of 64 (8 × 8 fill 4096²).
+  await page.locator('#frames').fill('150');
+  await page.locator('#frames').press('Enter');
+  const sheets = async () => {
+    const got: Record<string, Buffer> = {};
+    const on = async (d: import('@playwright/test').Download) => (got[d.suggestedFilename()] = readFileSync((await d.path())!));
+    page.on('download', on);
+    await page.getByRole('button', { name: 'Download sprite sheet' }).click();
+    await expect.poll(() => Object.keys(got).length, { timeout: 120_000 }).toBe(4);
+    await expect(page.locator('#gif-progress')).toBeHidden();
+    page.off('download', on);
+    return got;
+  };
+  const pooled = await sheets();
+  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  await page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+  const single = await sheets();
+  expect(Object.keys(pooled).sort()).toEqual(['astronaut-sprites-1.png', 'astronaut-sprites-2.png', 'astronaut-sprites-3.png', 'astronaut-sprites.json']);
+  expect(Object.keys(single).sort()).toEqual(Object.keys(pooled).sort());
+  for (const n of Object.keys(single)) expect(pooled[n].equals(single[n]), n).toBe(true);
+  const layout = JSON.parse(pooled['astronaut-sprites.json'].toString());
+  expect(layout.frames).toHaveLength(150);
+  expect(layout.frames[149]).toMatchObject({ sheet: 2 });
+});

@@ -38,7 +38,7 @@ export function balance(cuts: number[], times: number[]): number[] {
 
 /** The export kinds the pool makes side by side (each worker a run of the frames, the parts
  * put together in order): the same file as one worker's. */
-const POOLED_KINDS: ReadonlySet<ExportJob['kind']> = new Set(['gif', 'frames']);
+const POOLED_KINDS: ReadonlySet<ExportJob['kind']> = new Set(['gif', 'frames', 'sprite']);
 
 /** What a frame to draw is drawn under: the committed recipe's method, whether it is a morph. */
 export interface FrameContext {
@@ -183,12 +183,12 @@ export class RenderPool {
   }
 
   /**
-   * Export the animation of `frames` frames. A GIF or a zip of PNG frames of a one-photo
-   * recipe is made by every worker side by side, each its runs of the frames, put together
-   * in order (the same file as one worker's); anything else by worker 0: a video (one
-   * encoder, one stream: README's "Measured" says what rendering in parallel would gain),
-   * a sprite sheet (one PNG), a morph (only worker 0 holds its second photo). Resolves to
-   * null if cancelled.
+   * Export the animation of `frames` frames. A GIF, a zip of PNG frames or sprite sheets of
+   * a one-photo recipe are made by every worker side by side, each its runs of the frames
+   * (of sheets), put together in order (the same files as one worker's); a video by worker
+   * 0 (one encoder, one stream; README's "Measured" says why its frames are not rendered
+   * elsewhere: the encoder is what takes the time), and a morph (only worker 0 holds its
+   * second photo). Resolves to null if cancelled.
    */
   exportAnimation(job: ExportJob, frames: number, progress: (p: number) => void): ExportHandle {
     const all = this.all;

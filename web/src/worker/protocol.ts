@@ -16,11 +16,13 @@ export interface ExportJob {
   /** Base of the output file names. */
   name: string;
   /**
-   * One part of a GIF or a zip of frames made by several workers side by side: part `index`
-   * of `of`, a run of the export's frames (the worker cuts them, `partRange`). A GIF's first
-   * part holds the header, its last the trailer, and the parts put together in order are
-   * the file; each part of a zip is a zip of its run (the last with the manifest), joined by
-   * `zip-join.ts` into the file one worker makes. Absent: the whole file.
+   * One part of a GIF, a zip of frames or sprite sheets made by several workers side by
+   * side: part `index` of `of`, a run of the export's frames (the worker cuts them,
+   * `partRange`; whole sheets, `spritePartRange`). A GIF's first part holds the header, its
+   * last the trailer, and the parts put together in order are the file; each part of a zip
+   * is a zip of its run (the last with the manifest), joined by `zip-join.ts` into the file
+   * one worker makes; a sprite part is its sheets (the last with the layout). Absent: the
+   * whole file.
    */
   part?: { index: number; of: number };
   /** When the export was asked for (ms since 1970): the date of every file in a zip, so a

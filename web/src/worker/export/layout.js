@@ -37,11 +37,29 @@ export function partRange(count, index, of) {
 }
 
 /** Whether an export of this kind can be made in parts side by side (a GIF's frames need
- * only the frame before them; a zip's entries none, its parts' indexes are joined; a
- * video's encoder is one stream, a sprite sheet one image).
+ * only the frame before them; a zip's entries none, its parts' indexes are joined; sprite
+ * sheets are files of their own, a part whole sheets: `spritePartRange`); a video's
+ * encoder is one stream.
  * @param {'gif' | 'mp4' | 'webm' | 'frames' | 'sprite'} kind */
 export function partsAllowed(kind) {
-  return kind === 'gif' || kind === 'frames';
+  return kind === 'gif' || kind === 'frames' || kind === 'sprite';
+}
+
+/**
+ * The frames `[from, to)` that part `index` of `of` of a sprite-sheet export writes: whole
+ * sheets (`partRange` over the sheets), so no sheet is split between workers; a part may
+ * have none, when there are fewer sheets than parts.
+ * @param {number} frameCount
+ * @param {number} width frame width in px
+ * @param {number} height frame height in px
+ * @param {number} index
+ * @param {number} of
+ * @returns {[number, number]}
+ */
+export function spritePartRange(frameCount, width, height, index, of) {
+  const g = spriteGrid(frameCount, width, height);
+  const [a, b] = partRange(g.sheets, index, of);
+  return [Math.min(frameCount, a * g.perSheet), Math.min(frameCount, b * g.perSheet)];
 }
 
 /**

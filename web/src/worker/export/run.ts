@@ -7,7 +7,7 @@ import type { Job } from '../serve.ts';
 import type { SessionPhoto } from '../session.ts';
 import { frameSource } from '../source.js';
 import type { ExportJob, ExportResult } from '../protocol.ts';
-import { exportOrder, partRange, partsAllowed } from './layout.js';
+import { exportOrder, partRange, partsAllowed, spritePartRange } from './layout.js';
 import type { ExportImage, Frame, Sink, SinkInput } from './sink.ts';
 
 /** The last export size of each photo (the same pixels again, so its GIF palette is known). */
@@ -51,7 +51,7 @@ async function sinkFor(kind: ExportJob['kind'], input: SinkInput): Promise<Sink>
  * the core scales and aligns it). Resolves to null if cancelled. */
 export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null, photo2: SessionPhoto | null, ctl: Job): Promise<ExportResult | null> {
   if (!photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
-  // A part (several workers side by side): of a GIF or a zip of frames, one of `of`.
+  // A part (several workers side by side): of a GIF, a zip of frames or sprite sheets, one of `of`.
   const part = job.part;
   if (part && (!partsAllowed(job.kind) || !(Number.isInteger(part.index) && Number.isInteger(part.of) && part.of >= 1 && part.index >= 0 && part.index < part.of))) {
     throw new FacewarpError('BAD_PARAMETER', `a ${job.kind} export cannot be made in parts (part ${part.index} of ${part.of})`);
@@ -77,8 +77,9 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
   const times = recipe.frameTimes();
   const playback = Array.from(recipe.playbackOrder());
   const order = exportOrder(job.kind, times.length, playback);
-  // This worker's run of the frames (all of them for a whole file).
-  const [from, to] = part ? partRange(order.length, part.index, part.of) : [0, order.length];
+  // This worker's run of the frames (all of them for a whole file; whole sheets of a sprite
+  // export).
+  const [from, to] = !part ? [0, order.length] : job.kind === 'sprite' ? spritePartRange(order.length, img.width, img.height, part.index, part.of) : partRange(order.length, part.index, part.of);
   let sink: Sink | null = null;
   // Frames stream into the sink one at a time (nothing is held per frame), so memory stays
   // flat however long the animation; ping-pong renders the way back again.

@@ -2,7 +2,7 @@ import { unzipSync, strFromU8 } from 'fflate';
 import { GifReader } from 'omggif';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from '../../core/node.js';
-import { exportOrder, frameFileName, gifLoops, partRange, partsAllowed, spriteGrid } from './layout.js';
+import { exportOrder, frameFileName, gifLoops, partRange, partsAllowed, spriteGrid, spritePartRange } from './layout.js';
 import { framesSink } from './frames.ts';
 import { gifSink } from './gif.ts';
 import { spriteSink } from './sprite.ts';
@@ -60,8 +60,16 @@ describe('a GIF made in parts, side by side', () => {
       const sizes = runs.map(([a, b]) => b - a);
       expect(Math.max(...sizes) - Math.min(...sizes)).toBeLessThanOrEqual(1);
     }
-    for (const k of ['gif', 'frames'] as const) expect(partsAllowed(k)).toBe(true);
-    for (const k of ['mp4', 'webm', 'sprite'] as const) expect(partsAllowed(k)).toBe(false);
+    for (const k of ['gif', 'frames', 'sprite'] as const) expect(partsAllowed(k)).toBe(true);
+    for (const k of ['mp4', 'webm'] as const) expect(partsAllowed(k)).toBe(false);
+    // Sprite parts are whole sheets: 1000 frames of 1024² are 63 sheets of 16.
+    for (const of of [1, 2, 4, 63, 70]) {
+      const runs = Array.from({ length: of }, (_, i) => spritePartRange(1000, 1024, 1024, i, of));
+      expect(runs[0][0]).toBe(0);
+      expect(runs[of - 1][1]).toBe(1000);
+      for (let i = 1; i < of; i++) expect(runs[i][0]).toBe(runs[i - 1][1]);
+      for (const [a] of runs) expect(a === 1000 || a % 16 === 0).toBe(true);
+    }
   });
 
   // Frames that move a block across a textured photo, so every frame's changed rectangle
@@ -185,6 +193,22 @@ describe('export sinks', () => {
     const layout = JSON.parse(new TextDecoder().decode(await bytesOf(json)));
     expect(layout).toMatchObject({ image: 'face-sprites.png', sheets: ['face-sprites.png'], frameWidth: W, frameHeight: H, columns: 3, rows: 2, fps: 20, loop: 'ping-pong' });
     expect(layout.frames[4]).toEqual({ sheet: 0, x: W, y: H, w: W, h: H });
+  });
+
+  it('sprite sheets made in parts, whole sheets each, are the sheets and layout one worker writes', async () => {
+    const w = 512, h = 300;
+    const frame = (k: number) => { const px = new Uint8Array(w * h * 4); px.fill(k % 251); return px; };
+    const make = async (from: number, to: number, part?: { first: boolean; last: boolean }) => {
+      const sink = spriteSink(input({ frameCount: 300, part, image: { width: w, height: h, rgba: new Uint8Array(w * h * 4) } }), async (rgba, sw, sh) => Uint8Array.from([sw & 255, sh & 255, rgba[0], rgba[rgba.length - 1]]));
+      for (let k = from; k < to; k++) await sink.add({ rgba: () => frame(k), addToGif: () => {}, followInGif: () => {} } as unknown as Frame, k, k);
+      return Promise.all((await sink.finish()).map(async (f) => [f.name, Array.from(await bytesOf(f))]));
+    };
+    const whole = await make(0, 300);
+    for (const of of [2, 3, 5]) {
+      const parts = [];
+      for (let i = 0; i < of; i++) parts.push(...(await make(...spritePartRange(300, w, h, i, of), { first: i === 0, last: i === of - 1 })));
+      expect(parts, `${of} parts`).toEqual(whole);
+    }
   });
 
   it('sprite sheets past the size limit: several sheets, each let go once full, and the layout says where each frame is', async () => {

@@ -1,6 +1,7 @@
 // Sprite sheets: every frame once in a near-square grid (layout.js), as many sheets as the
 // size limit needs, and one JSON saying which frame is where. Only the sheet being filled
-// is held: a full sheet is encoded and let go before the next begins.
+// is held: a full sheet is encoded and let go before the next begins. A part (whole sheets,
+// by one worker of several) writes its sheets, the last part the JSON too.
 import { strToU8 } from 'fflate';
 import { sheetName, spriteGrid, spriteLayout } from './layout.js';
 import { pngOf } from './pixels.ts';
@@ -37,6 +38,7 @@ export function spriteSink(input: SinkInput, encode: PngEncoder = pngOf): Sink {
     },
     finish: async () => {
       await flush();
+      if (input.part?.last === false) return files;
       const layout = spriteLayout({ base, frameCount: input.frameCount, width, height, fps: input.fps, loop: input.loopMode, playbackOrder: input.playbackOrder });
       return [...files, { name: `${base}.json`, type: 'application/json', bytes: strToU8(JSON.stringify(layout, null, 2)).buffer as ArrayBuffer }];
     },
