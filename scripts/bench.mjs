@@ -630,6 +630,11 @@ async function poolBench() {
         await first;
         await p.waitForFunction(() => document.getElementById('gif-progress').hidden, null, { timeout: 600_000 });
         const ms = Date.now() - t0;
+        // Every file's download event (they come a little after the export ends).
+        for (let n = -1; n !== paths.length;) {
+          n = paths.length;
+          await new Promise((r) => setTimeout(r, 1000));
+        }
         p.off('download', on);
         let bytes = 0;
         for (const f of await Promise.all(paths)) bytes += statSync(f).size;

@@ -1,9 +1,27 @@
 // The page's side of decoding: `decodePhoto` is `loadPhoto` run in a worker of its own
-// (photo/decode.worker.ts), started on the first photo and kept; where the page cannot
-// start it (no module workers, a policy that refuses it), the photo is decoded here as
-// before. Errors arrive with their codes, as `loadPhoto` throws them.
+// (photo/decode.worker.ts), started on the first big photo and kept; a photo of at most
+// IN_PAGE_PIXELS (its header says) is decoded here, where it is quicker than starting a
+// worker (the sample at start: 0.2 s sooner to the first frame) and blocks the page for
+// only a few milliseconds. Where the page cannot start the worker (no module workers, a
+// policy that refuses it), every photo is decoded here. Errors arrive with their codes, as
+// `loadPhoto` throws them.
 import { FacewarpError, type ErrorCode } from '../errors.ts';
-import { DEFAULT_WORKING_SIZE, loadPhoto, type LoadedPhoto } from './decode.ts';
+import { DEFAULT_WORKING_SIZE, loadPhoto, readSize, sniff, type LoadedPhoto } from './decode.ts';
+
+/** Photos up to this many pixels are decoded on the page: 1024² (the default working size,
+ * so no downscaling) takes 10–20 ms here, under the 50 ms of a long task. */
+export const IN_PAGE_PIXELS = 1024 * 1024;
+
+/** Whether the header of `file` says it is small enough to decode on the page. */
+async function small(file: Blob): Promise<boolean> {
+  try {
+    const head = new Uint8Array(await file.slice(0, 64 * 1024).arrayBuffer());
+    const size = await readSize(file, head, sniff(head));
+    return !!size && size.width * size.height <= IN_PAGE_PIXELS;
+  } catch {
+    return false; // Whoever decodes it says what is wrong.
+  }
+}
 import type { DecodeReply, DecodeRequest } from './decode.worker.ts';
 
 let worker: Worker | null = null;
@@ -36,8 +54,8 @@ function start(): Worker {
 }
 
 /** Decode `file` to RGBA with its long side at most `workingSize` px, off the page's thread. */
-export function decodePhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE): Promise<LoadedPhoto> {
-  if (inPage) return loadPhoto(file, name, workingSize);
+export async function decodePhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE): Promise<LoadedPhoto> {
+  if (inPage || (await small(file))) return loadPhoto(file, name, workingSize);
   try {
     worker ??= start();
   } catch {

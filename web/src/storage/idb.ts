@@ -109,7 +109,22 @@ export function forgetAll(): Promise<void> {
   });
 }
 
+/**
+ * Whether this browser holds no database of this app (a first visit, or after Forget), asked
+ * without opening one: opening creates it, which on a first visit takes a disk write before
+ * the project can open (60–100 ms here). False where the browser cannot tell.
+ */
+async function noDatabase(): Promise<boolean> {
+  try {
+    const all = await indexedDB.databases?.();
+    return Array.isArray(all) && !all.some((d) => d.name === DB);
+  } catch {
+    return false;
+  }
+}
+
 export async function loadProject(): Promise<SavedProject | null> {
+  if (typeof indexedDB !== 'undefined' && (await noDatabase())) return null;
   const v = await tx<unknown>('readonly', (s) => s.get(KEY));
   if (v === undefined) return null;
   const p = v as Partial<SavedProject>;

@@ -223,17 +223,18 @@ export function exportPanel(app: AppContext): { update(): void } {
 
   // Each video format only where WebCodecs can encode it (feature-detected, hidden
   // otherwise; the export itself checks again at its size).
-  // (Asked once the first frame is up: the question takes the page's thread a while.)
+  // (Asked once the first frame is on the screen: the question takes the page's thread
+  // 50–60 ms here, so it waits for the frame's paint, a task after the next animation frame.)
   if (typeof VideoEncoder !== 'undefined') {
     const off = session.on('rendered', () => {
       off();
-      setTimeout(() => {
+      requestAnimationFrame(() => setTimeout(() => {
         for (const [button, codec] of [[webm, 'vp09.00.10.08'], [mp4, 'avc1.42001f']] as const) {
           VideoEncoder.isConfigSupported({ codec, width: 512, height: 512, bitrate: 4e6, framerate: 25 })
             .then((r) => { button.hidden = !r.supported; })
             .catch(() => {});
         }
-      }, 0);
+      }, 0));
     });
   }
 
