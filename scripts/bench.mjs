@@ -444,6 +444,7 @@ async function browserBench() {
         const p = await c.newPage();
         await p.goto('http://127.0.0.1:4173/');
         await p.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+        await p.waitForFunction(() => window.__facewarp.boot.shown !== undefined);
         visits.push(await p.evaluate(() => window.__facewarp.boot));
         await c.close();
       }
@@ -775,7 +776,7 @@ console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.
 {
   const b = results.browser.boot ?? {};
   const at = (k) => (b[k] === undefined ? '?' : b[k].toFixed(0));
-  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, page built ${at('built')}, first frame ${at('firstFrame')}`);
+  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, page built ${at('built')}, first frame ${at('firstFrame')}, painted by ${at('shown')}`);
 }
 const sizesOf = (o) => Object.entries(o ?? {}).map(([k, n]) => `${n} at ${k}`).join(', ');
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 60; ${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; previews shown: ${sizesOf(results.browser[`dragSizes_${m}`])})`);

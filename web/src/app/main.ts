@@ -49,6 +49,19 @@ function poolSettings(): [workers: number, bandFromMs: number] {
   return [Math.round(Math.max(1, Math.min(8, workers))), asked('facewarp.bandFromMs') ?? 6];
 }
 
+/** `fn` once the next frame is painted: a task queued from an animation frame runs after
+ * that frame's paint. */
+function afterPaint(fn: () => void): void {
+  requestAnimationFrame(() => {
+    const ch = new MessageChannel();
+    ch.port1.onmessage = () => {
+      ch.port1.close();
+      fn();
+    };
+    ch.port2.postMessage(null);
+  });
+}
+
 async function main(messages: Messages): Promise<void> {
   const session = new RenderSession(appWorker, wasmUrl, ...poolSettings());
   let ready = false;
@@ -128,6 +141,8 @@ async function main(messages: Messages): Promise<void> {
     stats.firstFrameMs = performance.now();
     mark('firstFrame');
     document.body.dataset.ready = 'true';
+    // And when it is on the screen.
+    afterPaint(() => mark('shown'));
   };
   session.on('frame', ({ kind }) => { if (kind !== 'animation') markReady(); });
 
@@ -145,9 +160,12 @@ async function main(messages: Messages): Promise<void> {
   // Open on the animation playing (unless the person prefers less motion).
   await session.player.seek(0);
   markReady();
-  // The pool's other workers start now that the first frame is up.
-  session.startPool();
-  registerOffline((text, actions) => messages.notice(text, actions), () => autosave.flush());
+  // The pool's other workers start, and the offline copy is registered, once the first
+  // frame is on the screen (before, they would hold its paint up: 30–60 ms here).
+  afterPaint(() => {
+    session.startPool();
+    registerOffline((text, actions) => messages.notice(text, actions), () => autosave.flush());
+  });
   if (!matchMedia('(prefers-reduced-motion: reduce)').matches) session.player.play();
 }
 

@@ -51,11 +51,32 @@ export function viewportPanel(app: AppContext): void {
   }
 
   function fit(): void {
+    fitQueued = false;
     const p = editor.photo;
     const vp = panes.source.vp;
     for (const v of VIEWS) panes[v].vp.style.height = `${Math.min(window.innerHeight * 0.62, (vp.clientWidth * p.height) / p.width)}px`;
     view.fit(p.width, p.height, vp.clientWidth, vp.clientHeight);
     editor.viewChanged();
+  }
+
+  /** Fit in the next animation frame, before it is painted: a new photo's page is laid out
+   * once there, not once more here while the rest of the page is still changing (at start,
+   * a forced layout of the whole page: 35–50 ms). */
+  let fitQueued = false;
+  function scheduleFit(): void {
+    if (fitQueued) return;
+    fitQueued = true;
+    requestAnimationFrame(fit);
+  }
+
+  /** The original photo, drawn into its canvas when first shown (hold to compare) after a
+   * new photo, not before. */
+  let originalDrawn = false;
+  function drawOriginal(): void {
+    if (originalDrawn || original.hidden) return;
+    originalDrawn = true;
+    const p = editor.photo;
+    original.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
   }
 
   function zoomBy(f: number): void {
@@ -136,8 +157,9 @@ export function viewportPanel(app: AppContext): void {
         c.style.height = `${p.height}px`;
       }
       source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
-      original.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
-      fit();
+      originalDrawn = false;
+      drawOriginal();
+      scheduleFit();
     }
     app.doc.body.dataset.version = String(editor.version);
     layoutHandles();
@@ -154,6 +176,7 @@ export function viewportPanel(app: AppContext): void {
   editor.on('overlays', () => {
     diff.hidden = !editor.overlays.diff || editor.overlays.compare;
     original.hidden = !editor.overlays.compare;
+    drawOriginal();
     compare.setAttribute('aria-pressed', String(editor.overlays.compare));
     app.doc.body.classList.toggle('anchors-hidden', !editor.overlays.anchors || editor.overlays.compare);
     scheduleOverlay();
