@@ -1,6 +1,8 @@
 // Awkward real-world photo files (tests/fixtures/derived/, made by scripts/make-fixtures.py
 // from the astronaut): animation, transparency, CMYK, 16 bits, ICC profiles, 48 megapixels.
-import { readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { GifReader } from 'omggif';
 import { PNG } from 'pngjs';
@@ -124,4 +126,29 @@ test('a 48-megapixel photo is downscaled while it is decoded, and the tab surviv
   expect(tl.slice(0, 3)).toEqual([220, 200, 90]);
   expect(br.slice(0, 3)).toEqual([30, 40, 90]);
   await expect(page.getByRole('alert')).toBeHidden();
+});
+
+test('photos of every size open without holding up the page: no task over 100 ms, small or big', async ({ page }) => {
+  // Noise is the worst case for a decoder. 600² is decoded on the page, 1024² and 2400×1600
+  // in the decode worker: either way the page goes on answering.
+  await page.evaluate(() => {
+    const w = window as unknown as { longTasks: number[] };
+    w.longTasks = [];
+    new PerformanceObserver((list) => { for (const e of list.getEntries()) w.longTasks.push(e.duration); }).observe({ type: 'longtask' });
+  });
+  for (const [w, h] of [[600, 600], [1024, 1024], [2400, 1600]]) {
+    const png = new PNG({ width: w, height: h });
+    for (let i = 0; i < png.data.length; i++) png.data[i] = (i % 4 === 3) ? 255 : (Math.imul(i, 2654435761) >>> 24);
+    // From a file on disk: a buffer would be handed to the page in base64 by the test
+    // harness itself, a long task of its own.
+    const file = join(mkdtempSync(join(tmpdir(), 'fw-noise-')), `noise-${w}.png`);
+    writeFileSync(file, PNG.sync.write(png));
+    await page.getByLabel('Upload photo').setInputFiles(file);
+    await expect(page.locator('#status')).toContainText(`noise-${w}.png`, { timeout: 30_000 });
+    // At the default working size (1024 px on the long side).
+    const k = Math.min(1, 1024 / Math.max(w, h));
+    await expect.poll(() => canvasSize(page, 'source')).toEqual({ width: Math.round(w * k), height: Math.round(h * k) });
+  }
+  const longest = await page.evaluate(() => Math.max(0, ...(window as unknown as { longTasks: number[] }).longTasks));
+  expect(longest).toBeLessThan(100);
 });

@@ -2,15 +2,16 @@
 // (photo/decode.worker.ts), started on the first big photo and kept; a photo of at most
 // IN_PAGE_PIXELS (its header says) is decoded here, where it is quicker than starting a
 // worker (the sample at start: 0.2 s sooner to the first frame) and blocks the page for
-// only a few milliseconds. Where the page cannot start the worker (no module workers, a
+// well under a long task. Where the page cannot start the worker (no module workers, a
 // policy that refuses it), every photo is decoded here. Errors arrive with their codes, as
 // `loadPhoto` throws them.
 import { FacewarpError, type ErrorCode } from '../errors.ts';
 import { DEFAULT_WORKING_SIZE, loadPhoto, readSize, sniff, type LoadedPhoto } from './decode.ts';
 
-/** Photos up to this many pixels are decoded on the page: 1024² (the default working size,
- * so no downscaling) takes 10–20 ms here, under the 50 ms of a long task. */
-export const IN_PAGE_PIXELS = 1024 * 1024;
+/** Photos up to this many pixels are decoded on the page. Measured here (noise PNGs, the
+ * worst case for a decoder): opening a 768² photo on the page made no task of 50 ms or more,
+ * a 1024² one a task of 52–62 ms; 640² keeps a margin for slower machines. */
+export const IN_PAGE_PIXELS = 640 * 640;
 
 /** Whether the header of `file` says it is small enough to decode on the page. */
 async function small(file: Blob): Promise<boolean> {
