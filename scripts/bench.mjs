@@ -639,7 +639,7 @@ async function poolBench() {
         p.off('download', on);
         let bytes = 0;
         for (const f of await Promise.all(paths)) bytes += statSync(f).size;
-        return { ms, bytes };
+        return { ms, bytes, files: paths.length };
       };
       const workers = (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length;
       for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames'], ['sprite300', 'Download sprite sheet']]) {
@@ -655,7 +655,7 @@ async function poolBench() {
           poolMs: Math.min(...pooled.map((x) => x.ms)),
           sameSize: one.concat(pooled).every((x) => x.bytes === one[0].bytes),
           bytes: one[0].bytes,
-          runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms) },
+          runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms), files: one.concat(pooled).map((x) => x.files), bytes: one.concat(pooled).map((x) => x.bytes) },
         };
       }
       // (The WebM button shows where this browser encodes VP9.)
@@ -804,7 +804,9 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
     const f = p.frames300;
     if (f) console.log(`  the same 300 frames as a zip of PNGs: one worker ${(f.oneMs / 1000).toFixed(2)} s, ${f.workers} workers side by side ${(f.poolMs / 1000).toFixed(2)} s: ${(f.poolMs / f.oneMs).toFixed(2)} × (${f.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(f.bytes / 2 ** 20).toFixed(1)} MB)`);
     const sp = p.sprite300;
-    if (sp) console.log(`  the same 300 frames as sprite sheets (19 of 4096², 16 frames each): one worker ${(sp.oneMs / 1000).toFixed(2)} s, ${sp.workers} workers side by side ${(sp.poolMs / 1000).toFixed(2)} s: ${(sp.poolMs / sp.oneMs).toFixed(2)} × (${sp.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(sp.bytes / 2 ** 20).toFixed(1)} MB)`);
+    // (Headless Chromium hands the bench only some of a run's many downloads: the bytes
+    // compared are those received.)
+    if (sp) console.log(`  the same 300 frames as sprite sheets (19 of 4096², 16 frames each): one worker ${(sp.oneMs / 1000).toFixed(2)} s, ${sp.workers} workers side by side ${(sp.poolMs / 1000).toFixed(2)} s: ${(sp.poolMs / sp.oneMs).toFixed(2)} × (${sp.runs.files.join(' / ')} files received per run, ${sp.sameSize ? 'the same bytes each' : 'bytes differ'})`);
     const v = p.video300;
     if (v && e) console.log(`  the same frames as a WebM (VP9; one worker, one encoder): ${(v.ms / 1000).toFixed(2)} s, ${(v.ms / e.oneMs).toFixed(2)} × the one-worker GIF (${(v.bytes / 2 ** 20).toFixed(1)} MB)`);
   }
