@@ -370,3 +370,36 @@ test('the photo shows as the poster before the first frame; alt names it; the co
   });
   expect(colours).toEqual(['rgb(200, 30, 40)', 'rgb(255, 255, 255)']);
 });
+
+test('a widget with a big photo decodes it off the host page’s thread: no task over 100 ms there', async ({ page }) => {
+  // The group photo scaled up to 3900² (15 Mpix, a square: the sample's recipe is scaled to
+  // it). Decoded on the host page it made a task of 116 ms there; in the worker, none.
+  const group = PNG.sync.read(readFileSync(new URL('../fixtures/solvay1927.png', import.meta.url)));
+  const side = 3900;
+  const png = new PNG({ width: side, height: side });
+  for (let y = 0; y < side; y++) {
+    const sy = Math.floor((y * group.height) / side);
+    for (let x = 0; x < side; x++) group.data.copy(png.data, (y * side + x) * 4, (sy * group.width + Math.floor((x * group.width) / side)) * 4, (sy * group.width + Math.floor((x * group.width) / side)) * 4 + 4);
+  }
+  const big = PNG.sync.write(png);
+  await page.route(`${BUILD}/big-photo.png`, (route) => route.fulfill({ contentType: 'image/png', body: big }));
+  await page.route(`${BUILD}/big-test.html`, (route) => route.fulfill({
+    contentType: 'text/html',
+    headers: { 'Content-Security-Policy': CSP },
+    body: `<!doctype html><meta charset="utf-8"><link rel="icon" href="/favicon.svg"><title>big photo</title>
+      <script type="module" src="/widget/face-warp.js"></script>
+      <face-warp id="big" src="/big-photo.png" recipe="/samples/astronaut.recipe.json" style="width:256px"></face-warp>`,
+  }));
+  await page.addInitScript(() => {
+    const w = window as unknown as { longTasks: number[] };
+    w.longTasks = [];
+    new PerformanceObserver((list) => { for (const e of list.getEntries()) w.longTasks.push(e.duration); }).observe({ type: 'longtask', buffered: true });
+  });
+  await page.goto(`${BUILD}/big-test.html`);
+  await expect.poll(() => page.evaluate(() => (document.getElementById('big') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBe(39);
+  // Decoded to the widget's 1024 px.
+  expect(await page.evaluate(() => document.getElementById('big')!.shadowRoot!.querySelector('canvas')!.width)).toBe(1024);
+  await page.waitForTimeout(300);
+  const longest = await page.evaluate(() => Math.max(0, ...(window as unknown as { longTasks: number[] }).longTasks));
+  expect(longest).toBeLessThan(100);
+});

@@ -85,9 +85,14 @@ export async function readRecipe(host: Element, v: unknown): Promise<string> {
   return decodeText(new Uint8Array(await new Blob(parts as BlobPart[]).arrayBuffer()), `the recipe ${short(url)}`);
 }
 
+/** Decodes a photo file off the host page's thread (the widgets' worker). */
+export type Decoder = (file: Blob, name: string, maxSide: number) => Promise<ImageData>;
+
 /** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and
- * non-images refused, header sizes checked before decoding, EXIF orientation applied. */
-export async function readPhoto(url: string): Promise<ImageData> {
+ * non-images refused, header sizes checked before decoding, EXIF orientation applied. By
+ * `decode` (in the widgets' worker, so a big photo never holds up the host page) where it
+ * can; on the page where that worker cannot (no OffscreenCanvas there, or it stopped). */
+export async function readPhoto(url: string, decode?: Decoder): Promise<ImageData> {
   let res: Response;
   try {
     res = await fetchWatched(url, 'photo');
@@ -102,7 +107,17 @@ export async function readPhoto(url: string): Promise<ImageData> {
   if (!res.ok) throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} answered HTTP ${res.status}`);
   const name = decodeURIComponent(new URL(url, document.baseURI).pathname.split('/').pop() || 'photo');
   try {
-    const p = await loadPhoto(await res.blob(), name, MAX_SIDE);
+    const blob = await res.blob();
+    if (decode) {
+      try {
+        return await decode(blob, name, MAX_SIDE);
+      } catch (e) {
+        // The photo's own faults (not an image, too big, damaged) are said as they are.
+        const code = codeOf(e);
+        if (code !== 'WORKER_ERROR' && code !== 'WORKER_FAILED' && code !== 'ENGINE_CRASHED') throw e;
+      }
+    }
+    const p = await loadPhoto(blob, name, MAX_SIDE);
     return new ImageData(p.data, p.width, p.height);
   } catch (e) {
     if (codeOf(e)) throw e;

@@ -164,6 +164,12 @@ export class RenderClient {
     return { done, cancel: () => void this.call('cancel', { target: id }).catch(() => {}) };
   }
 
+  /** `file` decoded in the worker to at most `workingSize` px on its long side. */
+  async decode(file: Blob, name: string, workingSize: number): Promise<ImageData> {
+    const p = await this.call('decode', { file, name, workingSize });
+    return new ImageData(new Uint8ClampedArray(p.pixels), p.width, p.height);
+  }
+
   /** Resolves once the worker has the wasm module (rejects if it could not load it). */
   whenReady(): Promise<unknown> {
     return this.ready;

@@ -110,6 +110,9 @@ export type Pose = { t: number } | { positions: Float64Array; t?: number };
  */
 export interface Api {
   init: { req: { wasm: string | ArrayBuffer }; res: null };
+  /** A photo file decoded here (off the page's thread) to at most `workingSize` px on its
+   * long side: its RGBA pixels (transferred). Needs no engine. */
+  decode: { req: { file: Blob; name: string; workingSize: number }; res: { width: number; height: number; pixels: ArrayBuffer } };
   photo: { req: { session: number; width: number; height: number; rgba: ArrayBuffer }; res: null };
   /** The second photo of a morph recipe (null: none). Sent before or after the recipe. */
   photo2: { req: { session: number; photo: { width: number; height: number; rgba: ArrayBuffer } | null }; res: null };

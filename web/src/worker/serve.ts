@@ -4,6 +4,7 @@
 // unknown state, so the worker then refuses further work and the page starts a new one.
 import { loadCore, wasmMemoryBytes } from '../core/index.ts';
 import { codeOf, FacewarpError, messageOf } from '../errors.ts';
+import { loadPhoto } from '../photo/decode.ts';
 import type { Answer, Kind, Reply, Request, WireError } from './protocol.ts';
 
 /** What a long request can ask of the loop while it runs. */
@@ -60,6 +61,10 @@ const base: Handlers = {
     cancelled.add(req.target);
     return null;
   },
+  decode: async (req) => {
+    const p = await loadPhoto(req.file, req.name, req.workingSize);
+    return { width: p.width, height: p.height, pixels: p.data.buffer as ArrayBuffer };
+  },
   stats: () => ({ wasmBytes: wasmMemoryBytes() }),
   ping: () => null,
   'inject-close': () => {
@@ -90,7 +95,8 @@ export function serve(handlers: Handlers): void {
       if (crashed) throw new FacewarpError('ENGINE_CRASHED', 'the warp engine stopped earlier; start a new worker');
       const handler = all[req.type] as ((r: Request, j: Job) => unknown) | undefined;
       if (!handler) throw new FacewarpError('WORKER_ERROR', `this worker does not handle "${req.type}" requests`);
-      if (req.type !== 'init' && req.type !== 'cancel' && req.type !== 'ping') {
+      // (Decoding a photo needs no engine: it runs while the engine loads.)
+      if (req.type !== 'init' && req.type !== 'cancel' && req.type !== 'ping' && req.type !== 'decode') {
         if (!core) throw new FacewarpError('NOT_INITIALISED', 'the worker was not initialised');
         await core;
       }
