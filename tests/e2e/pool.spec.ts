@@ -6,6 +6,20 @@ import { expect, test, type Page } from '@playwright/test';
 import { GifReader } from 'omggif';
 import { grey, openApp, waitShown } from './helpers.ts';
 
+type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
+
+/** The app on the sample with two render workers, paused. */
+async function openTwoWorkers(page: Page): Promise<void> {
+  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+}
+
+/** Exports the pool has made so far. */
+const pooledExports = (page: Page) => page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports());
+/** Exports by worker 0 alone from now on. */
+const oneWorkerFromNow = (page: Page) => page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+
 async function framesOf(page: Page, workers: number): Promise<Record<string, number[]>> {
   // Every frame in bands (the sample's are light: by default one worker draws those).
   await page.addInitScript((n) => {
@@ -40,10 +54,7 @@ test('a pool of two render workers shows the frame one worker draws, pixel for p
 });
 
 test('a GIF made by two workers side by side is the file one worker makes, byte for byte', async ({ page }) => {
-  type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
-  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
-  await openApp(page, { fresh: true });
-  await page.getByRole('button', { name: 'Pause' }).click();
+  await openTwoWorkers(page);
   // Ordered dithering and a transparent-free photo: the frames go straight from the warper.
   await page.getByLabel('Dithering').selectOption('ordered');
   const gif = async () => {
@@ -54,10 +65,10 @@ test('a GIF made by two workers side by side is the file one worker makes, byte 
     return readFileSync((await d.path())!);
   };
   const pooled = await gif();
-  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
-  await page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+  expect(await pooledExports(page)).toBe(1);
+  await oneWorkerFromNow(page);
   const single = await gif();
-  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  expect(await pooledExports(page)).toBe(1);
   expect(single.length).toBeGreaterThan(100_000);
   expect(pooled.equals(single)).toBe(true);
   // A file a decoder reads whole: every frame, the loop.
@@ -68,20 +79,17 @@ test('a GIF made by two workers side by side is the file one worker makes, byte 
 });
 
 test('a zip of PNG frames made by two workers side by side holds the files one worker writes, in its order', async ({ page }) => {
-  type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
-  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
-  await openApp(page, { fresh: true });
-  await page.getByRole('button', { name: 'Pause' }).click();
+  await openTwoWorkers(page);
   const zip = async () => {
     const download = page.waitForEvent('download', { timeout: 120_000 });
     await page.getByRole('button', { name: 'Download PNG frames' }).click();
     return readFileSync((await (await download).path())!);
   };
   const pooled = await zip();
-  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
-  await page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+  expect(await pooledExports(page)).toBe(1);
+  await oneWorkerFromNow(page);
   const single = await zip();
-  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
+  expect(await pooledExports(page)).toBe(1);
   // Read as a stranger would: the central directory's names in order, and each file's bytes.
   const { unzipSync } = await import('fflate');
   const a = unzipSync(new Uint8Array(pooled));
@@ -98,10 +106,7 @@ test('a zip of PNG frames made by two workers side by side holds the files one w
 });
 
 test('sprite sheets made by two workers side by side, whole sheets each, are the files one worker writes', async ({ page }) => {
-  type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
-  await page.addInitScript(() => localStorage.setItem('facewarp.renderWorkers', '2'));
-  await openApp(page, { fresh: true });
-  await page.getByRole('button', { name: 'Pause' }).click();
+  await openTwoWorkers(page);
   // 150 frames of 512²: three sheets of 64 (8 × 8 fill 4096²).
   await page.locator('#frames').fill('150');
   await page.locator('#frames').press('Enter');
@@ -116,8 +121,8 @@ test('sprite sheets made by two workers side by side, whole sheets each, are the
     return got;
   };
   const pooled = await sheets();
-  expect(await page.evaluate(() => (window as unknown as Hooks).__facewarp.pooledExports())).toBe(1);
-  await page.evaluate(() => (window as unknown as Hooks).__facewarp.exportInPool(false));
+  expect(await pooledExports(page)).toBe(1);
+  await oneWorkerFromNow(page);
   const single = await sheets();
   expect(Object.keys(pooled).sort()).toEqual(['astronaut-sprites-1.png', 'astronaut-sprites-2.png', 'astronaut-sprites-3.png', 'astronaut-sprites.json']);
   expect(Object.keys(single).sort()).toEqual(Object.keys(pooled).sort());

@@ -4,6 +4,7 @@ import { loadCore, Recipe } from '../core/index.ts';
 import wasmUrl from '../core/wasm-url.ts';
 import { pngOf } from '../photo/png.ts';
 import { forgetAll, isQuotaError, loadProject, saveProject, setAside } from '../storage/idb.ts';
+import { afterPaint } from './after-paint.ts';
 import { Autosave } from './autosave.ts';
 import { Commands, type Services } from './commands.ts';
 import type { AppContext, Stats } from './context.ts';
@@ -47,19 +48,6 @@ function poolSettings(): [workers: number, bandFromMs: number] {
   };
   const workers = asked('facewarp.renderWorkers') || Math.min(4, navigator.hardwareConcurrency || 1);
   return [Math.round(Math.max(1, Math.min(8, workers))), asked('facewarp.bandFromMs') ?? 6];
-}
-
-/** `fn` once the next frame is painted: a task queued from an animation frame runs after
- * that frame's paint. */
-function afterPaint(fn: () => void): void {
-  requestAnimationFrame(() => {
-    const ch = new MessageChannel();
-    ch.port1.onmessage = () => {
-      ch.port1.close();
-      fn();
-    };
-    ch.port2.postMessage(null);
-  });
 }
 
 async function main(messages: Messages): Promise<void> {

@@ -7,6 +7,7 @@
 // `loadPhoto` throws them.
 import { FacewarpError, type ErrorCode } from '../errors.ts';
 import { DEFAULT_WORKING_SIZE, loadPhoto, readSize, sniff, type LoadedPhoto } from './decode.ts';
+import type { DecodeReply, DecodeRequest } from './decode.worker.ts';
 
 /** Photos up to this many pixels are decoded on the page. Measured here (noise PNGs, the
  * worst case for a decoder): opening a 768² photo on the page made no task of 50 ms or more,
@@ -23,7 +24,6 @@ async function small(file: Blob): Promise<boolean> {
     return false; // Whoever decodes it says what is wrong.
   }
 }
-import type { DecodeReply, DecodeRequest } from './decode.worker.ts';
 
 let worker: Worker | null = null;
 /** The worker could not start here: decode on the page from now on. */

@@ -303,15 +303,14 @@ export class FaceWarpElement extends HTMLElement {
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
-      const decode = (file: Blob, name: string, side: number) => eng.client.decode(file, name, side);
-      const photoRead = readPhoto(srcUrl, decode);
+      const photoRead = readPhoto(srcUrl, eng.client);
       // The photo as the poster as soon as it is decoded, while the engine and the recipe
       // get ready for the first frame.
       photoRead.then((p) => { if (token === this.loadToken) this.poster(p); }, () => {});
       const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), photoRead, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
-      const photo2 = url2 ? await readPhoto(url2, decode) : null;
+      const photo2 = url2 ? await readPhoto(url2, eng.client) : null;
       if (token !== this.loadToken) return;
       this.loaded = { text, photo, photo2, method, filter };
       const r = await this.sendSession();

@@ -85,8 +85,10 @@ export async function readRecipe(host: Element, v: unknown): Promise<string> {
   return decodeText(new Uint8Array(await new Blob(parts as BlobPart[]).arrayBuffer()), `the recipe ${short(url)}`);
 }
 
-/** Decodes a photo file off the host page's thread (the widgets' worker). */
-export type Decoder = (file: Blob, name: string, maxSide: number) => Promise<ImageData>;
+/** Decodes a photo file off the host page's thread: the widgets' worker (`RenderClient`). */
+export interface Decoder {
+  decode(file: Blob, name: string, maxSide: number): Promise<ImageData>;
+}
 
 /** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and
  * non-images refused, header sizes checked before decoding, EXIF orientation applied. By
@@ -110,7 +112,7 @@ export async function readPhoto(url: string, decode?: Decoder): Promise<ImageDat
     const blob = await res.blob();
     if (decode) {
       try {
-        return await decode(blob, name, MAX_SIDE);
+        return await decode.decode(blob, name, MAX_SIDE);
       } catch (e) {
         // The photo's own faults (not an image, too big, damaged) are said as they are.
         const code = codeOf(e);

@@ -4,6 +4,7 @@
 import type { RecipeDoc } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
 import { pngOf } from '../../photo/png.ts';
+import { afterPaint } from '../after-paint.ts';
 import type { ExportKind } from '../commands.ts';
 import type { AppContext } from '../context.ts';
 import { baseName, download } from '../download.ts';
@@ -224,17 +225,17 @@ export function exportPanel(app: AppContext): { update(): void } {
   // Each video format only where WebCodecs can encode it (feature-detected, hidden
   // otherwise; the export itself checks again at its size).
   // (Asked once the first frame is on the screen: the question takes the page's thread
-  // 50–60 ms here, so it waits for the frame's paint, a task after the next animation frame.)
+  // 50–60 ms here, so it waits for the frame's paint.)
   if (typeof VideoEncoder !== 'undefined') {
     const off = session.on('rendered', () => {
       off();
-      requestAnimationFrame(() => setTimeout(() => {
+      afterPaint(() => {
         for (const [button, codec] of [[webm, 'vp09.00.10.08'], [mp4, 'avc1.42001f']] as const) {
           VideoEncoder.isConfigSupported({ codec, width: 512, height: 512, bitrate: 4e6, framerate: 25 })
             .then((r) => { button.hidden = !r.supported; })
             .catch(() => {});
         }
-      }, 0));
+      });
     });
   }
 
