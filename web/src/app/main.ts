@@ -149,7 +149,8 @@ async function main(messages: Messages): Promise<void> {
   await session.player.seek(0);
   markReady();
   // The pool's other workers start, and the offline copy is registered, once the first
-  // frame is on the screen (before, they would hold its paint up: 30–60 ms here).
+  // frame is on the screen (measured here: the frame was painted 85–90 ms after it was drawn
+  // with them started first, 50–70 ms with them waiting).
   afterPaint(() => {
     session.startPool();
     registerOffline((text, actions) => messages.notice(text, actions), () => autosave.flush());

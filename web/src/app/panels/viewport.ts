@@ -61,7 +61,7 @@ export function viewportPanel(app: AppContext): void {
 
   /** Fit in the next animation frame, before it is painted: a new photo's page is laid out
    * once there, not once more here while the rest of the page is still changing (at start,
-   * a forced layout of the whole page: 35–50 ms). */
+   * a forced layout of the whole page: 34–53 ms). */
   let fitQueued = false;
   function scheduleFit(): void {
     if (fitQueued) return;
