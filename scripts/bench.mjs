@@ -367,13 +367,15 @@ function rendererMB() {
 /**
  * A 3-second drag scripted inside the page (one pointermove per animation frame), so the
  * figure measures the app, not the round trips of the test driver: the frames shown per
- * second, the pointer moves per second, and the sizes the preview was shown at (frames per
- * size).
+ * second (animation frames that found a new frame on the preview, two drawn between the same
+ * two paints showing as one; from the first shown to the last), how long the first took to
+ * come (ms after the first move), the frames drawn and the pointer moves per second, and the
+ * sizes the preview was shown at (frames per size).
  */
 async function scriptedDrag(page, method) {
   await page.getByLabel('Warp method').selectOption(method);
   await page.waitForTimeout(500);
-  const { frames, secs, moves, sizes } = await page.evaluate(() => new Promise((resolve) => {
+  const { frames, shownAt, secs, moves, sizes } = await page.evaluate(() => new Promise((resolve) => {
     const handle = [...document.querySelectorAll('[data-view="destination"] [data-anchor]')][20];
     const vp = handle.closest('.viewport');
     const preview = document.getElementById('preview');
@@ -384,18 +386,20 @@ async function scriptedDrag(page, method) {
     const start = window.__facewarp.framesDrawn;
     const sizes = {};
     let seen = start;
+    const shownAt = [];
     const t0 = performance.now();
     let i = 0;
     const step = () => {
       const t = performance.now() - t0;
       if (window.__facewarp.framesDrawn !== seen) {
         seen = window.__facewarp.framesDrawn;
+        shownAt.push(t);
         const k = `${preview.width}×${preview.height}`;
         sizes[k] = (sizes[k] ?? 0) + 1;
       }
       if (t >= 3000) {
         ev('pointerup', x0, y0, vp);
-        resolve({ frames: window.__facewarp.framesDrawn - start, secs: t / 1000, moves: i, sizes });
+        resolve({ frames: window.__facewarp.framesDrawn - start, shownAt, secs: t / 1000, moves: i, sizes });
         return;
       }
       i++;
@@ -404,7 +408,8 @@ async function scriptedDrag(page, method) {
     };
     requestAnimationFrame(step);
   }));
-  return { fps: frames / secs, moves: moves / secs, sizes };
+  const span = (shownAt.at(-1) - shownAt[0]) / 1000;
+  return { fps: shownAt.length > 1 ? (shownAt.length - 1) / span : 0, firstMs: shownAt[0], drawn: frames / secs, moves: moves / secs, sizes };
 }
 
 /**
@@ -462,6 +467,8 @@ async function browserBench() {
         const d = await scriptedDrag(p, method);
         results.browser[`${prefix}Fps_${method}`] = d.fps;
         results.browser[`${prefix}PointerEvents_${method}`] = d.moves;
+        results.browser[`${prefix}FirstMs_${method}`] = d.firstMs;
+        results.browser[`${prefix}Drawn_${method}`] = d.drawn;
         results.browser[`${prefix}Sizes_${method}`] = d.sizes;
       }
     };
@@ -779,7 +786,7 @@ console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.
   console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, page built ${at('built')}, first frame ${at('firstFrame')}, painted by ${at('shown')}`);
 }
 const sizesOf = (o) => Object.entries(o ?? {}).map(([k, n]) => `${n} at ${k}`).join(', ');
-for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 60; ${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; previews shown: ${sizesOf(results.browser[`dragSizes_${m}`])})`);
+for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 60; the first ${results.browser[`dragFirstMs_${m}`]?.toFixed(0)} ms after the first move; ${results.browser[`dragDrawn_${m}`]?.toFixed(1)} drawn and ${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; previews shown: ${sizesOf(results.browser[`dragSizes_${m}`])})`);
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 2048×2048: ${m} ${results.browser[`drag2048Fps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 30; previews shown: ${sizesOf(results.browser[`drag2048Sizes_${m}`])})`);
 {
   const p = results.browser.play1000;

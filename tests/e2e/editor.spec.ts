@@ -29,6 +29,11 @@ async function drag(page: Page, name: string, dx: number, dy: number) {
   await page.mouse.up();
 }
 
+/** Wait until the preview shows a drag's preview. */
+async function waitPreview(page: Page) {
+  await expect.poll(() => page.evaluate(() => (document.getElementById('preview') as HTMLCanvasElement).dataset.frame?.startsWith('preview@')), { timeout: 10_000 }).toBe(true);
+}
+
 async function showPose(page: Page) {
   // Any committed edit shows the edited pose; wait for its full-size render.
   await waitShown(page, 'pose');
@@ -378,4 +383,32 @@ test('while dragging, the preview is the photo at full size (up to 1024²), not 
   await page.mouse.up();
   await showPose(page);
   expect(await canvasSize(page)).toEqual({ width: 512, height: 512 });
+});
+
+test('a drag changes only the dragged handle on the page, not the other anchors or the panels', async ({ page }) => {
+  const c = await centre(page, 'Anchor 21');
+  await page.mouse.move(c.x, c.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 4; i++) await page.mouse.move(c.x, c.y + 2 * i);
+  await waitPreview(page);
+  const drawn = () => page.evaluate(() => (window as unknown as { __facewarp: { framesDrawn: number } }).__facewarp.framesDrawn);
+  const before = await drawn();
+  // From now on: what each further move writes into the page.
+  await page.evaluate(() => {
+    const w = window as unknown as { __writes: string[] };
+    w.__writes = [];
+    new MutationObserver((list) => {
+      for (const m of list) {
+        const el = (m.target.nodeType === 1 ? m.target : m.target.parentElement) as HTMLElement;
+        w.__writes.push(el.getAttribute('aria-label') ?? el.id ?? el.tagName);
+      }
+    }).observe(document.body, { subtree: true, attributes: true, characterData: true, childList: true });
+  });
+  for (let i = 5; i <= 10; i++) await page.mouse.move(c.x + i, c.y + 2 * i);
+  await expect.poll(drawn).toBeGreaterThan(before + 2);
+  const writes = await page.evaluate(() => (window as unknown as { __writes: string[] }).__writes);
+  await page.mouse.up();
+  // The handle moved, and new previews were shown; nothing else was rewritten.
+  expect(writes).toContain('Anchor 21');
+  expect([...new Set(writes)].filter((w) => w !== 'Anchor 21' && w !== 'preview')).toEqual([]);
 });

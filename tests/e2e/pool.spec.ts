@@ -4,7 +4,7 @@
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { GifReader } from 'omggif';
-import { grey, openApp, waitShown } from './helpers.ts';
+import { changedCount, grey, openApp, waitShown } from './helpers.ts';
 
 type Hooks = { __facewarp: { exportInPool(on: boolean): void; pooledExports(): number } };
 
@@ -130,4 +130,57 @@ test('sprite sheets made by two workers side by side, whole sheets each, are the
   const layout = JSON.parse(pooled['astronaut-sprites.json'].toString());
   expect(layout.frames).toHaveLength(150);
   expect(layout.frames[149]).toMatchObject({ sheet: 2 });
+});
+
+/**
+ * Drag anchor 21 down by steps with `workers` render workers (every frame in bands when
+ * there are two), hold it, and return what the preview showed then and the frame drawn once
+ * the anchor is let go there, and the frame before the drag.
+ */
+async function dragAndHold(page: Page, workers: number, method: string) {
+  await page.addInitScript((n) => {
+    localStorage.setItem('facewarp.renderWorkers', String(n));
+    localStorage.setItem('facewarp.bandFromMs', '0');
+  }, workers);
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  // (Choosing the sample's own method is no edit: another one first, so the pose is shown.)
+  for (const m of [method === 'rbf' ? 'smooth' : 'rbf', method]) {
+    await page.getByLabel('Warp method').selectOption(m);
+    await waitShown(page, 'pose');
+  }
+  const before = await grey(page);
+  const handle = page.getByRole('button', { name: 'Anchor 21', exact: true });
+  const b = (await handle.boundingBox())!;
+  const c = { x: b.x + b.width / 2, y: b.y + b.height / 2 };
+  await page.mouse.move(c.x, c.y);
+  await page.mouse.down();
+  // Many previews, so the buffers go round (each drawn into again).
+  for (let i = 1; i <= 30; i++) await page.mouse.move(c.x + (i % 5), c.y + i / 2);
+  const drawn = () => page.evaluate(() => (window as unknown as { __facewarp: { framesDrawn: number } }).__facewarp.framesDrawn);
+  // Held still: the last preview is in once no frame has come for a while.
+  let last = -1;
+  await expect.poll(async () => {
+    const n = await drawn();
+    const settled = n === last;
+    last = n;
+    return settled;
+  }, { intervals: [400], timeout: 10_000 }).toBe(true);
+  expect(await page.evaluate(() => document.getElementById('preview')!.dataset.frame?.startsWith('preview@'))).toBe(true);
+  const held = await grey(page);
+  await page.mouse.up();
+  await waitShown(page, 'pose');
+  return { before, held, after: await grey(page) };
+}
+
+test('a drag\'s previews, drawn into the buffers the page hands back, are the frames drawn afresh', async ({ browser }) => {
+  for (const workers of [1, 2]) {
+    for (const method of ['piecewise', 'rbf']) {
+      const page = await browser.newPage();
+      const { before, held, after } = await dragAndHold(page, workers, method);
+      expect(changedCount(before, after), `${method}, ${workers} workers: the drag moved the face`).toBeGreaterThan(200);
+      expect(changedCount(held, after), `${method}, ${workers} workers`).toBe(0);
+      await page.close();
+    }
+  }
 });

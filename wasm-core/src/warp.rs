@@ -263,8 +263,8 @@ impl Warper {
     }
 
     /// Render only the rows `lo..hi` from now on (a band of the frame: one worker's share of
-    /// it); the rest of the output is left as it was. The piecewise, smooth and RBF methods
-    /// draw just the band; the global ones, and the mouth's inside, draw everything.
+    /// it); the rest of the output is left as it was. The piecewise and smooth methods draw
+    /// just the band; the others, and the mouth's inside, draw everything (`draws_bands`).
     pub fn set_rows(&mut self, lo: u32, hi: u32) -> Result<()> {
         let h = self.image.height;
         if !(lo < hi && hi <= h) {
@@ -274,10 +274,13 @@ impl Warper {
         Ok(())
     }
 
-    /// Whether `set_rows` narrows what a render draws (the local methods; a global one draws
-    /// every row whatever the band).
+    /// Whether `set_rows` narrows what a render draws: piecewise and smooth. A global map
+    /// draws every row whatever the band, and so does RBF: where its frame folds, the
+    /// triangles it redraws piecewise are chosen from the fold pixels of the whole frame, and
+    /// a band sees only its own (drawn in bands, a lip's triangles crossing the cut were
+    /// redrawn above it and not below: a seam, 3582 bytes off on the sample).
     pub fn draws_bands(&self) -> bool {
-        self.method.is_local()
+        matches!(self.method, Method::Piecewise | Method::Smooth)
     }
 
     /// The rows `render` draws (all of them unless `set_rows` said otherwise).
@@ -377,29 +380,24 @@ impl Warper {
                 let field = self.fit_frame(form, &all_dst)?;
                 report.condition = field.condition;
                 report.affine_from = field.affine_from.describe();
-                // The whole frame: the photo back where the last frame changed it (not a copy
-                // of all of it), then the Gaussians' support redrawn.
-                let whole = self.rows.is_none();
-                if whole {
-                    restore_photo(self.dirty, &self.image, &mut self.out);
-                }
-                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows, whole);
+                // Always the whole frame (`draws_bands` says why): the photo back where the
+                // last frame changed it (not a copy of all of it), then the Gaussians' support
+                // redrawn.
+                let all = (0, h);
+                restore_photo(self.dirty, &self.image, &mut self.out);
+                let mut folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter, all, true);
                 let support = crate::rbf_render::changed_box(&field, w, h);
-                if whole {
-                    changed = Some(support);
-                }
+                changed = Some(support);
                 if folds > 0 {
                     // (A frame whose redraw could not be done says nothing of where it changed.)
                     changed = None;
                     self.ensure_mesh()?;
                     if let Some(mesh) = self.mesh.as_ref() {
-                        let (left, redrawn, drawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows);
+                        let (left, redrawn, drawn) = crate::rbf_render::redraw_folds_piecewise(mesh, &field, &self.src, &all_dst, &self.image, &mut self.out, &mut self.fold_mask, self.filter, all);
                         folds = left;
                         report.piecewise_triangles = redrawn;
-                        if whole {
-                            // The triangles redrawn piecewise, beside the support.
-                            changed = Some(union_box(support, drawn));
-                        }
+                        // The triangles redrawn piecewise, beside the support.
+                        changed = Some(union_box(support, drawn));
                     }
                 }
                 report.fold_pixels = folds;

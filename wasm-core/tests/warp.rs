@@ -422,7 +422,7 @@ fn a_moving_face_stays_sharp_with_the_default_filter() {
 
 /// A frame drawn band by band (each band by a warper of its own, as the page's worker pool
 /// draws it) is the frame drawn whole, byte for byte, for every local method and filter,
-/// with folds and without.
+/// with folds and without (RBF draws whole frames whatever the band: the next test).
 #[test]
 fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
     let img = fixture("astronaut.png");
@@ -456,8 +456,45 @@ fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
         }
     }
     let mut bad = Warper::new(img.clone());
+    assert!(bad.draws_bands());
     assert!(bad.set_rows(10, 10).is_err());
     assert!(bad.set_rows(0, h + 1).is_err());
+}
+
+/// An RBF frame asked for in bands is the frame drawn whole: where it folds, the triangles
+/// redrawn piecewise are chosen from the whole frame's fold pixels, which a band does not see.
+/// The pose: the sample's smile with anchor 21 (the lower lip) dragged 15 px down, whose
+/// folds lie above row 200 in triangles reaching below it (drawn in two bands cut there, the
+/// lower band drew those triangles' lower parts by the RBF map: 3582 bytes differed).
+#[test]
+fn an_rbf_frame_asked_for_in_bands_is_the_frame_drawn_whole() {
+    use facewarp_core::Recipe;
+    let img = fixture("astronaut.png");
+    let (w, h) = (img.width, img.height);
+    let recipe = Recipe::parse(&std::fs::read_to_string(format!("{}/../public/samples/astronaut.recipe.json", env!("CARGO_MANIFEST_DIR"))).unwrap()).unwrap();
+    let mut dst = recipe.timeline.positions_at(recipe.timeline.duration());
+    dst[20] += DVec2::new(2.0, 15.0);
+    let make = || {
+        let mut wp = Warper::new(img.clone());
+        recipe.configure(&mut wp).unwrap();
+        wp.set_method(Method::Rbf(facewarp_core::RbfForm::Displacement));
+        wp
+    };
+    let mut whole = make();
+    assert!(!whole.draws_bands());
+    let report = whole.render(&dst).unwrap();
+    assert!(report.piecewise_triangles > 0, "the pose folds, and its folds are redrawn piecewise");
+    let want = whole.output().to_vec();
+    let mut got = vec![0u8; want.len()];
+    for (lo, hi) in [(0, 200), (200, h)] {
+        let mut band = make();
+        band.set_rows(lo, hi).unwrap();
+        band.render(&dst).unwrap();
+        let r = lo as usize * w as usize * 4..hi as usize * w as usize * 4;
+        got[r.clone()].copy_from_slice(&band.output()[r]);
+    }
+    let differ = want.iter().zip(&got).filter(|(a, b)| a != b).count();
+    assert_eq!(differ, 0, "{differ} bytes differ");
 }
 
 /// A whole piecewise, smooth or RBF frame is drawn over the last one (the photo put back only

@@ -183,7 +183,8 @@ impl Warper {
         self.inner.set_rows(lo, hi).map_err(js_error)
     }
 
-    /// Whether `setRows` narrows what a render draws (the method is a local one).
+    /// Whether `setRows` narrows what a render draws (piecewise and smooth; the others draw
+    /// whole frames).
     #[wasm_bindgen(getter, js_name = drawsBands)]
     pub fn draws_bands(&self) -> bool {
         self.inner.draws_bands()

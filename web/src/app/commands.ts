@@ -375,6 +375,10 @@ export class Commands {
 
   /** Bring every bound button's disabled state up to date. */
   refresh(): void {
-    for (const { el, cmd } of this.bound) el.disabled = cmd.enabled ? !cmd.enabled(this.ctx) : false;
+    // Only what changed (a drag refreshes on every move; see panels/dom.ts).
+    for (const { el, cmd } of this.bound) {
+      const off = cmd.enabled ? !cmd.enabled(this.ctx) : false;
+      if (el.disabled !== off) el.disabled = off;
+    }
   }
 }

@@ -7,6 +7,7 @@
 // nothing of the Editor: the session tells it the photo, the recipe and the method.
 import type { RecipeDoc } from '../editor/document.ts';
 import type { RenderClient } from '../worker/client.ts';
+import { FrameBuffers } from '../worker/frame-buffers.ts';
 import { exportInParts, type ExportHandle } from '../worker/pool-export.ts';
 import { FULL_PREVIEW_PIXELS, type Answer, type ExportJob, type FrameResult, type Pose } from '../worker/protocol.ts';
 import type { Photo } from './editor.ts';
@@ -44,8 +45,10 @@ const POOLED_KINDS: ReadonlySet<ExportJob['kind']> = new Set(['gif', 'frames', '
 export interface FrameContext {
   method: string;
   morph: boolean;
-  /** Draw it in bands whatever its method and weight (the benchmark's). */
+  /** Draw it in bands whatever its weight, if its method can be (the benchmark's). */
   force?: boolean;
+  /** Draw it on worker 0 alone whatever its weight (the benchmark's baseline). */
+  alone?: boolean;
 }
 
 export class RenderPool {
@@ -68,6 +71,8 @@ export class RenderPool {
   exportInPool = true;
   /** Exports made by the pool so far (the tests'). */
   pooledExports = 0;
+  /** Frame buffers the page is done with, drawn into again (frame-buffers.ts). */
+  private readonly buffers = new FrameBuffers();
 
   constructor(
     private readonly connect: () => RenderClient,
@@ -129,35 +134,41 @@ export class RenderPool {
 
   /**
    * One frame at `pose`: each worker its band of rows, put together here, when that gains;
-   * worker 0 alone draws what cannot be banded (a morph, a half-size preview of a photo past
-   * 1024²; the global methods come back whole) and frames too light to gain.
+   * worker 0 alone draws what cannot be banded (an RBF or global frame, a morph, a half-size
+   * preview of a photo past 1024²) and frames too light to gain.
    */
   async render(pose: Pose, preview: boolean, ctx: FrameContext): Promise<FrameResult> {
     const p = this.photo;
-    // Measured (`npm run bench -- --only pool`, two workers on two cores): heavy piecewise and
-    // smooth frames take 0.72–0.84 of one worker's time in bands; RBF frames 0.90–1.15 (its
-    // work sits in the face's few rows, and each band fits the field again), so they stay whole.
-    const always = ctx.force || this.bandFromMs <= 0;
-    const gains = always || ((ctx.method === 'piecewise' || ctx.method === 'smooth') && this.engineMs >= this.bandFromMs);
-    const whole = !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || !gains;
-    if (whole) {
-      const f = await this.first.render(pose, preview);
+    if (!p || this.drawsWhole(preview, ctx)) {
+      const half = preview && !!p && p.width * p.height > FULL_PREVIEW_PIXELS;
+      const bytes = p ? (half ? Math.max(1, p.width >> 1) * Math.max(1, p.height >> 1) : p.width * p.height) * 4 : 0;
+      const f = await this.first.render(pose, preview, 0, undefined, this.buffers.take(bytes));
       // (A half-size preview says nothing of a whole frame's time.)
       if (f.width === p?.width) this.engineMs = f.renderMs ?? 0;
       return f;
     }
     const n = this.all.length;
     const cuts = this.bandCuts(p.height, n);
-    const parts = await Promise.all(this.all.map((c, i) => c.render(pose, preview, 0, [cuts[i], cuts[i + 1]])));
+    const bytes = p.width * p.height * 4;
+    const parts = await Promise.all(this.all.map((c, i) => c.render(pose, preview, 0, [cuts[i], cuts[i + 1]], this.buffers.take(bytes))));
     const full = parts.find((f) => !f.rows);
-    if (full) return full;
+    if (full) {
+      for (const f of parts) if (f !== full) this.buffers.give(f.pixels);
+      return full;
+    }
     this.bandedFrames++;
     this.engineMs = parts.reduce((a, f) => a + (f.renderMs ?? 0), 0);
     // The next frame's bands, so each worker takes an equal share of the time (the moving
     // part of a face is a few rows of the frame: equal bands would leave one worker idle).
     this.cuts = balance(cuts, parts.map((f) => f.renderMs ?? 1));
-    const pixels = new Uint8Array(p.width * p.height * 4);
-    for (const f of parts) pixels.set(new Uint8Array(f.pixels), f.rows![0] * p.width * 4);
+    // Each band is in place in its worker's frame buffer: the others' rows are copied into
+    // worker 0's, and their buffers are free again.
+    const pixels = new Uint8Array(parts[0].pixels);
+    for (const f of parts.slice(1)) {
+      const [lo, hi] = [f.rows![0] * p.width * 4, f.rows![1] * p.width * 4];
+      pixels.set(new Uint8Array(f.pixels, lo, hi - lo), lo);
+      this.buffers.give(f.pixels);
+    }
     const folded = new Set<number>();
     for (const f of parts) for (const t of f.foldedTriangles) folded.add(t);
     return {
@@ -172,6 +183,19 @@ export class RenderPool {
       preview: parts[0].preview,
       renderMs: Math.max(...parts.map((f) => f.renderMs ?? 0)),
     };
+  }
+
+  /** Whether a frame is drawn whole, by one worker (else in bands, by all of them). */
+  private drawsWhole(preview: boolean, ctx: FrameContext): boolean {
+    const p = this.photo;
+    // Only piecewise and smooth frames can be drawn in bands (an RBF frame's fold repair needs
+    // the whole frame: the core's `drawsBands`; global maps draw every pixel). Measured (`npm
+    // run bench -- --only pool`, two workers on two cores): heavy piecewise and smooth frames
+    // take 0.56–0.63 of one worker's time in bands; light ones gain less than the messages
+    // and the putting together cost.
+    const bandable = ctx.method === 'piecewise' || ctx.method === 'smooth';
+    const gains = bandable && (ctx.force || this.bandFromMs <= 0 || this.engineMs >= this.bandFromMs);
+    return !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || !gains || !!ctx.alone;
   }
 
   /** The bands' cuts for a frame `height` rows high over `n` workers: the last frame's,
@@ -198,6 +222,12 @@ export class RenderPool {
       return exportInParts(all, job, progress);
     }
     return this.first.exportAnimation(job, progress);
+  }
+
+  /** `f`'s pixels are no longer read on the page (a preview on the canvas): the next frame
+   * is drawn into them. */
+  recycle(f: FrameResult): void {
+    this.buffers.give(f.pixels);
   }
 
   /** Each worker's wasm memory (bytes). */

@@ -13,10 +13,12 @@ import type { ExportJob, FrameResult, MeshInfo, Pose } from '../worker/protocol.
 export type { FrameResult, MeshInfo };
 import type { Editor, Photo } from './editor.ts';
 import { Emitter } from './emitter.ts';
-import { RenderPool } from './render-pool.ts';
+import { RenderPool, type FrameContext } from './render-pool.ts';
 
 export interface SessionEvents {
-  /** A frame to show: the edited pose (`pose`, or `preview` while dragging), or an animation frame. */
+  /** A frame to show: the edited pose (`pose`, or `preview` while dragging), or an animation
+   * frame. A preview's pixels are the listener's only while it runs (they are drawn into
+   * again next): show them, keep no reference. */
   frame: { image: ImageData; label: string; kind: 'pose' | 'preview' | 'animation' | 'live'; result?: FrameResult; k?: number };
   /** The engine's mesh and sigmas for the current anchors. */
   mesh: Record<string, never>;
@@ -105,9 +107,14 @@ export class RenderSession {
   }
 
   /** One frame of the committed recipe's warp at `pose`, by the pool. */
-  private renderFrame(pose: Pose, preview: boolean, force = false): Promise<FrameResult> {
+  private renderFrame(pose: Pose, preview: boolean, how: { force?: boolean; alone?: boolean } = {}): Promise<FrameResult> {
+    return this.pool.render(pose, preview, { ...this.frameContext(), ...how });
+  }
+
+  /** What the committed recipe's frames are drawn under (render-pool.ts). */
+  private frameContext(): FrameContext {
     const d = this.editor.committed;
-    return this.pool.render(pose, preview, { method: d.method ?? 'piecewise', morph: !!d.morph, force });
+    return { method: d.method ?? 'piecewise', morph: !!d.morph };
   }
 
   /** Follow `editor` from now on: its changes go to the worker and the player. */
@@ -234,6 +241,8 @@ export class RenderSession {
       // Labelled with the version this pose was asked for, so a slower, older render never
       // passes for the current one.
       this.emit('frame', { image: frameImage(f), label: f.preview ? `preview@${v}` : `pose@${v}`, kind: f.preview ? 'preview' : 'pose', result: f });
+      // A preview is on the canvas now, and nothing keeps it: the next one is drawn into it.
+      if (f.preview) this.pool.recycle(f);
       this.emit('rendered', {});
     } catch (e) {
       if (await this.recoverFrom(e)) return;
@@ -357,11 +366,13 @@ export class RenderSession {
     const es: number[] = [];
     for (let i = 0; i < n + 3; i++) {
       const t0 = performance.now();
-      const f = await (pooled ? this.renderFrame(pose, false, true) : this.client.render(pose, false));
+      const f = await this.renderFrame(pose, false, pooled ? { force: true } : { alone: true });
       if (i >= 3) {
         ts.push(performance.now() - t0);
         es.push(f.renderMs ?? 0);
       }
+      // As a drag's previews are (either way): the next frame is drawn into this one.
+      this.pool.recycle(f);
     }
     const med = (xs: number[]) => xs.sort((a, b) => a - b)[xs.length >> 1];
     return { ms: med(ts), engineMs: med(es) };

@@ -195,9 +195,10 @@ export class RenderClient {
     return this.call('recipe', { recipe, method, filter, session });
   }
 
-  /** Render now (in order with other calls); for animation frames. */
-  render(pose: Pose, preview = false, session = 0, rows?: [number, number]): Promise<FrameResult> {
-    return this.call('render', { pose, preview, session, ...(rows ? { rows } : {}) });
+  /** Render now (in order with other calls); for animation frames. `into`: a frame buffer
+   * to draw into (frame-buffers.ts), handed over to the worker. */
+  render(pose: Pose, preview = false, session = 0, rows?: [number, number], into?: ArrayBuffer): Promise<FrameResult> {
+    return this.call('render', { pose, preview, session, ...(rows ? { rows } : {}), ...(into ? { into } : {}) }, into ? [into] : []);
   }
 
   /** Bytes of the worker's WebAssembly memory (its high-water mark: wasm memory never shrinks). */

@@ -91,7 +91,8 @@ export interface FrameResult {
   preview: boolean;
   /** The engine's time for this frame (ms), without the copy to the page. */
   renderMs?: number;
-  /** The rows `pixels` holds (lo..hi) when they are a band of the frame; absent: all. */
+  /** The rows of `pixels` (a whole frame's buffer) that were drawn (lo..hi), when the
+   * answer is a band of the frame; absent: all. */
   rows?: [number, number];
 }
 
@@ -121,8 +122,10 @@ export interface Api {
   /** `method` and `filter` override the recipe's (the widget's attributes); null keeps it. */
   recipe: { req: { session: number; recipe: string; method: string | null; filter?: string | null }; res: { summary: RecipeSummary; mesh: MeshInfo; morph: MorphInfo | null } };
   /** `rows`: draw only rows lo..hi (one worker's band of the frame; the answer then holds
-   * only those rows, and says so). A frame that cannot be drawn in bands comes whole. */
-  render: { req: { session: number; pose: Pose; preview: boolean; rows?: [number, number] }; res: FrameResult };
+   * those rows in place in a whole frame's buffer, the others unset, and says so). A frame
+   * that cannot be drawn in bands comes whole. `into`: a frame's buffer the page is done
+   * with (transferred), drawn into when it is the frame's size (frame-buffers.ts says why). */
+  render: { req: { session: number; pose: Pose; preview: boolean; rows?: [number, number]; into?: ArrayBuffer }; res: FrameResult };
   /** Resolves to null when cancelled. Progress messages arrive meanwhile. */
   export: { req: { session: number; job: ExportJob }; res: ExportResult | null };
   cancel: { req: { target: number }; res: null };

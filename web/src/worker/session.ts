@@ -131,13 +131,23 @@ function summaryOf(r: Recipe): RecipeSummary {
 }
 
 /** Render one pose on `w` (a Warper, or a morph's frames at time `t`) and package the
- * pixels (transferred) with what the render found. */
-function frameOf(w: Warper | FrameSource, size: { width: number; height: number }, positions: Float64Array, t: number, preview: boolean, rows: [number, number] | null = null): FrameResult {
+ * pixels (transferred) with what the render found: in `into` when it is the frame's size
+ * (the page's buffer, frame-buffers.ts), else in a new buffer. A band (`rows`) is written in
+ * place in a whole frame's buffer. */
+function frameOf(w: Warper | FrameSource, size: { width: number; height: number }, positions: Float64Array, t: number, preview: boolean, rows: [number, number] | null = null, into?: ArrayBuffer): FrameResult {
   const t0 = performance.now();
   const info = w.render(positions, t);
   const renderMs = performance.now() - t0;
-  // A band: only its rows leave the worker.
-  const pixels = rows ? (w as Warper).outputView().slice(rows[0] * size.width * 4, rows[1] * size.width * 4).buffer : (w.output().buffer as ArrayBuffer);
+  const bytes = size.width * size.height * 4;
+  const fits = into?.byteLength === bytes;
+  let pixels: ArrayBuffer;
+  if (!rows && !fits) pixels = w.output().buffer as ArrayBuffer;
+  else {
+    pixels = fits ? into! : new ArrayBuffer(bytes);
+    const view = 'view' in w ? w.view() : w.outputView();
+    const [lo, hi] = rows ? [rows[0] * size.width * 4, rows[1] * size.width * 4] : [0, bytes];
+    new Uint8Array(pixels, lo, hi - lo).set(view.subarray(lo, hi));
+  }
   const frame = {
     ...(rows ? { rows } : {}),
     width: size.width,
@@ -237,11 +247,11 @@ export const sessionHandlers: Handlers = {
     const t = req.pose.t ?? 0;
     if (s.recipe?.isMorph) {
       if (!s.morph) throw new FacewarpError('NO_SECOND_PHOTO', 'this recipe morphs into a second photo, and there is none: add the second photo');
-      return frameOf(s.morph, s.full, positions, t, false);
+      return frameOf(s.morph, s.full, positions, t, false, null, req.into);
     }
     if (req.preview && s.half && s.halfOk) {
       try {
-        return frameOf(s.half, s.half, scalePositions(positions, s.full.width, s.full.height, s.half.width, s.half.height), t, true);
+        return frameOf(s.half, s.half, scalePositions(positions, s.full.width, s.full.height, s.half.width, s.half.height), t, true, null, req.into);
       } catch (e) {
         // A pose that only fails at half size (two destinations within 1 px): full size.
         if (e instanceof WebAssembly.RuntimeError) throw e;
@@ -250,7 +260,7 @@ export const sessionHandlers: Handlers = {
     // One band of the frame, for the local methods (the global ones draw every pixel).
     const band = req.rows && s.full.drawsBands ? req.rows : null;
     s.full.setRows(band ? band[0] : 0, band ? band[1] : s.full.height);
-    return frameOf(s.full, s.full, positions, t, req.preview, band);
+    return frameOf(s.full, s.full, positions, t, req.preview, band, req.into);
   },
   close: (req) => {
     const s = sessions.get(req.session);

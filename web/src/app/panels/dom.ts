@@ -23,3 +23,20 @@ export class PanelDom {
     return this.roots.flatMap((r) => [...(r.matches(selector) ? [r as T] : []), ...r.querySelectorAll<T>(selector)]);
   }
 }
+
+// Writes that touch the page only when the value changes. A drag updates the panels on
+// every pointer move; writing the same text or attribute again still makes the browser
+// restyle and lay the page out (measured: the page's own native work took 2.1 s of a
+// 3-second RBF drag, and left it 0.35 s idle).
+
+export function setText(el: Node, text: string): void {
+  if (el.textContent !== text) el.textContent = text;
+}
+
+export function setAttr(el: Element, name: string, value: string): void {
+  if (el.getAttribute(name) !== value) el.setAttribute(name, value);
+}
+
+export function setStyle(el: HTMLElement, prop: 'left' | 'top' | 'width' | 'height' | 'transform', value: string): void {
+  if (el.style[prop] !== value) el.style[prop] = value;
+}

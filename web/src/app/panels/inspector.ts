@@ -4,7 +4,7 @@ import { filters, methods } from '../../core/index.ts';
 import { setSigma } from '../../editor/document.ts';
 import { FacewarpError } from '../../errors.ts';
 import type { AppContext } from '../context.ts';
-import { PanelDom } from './dom.ts';
+import { PanelDom, setAttr, setText } from './dom.ts';
 
 export function inspectorPanel(app: AppContext): { update(): void } {
   const { editor, messages } = app;
@@ -41,28 +41,33 @@ export function inspectorPanel(app: AppContext): { update(): void } {
   const smoothing = dom.one<HTMLInputElement>('#smoothing');
   const smoothingLabel = dom.one('#smoothing-label');
 
+  /** Set a form control's property only when it differs (dom.ts says why). */
+  function put<T extends object, K extends keyof T>(el: T, key: K, value: T[K]): void {
+    if (el[key] !== value) el[key] = value;
+  }
+
   function update(): void {
     const d = editor.doc;
     const sel = [...editor.selection];
-    anchorCount.textContent = String(d.anchors.length);
+    setText(anchorCount, String(d.anchors.length));
     const single = sel.length === 1 ? d.anchors[sel[0]] : undefined;
-    pair.textContent = single?.mirror !== undefined ? 'Unpair mirror' : 'Pair as mirror';
-    sigma.disabled = sel.length === 0;
+    setText(pair, single?.mirror !== undefined ? 'Unpair mirror' : 'Pair as mirror');
+    put(sigma, 'disabled', sel.length === 0);
     const own = sel.map((i) => d.anchors[i]?.sigma);
-    sigma.value = sel.length && own.every((s) => s !== undefined && s === own[0]) ? String(Math.round(own[0]! * 100) / 100) : '';
-    sigma.placeholder = sel.length === 1 && app.session.mesh ? `auto (${(app.session.mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto';
-    method.value = d.method ?? 'piecewise';
-    method.disabled = !app.services.ready();
-    filter.value = d.filter ?? defaultFilter;
-    filter.title = filterList.find((f) => f.name === filter.value)?.description ?? '';
+    put(sigma, 'value', sel.length && own.every((s) => s !== undefined && s === own[0]) ? String(Math.round(own[0]! * 100) / 100) : '');
+    put(sigma, 'placeholder', sel.length === 1 && app.session.mesh ? `auto (${(app.session.mesh.sigmas[sel[0]] ?? 0).toFixed(1)})` : 'auto');
+    put(method, 'value', d.method ?? 'piecewise');
+    put(method, 'disabled', !app.services.ready());
+    put(filter, 'value', d.filter ?? defaultFilter);
+    put(filter, 'title', filterList.find((f) => f.name === filter.value)?.description ?? '');
     const m = list.find((x) => x.name === method.value);
-    about.textContent = m?.description ?? '';
+    setText(about, m?.description ?? '');
     // Smoothing is the RBF's: shown where RBF folds are reported.
-    smoothingLabel.hidden = !method.value.startsWith('rbf');
-    if (app.doc.activeElement !== smoothing) smoothing.value = d.smoothing ? String(d.smoothing) : '';
+    put(smoothingLabel, 'hidden', !method.value.startsWith('rbf'));
+    if (app.doc.activeElement !== smoothing) put(smoothing, 'value', d.smoothing ? String(d.smoothing) : '');
     const k = editor.poseKey(d);
-    poseName.textContent = `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`;
-    addMode.setAttribute('aria-pressed', String(editor.addMode));
+    setText(poseName, `· editing “${d.keyframes[k]?.name ?? `pose ${k}`}”`);
+    setAttr(addMode, 'aria-pressed', String(editor.addMode));
   }
 
   method.addEventListener('change', () => {

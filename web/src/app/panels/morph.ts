@@ -80,8 +80,8 @@ export function morphPanel(app: AppContext): { update(): void } {
   function update(): void {
     const m = morphOf();
     const on = !!m && !!editor.photo2;
-    pane.hidden = !on;
-    controls.hidden = !on;
+    if (pane.hidden !== !on) pane.hidden = !on;
+    if (controls.hidden !== !on) controls.hidden = !on;
     if (!on) return;
     drawPhoto();
     mix.value = String(Math.round(editor.mix * 100));

@@ -6,7 +6,7 @@ import { hitTest, inBox } from '../../editor/hit.ts';
 import { LONG_PRESS_MS } from '../../editor/tool.ts';
 import type { Space } from '../../editor/document.ts';
 import type { AppContext } from '../context.ts';
-import { PanelDom } from './dom.ts';
+import { PanelDom, setAttr, setStyle, setText } from './dom.ts';
 import { drawDiff, drawOverlay, warningText } from './overlay-draw.ts';
 
 const VIEWS: Space[] = ['source', 'destination'];
@@ -110,39 +110,56 @@ export function viewportPanel(app: AppContext): void {
         layer.appendChild(b);
       }
       const pts = screenPositions(v);
+      // Only what changed is written (a drag moves one handle per pointer move; panels/dom.ts
+      // says why).
       [...layer.children].forEach((node, i) => {
         const b = node as HTMLButtonElement;
         const a = d.anchors[i];
         const name = v === 'destination' ? `Anchor ${i + 1}` : `Source point ${i + 1}`;
-        if (b.getAttribute('aria-label') !== name) b.setAttribute('aria-label', name);
-        b.title = `${name}${a.label ? ` (${a.label})` : ''}${a.mirror !== undefined ? `, mirrors ${a.mirror + 1}` : ''}`;
-        b.style.left = `${pts[i].x}px`;
-        b.style.top = `${pts[i].y}px`;
-        b.classList.toggle('selected', editor.selection.has(i));
-        b.classList.toggle('mirrored', a.mirror !== undefined);
-        b.classList.toggle('placing', editor.placing === i);
-        b.setAttribute('aria-pressed', String(editor.selection.has(i)));
-        b.tabIndex = i === roving[v] ? 0 : -1;
+        setAttr(b, 'aria-label', name);
+        setAttr(b, 'title', `${name}${a.label ? ` (${a.label})` : ''}${a.mirror !== undefined ? `, mirrors ${a.mirror + 1}` : ''}`);
+        setStyle(b, 'left', `${pts[i].x}px`);
+        setStyle(b, 'top', `${pts[i].y}px`);
+        const selected = editor.selection.has(i);
+        if (b.classList.contains('selected') !== selected) b.classList.toggle('selected', selected);
+        if (b.classList.contains('mirrored') !== (a.mirror !== undefined)) b.classList.toggle('mirrored', a.mirror !== undefined);
+        if (b.classList.contains('placing') !== (editor.placing === i)) b.classList.toggle('placing', editor.placing === i);
+        setAttr(b, 'aria-pressed', String(selected));
+        setAttr(b, 'tabindex', i === roving[v] ? '0' : '-1');
       });
     }
   }
 
   let overlayQueued = false;
+  /** What each pane's overlay was last drawn from: drawn again only when it changes (a drag
+   * in one pane leaves the other's as it was). */
+  const overlayDrawn: Record<Space, unknown[]> = { source: [], destination: [] };
   function scheduleOverlay(): void {
     if (overlayQueued) return;
     overlayQueued = true;
     requestAnimationFrame(() => {
       overlayQueued = false;
       const poseFrame = session.showing === 'pose' ? session.lastFrame : null;
-      for (const v of VIEWS) drawOverlay(panes[v].overlay, panes[v].vp.clientWidth, panes[v].vp.clientHeight, { editor, view: v, mesh: session.mesh, poseFrame });
+      for (const v of VIEWS) {
+        const { overlay, vp } = panes[v];
+        const w = vp.clientWidth;
+        const h = vp.clientHeight;
+        const d = editor.doc;
+        // Everything drawOverlay reads (the destination's poses and folds for its pane only).
+        const dest = v === 'destination';
+        const inputs = [w, h, window.devicePixelRatio, view.scale, view.panX, view.panY, d.anchors, d.sigma, editor.engineSigmas, session.mesh, dest && d.keyframes, dest && editor.poseKey(d), dest && poseFrame, editor.box, [...editor.selection].join(), JSON.stringify(editor.overlays)];
+        if (inputs.length === overlayDrawn[v].length && inputs.every((x, i) => x === overlayDrawn[v][i])) continue;
+        overlayDrawn[v] = inputs;
+        drawOverlay(overlay, w, h, { editor, view: v, mesh: session.mesh, poseFrame });
+      }
     });
   }
 
   /** The warning under the preview, for frame `f` (the last full one by default). */
   function showWarning(f = session.lastFrame): void {
     const text = f ? warningText(f) : '';
-    warning.hidden = !text || !editor.overlays.folds;
-    warning.textContent = text;
+    if (warning.hidden !== (!text || !editor.overlays.folds)) warning.hidden = !text || !editor.overlays.folds;
+    setText(warning, text);
   }
 
   // ------------------------------------------------------------ what the editor and the renderer say
@@ -185,7 +202,7 @@ export function viewportPanel(app: AppContext): void {
   session.on('mesh', scheduleOverlay);
   session.on('playing', ({ playing }) => app.doc.body.classList.toggle('playing', playing));
   session.on('frame', ({ image, label, kind, result }) => {
-    preview.dataset.frame = label;
+    setAttr(preview, 'data-frame', label);
     stats.framesDrawn++;
     // A half-size drag preview is shown at its own resolution and stretched by CSS: no
     // rescaling on the main thread. The canvas returns to full size with the next full frame.
