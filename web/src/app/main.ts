@@ -1,5 +1,7 @@
 // The app's boot: start the render worker and the engine, open the saved project (or the
 // sample), make the Editor, start the panels, bind the commands, and play.
+// First, so the sample's files are asked for before the rest is evaluated (sample-files.ts).
+import './sample-files.ts';
 import { loadCore, Recipe } from '../core/index.ts';
 import wasmUrl from '../core/wasm-url.ts';
 import { pngOf } from '../photo/png.ts';

@@ -4,6 +4,7 @@
 import { Recipe } from '../core/index.ts';
 import { setMorph, type RecipeDoc } from '../editor/document.ts';
 import { FacewarpError, messageOf } from '../errors.ts';
+import { fetchAgain, SAMPLE_PHOTO, SAMPLE_RECIPE, sampleFiles } from './sample-files.ts';
 import { MAX_WORKING_SIZE } from '../photo/decode.ts';
 import { decodePhoto } from '../photo/decoder.ts';
 import { loadProject, setAside } from '../storage/idb.ts';
@@ -11,37 +12,23 @@ import type { Autosave } from './autosave.ts';
 import type { Photo, Project } from './editor.ts';
 import type { Messages } from './messages.ts';
 
-/** Beside the page (public/samples/), wherever the app is served from. */
-const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';
-
 /** A recipe document scaled to a photo size, its shape kept (the core's pixel-centre rule). */
 export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc {
   return JSON.parse(Recipe.scaleDocument(JSON.stringify(d), width, height)) as RecipeDoc;
-}
-
-/** A file of this site, asked for again (twice, a moment apart) when the request itself
- * fails (the local server busy at start): then a coded message. */
-async function fetchAgain(url: URL): Promise<Response> {
-  for (let attempt = 0; ; attempt++) {
-    try {
-      return await fetch(url);
-    } catch (e) {
-      if (attempt >= 2) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample (${url.pathname.split('/').pop()}: ${messageOf(e)})`);
-      await new Promise((r) => setTimeout(r, 200 * (attempt + 1)));
-    }
-  }
 }
 
 /** The sample. `core` resolves when the engine is loaded: the files are fetched and the
  * photo decoded meanwhile (the start does both at once). */
 export async function openSample(core: Promise<unknown> = Promise.resolve()): Promise<Project> {
   const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
-  const res = await fetchAgain(recipeUrl);
+  const files = sampleFiles();
+  const res = await files.recipe;
   if (!res.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
   const text = await res.text();
   let d = JSON.parse(text) as RecipeDoc;
   const name = typeof d.image?.src === 'string' ? d.image.src : 'sample.png';
-  const img = await fetchAgain(new URL(name, recipeUrl));
+  // The photo asked for with the recipe, if it is the one the recipe names.
+  const img = await (name === SAMPLE_PHOTO ? files.photo : fetchAgain(new URL(name, recipeUrl)));
   if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
   const file = await img.blob();
   const photo = await decodePhoto(file, name, MAX_WORKING_SIZE);

@@ -1,7 +1,7 @@
 // The app's render worker: the sessions (photo, recipe, poses → frames) and exports, whose
 // code loads only when an export starts. The main thread never warps.
 import { serve } from './serve.ts';
-import { sessionHandlers, sessionOf } from './session.ts';
+import { sessionHandlers, sessionOf, warmUp } from './session.ts';
 
 serve({
   ...sessionHandlers,
@@ -9,4 +9,4 @@ serve({
     const s = sessionOf(req.session);
     return (await import('./export/run.ts')).exportAnimation(req.job, s.photo, s.photo2, job);
   },
-});
+}, warmUp);

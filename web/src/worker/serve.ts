@@ -76,9 +76,11 @@ const base: Handlers = {
   },
 };
 
-/** Answer requests with `handlers` (plus the base ones) on this worker's global scope. */
-export function serve(handlers: Handlers): void {
+/** Answer requests with `handlers` (plus the base ones) on this worker's global scope.
+ * `warmUp` runs once the engine is loaded, after `init` is answered (before the next request). */
+export function serve(handlers: Handlers, warmUp?: () => void): void {
   const all: Handlers = { ...base, ...handlers };
+  let warmed = !warmUp;
   const post = (reply: Reply, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(reply, transfer);
   self.onmessage = async (ev: MessageEvent<Request>) => {
     const req = ev.data;
@@ -103,6 +105,14 @@ export function serve(handlers: Handlers): void {
       const value = await handler(req, job);
       reply = { id: req.id, ok: true, value: value as Answer<Kind> };
       post(reply, transfers(value));
+      if (req.type === 'init' && !warmed) {
+        warmed = true;
+        try {
+          warmUp!();
+        } catch {
+          // Only a head start: the real work says what is wrong, if anything is.
+        }
+      }
     } catch (e) {
       post({ id: req.id, ok: false, error: toWire(e) });
     }

@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../core/index.ts';
 import type { FrameResult } from './protocol.ts';
-import { sessionHandlers } from './session.ts';
+import { sessionHandlers, warmUp } from './session.ts';
 
 const wasm = readFileSync(new URL('../core/pkg/facewarp_core_bg.wasm', import.meta.url));
 const W = 64;
@@ -58,5 +58,13 @@ describe('render into the page\'s buffer', () => {
     const joined = new Uint8Array(top.pixels);
     joined.set(new Uint8Array(bottom.pixels, 20 * W * 4), 20 * W * 4);
     expect(joined).toEqual(fresh);
+  });
+});
+
+describe('warmUp', () => {
+  it('runs the first frame\'s code on its own tiny photo (a recipe the core still accepts) and leaves the sessions as they were', () => {
+    const before = new Uint8Array(render({}).pixels);
+    expect(() => warmUp()).not.toThrow();
+    expect(new Uint8Array(render({}).pixels)).toEqual(before);
   });
 });

@@ -171,6 +171,31 @@ function positionsOf(s: Session, pose: Pose): Float64Array {
   return s.recipe.positionsAt(pose.t);
 }
 
+/**
+ * Run the first frame's code once on a tiny photo, so the engine's functions are compiled
+ * (WebAssembly functions compile on their first call) while the worker waits for the real
+ * photo, not after it came. Measured in Node: a fresh engine's first 512² sample frame took
+ * 27–32 ms (the Warper, the recipe, the render), its next ones 1–2 ms.
+ */
+export function warmUp(): void {
+  const rgba = new Uint8Array(16 * 16 * 4).fill(128);
+  const w = new Warper(16, 16, rgba);
+  const r = Recipe.parse(JSON.stringify({
+    format: 'facewarp-recipe', version: 1, image: { width: 16, height: 16 }, pinning: { corners: true, border: 1 },
+    anchors: [{ x: 5, y: 5 }, { x: 10, y: 6 }, { x: 8, y: 10 }],
+    keyframes: [{ name: 'neutral' }, { name: 'pose', positions: [[5, 6], [10, 5], [8, 11]], duration: 1 }],
+  }));
+  try {
+    r.configure(w);
+    summaryOf(r);
+    meshOf(w);
+    frameOf(w, w, r.positionsAt(1), 0, false);
+  } finally {
+    r.free();
+    w.free();
+  }
+}
+
 export const sessionHandlers: Handlers = {
   photo: (req) => {
     const s = sessionOf(req.session);

@@ -1,6 +1,6 @@
 // The widget's render worker: sessions only (one per <face-warp> on the page). It speaks
 // the same protocol as the app's worker but carries no export code.
 import { serve } from './serve.ts';
-import { sessionHandlers } from './session.ts';
+import { sessionHandlers, warmUp } from './session.ts';
 
-serve(sessionHandlers);
+serve(sessionHandlers, warmUp);
