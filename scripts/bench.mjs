@@ -783,7 +783,7 @@ console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.
 {
   const b = results.browser.boot ?? {};
   const at = (k) => (b[k] === undefined ? '?' : b[k].toFixed(0));
-  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, page built ${at('built')}, first frame ${at('firstFrame')}, painted by ${at('shown')}`);
+  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, first frame ${at('firstFrame')}, painted by ${at('shown')}, the rest of the page built after it ${at('built')}`);
 }
 const sizesOf = (o) => Object.entries(o ?? {}).map(([k, n]) => `${n} at ${k}`).join(', ');
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 60; the first ${results.browser[`dragFirstMs_${m}`]?.toFixed(0)} ms after the first move; ${results.browser[`dragDrawn_${m}`]?.toFixed(1)} drawn and ${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; previews shown: ${sizesOf(results.browser[`dragSizes_${m}`])})`);
@@ -804,7 +804,8 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
   const p = results.pool;
   if (p) {
     console.log(`  render-worker pool (${p.workers} workers, each a band of rows) against one worker, 1024², ms per frame on the page's clock (engine's part, the slowest band's); target pool ≤ 0.6 × one:`);
-    for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} ×`);
+    // (RBF frames are drawn whole even when bands are asked for: `Warper.drawsBands` says why.)
+    for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} ×${r.method.startsWith('rbf') ? ' (drawn whole: one worker either way)' : ''}`);
     console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
     const e = p.export300;
     if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);

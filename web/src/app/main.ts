@@ -104,7 +104,20 @@ async function main(messages: Messages): Promise<void> {
   const commands = new Commands({ editor, services });
   const app: AppContext = { doc: document, editor, session, commands, messages, services, stats };
 
+  // The first frame before anything else: the panes, and the pose the worker is drawing
+  // (`prime`), shown as soon as it comes; the rest of the page is built after it (measured:
+  // built first, the frame waited 60–100 ms behind the build and the page's first layout).
   viewportPanel(app);
+  session.on('frame', ({ kind }) => {
+    if (kind === 'animation' || stats.firstFrameMs) return;
+    stats.firstFrameMs = performance.now();
+    mark('firstFrame');
+    // And when it is on the screen.
+    afterPaint(() => mark('shown'));
+  });
+  await session.settled();
+  mark('first');
+
   overlaysPanel(app);
   chipsPanel(app);
   hintsPanel(app);
@@ -126,15 +139,6 @@ async function main(messages: Messages): Promise<void> {
   for (const type of ['change', 'selection', 'pose', 'mode', 'expression', 'preview', 'revert', 'faces'] as const) editor.on(type, () => commands.refresh());
   session.on('error', ({ error, prefix }) => (prefix ? messages.error(error, prefix) : messages.renderFailed(error)));
   session.on('restarted', () => messages.notice('The render engine stopped and was restarted; your project is intact.'));
-  const markReady = () => {
-    if (document.body.dataset.ready) return;
-    stats.firstFrameMs = performance.now();
-    mark('firstFrame');
-    document.body.dataset.ready = 'true';
-    // And when it is on the screen.
-    afterPaint(() => mark('shown'));
-  };
-  session.on('frame', ({ kind }) => { if (kind !== 'animation') markReady(); });
 
   autosave.watch(window, document);
 
@@ -147,9 +151,10 @@ async function main(messages: Messages): Promise<void> {
   for (const p of panels) p.update();
   commands.refresh();
   messages.status();
+  // The page is whole and shows the edited pose: ready for a person (and the tests).
+  document.body.dataset.ready = 'true';
   // Open on the animation playing (unless the person prefers less motion).
   await session.player.seek(0);
-  markReady();
   // The pool's other workers start, and the offline copy is registered, once the first
   // frame is on the screen (measured here: the frame was painted 85–90 ms after it was drawn
   // with them started first, 50–70 ms with them waiting).

@@ -164,20 +164,28 @@ export function viewportPanel(app: AppContext): void {
 
   // ------------------------------------------------------------ what the editor and the renderer say
 
-  editor.on('change', ({ photoChanged }) => {
-    if (photoChanged) {
-      const p = editor.photo;
-      for (const c of [source, preview, diff, original]) {
+  /** The editor's photo in the panes: the canvases at its size, the source drawn, the view
+   * fitted (in the next animation frame). */
+  function showPhoto(): void {
+    const p = editor.photo;
+    for (const c of [source, preview, diff, original]) {
+      // (Setting a canvas's size clears it, even to the size it has: the frame on the
+      // preview stays when the photo's size does.)
+      if (c.width !== p.width || c.height !== p.height) {
         c.width = p.width;
         c.height = p.height;
-        c.style.width = `${p.width}px`;
-        c.style.height = `${p.height}px`;
       }
-      source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
-      originalDrawn = false;
-      drawOriginal();
-      scheduleFit();
+      setStyle(c, 'width', `${p.width}px`);
+      setStyle(c, 'height', `${p.height}px`);
     }
+    source.getContext('2d')!.putImageData(new ImageData(p.data, p.width, p.height), 0, 0);
+    originalDrawn = false;
+    drawOriginal();
+    scheduleFit();
+  }
+
+  editor.on('change', ({ photoChanged }) => {
+    if (photoChanged) showPhoto();
     app.doc.body.dataset.version = String(editor.version);
     layoutHandles();
     scheduleOverlay();
@@ -243,6 +251,8 @@ export function viewportPanel(app: AppContext): void {
   }
   app.services.zoomBy = zoomBy;
   app.services.fit = fit;
+  // The photo at once: the first frame is drawn before the rest of the page is built (main.ts).
+  showPhoto();
 
   // ------------------------------------------------------------ pointer input
 
