@@ -211,9 +211,18 @@ export function isAnimated(b: Uint8Array, format: Format): boolean {
 }
 
 /** Decode `file` to RGBA with its long side at most `workingSize` px. */
-export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE): Promise<LoadedPhoto> {
+/** What `loadPhoto` reads of a file's start (its format and size come from it). */
+export const HEAD_BYTES = 256 * 1024;
+
+/** A file's first `HEAD_BYTES`. */
+export async function readHead(file: Blob): Promise<Uint8Array> {
+  return new Uint8Array(await file.slice(0, HEAD_BYTES).arrayBuffer());
+}
+
+/** `head`: the file's first `HEAD_BYTES` when the caller has read them already (`readHead`). */
+export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE, head?: Uint8Array): Promise<LoadedPhoto> {
   if (file.size === 0) throw new FacewarpError('EMPTY_FILE', `"${name}" is empty.`);
-  const head = new Uint8Array(await file.slice(0, 256 * 1024).arrayBuffer());
+  head ??= await readHead(file);
   const format = sniff(head);
   if (format === 'svg') throw new FacewarpError('UNSUPPORTED_FORMAT', `"${name}" is an SVG drawing; facewarp needs a photo (JPEG, PNG, WebP, AVIF or GIF).`);
   if (format === 'unknown') throw new FacewarpError('NOT_AN_IMAGE', `"${name}" is not an image this app can read (JPEG, PNG, WebP, AVIF, GIF or BMP).`);

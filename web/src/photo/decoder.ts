@@ -6,7 +6,7 @@
 // policy that refuses it), every photo is decoded here. Errors arrive with their codes, as
 // `loadPhoto` throws them.
 import { FacewarpError, type ErrorCode } from '../errors.ts';
-import { DEFAULT_WORKING_SIZE, loadPhoto, readSize, sniff, type LoadedPhoto } from './decode.ts';
+import { DEFAULT_WORKING_SIZE, loadPhoto, readHead, readSize, sniff, type LoadedPhoto } from './decode.ts';
 import type { DecodeReply, DecodeRequest } from './decode.worker.ts';
 
 /** Photos up to this many pixels are decoded on the page. Measured here (noise PNGs, the
@@ -14,14 +14,15 @@ import type { DecodeReply, DecodeRequest } from './decode.worker.ts';
  * a 1024² one a task of 52–62 ms; 640² keeps a margin for slower machines. */
 export const IN_PAGE_PIXELS = 640 * 640;
 
-/** Whether the header of `file` says it is small enough to decode on the page. */
-async function small(file: Blob): Promise<boolean> {
+/** The start of `file` (read once, for `loadPhoto` too) if its header says it is small
+ * enough to decode on the page; else null. */
+async function smallHead(file: Blob): Promise<Uint8Array | null> {
   try {
-    const head = new Uint8Array(await file.slice(0, 64 * 1024).arrayBuffer());
+    const head = await readHead(file);
     const size = await readSize(file, head, sniff(head));
-    return !!size && size.width * size.height <= IN_PAGE_PIXELS;
+    return size && size.width * size.height <= IN_PAGE_PIXELS ? head : null;
   } catch {
-    return false; // Whoever decodes it says what is wrong.
+    return null; // Whoever decodes it says what is wrong.
   }
 }
 
@@ -56,7 +57,9 @@ function start(): Worker {
 
 /** Decode `file` to RGBA with its long side at most `workingSize` px, off the page's thread. */
 export async function decodePhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE): Promise<LoadedPhoto> {
-  if (inPage || (await small(file))) return loadPhoto(file, name, workingSize);
+  if (inPage) return loadPhoto(file, name, workingSize);
+  const head = await smallHead(file);
+  if (head) return loadPhoto(file, name, workingSize, head);
   try {
     worker ??= start();
   } catch {
