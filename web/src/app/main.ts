@@ -1,5 +1,6 @@
 // The app's boot: start the render worker and the engine, open the saved project (or the
-// sample), make the Editor, start the panels, bind the commands, and play.
+// sample), make the Editor, show the first frame in the panes, then build the other panels,
+// bind the commands, and play.
 // First, so the sample's files are asked for before the rest is evaluated (sample-files.ts).
 import './sample-files.ts';
 import { loadCore, Recipe } from '../core/index.ts';
@@ -108,6 +109,8 @@ async function main(messages: Messages): Promise<void> {
   // (`prime`), shown as soon as it comes; the rest of the page is built after it (measured:
   // built first, the frame waited 60–100 ms behind the build and the page's first layout).
   viewportPanel(app);
+  session.on('error', ({ error, prefix }) => (prefix ? messages.error(error, prefix) : messages.renderFailed(error)));
+  session.on('restarted', () => messages.notice('The render engine stopped and was restarted; your project is intact.'));
   session.on('frame', ({ kind }) => {
     if (kind === 'animation' || stats.firstFrameMs) return;
     stats.firstFrameMs = performance.now();
@@ -137,8 +140,6 @@ async function main(messages: Messages): Promise<void> {
   });
   editor.on('refused', ({ error }) => messages.error(error, 'That edit was not applied: '));
   for (const type of ['change', 'selection', 'pose', 'mode', 'expression', 'preview', 'revert', 'faces'] as const) editor.on(type, () => commands.refresh());
-  session.on('error', ({ error, prefix }) => (prefix ? messages.error(error, prefix) : messages.renderFailed(error)));
-  session.on('restarted', () => messages.notice('The render engine stopped and was restarted; your project is intact.'));
 
   autosave.watch(window, document);
 
