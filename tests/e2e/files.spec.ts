@@ -163,3 +163,19 @@ test('photos of every size open without holding up the page: no task over 100 ms
   const longest = await page.evaluate(() => Math.max(0, ...(window as unknown as { longTasks: number[] }).longTasks));
   expect(longest).toBeLessThan(100);
 });
+
+test('where the decode worker cannot start, a big photo is decoded on the page and opens all the same', async ({ page }) => {
+  // The worker's script refused (as a policy or a broken install would): the page decodes.
+  await page.route('**/*decode.worker*', (route) => route.fulfill({ status: 404, body: '' }));
+  const png = new PNG({ width: 900, height: 800 });
+  for (let i = 0; i < png.data.length; i++) png.data[i] = (i % 4 === 3) ? 255 : (i % 4 === 0 ? 200 : 60);
+  const file = join(mkdtempSync(join(tmpdir(), 'fw-noworker-')), 'big-red.png');
+  writeFileSync(file, PNG.sync.write(png));
+  const refused = page.waitForRequest('**/*decode.worker*');
+  await page.getByLabel('Upload photo').setInputFiles(file);
+  await refused;
+  await expect(page.locator('#status')).toContainText('big-red.png', { timeout: 30_000 });
+  expect(await canvasSize(page, 'source')).toEqual({ width: 900, height: 800 });
+  expect((await pixel(page, 450, 400)).slice(0, 3)).toEqual([200, 60, 60]);
+  await expect(page.getByRole('alert')).toBeHidden();
+});

@@ -6,7 +6,7 @@ import { setMorph, type RecipeDoc } from '../editor/document.ts';
 import { FacewarpError, messageOf } from '../errors.ts';
 import { fetchAgain, SAMPLE_PHOTO, SAMPLE_RECIPE, sampleFiles } from './sample-files.ts';
 import { MAX_WORKING_SIZE } from '../photo/decode.ts';
-import { decodePhoto } from '../photo/decoder.ts';
+import { decodePhoto } from './decoder.ts';
 import { loadProject, setAside } from '../storage/idb.ts';
 import type { Autosave } from './autosave.ts';
 import type { Photo, Project } from './editor.ts';

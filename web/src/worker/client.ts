@@ -5,6 +5,7 @@
 // and must answer within `pingMs`. Either way every pending request fails with
 // WORKER_FAILED and `onDead` is told, so the page can start a new worker.
 import { FacewarpError } from '../errors.ts';
+import type { LoadedPhoto } from '../photo/decode.ts';
 import type { Answer, ExportJob, ExportResult, FrameResult, Kind, Payload, Pose, Reply } from './protocol.ts';
 
 type Pending = { resolve: (r: Reply) => void; progress?: (p: number) => void; ping?: boolean; sentAt: number };
@@ -78,11 +79,12 @@ export class RenderClient {
   /** Found dead (or stopped): every call fails at once. */
   dead = false;
 
-  /** `wasm`: the .wasm URL or bytes, handed to the worker once. */
-  constructor(private readonly worker: WorkerLike, wasm: string | ArrayBuffer, watch: Partial<Watchdog> | false = {}) {
+  /** `wasm`: the .wasm URL or bytes, handed to the worker once; null: a worker that only
+   * decodes photos (app/decoder.ts), which needs no engine. */
+  constructor(private readonly worker: WorkerLike, wasm: string | ArrayBuffer | null, watch: Partial<Watchdog> | false = {}) {
     this.watch = { ...WATCHDOG, ...(watch || {}) };
     if (watch !== false) this.timer = setInterval(() => this.check(), TICK_MS);
-    this.ready = this.call('init', { wasm });
+    this.ready = wasm === null ? Promise.resolve() : this.call('init', { wasm });
     // Whoever waits on `whenReady()` hears of a failure; nobody else needs to.
     this.ready.catch(() => {});
     this.worker.onerror = (ev) => {
@@ -164,10 +166,17 @@ export class RenderClient {
     return { done, cancel: () => void this.call('cancel', { target: id }).catch(() => {}) };
   }
 
-  /** `file` decoded in the worker to at most `workingSize` px on its long side. */
+  /** `file` decoded in the worker to at most `workingSize` px on its long side, as
+   * `loadPhoto` reads it (photo/decode.ts). */
+  async loadPhoto(file: Blob, name: string, workingSize: number): Promise<LoadedPhoto> {
+    const { photo, pixels } = await this.call('decode', { file, name, workingSize });
+    return { ...photo, data: new Uint8ClampedArray(pixels) };
+  }
+
+  /** `loadPhoto`'s pixels as an ImageData (the widget's). */
   async decode(file: Blob, name: string, workingSize: number): Promise<ImageData> {
-    const p = await this.call('decode', { file, name, workingSize });
-    return new ImageData(new Uint8ClampedArray(p.pixels), p.width, p.height);
+    const p = await this.loadPhoto(file, name, workingSize);
+    return new ImageData(p.data, p.width, p.height);
   }
 
   /** Resolves once the worker has the wasm module (rejects if it could not load it). */

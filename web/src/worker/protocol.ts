@@ -4,6 +4,8 @@
 // way: a photo, then a recipe (JSON, parsed and set up by the core in the worker), then
 // poses to render, by time along the recipe or by explicit anchor positions.
 
+import type { LoadedPhoto } from '../photo/decode.ts';
+
 export type ExportKind = 'gif' | 'mp4' | 'webm' | 'frames' | 'sprite';
 
 export interface ExportJob {
@@ -113,7 +115,7 @@ export interface Api {
   init: { req: { wasm: string | ArrayBuffer }; res: null };
   /** A photo file decoded here (off the page's thread) to at most `workingSize` px on its
    * long side: its RGBA pixels (transferred). Needs no engine. */
-  decode: { req: { file: Blob; name: string; workingSize: number }; res: { width: number; height: number; pixels: ArrayBuffer } };
+  decode: { req: { file: Blob; name: string; workingSize: number }; res: { photo: Omit<LoadedPhoto, 'data'>; pixels: ArrayBuffer } };
   photo: { req: { session: number; width: number; height: number; rgba: ArrayBuffer }; res: null };
   /** The second photo of a morph recipe (null: none). Sent before or after the recipe. */
   photo2: { req: { session: number; photo: { width: number; height: number; rgba: ArrayBuffer } | null }; res: null };

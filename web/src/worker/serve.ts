@@ -2,7 +2,6 @@
 // it, pixels and files transferred, errors sent as { code, message, field }. A trap in the
 // engine (WebAssembly.RuntimeError: out of memory, or a bug) leaves the module in an
 // unknown state, so the worker then refuses further work and the page starts a new one.
-import { loadCore, wasmMemoryBytes } from '../core/index.ts';
 import { codeOf, FacewarpError, messageOf } from '../errors.ts';
 import { loadPhoto } from '../photo/decode.ts';
 import type { Answer, Kind, Reply, Request, WireError } from './protocol.ts';
@@ -23,6 +22,14 @@ export type Handlers = { [K in Kind]?: (req: Request<K>, job: Job) => Promise<An
 
 let crashed = false;
 let core: Promise<void> | null = null;
+
+/** The engine a worker loads on `init` (core/index.ts's `loadCore` and memory): passed in by
+ * the entries that draw, so a worker that only decodes photos carries none of it. */
+export interface Engine {
+  load(wasm: string | ArrayBuffer): Promise<void>;
+  memoryBytes(): number;
+}
+let engine: Engine | null = null;
 const cancelled = new Set<number>();
 
 /** A message to ourselves, not `setTimeout(0)`: nested timers are clamped to 4 ms, which a
@@ -53,7 +60,8 @@ function transfers(value: unknown): Transferable[] {
 /** Handlers every worker has: loading the engine, cancelling, stats, fault injection. */
 const base: Handlers = {
   init: async (req) => {
-    core ??= loadCore(req.wasm);
+    if (!engine) throw new FacewarpError('WORKER_ERROR', 'this worker has no engine (it only decodes photos)');
+    core ??= engine.load(req.wasm);
     await core;
     return null;
   },
@@ -62,10 +70,10 @@ const base: Handlers = {
     return null;
   },
   decode: async (req) => {
-    const p = await loadPhoto(req.file, req.name, req.workingSize);
-    return { width: p.width, height: p.height, pixels: p.data.buffer as ArrayBuffer };
+    const { data, ...photo } = await loadPhoto(req.file, req.name, req.workingSize);
+    return { photo, pixels: data.buffer as ArrayBuffer };
   },
-  stats: () => ({ wasmBytes: wasmMemoryBytes() }),
+  stats: () => ({ wasmBytes: engine?.memoryBytes() ?? 0 }),
   ping: () => null,
   'inject-close': () => {
     self.close();
@@ -76,10 +84,13 @@ const base: Handlers = {
   },
 };
 
-/** Answer requests with `handlers` (plus the base ones) on this worker's global scope.
- * `warmUp` runs once the engine is loaded, after `init` is answered (before the next request). */
-export function serve(handlers: Handlers, warmUp?: () => void): void {
+/** Answer requests with `handlers` (plus the base ones) on this worker's global scope, with
+ * `opts.engine` loaded on `init` (none: a worker that only decodes). `opts.warmUp` runs once
+ * the engine is loaded, after `init` is answered (before the next request). */
+export function serve(handlers: Handlers, opts: { engine?: Engine; warmUp?: () => void } = {}): void {
   const all: Handlers = { ...base, ...handlers };
+  engine = opts.engine ?? null;
+  const warmUp = opts.warmUp;
   let warmed = !warmUp;
   const post = (reply: Reply, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(reply, transfer);
   self.onmessage = async (ev: MessageEvent<Request>) => {

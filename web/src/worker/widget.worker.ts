@@ -1,6 +1,7 @@
 // The widget's render worker: sessions only (one per <face-warp> on the page). It speaks
 // the same protocol as the app's worker but carries no export code.
+import { loadCore, wasmMemoryBytes } from '../core/index.ts';
 import { serve } from './serve.ts';
 import { sessionHandlers, warmUp } from './session.ts';
 
-serve(sessionHandlers, warmUp);
+serve(sessionHandlers, { engine: { load: loadCore, memoryBytes: wasmMemoryBytes }, warmUp });

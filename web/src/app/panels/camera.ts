@@ -15,7 +15,7 @@ import { matchPhoto } from '../../face/match.ts';
 import { retargetPose } from '../../face/retarget.ts';
 import { LiveTracker, type TrackedFrame } from '../../face/tracker.ts';
 import { DEFAULT_WORKING_SIZE } from '../../photo/decode.ts';
-import { decodePhoto } from '../../photo/decoder.ts';
+import { decodePhoto } from '../decoder.ts';
 import { cameraMissing, closeCamera, openCamera } from '../camera.ts';
 import type { AppContext } from '../context.ts';
 import type { Photo } from '../editor.ts';

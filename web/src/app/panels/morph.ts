@@ -9,7 +9,7 @@ import { FacewarpError } from '../../errors.ts';
 import { secondPhotoAnchors, transferByFaces } from '../../face/anchors.ts';
 import type { DetectedFace } from '../../face/detect.ts';
 import { findFaces } from '../../face/finder.ts';
-import { decodePhoto } from '../../photo/decoder.ts';
+import { decodePhoto } from '../decoder.ts';
 import type { AppContext } from '../context.ts';
 import type { Photo } from '../editor.ts';
 import { PanelDom } from './dom.ts';

@@ -5,7 +5,7 @@ import { Recipe } from '../../core/index.ts';
 import { MAX_RECIPE_BYTES } from '../../core/limits.ts';
 import { emptyDoc, setMorph, type RecipeDoc } from '../../editor/document.ts';
 import { codeOf, FacewarpError, messageOf } from '../../errors.ts';
-import { decodePhoto } from '../../photo/decoder.ts';
+import { decodePhoto } from '../decoder.ts';
 import { decodeText } from '../../text.js';
 import type { Autosave } from '../autosave.ts';
 import type { AppContext } from '../context.ts';

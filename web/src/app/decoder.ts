@@ -1,13 +1,13 @@
 // The page's side of decoding: `decodePhoto` is `loadPhoto` run in a worker of its own
-// (photo/decode.worker.ts), started on the first big photo and kept; a photo of at most
+// (worker/decode.worker.ts), started on the first big photo and kept; a photo of at most
 // IN_PAGE_PIXELS (its header says) is decoded here, where it is quicker than starting a
 // worker (the sample at start: 0.2 s sooner to the first frame) and blocks the page for
 // well under a long task. Where the page cannot start the worker (no module workers, a
 // policy that refuses it), every photo is decoded here. Errors arrive with their codes, as
 // `loadPhoto` throws them.
-import { FacewarpError, type ErrorCode } from '../errors.ts';
-import { DEFAULT_WORKING_SIZE, loadPhoto, readHead, readSize, sniff, type LoadedPhoto } from './decode.ts';
-import type { DecodeReply, DecodeRequest } from './decode.worker.ts';
+import { codeOf } from '../errors.ts';
+import { RenderClient } from '../worker/client.ts';
+import { DEFAULT_WORKING_SIZE, loadPhoto, readHead, readSize, sniff, type LoadedPhoto } from '../photo/decode.ts';
 
 /** Photos up to this many pixels are decoded on the page. Measured here (noise PNGs, the
  * worst case for a decoder): opening a 768² photo on the page made no task of 50 ms or more,
@@ -26,33 +26,18 @@ async function smallHead(file: Blob): Promise<Uint8Array | null> {
   }
 }
 
-let worker: Worker | null = null;
+/** The decode worker (the render workers' protocol, no engine), started on the first big
+ * photo and kept. */
+let client: RenderClient | null = null;
 /** The worker could not start here: decode on the page from now on. */
 let inPage = typeof Worker === 'undefined' || typeof OffscreenCanvas === 'undefined';
-let nextId = 1;
-const pending = new Map<number, { resolve(p: LoadedPhoto): void; reject(e: unknown): void; request: DecodeRequest }>();
 
-function start(): Worker {
-  const w = new Worker(new URL('./decode.worker.ts', import.meta.url), { type: 'module' });
-  w.onmessage = (ev: MessageEvent<DecodeReply>) => {
-    const m = ev.data;
-    const job = pending.get(m.id);
-    if (!job) return;
-    pending.delete(m.id);
-    if ('photo' in m) job.resolve(m.photo);
-    else job.reject(new FacewarpError(m.error.code as ErrorCode, m.error.message));
-  };
-  // The worker did not load (or died): what it had is decoded here instead.
-  w.onerror = (ev) => {
-    ev.preventDefault();
-    inPage = true;
-    w.terminate();
-    if (worker === w) worker = null;
-    const jobs = [...pending.values()];
-    pending.clear();
-    for (const j of jobs) loadPhoto(j.request.file, j.request.name, j.request.workingSize).then(j.resolve, j.reject);
-  };
-  return w;
+function start(): RenderClient {
+  const w = new Worker(new URL('../worker/decode.worker.ts', import.meta.url), { type: 'module' });
+  // (A worker that does not load says so to the client, which fails what it had: those are
+  // decoded here instead. No console error for it: the page copes.)
+  w.addEventListener('error', (ev) => ev.preventDefault());
+  return new RenderClient(w, null, false);
 }
 
 /** Decode `file` to RGBA with its long side at most `workingSize` px, off the page's thread. */
@@ -61,15 +46,20 @@ export async function decodePhoto(file: Blob, name: string, workingSize = DEFAUL
   const head = await smallHead(file);
   if (head) return loadPhoto(file, name, workingSize, head);
   try {
-    worker ??= start();
+    client ??= start();
   } catch {
     inPage = true;
     return loadPhoto(file, name, workingSize);
   }
-  const request: DecodeRequest = { id: nextId++, file, name, workingSize };
-  const w = worker;
-  return new Promise<LoadedPhoto>((resolve, reject) => {
-    pending.set(request.id, { resolve, reject, request });
-    w.postMessage(request);
-  });
+  try {
+    return await client.loadPhoto(file, name, workingSize);
+  } catch (e) {
+    // The worker stopped or never started: decode here from now on. The photo's own faults
+    // (not an image, too big, damaged) come with their codes, as `loadPhoto` throws them.
+    if (codeOf(e) !== 'WORKER_FAILED') throw e;
+    inPage = true;
+    client?.terminate();
+    client = null;
+    return loadPhoto(file, name, workingSize);
+  }
 }
