@@ -152,8 +152,6 @@ async function main(messages: Messages): Promise<void> {
   for (const p of panels) p.update();
   commands.refresh();
   messages.status();
-  // The page is whole and shows the edited pose: ready for a person (and the tests).
-  document.body.dataset.ready = 'true';
   // Open on the animation playing (unless the person prefers less motion).
   await session.player.seek(0);
   // The pool's other workers start, and the offline copy is registered, once the first
@@ -162,6 +160,9 @@ async function main(messages: Messages): Promise<void> {
   afterPaint(() => {
     session.startPool();
     registerOffline((text, actions) => messages.notice(text, actions), () => autosave.flush());
+    // The page is whole, shows its animation and has all its render workers: ready for a
+    // person (and the tests: an export asked for now is made by the whole pool).
+    document.body.dataset.ready = 'true';
   });
   if (!matchMedia('(prefers-reduced-motion: reduce)').matches) session.player.play();
 }
