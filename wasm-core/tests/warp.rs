@@ -420,6 +420,21 @@ fn a_moving_face_stays_sharp_with_the_default_filter() {
     assert_eq!(Warper::new(img.clone()).filter(), Filter::Bicubic);
 }
 
+/// The frame put together from `bands`, each drawn by a warper of its own (`make`, as the
+/// page's worker pool draws it) at `dst`: how many of its bytes differ from `whole`.
+fn bytes_differing_in_bands(whole: &[u8], make: impl Fn() -> Warper, dst: &[DVec2], bands: &[(u32, u32)]) -> usize {
+    let mut got = vec![0u8; whole.len()];
+    for &(lo, hi) in bands {
+        let mut band = make();
+        band.set_rows(lo, hi).unwrap();
+        band.render(dst).unwrap();
+        let w = band.image().width as usize;
+        let r = lo as usize * w * 4..hi as usize * w * 4;
+        got[r.clone()].copy_from_slice(&band.output()[r]);
+    }
+    whole.iter().zip(&got).filter(|(a, b)| a != b).count()
+}
+
 /// A frame drawn band by band (each band by a warper of its own, as the page's worker pool
 /// draws it) is the frame drawn whole, byte for byte, for every local method and filter,
 /// with folds and without (RBF draws whole frames whatever the band: the next test).
@@ -438,19 +453,14 @@ fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
                 whole.set_filter(filter);
                 whole.set_anchors(&src, &[]).unwrap();
                 whole.render(&dst).unwrap();
-                let want = whole.output().to_vec();
-                let mut got = vec![0u8; want.len()];
-                for (lo, hi) in [(0, 97), (97, 300), (300, h)] {
+                let make = || {
                     let mut band = Warper::new(img.clone());
                     band.set_method(method);
                     band.set_filter(filter);
                     band.set_anchors(&src, &[]).unwrap();
-                    band.set_rows(lo, hi).unwrap();
-                    band.render(&dst).unwrap();
-                    let r = lo as usize * w as usize * 4..hi as usize * w as usize * 4;
-                    got[r.clone()].copy_from_slice(&band.output()[r]);
-                }
-                let differ = want.iter().zip(&got).filter(|(a, b)| a != b).count();
+                    band
+                };
+                let differ = bytes_differing_in_bands(whole.output(), make, &dst, &[(0, 97), (97, 300), (300, h)]);
                 assert_eq!(differ, 0, "{method:?} {filter:?}, moves up to {amount} px: {differ} bytes differ");
             }
         }
@@ -470,7 +480,7 @@ fn a_frame_drawn_in_bands_is_the_frame_drawn_whole() {
 fn an_rbf_frame_asked_for_in_bands_is_the_frame_drawn_whole() {
     use facewarp_core::Recipe;
     let img = fixture("astronaut.png");
-    let (w, h) = (img.width, img.height);
+    let h = img.height;
     let recipe = Recipe::parse(&std::fs::read_to_string(format!("{}/../public/samples/astronaut.recipe.json", env!("CARGO_MANIFEST_DIR"))).unwrap()).unwrap();
     let mut dst = recipe.timeline.positions_at(recipe.timeline.duration());
     dst[20] += DVec2::new(2.0, 15.0);
@@ -484,16 +494,7 @@ fn an_rbf_frame_asked_for_in_bands_is_the_frame_drawn_whole() {
     assert!(!whole.draws_bands());
     let report = whole.render(&dst).unwrap();
     assert!(report.piecewise_triangles > 0, "the pose folds, and its folds are redrawn piecewise");
-    let want = whole.output().to_vec();
-    let mut got = vec![0u8; want.len()];
-    for (lo, hi) in [(0, 200), (200, h)] {
-        let mut band = make();
-        band.set_rows(lo, hi).unwrap();
-        band.render(&dst).unwrap();
-        let r = lo as usize * w as usize * 4..hi as usize * w as usize * 4;
-        got[r.clone()].copy_from_slice(&band.output()[r]);
-    }
-    let differ = want.iter().zip(&got).filter(|(a, b)| a != b).count();
+    let differ = bytes_differing_in_bands(whole.output(), make, &dst, &[(0, 200), (200, h)]);
     assert_eq!(differ, 0, "{differ} bytes differ");
 }
 
