@@ -145,7 +145,9 @@ fn support(f: &RbfField, w: usize, h: usize) -> Option<Box> {
 fn displacement(f: &RbfField, w: usize, h: usize, b: Box) -> (Vec<f32>, Vec<f32>) {
     let (bw, bh) = (b.2 - b.0 + 1, b.3 - b.1 + 1);
     let (mut dx, mut dy) = (vec![0f32; bw * bh], vec![0f32; bw * bh]);
-    let (mut ex, mut qx) = (vec![0f32; bw], vec![0f64; bw]);
+    let (mut ex, mut qx) = (vec![0f32; bw], vec![0f32; bw]);
+    const INNER: f64 = crate::rbf::TAPER_FROM * crate::rbf::TAPER_FROM;
+    const OUTER: f64 = crate::rbf::TAPER_TO * crate::rbf::TAPER_TO;
     for i in 0..f.centers.len() {
         let Some((x0, y0, x1, y1)) = reach(f, i, w, h) else { continue };
         let (x0, y0, x1, y1) = (x0.max(b.0), y0.max(b.1), x1.min(b.2), y1.min(b.3));
@@ -157,25 +159,45 @@ fn displacement(f: &RbfField, w: usize, h: usize, b: Box) -> (Vec<f32>, Vec<f32>
         for x in x0..=x1 {
             let d = x as f64 - c.x;
             ex[x - b.0] = (-d * d * k).exp() as f32;
-            qx[x - b.0] = d * d / s2;
+            qx[x - b.0] = (d * d / s2) as f32;
         }
-        let inner = crate::rbf::TAPER_FROM * crate::rbf::TAPER_FROM;
+        // The columns of a row within `q` (in r²/σ²) of the centre, clipped to x0..=x1
+        // (empty: lo > hi).
+        let within = |q: f64, qy: f64| {
+            let half = ((q - qy).max(0.0) * s2).sqrt();
+            let (lo, hi) = ((c.x - half).ceil().max(x0 as f64), (c.x + half).floor().min(x1 as f64));
+            if qy <= q && lo <= hi { (lo as usize, hi as usize) } else { (x1 + 1, x1) }
+        };
         for y in y0..=y1 {
             let d = y as f64 - c.y;
             let qy = d * d / s2;
+            // Beyond 3σ the taper is 0: nothing to add.
+            let (lo3, hi3) = within(OUTER, qy);
+            if lo3 > hi3 {
+                continue;
+            }
             let ey = (-d * d * k).exp();
             let (ax, ay) = ((f.wx[i] * ey) as f32, (f.wy[i] * ey) as f32);
             let row = (y - b.1) * bw;
             // Within 2σ the Gaussian is untapered: one multiply-add per pixel there; the
-            // columns either side get the taper.
-            let half = ((inner - qy).max(0.0) * s2).sqrt();
-            let (lo, hi) = ((c.x - half).ceil().max(x0 as f64), (c.x + half).floor().min(x1 as f64));
-            let (lo, hi) = if qy <= inner && lo <= hi { (lo as usize, hi as usize) } else { (x1 + 1, x1) };
-            for x in (x0..lo.min(x1 + 1)).chain((hi + 1).max(x0)..=x1) {
-                let (j, t) = (x - b.0, crate::rbf::taper(qx[x - b.0] + qy) as f32);
-                dx[row + j] += ax * ex[j] * t;
-                dy[row + j] += ay * ex[j] * t;
-            }
+            // columns either side (to 3σ) get the taper, branch-free in f32 (vectorised).
+            let (lo, hi) = within(INNER, qy);
+            let (lo, hi) = if lo <= hi { (lo, hi) } else { (hi3 + 1, hi3) };
+            let qyf = qy as f32;
+            let mut tapered = |from: usize, to: usize| {
+                if from >= to {
+                    return;
+                }
+                let (j0, j1) = (from - b.0, to - b.0);
+                let (rx, ry) = (&mut dx[row + j0..row + j1], &mut dy[row + j0..row + j1]);
+                for (((px, py), &e), &q) in rx.iter_mut().zip(ry.iter_mut()).zip(&ex[j0..j1]).zip(&qx[j0..j1]) {
+                    let e = e * taper_f32(q + qyf);
+                    *px += ax * e;
+                    *py += ay * e;
+                }
+            };
+            tapered(lo3, lo.min(hi3 + 1));
+            tapered((hi + 1).max(lo3), hi3 + 1);
             if lo <= hi {
                 let (rx, ry) = (&mut dx[row + lo - b.0..=row + hi - b.0], &mut dy[row + lo - b.0..=row + hi - b.0]);
                 for ((px, py), e) in rx.iter_mut().zip(ry.iter_mut()).zip(&ex[lo - b.0..=hi - b.0]) {
@@ -186,6 +208,20 @@ fn displacement(f: &RbfField, w: usize, h: usize, b: Box) -> (Vec<f32>, Vec<f32>
         }
     }
     (dx, dy)
+}
+
+/// `rbf::taper` in f32 without branches (the loop above vectorises): the same quintic,
+/// with `s` clamped to 0…1 (so 1 inside 2σ and 0 beyond 3σ).
+#[inline(always)]
+fn taper_f32(q: f32) -> f32 {
+    const A: f32 = (crate::rbf::TAPER_FROM * crate::rbf::TAPER_FROM) as f32;
+    const B: f32 = (crate::rbf::TAPER_TO * crate::rbf::TAPER_TO) as f32;
+    // Comparisons and selects (wasm's pmin/pmax), not f32::max/min, whose NaN rules cost
+    // extra instructions per lane.
+    let s = (q - A) * (1.0 / (B - A));
+    let s = if s > 0.0 { s } else { 0.0 };
+    let s = if s < 1.0 { s } else { 1.0 };
+    1.0 - s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
 }
 
 /// The box's size when the map is rendered exactly (the benchmark's "field" stage): the
@@ -299,6 +335,23 @@ mod tests {
     use super::*;
     use crate::rbf::{Form, RbfField};
     use glam::DVec2;
+
+    #[test]
+    fn the_f32_taper_is_the_taper() {
+        // 1 inside 2σ and 0 from 3σ exactly (the untapered columns and the skipped ones
+        // join it there), the quintic between to f32 precision.
+        for k in 0..=1300 {
+            let q = k as f64 / 100.0;
+            let (exact, fast) = (crate::rbf::taper(q), taper_f32(q as f32) as f64);
+            if q <= 4.0 {
+                assert_eq!(fast, 1.0, "q = {q}");
+            } else if q >= 9.0 {
+                assert_eq!(fast, 0.0, "q = {q}");
+            } else {
+                assert!((fast - exact).abs() < 2e-6, "q = {q}: {fast} against {exact}");
+            }
+        }
+    }
 
     #[test]
     fn the_rendered_map_is_the_fitted_map_at_every_pixel() {
