@@ -311,20 +311,29 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
     // their neighbour's).
     let mut folds = 0u32;
     if bw >= 2 && bh >= 2 {
+        // Row by row over slices, without branches (the same arithmetic as per pixel: the
+        // f32 differences, then the f64 determinant), so the loop carries no bounds checks.
+        let det = |j00: f32, j01: f32, j10: f32, j11: f32| {
+            let (j00, j01, j10, j11) = (a[0] + j00 as f64, a[1] + j01 as f64, a[3] + j10 as f64, a[4] + j11 as f64);
+            j00 * j11 - j01 * j10 <= 0.0
+        };
         for y in 0..bh {
             let y0 = y.min(bh - 2);
-            for x in 0..bw {
-                let x0 = x.min(bw - 2);
-                let k = y0 * bw + x0;
-                let j00 = a[0] + (dx[k + 1] - dx[k]) as f64;
-                let j01 = a[1] + (dx[k + bw] - dx[k]) as f64;
-                let j10 = a[3] + (dy[k + 1] - dy[k]) as f64;
-                let j11 = a[4] + (dy[k + bw] - dy[k]) as f64;
-                if j00 * j11 - j01 * j10 <= 0.0 {
-                    fold_mask[(y + b.1) * w + x + b.0] = 1;
-                    folds += 1;
-                }
+            let (r0, r1) = (y0 * bw, (y0 + 1) * bw);
+            let (x_0, x_1, y_0, y_1) = (&dx[r0..r0 + bw], &dx[r1..r1 + bw], &dy[r0..r0 + bw], &dy[r1..r1 + bw]);
+            let at = (y + b.1) * w + b.0;
+            let mask = &mut fold_mask[at..at + bw];
+            let mut n = 0u32;
+            for ((((m, xs), x1), ys), y1) in mask.iter_mut().zip(x_0.windows(2)).zip(x_1).zip(y_0.windows(2)).zip(y_1) {
+                let f = det(xs[1] - xs[0], x1 - xs[0], ys[1] - ys[0], y1 - ys[0]);
+                *m |= f as u8;
+                n += f as u32;
             }
+            // The last column uses its neighbour's differences.
+            let k = bw - 2;
+            let f = det(x_0[k + 1] - x_0[k], x_1[k] - x_0[k], y_0[k + 1] - y_0[k], y_1[k] - y_0[k]);
+            mask[bw - 1] |= f as u8;
+            folds += n + f as u32;
         }
     }
     folds
