@@ -195,8 +195,8 @@ test('storage failing for a moment at start-up: the saved project still opens', 
   await page.getByRole('button', { name: 'Pause' }).click();
   await nudge(page);
   await expect.poll(() => savedX(page)).not.toBeNull();
-  const handleLeft = (p: Page) => p.evaluate(() => document.querySelector<HTMLElement>('[data-view="destination"] [data-anchor="0"]')!.style.left);
-  const edited = await handleLeft(page);
+  const handleAt = (p: Page) => p.evaluate(() => document.querySelector<HTMLElement>('[data-view="destination"] [data-anchor="0"]')!.style.transform);
+  const edited = await handleAt(page);
   const next = await context.newPage();
   await failOpens(next, 1);
   await page.close();
@@ -204,7 +204,7 @@ test('storage failing for a moment at start-up: the saved project still opens', 
   await expect(next.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   expect(await next.evaluate(() => (window as unknown as { __failedOpens?: number }).__failedOpens)).toBe(1);
   // Tried again: the edited project, not the sample, and no word of failure.
-  expect(await handleLeft(next)).toBe(edited);
+  expect(await handleAt(next)).toBe(edited);
   await expect(next.locator('#notice')).toBeHidden();
   await context.close();
 });
