@@ -258,9 +258,8 @@ pub unsafe fn filtered_at<const TAPS: usize>(px: *const u32, i: usize, stride: u
     let wy = &t.w[fy];
     let zero = i32x4_splat(0);
     let r32 = i32x4_splat(32);
-    let mut acc = zero;
-    let mut base = px.add(i);
-    for &wj in wy.iter().take(TAPS) {
+    let tap_row = |j: usize| {
+        let base = px.add(i + j * stride);
         let row = v128_load(base as *const v128);
         let lo = i8x16_shuffle::<0, 16, 4, 16, 1, 16, 5, 16, 2, 16, 6, 16, 3, 16, 7, 16>(row, zero);
         let hi = i8x16_shuffle::<8, 16, 12, 16, 9, 16, 13, 16, 10, 16, 14, 16, 11, 16, 15, 16>(row, zero);
@@ -271,8 +270,12 @@ pub unsafe fn filtered_at<const TAPS: usize>(px: *const u32, i: usize, stride: u
             h = i32x4_add(h, i32x4_dot_i16x8(t2, p2));
         }
         let h = i32x4_shr(i32x4_add(h, r32), 6);
-        acc = i32x4_add(acc, i32x4_mul(h, i32x4_splat(wj as i32)));
-        base = base.add(stride);
+        i32x4_mul(h, i32x4_splat(wy[j] as i32))
+    };
+    // The rows unrolled (a loop over them kept a counter and V8's check at its head).
+    let mut acc = i32x4_add(i32x4_add(tap_row(0), tap_row(1)), i32x4_add(tap_row(2), tap_row(3)));
+    if TAPS == 6 {
+        acc = i32x4_add(acc, i32x4_add(tap_row(4), tap_row(5)));
     }
     let v = i32x4_shr(i32x4_add(acc, i32x4_splat(1 << 17)), 18);
     let n16 = i16x8_narrow_i32x4(v, v);
