@@ -198,14 +198,30 @@ unsafe fn interior_run(img: &RgbaImage, dst: *mut u32, n: usize, mut px: i64, mu
     }
 }
 
-/// `sample_span` for a span whose every position the caller knows to be interior (its
-/// whole 2×2 block inside the image: a triangle whose source lies well inside), so no
+/// `sample_span` for a span whose every position the caller knows to be interior (all its
+/// taps for filter `f` inside the image: a triangle whose source lies well inside), so no
 /// position is checked or clamped: the same pixels, without the per-span checks that cost
 /// most of a small triangle's span.
 pub fn sample_span_inside(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, dy: i64, f: Filter) {
     let n = out.len() / 4;
-    if f != Filter::Bilinear || n == 0 {
-        return sample_span(img, out, ax, ay, dx, dy, f);
+    if n == 0 {
+        return;
+    }
+    if f != Filter::Bilinear {
+        // Every pixel's taps inside (the caller's promise, for this filter): no clamping,
+        // no checks, the same pixels as `sample_span`.
+        let t = filter::table(f);
+        let dst = out.as_mut_ptr() as *mut u32;
+        let (mut px, mut py) = (ax + 32768, ay + 32768);
+        for k in 0..n {
+            let (fx, fy) = ((px >> 16) as i32, (py >> 16) as i32);
+            debug_assert!(filter::interior(img, t, fx, fy));
+            // SAFETY: k < n = out.len() / 4; unaligned store into `out`.
+            unsafe { dst.add(k).write_unaligned(filter::sample_filtered_interior(img, t, fx, fy).to_le()) };
+            px += dx;
+            py += dy;
+        }
+        return;
     }
     debug_assert!({
         let last = (span_fixed(ax + dx * (n as i64 - 1)), span_fixed(ay + dy * (n as i64 - 1)));
