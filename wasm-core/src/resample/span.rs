@@ -103,6 +103,17 @@ pub fn sample_span(img: &RgbaImage, out: &mut [u8], ax: i64, ay: i64, dx: i64, d
         let t = filter::table(f);
         let dst = out.as_mut_ptr() as *mut u32;
         let plain = ax.unsigned_abs() < 1 << 60 && ay.unsigned_abs() < 1 << 60 && dx.unsigned_abs() <= 1 << 48 && dy.unsigned_abs() <= 1 << 48 && n < 1 << 14;
+        // Positions step monotonically along a span and "all taps inside" bounds each
+        // coordinate on both sides, so a span whose ends have all their taps inside has
+        // them everywhere: the unchecked path (most spans of a triangle that meets the
+        // photo's edge are nowhere near it).
+        if plain && n > 0 {
+            let last = n as i64 - 1;
+            let ends = [(span_fixed(ax), span_fixed(ay)), (span_fixed(ax + dx * last), span_fixed(ay + dy * last))];
+            if ends.iter().all(|&(fx, fy)| filter::interior(img, t, fx, fy)) {
+                return sample_span_inside(img, out, ax, ay, dx, dy, f);
+            }
+        }
         let (mut px, mut py) = (ax, ay);
         for k in 0..n {
             let (fx, fy) = if plain {
