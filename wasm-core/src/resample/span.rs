@@ -252,6 +252,20 @@ pub fn sample_row(img: &RgbaImage, out: &mut [u8], fxs: &[i32], fys: &[i32], x0:
     let own = |i: usize| (((x0 as usize + i) << 8) as i32, (y << 8) as i32);
     if f != Filter::Bilinear {
         let t = filter::table(f);
+        let (fxs, fys) = (&fxs[..n], &fys[..n]);
+        // A row whose positions all have their taps inside (checked at its extremes: the
+        // test bounds each coordinate) skips the per-pixel checks.
+        let extreme = |v: &[i32]| v.iter().fold((i32::MAX, i32::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        let ((x_lo, x_hi), (y_lo, y_hi)) = (extreme(fxs), extreme(fys));
+        if n > 0 && filter::interior(img, t, x_lo, y_lo) && filter::interior(img, t, x_hi, y_hi) {
+            for i in 0..n {
+                if (fxs[i], fys[i]) != own(i) {
+                    // SAFETY: i < n ≤ out.len() / 4; unaligned store into `out`.
+                    unsafe { dst.add(i).write_unaligned(filter::sample_filtered_interior(img, t, fxs[i], fys[i]).to_le()) };
+                }
+            }
+            return;
+        }
         for i in 0..n {
             if (fxs[i], fys[i]) != own(i) {
                 // SAFETY: i < n ≤ out.len() / 4; unaligned store into `out`.
