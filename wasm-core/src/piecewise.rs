@@ -96,8 +96,8 @@ impl SpanMap {
         let fix = |v: f64| (v * ONE + 0.5).floor().clamp(-9e12, 9e12) as i64;
         let s = d.map(|p| aff.apply(p));
         let inside = Filter::ALL.map(|f| {
-            // Taps from `before` pixels left of (above) the position's pixel to `after` right.
-            let (before, after) = ((f.taps() / 2 - 1) as f64, (f.taps() / 2) as f64);
+            let (before, after) = f.reach();
+            let (before, after) = (before as f64, after as f64);
             let (sw, sh) = (w as f64 - after - 1.0 / 64.0, h as f64 - after - 1.0 / 64.0);
             s.iter().all(|p| p.x >= before && p.y >= before && p.x < sw && p.y < sh)
         });
@@ -326,7 +326,8 @@ mod tests {
                     continue;
                 }
                 trusted[i] += 1;
-                let (before, after) = ((f.taps() / 2 - 1) as i64, (f.taps() / 2) as i64);
+                let (before, after) = f.reach();
+                let (before, after) = (before as i64, after as i64);
                 let m = sm.m;
                 raster_spans_in(d, [false; 3], w, (0, h), |y, x0, x1| {
                     let (y, mut px, mut py) = (y as i64, m[0] * x0 as i64 + m[1] * y as i64 + m[2], m[3] * x0 as i64 + m[4] * y as i64 + m[5]);

@@ -62,6 +62,12 @@ impl Filter {
     }
 
     /// Taps per axis.
+    /// The taps around a position's pixel, per axis: how many before it (left, above) and
+    /// after it (right, below). Bilinear (0, 1), bicubic (1, 2), Lanczos-3 (2, 3).
+    pub fn reach(self) -> (usize, usize) {
+        tap_reach(self.taps())
+    }
+
     pub fn taps(self) -> usize {
         match self {
             Filter::Bilinear => 2,
@@ -192,11 +198,17 @@ fn pack(acc: [i32; 4]) -> u32 {
     out
 }
 
+/// [`Filter::reach`] of a filter with `taps` taps per axis.
+#[inline(always)]
+const fn tap_reach(taps: usize) -> (usize, usize) {
+    (taps / 2 - 1, taps / 2)
+}
+
 /// Whether every tap of `(fx, fy)` lies inside the photo (the unchecked path).
 #[inline(always)]
 pub(super) fn interior(img: &RgbaImage, t: &Table, fx: i32, fy: i32) -> bool {
-    let before = (t.taps as i32) / 2 - 1;
-    let after = (t.taps as i32) / 2;
+    let (before, after) = tap_reach(t.taps);
+    let (before, after) = (before as i32, after as i32);
     let (x, y) = (fx >> 8, fy >> 8);
     fx >= 0 && fy >= 0 && x >= before && y >= before && x + after < img.width as i32 && y + after < img.height as i32
 }

@@ -257,20 +257,19 @@ pub fn sample_row(img: &RgbaImage, out: &mut [u8], fxs: &[i32], fys: &[i32], x0:
         // test bounds each coordinate) skips the per-pixel checks.
         let extreme = |v: &[i32]| v.iter().fold((i32::MAX, i32::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
         let ((x_lo, x_hi), (y_lo, y_hi)) = (extreme(fxs), extreme(fys));
-        if n > 0 && filter::interior(img, t, x_lo, y_lo) && filter::interior(img, t, x_hi, y_hi) {
+        // Every pixel not at its own position, through `sample` (one loop per sampler).
+        let each = |sample: fn(&RgbaImage, &filter::Table, i32, i32) -> u32| {
             for i in 0..n {
                 if (fxs[i], fys[i]) != own(i) {
                     // SAFETY: i < n ≤ out.len() / 4; unaligned store into `out`.
-                    unsafe { dst.add(i).write_unaligned(filter::sample_filtered_interior(img, t, fxs[i], fys[i]).to_le()) };
+                    unsafe { dst.add(i).write_unaligned(sample(img, t, fxs[i], fys[i]).to_le()) };
                 }
             }
-            return;
-        }
-        for i in 0..n {
-            if (fxs[i], fys[i]) != own(i) {
-                // SAFETY: i < n ≤ out.len() / 4; unaligned store into `out`.
-                unsafe { dst.add(i).write_unaligned(filter::sample_any_filtered(img, t, fxs[i], fys[i]).to_le()) };
-            }
+        };
+        if n > 0 && filter::interior(img, t, x_lo, y_lo) && filter::interior(img, t, x_hi, y_hi) {
+            each(filter::sample_filtered_interior);
+        } else {
+            each(filter::sample_any_filtered);
         }
         return;
     }
