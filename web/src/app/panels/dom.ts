@@ -37,6 +37,6 @@ export function setAttr(el: Element, name: string, value: string): void {
   if (el.getAttribute(name) !== value) el.setAttribute(name, value);
 }
 
-export function setStyle(el: HTMLElement, prop: 'left' | 'top' | 'width' | 'height' | 'transform', value: string): void {
+export function setStyle(el: HTMLElement, prop: 'width' | 'height' | 'transform', value: string): void {
   if (el.style[prop] !== value) el.style[prop] = value;
 }
