@@ -33,7 +33,7 @@ fn main() {
 
 #[allow(dead_code)]
 fn raw_sample_loop(img: &RgbaImage) -> f64 {
-    let mut out = vec![0u8; img.data.len()];
+    let mut out = vec![0u8; img.data().len()];
     let t = Instant::now();
     for _ in 0..20 {
         for y in 0..img.height {

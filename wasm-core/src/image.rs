@@ -31,13 +31,19 @@ pub const MAX_SIDE: u32 = 8192;
 /// Largest pixel count the core accepts (64 Mpix = 256 MB of RGBA).
 pub const MAX_PIXELS: u64 = 64 * 1024 * 1024;
 
+// The pixels are held once, as `u32`s whose bytes are the RGBA bytes (little-endian), and
+// read as bytes through `data`: a big-endian target would need them swapped.
+#[cfg(target_endian = "big")]
+compile_error!("RgbaImage keeps its pixels as little-endian u32s");
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct RgbaImage {
     pub width: u32,
     pub height: u32,
-    pub data: Vec<u8>,
-    /// The same pixels as little-endian `u32`s (r | g<<8 | b<<16 | a<<24), for the
-    /// resampler's packed arithmetic: one load per pixel instead of four.
+    /// The pixels as little-endian `u32`s (r | g<<8 | b<<16 | a<<24), for the resampler's
+    /// packed arithmetic (one load per pixel instead of four); [`RgbaImage::data`] is the
+    /// same memory as RGBA bytes. One copy, not two: a worker's photo costs 4 bytes a pixel,
+    /// and a frame reads one copy's cache lines, not two.
     pub(crate) packed: Vec<u32>,
 }
 
@@ -55,25 +61,34 @@ impl RgbaImage {
                 data.len()
             )));
         }
-        let packed = pack(&data);
-        Ok(RgbaImage { width, height, data, packed })
+        Ok(RgbaImage { width, height, packed: pack(&data) })
     }
 
     pub fn filled(width: u32, height: u32, rgba: [u8; 4]) -> Result<Self> {
         check_size(width, height)?;
         let n = width as usize * height as usize;
-        let mut data = Vec::with_capacity(n * 4);
-        for _ in 0..n {
-            data.extend_from_slice(&rgba);
-        }
-        let packed = pack(&data);
-        Ok(RgbaImage { width, height, data, packed })
+        Ok(RgbaImage { width, height, packed: vec![u32::from_le_bytes(rgba); n] })
+    }
+
+    /// The pixels as RGBA bytes, row-major, no padding.
+    #[inline]
+    pub fn data(&self) -> &[u8] {
+        // SAFETY: u8 has no alignment or validity requirement; the length is the u32s' bytes.
+        unsafe { core::slice::from_raw_parts(self.packed.as_ptr() as *const u8, self.packed.len() * 4) }
+    }
+
+    /// The pixels as RGBA bytes, to write.
+    #[inline]
+    pub fn data_mut(&mut self) -> &mut [u8] {
+        // SAFETY: as for `data`; every byte pattern is a valid u32.
+        unsafe { core::slice::from_raw_parts_mut(self.packed.as_mut_ptr() as *mut u8, self.packed.len() * 4) }
     }
 
     #[inline]
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = (y as usize * self.width as usize + x as usize) * 4;
-        [self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]]
+        let d = self.data();
+        [d[i], d[i + 1], d[i + 2], d[i + 3]]
     }
 }
 

@@ -125,7 +125,7 @@ fn resample_into(b: &RgbaImage, to_a: DAffine2, w: u32, h: u32, filter: Filter) 
     let mut out = RgbaImage::filled(w, h, [0, 0, 0, 255])?;
     let (mut fxs, mut fys) = (vec![0i32; w as usize], vec![0i32; w as usize]);
     for y in 0..h {
-        let row = &mut out.data[4 * (y * w) as usize..4 * ((y + 1) * w) as usize];
+        let row = &mut out.data_mut()[4 * (y * w) as usize..4 * ((y + 1) * w) as usize];
         for x in 0..w {
             let q = back.transform_point2(DVec2::new(x as f64, y as f64));
             (fxs[x as usize], fys[x as usize]) = (to_fixed(q.x as f32), to_fixed(q.y as f32));
@@ -135,7 +135,7 @@ fn resample_into(b: &RgbaImage, to_a: DAffine2, w: u32, h: u32, filter: Filter) 
         }
         sample_row(b, row, &fxs, &fys, 0, y, filter);
     }
-    RgbaImage::new(w, h, out.data)
+    Ok(out)
 }
 
 /// Everything a morph needs to render frames: both photos' warpers in photo A's frame.
@@ -205,7 +205,7 @@ impl Morph {
     }
     /// Both photos' pixels, A then B in A's frame: what a palette for the morph is built from.
     pub fn palette_source(&self) -> Vec<u8> {
-        [&self.a.image().data[..], &self.b.image().data[..]].concat()
+        [self.a.image().data(), self.b.image().data()].concat()
     }
     /// B's anchors in A's frame.
     pub fn b_sources(&self) -> &[DVec2] {
@@ -280,9 +280,9 @@ mod tests {
         let mut m = Morph::new(&r, a.clone(), b.clone()).unwrap();
         let src = r.sources();
         m.render(&src, 0.0).unwrap();
-        assert_eq!(m.output(), &a.data[..]);
+        assert_eq!(m.output(), a.data());
         m.render(&src, 1.0).unwrap();
-        assert_eq!(m.output(), &b.data[..]);
+        assert_eq!(m.output(), b.data());
         // Halfway: each photo warped to the mean shape, blended half and half.
         m.render(&src, 0.5).unwrap();
         let mean: Vec<DVec2> = src.iter().zip(m.b_sources()).map(|(p, q)| 0.5 * (*p + *q)).collect();

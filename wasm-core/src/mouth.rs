@@ -202,7 +202,7 @@ mod tests {
         let (img, m, src) = setup();
         // The lower lip drops 10 px.
         let dst: Vec<DVec2> = src.iter().enumerate().map(|(i, p)| if i >= 5 { *p + DVec2::new(0.0, 10.0) } else { *p }).collect();
-        let mut out = img.data.clone();
+        let mut out = img.data().to_vec();
         assert!(m.paint(&img, &src, &dst, &mut out, Filter::Bicubic) > 100);
         let at = |y: u32| out[4 * (y * 80 + 40) as usize];
         // Just under the upper lip: the upper "teeth", still light, 2 px tall, not 5.
@@ -214,7 +214,7 @@ mod tests {
         // Just above the dropped lower lip: the lower teeth, light again.
         assert!(at(42) > 180, "{}", at(42));
         // Nothing outside the opening is touched.
-        for (i, (a, b)) in out.iter().zip(&img.data).enumerate() {
+        for (i, (a, b)) in out.iter().zip(img.data()).enumerate() {
             let y = (i / 4) as u32 / 80;
             if !(27..=43).contains(&y) {
                 assert_eq!(a, b, "pixel {}", i / 4);
@@ -225,11 +225,11 @@ mod tests {
     #[test]
     fn a_mouth_that_does_not_open_wider_keeps_the_warp() {
         let (img, m, src) = setup();
-        let mut out = img.data.clone();
+        let mut out = img.data().to_vec();
         assert_eq!(m.paint(&img, &src, &src, &mut out, Filter::Bicubic), 0);
         // Closing (the lower lip up 2 px) draws nothing either.
         let dst: Vec<DVec2> = src.iter().enumerate().map(|(i, p)| if i >= 5 { *p - DVec2::new(0.0, 2.0) } else { *p }).collect();
         assert_eq!(m.paint(&img, &src, &dst, &mut out, Filter::Bicubic), 0);
-        assert_eq!(out, img.data);
+        assert_eq!(out, img.data());
     }
 }

@@ -168,12 +168,12 @@ impl<'m> Piecewise<'m> {
         let stride = w as usize * 4;
         if !self.covers {
             let band = self.rows.0 as usize * stride..self.rows.1 as usize * stride;
-            out[band.clone()].copy_from_slice(&img.data[band]);
+            out[band.clone()].copy_from_slice(&img.data()[band]);
         } else {
             for ((d, outer), _) in self.dst_tris.iter().zip(&self.mesh.outer).zip(&self.still).filter(|(_, &s)| s) {
                 raster_spans_in(*d, *outer, w, self.rows, |y, x0, x1| {
                     let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
-                    out[r.clone()].copy_from_slice(&img.data[r]);
+                    out[r.clone()].copy_from_slice(&img.data()[r]);
                 });
             }
         }
@@ -239,7 +239,7 @@ impl<'m> Piecewise<'m> {
             span(y, x0, x1);
             let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
             if still {
-                out[r.clone()].copy_from_slice(&img.data[r]);
+                out[r.clone()].copy_from_slice(&img.data()[r]);
             } else {
                 let (x, yy) = (x0 as i64, y as i64);
                 let (ax, ay) = (m[0] * x + m[1] * yy + m[2], m[3] * x + m[4] * yy + m[5]);

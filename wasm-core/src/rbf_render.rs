@@ -274,7 +274,7 @@ pub fn render(f: &RbfField, img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8
     let stride = w * 4;
     let (lo, hi) = (rows.0 as usize, (rows.1 as usize).min(h));
     if !over_photo {
-        out[lo * stride..hi * stride].copy_from_slice(&img.data[lo * stride..hi * stride]);
+        out[lo * stride..hi * stride].copy_from_slice(&img.data()[lo * stride..hi * stride]);
     }
     let Some(mut b) = support(f, w, h) else { return 0 };
     // Only this band's rows of the support.

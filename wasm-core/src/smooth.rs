@@ -355,7 +355,7 @@ impl<'m> Smooth<'m> {
                 span_positions(m, pc, x0, y, &mut fxs[..len], &mut fys[..len]);
                 let span = &mut out[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4];
                 // The photo's own pixels where the position is the pixel's own.
-                span.copy_from_slice(&img.data[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4]);
+                span.copy_from_slice(&img.data()[y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4]);
                 sample_row(img, span, &fxs[..len], &fys[..len], x0, y, filter);
             });
         }

@@ -66,11 +66,11 @@ fn restore_photo(dirty: Dirty, image: &RgbaImage, out: &mut [u8]) {
     let w = image.width as usize;
     match dirty {
         Dirty::Clean => {}
-        Dirty::Unknown => out.copy_from_slice(&image.data),
+        Dirty::Unknown => out.copy_from_slice(image.data()),
         Dirty::Within(x0, y0, x1, y1) => {
             for y in y0 as usize..=y1 as usize {
                 let r = 4 * (y * w + x0 as usize)..4 * (y * w + x1 as usize + 1);
-                out[r.clone()].copy_from_slice(&image.data[r]);
+                out[r.clone()].copy_from_slice(&image.data()[r]);
             }
         }
     }
@@ -92,9 +92,9 @@ pub enum Dirty {
 
 impl Warper {
     pub fn new(image: RgbaImage) -> Warper {
-        let n = image.data.len();
+        let n = image.data().len();
         let mut w = Warper {
-            out: image.data.clone(),
+            out: image.data().to_vec(),
             fold_mask: vec![0; n / 4],
             fold_marks: false,
             mouth: None,
@@ -371,7 +371,7 @@ impl Warper {
                     changed = Some(sm.changed_bounds(w, h));
                 } else {
                     let band = rows.0 as usize * w as usize * 4..rows.1 as usize * w as usize * 4;
-                    self.out[band.clone()].copy_from_slice(&self.image.data[band]);
+                    self.out[band.clone()].copy_from_slice(&self.image.data()[band]);
                 }
                 sm.render(&self.image, &mut self.out, self.filter, rows);
                 report.folded_triangles = sm.folded;

@@ -8,12 +8,12 @@ use facewarp_core::{Dither, Palette};
 fn photo_palette_is_at_least_as_good_as_pillows_adaptive_one() {
     let img = common::fixture("astronaut.png");
     let t = std::time::Instant::now();
-    let mut p = Palette::from_rgba(&img.data, 256);
+    let mut p = Palette::from_rgba(img.data(), 256);
     let built = t.elapsed();
     let mut idx = Vec::new();
-    p.map(&img.data, img.width, Dither::None, &mut idx);
+    p.map(img.data(), img.width, Dither::None, &mut idx);
     let mut se = 0.0f64;
-    for (px, &i) in img.data.chunks_exact(4).zip(&idx) {
+    for (px, &i) in img.data().chunks_exact(4).zip(&idx) {
         for c in 0..3 {
             let d = px[c] as f64 - p.rgb[3 * i as usize + c] as f64;
             se += d * d;

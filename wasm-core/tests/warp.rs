@@ -51,7 +51,7 @@ fn identity_gives_the_photo_back_bit_for_bit() {
     for method in Method::ALL {
         let mut w = warper(&img, method, &src);
         w.render(&src).unwrap();
-        assert!(w.output() == img.data.as_slice(), "{method:?} changed pixels for src == dst");
+        assert!(w.output() == img.data(), "{method:?} changed pixels for src == dst");
     }
     // The general paths too, not only the identity shortcut.
     let all: Vec<DVec2> = src.iter().copied().chain([DVec2::ZERO, DVec2::new(511.0, 0.0), DVec2::new(511.0, 511.0), DVec2::new(0.0, 511.0)]).collect();
@@ -60,11 +60,11 @@ fn identity_gives_the_photo_back_bit_for_bit() {
     let mut map = Vec::new();
     field.fill_map(512, 512, &mut map);
     for f in Filter::ALL {
-        let mut out = vec![0u8; img.data.len()];
+        let mut out = vec![0u8; img.data().len()];
         Piecewise::new(&mesh, &all, &all, 512, 512).render(&img, &mut out, f);
-        assert!(out == img.data, "piecewise rasteriser is not lossless for the identity ({f:?})");
+        assert!(out == img.data(), "piecewise rasteriser is not lossless for the identity ({f:?})");
         facewarp_core::internals::resample_map(&img, &map, &mut out, f);
-        assert!(out == img.data, "RBF resampling is not lossless for the identity ({f:?})");
+        assert!(out == img.data(), "RBF resampling is not lossless for the identity ({f:?})");
     }
 }
 
@@ -139,7 +139,7 @@ fn a_covering_warp_writes_every_pixel() {
         let pw = Piecewise::new(&mesh, &all_src, &all_dst, w, h);
         assert!(pw.covers(), "round {round}: expected a covering warp");
         folded_rounds += !pw.folded.is_empty() as u32;
-        let frames: Vec<Vec<u8>> = [vec![0u8; img.data.len()], vec![255u8; img.data.len()], img.data.clone()]
+        let frames: Vec<Vec<u8>> = [vec![0u8; img.data().len()], vec![255u8; img.data().len()], img.data().to_vec()]
             .into_iter()
             .map(|mut out| {
                 pw.render(&img, &mut out, Filter::Bilinear);
@@ -147,7 +147,7 @@ fn a_covering_warp_writes_every_pixel() {
             })
             .collect();
         assert!(frames[0] == frames[1] && frames[1] == frames[2], "round {round}: some pixel kept its background");
-        assert!(frames[0] != img.data, "round {round}: nothing moved");
+        assert!(frames[0] != img.data(), "round {round}: nothing moved");
     }
     assert!(folded_rounds >= 2, "only {folded_rounds} rounds folded");
     // Not covering: a corner missing, a vertex on the frame's edge that moves, a vertex
@@ -158,9 +158,9 @@ fn a_covering_warp_writes_every_pixel() {
         let mesh = Mesh::delaunay(&src).unwrap();
         let pw = Piecewise::new(&mesh, &src, &dst, w, h);
         assert!(!pw.covers(), "{why}: reported as covering");
-        let mut a = img.data.clone();
+        let mut a = img.data().to_vec();
         pw.render(&img, &mut a, Filter::Bilinear);
-        let mut b = vec![0u8; img.data.len()];
+        let mut b = vec![0u8; img.data().len()];
         pw.render(&img, &mut b, Filter::Bilinear);
         assert!(a == b, "{why}: the photo underneath was not painted first");
     };
@@ -194,7 +194,7 @@ fn rbf_is_local() {
         for x in 0..512u32 {
             let p = DVec2::new(x as f64, y as f64);
             let i = ((y * 512 + x) * 4) as usize;
-            let diff = (0..3).map(|c| (w.output()[i + c] as i32 - img.data[i + c] as i32).abs()).max().unwrap();
+            let diff = (0..3).map(|c| (w.output()[i + c] as i32 - img.data()[i + c] as i32).abs()).max().unwrap();
             let r = p.distance(dst[0]).min(p.distance(src[0]));
             if r > 4.0 * sigma {
                 assert_eq!(diff, 0, "pixel ({x}, {y}) at {r:.1} px changed by {diff}");
@@ -320,7 +320,7 @@ fn zero_and_one_anchor() {
     for method in Method::ALL {
         let mut w = warper(&img, method, &[]);
         w.render(&[]).unwrap();
-        assert!(w.output() == img.data.as_slice(), "{method:?}: zero anchors is not the identity");
+        assert!(w.output() == img.data(), "{method:?}: zero anchors is not the identity");
     }
     // One anchor with RBF and pins off: a local translation, no NaN, the anchor lands.
     let mut w = Warper::new(img.clone());
@@ -330,7 +330,7 @@ fn zero_and_one_anchor() {
     w.render(&[DVec2::new(27.0, 21.0)]).unwrap();
     let q = w.map_point(&[DVec2::new(27.0, 21.0)], DVec2::new(27.0, 21.0)).unwrap().unwrap();
     assert!(q.distance(DVec2::new(25.0, 20.0)) < 1e-9);
-    assert!(w.output() != img.data.as_slice());
+    assert!(w.output() != img.data());
 }
 
 #[test]
@@ -402,7 +402,7 @@ fn a_moving_face_stays_sharp_with_the_default_filter() {
         .map(|&(x, y)| DVec2::new(x, y))
         .collect();
     let dst: Vec<DVec2> = src.iter().map(|p| if p.x > 170.0 && p.x < 280.0 && p.y > 110.0 && p.y < 195.0 { *p + DVec2::new(0.45, 0.55) } else { *p }).collect();
-    let before = laplacian_variance(&img.data, 512, mouth);
+    let before = laplacian_variance(img.data(), 512, mouth);
     let ratio = |f: Filter, m: Method| {
         let mut w = Warper::new(img.clone());
         w.set_method(m);
@@ -573,7 +573,7 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
             for x in 0..w {
                 let i = 4 * (y * w + x) as usize;
                 if !inside(x, y) {
-                    assert_eq!(over.output()[i..i + 4], img.data[i..i + 4], "step {n}: ({x}, {y}) outside the reported rectangle is not the photo");
+                    assert_eq!(over.output()[i..i + 4], img.data()[i..i + 4], "step {n}: ({x}, {y}) outside the reported rectangle is not the photo");
                 }
             }
         }

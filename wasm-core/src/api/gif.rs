@@ -50,7 +50,7 @@ impl GifEncoder {
     /// ignored, as in `addFrame`: composite a transparent photo first and use `addFrame`.
     #[wasm_bindgen(js_name = addWarperFrame)]
     pub fn add_warper_frame(&mut self, warper: &Warper, delay_cs: u16) -> Result<(), JsValue> {
-        self.inner.add_frame_over(warper.inner.output(), &warper.inner.image().data, changed(warper), delay_cs).map_err(js_error)
+        self.inner.add_frame_over(warper.inner.output(), warper.inner.image().data(), changed(warper), delay_cs).map_err(js_error)
     }
 
     /// The bytes written since the last call (the file is every `takeBytes()` and then
@@ -90,7 +90,7 @@ impl GifEncoder {
     /// `followFrame` with the last frame `warper` rendered, straight from wasm memory.
     #[wasm_bindgen(js_name = followWarperFrame)]
     pub fn follow_warper_frame(&mut self, warper: &Warper) -> Result<(), JsValue> {
-        self.inner.follow(warper.inner.output(), Some((&warper.inner.image().data, changed(warper)))).map_err(js_error)
+        self.inner.follow(warper.inner.output(), Some((warper.inner.image().data(), changed(warper)))).map_err(js_error)
     }
 
     /// End a part that is not the file's last: its remaining bytes, without the trailer.

@@ -76,7 +76,7 @@ pub fn kernel_mismatches(n: u32) -> u32 {
             .collect();
         let (fxs, fys): (Vec<i32>, Vec<i32>) = pos.iter().copied().unzip();
         let row = (y * w + x0) as usize * 4..(y * w + x0) as usize * 4 + len * 4;
-        let mut out = img.data[row.clone()].to_vec();
+        let mut out = img.data()[row.clone()].to_vec();
         sample_row(&img, &mut out, &fxs, &fys, x0, y, Filter::Bilinear);
         for k in 0..len {
             let want = sample_fixed(&img, fxs[k], fys[k]);

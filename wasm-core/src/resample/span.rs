@@ -327,7 +327,7 @@ pub fn resample_map(src: &RgbaImage, map: &[f64], out: &mut [u8], f: Filter) {
         }
         // The photo's row first: pixels that map to themselves keep it (as `sample` gives).
         let row = &mut out[4 * y * w..4 * (y + 1) * w];
-        row.copy_from_slice(&src.data[4 * y * w..4 * (y + 1) * w]);
+        row.copy_from_slice(&src.data()[4 * y * w..4 * (y + 1) * w]);
         sample_row(src, row, &fxs, &fys, 0, y as u32, f);
     }
 }
