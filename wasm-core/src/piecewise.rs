@@ -185,10 +185,14 @@ impl<'m> Piecewise<'m> {
     /// spans there (one triangle at a time down the whole frame reads and writes a new
     /// stretch of memory every row: on a 12×12 grid at 1024² that was most of the time).
     /// Within a band the triangles keep their order, so where folds overlap the later one
-    /// still shows: the same pixels.
+    /// still shows: the same pixels. Where no two triangles share a pixel (they cover the
+    /// frame and none folds, so each pixel is exactly one's), they go left to right instead,
+    /// by their centroids: each then starts beside the one before it, in the rows of the
+    /// photo and of the frame the cache holds (a 12×12 wave at 1024², bilinear: 10–15 %
+    /// faster than in the mesh's order, frames alternated in one engine; bicubic 5 %).
     fn draw_moving(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
         const BAND: u32 = 16;
-        let spans: Vec<(usize, i64, i64)> = (0..self.dst_tris.len())
+        let mut spans: Vec<(usize, i64, i64)> = (0..self.dst_tris.len())
             .filter(|&t| !self.still[t] && self.affines[t].is_some())
             .map(|t| {
                 let d = &self.dst_tris[t];
@@ -197,6 +201,10 @@ impl<'m> Piecewise<'m> {
                 (t, lo, hi)
             })
             .collect();
+        if self.covers && self.folded.is_empty() {
+            let x3 = |t: usize| self.dst_tris[t].iter().map(|p| p.x).sum::<f64>();
+            spans.sort_by(|a, b| x3(a.0).total_cmp(&x3(b.0)));
+        }
         let (first, last) = self.rows;
         let mut y = first;
         while y < last {
@@ -342,6 +350,38 @@ mod tests {
             }
         }
         assert!(trusted.iter().all(|&n| n > 200), "too few triangles inside: {trusted:?}");
+    }
+
+    #[test]
+    fn triangles_drawn_left_to_right_give_the_pixels_of_the_mesh_order() {
+        // A covering mesh that does not fold is drawn in the order of its triangles' centroids;
+        // each pixel is one triangle's, so the frame is the one drawn triangle by triangle in
+        // the mesh's order (`render_triangles`, over the photo), for every filter.
+        let (w, h) = (160u32, 120u32);
+        let px: Vec<u8> = (0..w * h).flat_map(|i| [(i * 7 % 251) as u8, (i * 13 % 241) as u8, (i / 3 % 256) as u8, 255]).collect();
+        let img = RgbaImage::new(w, h, px).unwrap();
+        let (xm, ym) = ((w - 1) as f64, (h - 1) as f64);
+        let mut src = vec![DVec2::new(0.0, 0.0), DVec2::new(xm, 0.0), DVec2::new(xm, ym), DVec2::new(0.0, ym)];
+        let mut dst = src.clone();
+        for j in 1..6 {
+            for i in 1..8 {
+                let p = DVec2::new(i as f64 * xm / 8.0, j as f64 * ym / 6.0);
+                src.push(p);
+                dst.push(p + DVec2::new(3.0 * (j as f64 + i as f64 * 0.7).sin(), 2.5 * (i as f64 * 1.3 - j as f64).cos()));
+            }
+        }
+        let mesh = Mesh::delaunay(&src).unwrap();
+        let pw = Piecewise::new(&mesh, &src, &dst, w, h);
+        assert!(pw.covers() && pw.folded.is_empty(), "the pose must cover the frame without folds");
+        for f in Filter::ALL {
+            let mut sorted = img.data().to_vec();
+            pw.render(&img, &mut sorted, f);
+            let mut ordered = img.data().to_vec();
+            let all = vec![true; pw.triangles().len()];
+            pw.render_triangles(&img, &mut ordered, f, &all);
+            assert!(sorted == ordered, "{f:?}: {} bytes differ", sorted.iter().zip(&ordered).filter(|(a, b)| a != b).count());
+            assert!(sorted != img.data(), "{f:?}: nothing moved");
+        }
     }
 
     #[test]
