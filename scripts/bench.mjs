@@ -34,6 +34,47 @@ function time(fn, { warm = 3, runs = 15, warmMs = 300, minMs = 400 } = {}) {
   return median(ts);
 }
 
+/** OpenCV's remap through the identity map, measured on request by a Python process kept
+ * running (`scripts/opencv_remap.py --serve`): `measure()` resolves to the median ms of 15
+ * runs, taken now. Null when Python with OpenCV is not there. */
+async function remapIdentityServer() {
+  let py;
+  try {
+    py = spawn('python3', [join(root, 'scripts/opencv_remap.py'), '1024', '--serve'], { stdio: ['pipe', 'pipe', 'ignore'] });
+  } catch {
+    return null;
+  }
+  const lines = [];
+  const waiting = [];
+  let buf = '';
+  py.stdout.setEncoding('utf8');
+  py.stdout.on('data', (chunk) => {
+    buf += chunk;
+    for (let i; (i = buf.indexOf('\n')) >= 0;) {
+      const line = buf.slice(0, i);
+      buf = buf.slice(i + 1);
+      const w = waiting.shift();
+      if (w) w(line);
+      else lines.push(line);
+    }
+  });
+  const next = () => new Promise((resolve) => {
+    if (lines.length) resolve(lines.shift());
+    else waiting.push(resolve);
+  });
+  const ended = new Promise((resolve) => py.on('close', () => resolve(null)));
+  py.on('error', () => {});
+  const hello = await Promise.race([next(), ended]);
+  if (!hello) return null;
+  return {
+    measure: async () => {
+      py.stdin.write('\n');
+      return JSON.parse(await next());
+    },
+    close: () => py.stdin.end(),
+  };
+}
+
 /** The sample photo scaled (nearest) to side × side. */
 function photo(side) {
   const p = PNG.sync.read(readFileSync(join(root, 'tests/fixtures/astronaut.png')));
@@ -130,8 +171,19 @@ async function coreBench() {
     w.setFilter('bilinear');
     w.setAnchors(new Float64Array(src), new Float64Array(0));
     const d = new Float64Array(dst);
-    const ms = time(() => w.render(d).free());
+    // Alternated with OpenCV's remap through the identity map (the baseline it is held to)
+    // when Python with OpenCV is present: five rounds of each, side by side, so a moment of
+    // the machine's (it varies by a third here from one minute to the next) weighs on both.
+    const cv = await remapIdentityServer();
+    const rounds = [];
+    for (let k = 0; k < (cv ? 5 : 1); k++) {
+      const ms = time(() => w.render(d).free());
+      rounds.push({ ms, remapMs: cv ? await cv.measure() : null });
+    }
+    cv?.close();
+    const ms = median(rounds.map((r) => r.ms));
     results.core.push({ where: 'wasm (Node)', method: 'piecewise†', side: 1024, anchors: 144, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
+    if (cv) results.generalPath = { ms, remapIdentityMs: median(rounds.map((r) => r.remapMs)), rounds };
     w.free();
   }
   // The resampling filters at 1024², 68 face-like anchors moving (bicubic is the default),
@@ -764,7 +816,9 @@ console.log(`resampling kernels in the wasm: ${results.kernel}`);
     const pc = results.filters.find((r) => r.method === 'piecewise' && r.filter === 'bicubic').ms;
     console.log(`OpenCV ${cv.opencv} remap 1024² (one thread, fractional map): linear ${cv.linear.toFixed(2)} ms, cubic ${cv.cubic.toFixed(2)} ms, lanczos4 ${cv.lanczos4.toFixed(2)} ms; piecewise bicubic ÷ remap cubic = ${(pc / cv.cubic).toFixed(2)}`);
     const hard = results.core.find((r) => r.method === 'piecewise†');
-    if (hard && cv.identityLinear) console.log(`the general path: piecewise† ${hard.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${cv.identityLinear.toFixed(2)} ms: ${(hard.ms / cv.identityLinear).toFixed(2)} × (target ≤ 1)`);
+    const g = results.generalPath;
+    if (hard && g) console.log(`the general path: piecewise† ${g.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${g.remapIdentityMs.toFixed(2)} ms, medians of five rounds alternated: ${(g.ms / g.remapIdentityMs).toFixed(2)} × (target ≤ 1; per round ${g.rounds.map((r) => (r.ms / r.remapMs).toFixed(2)).join(' / ')})`);
+    else if (hard && cv.identityLinear) console.log(`the general path: piecewise† ${hard.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${cv.identityLinear.toFixed(2)} ms: ${(hard.ms / cv.identityLinear).toFixed(2)} × (target ≤ 1)`);
   } else console.log('OpenCV remap baseline: not run (python3 with OpenCV not found: pip install opencv-python-headless)');
 }
 console.log(`CLI PNG encoding (pngjs) of a warped 1024² frame: ${results.pngEncodeMs.toFixed(0)} ms (the warp itself ${results.pngWarpMs.toFixed(1)} ms): a 1000-frame folder at 1024² spends about ${(results.pngEncodeMs).toFixed(0)} s encoding`);

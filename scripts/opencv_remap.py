@@ -4,7 +4,11 @@ identity map (float32 maps, INTER_LINEAR: the baseline the general piecewise pat
 to), and through a map that moves every pixel by a fraction of a pixel (nothing is a
 whole-pixel copy) with INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4, edge-replicated.
 Prints JSON: median ms per frame for each. Used by scripts/bench.mjs when Python with
-OpenCV is present; nothing in the app needs it."""
+OpenCV is present; nothing in the app needs it.
+
+With --serve, it measures only the identity map, once per line read from stdin (printing
+the median ms of 15 runs per line), so the bench can alternate it with its own general-path
+measurement: the two then see the machine at the same moments."""
 import json, statistics, sys, time
 import cv2
 import numpy as np
@@ -15,6 +19,20 @@ img = (np.arange(side * side * 4, dtype=np.uint32) * 7 % 251).astype(np.uint8).r
 ys, xs = np.mgrid[0:side, 0:side].astype(np.float32)
 mx = xs + 0.3 + 0.2 * np.sin(ys / 50)
 my = ys + 0.4 + 0.2 * np.cos(xs / 40)
+if "--serve" in sys.argv:
+    def identity_ms():
+        times = []
+        for _ in range(15):
+            t = time.perf_counter()
+            cv2.remap(img, xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+            times.append((time.perf_counter() - t) * 1000)
+        return statistics.median(times)
+    for _ in range(3):
+        cv2.remap(img, xs, ys, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    print(json.dumps({"opencv": cv2.__version__}), flush=True)
+    for line in sys.stdin:
+        print(json.dumps(identity_ms()), flush=True)
+    sys.exit(0)
 out = {"opencv": cv2.__version__, "side": side}
 for name, interp, (ax, ay) in [("identityLinear", cv2.INTER_LINEAR, (xs, ys)), ("linear", cv2.INTER_LINEAR, (mx, my)), ("cubic", cv2.INTER_CUBIC, (mx, my)), ("lanczos4", cv2.INTER_LANCZOS4, (mx, my))]:
     for _ in range(3):
