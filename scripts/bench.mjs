@@ -1,6 +1,8 @@
 #!/usr/bin/env node
 // npm run bench [-- --json FILE] [-- --only PARTS]: speed and size figures, measured in one run on this
 // machine, printed as tables. Medians of repeated runs after warm-up. Nothing here is a test.
+// One file of about 900 lines: every figure comes from the same run and shares its helpers
+// (the photo, the anchors, the timing, the page's hooks), and each part says what it measures.
 import { execFileSync, spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, readdirSync, statSync, writeFileSync, mkdtempSync } from 'node:fs';
 import { cpus, tmpdir } from 'node:os';

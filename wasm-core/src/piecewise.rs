@@ -1,4 +1,6 @@
-//! Piecewise affine warp (the paper's "linear piecewise polynomial").
+//! Piecewise affine warp (the paper's "linear piecewise polynomial"). About 400 lines, a
+//! third of them tests: the span maps, the band order and the tests that check the fast
+//! paths' promises (every tap inside, the same pixels in either order) belong beside them.
 //!
 //! The source anchors' Delaunay mesh is carried to the destination positions; each
 //! destination triangle is rasterised (`raster.rs`, exactly: two triangles that share an
