@@ -190,8 +190,8 @@ impl<'m> Piecewise<'m> {
     /// still shows: the same pixels. Where no two triangles share a pixel (they cover the
     /// frame and none folds, so each pixel is exactly one's), they go left to right instead,
     /// by their centroids: each then starts beside the one before it, in the rows of the
-    /// photo and of the frame the cache holds (a 12×12 wave at 1024², bilinear: 10–15 %
-    /// faster than in the mesh's order, frames alternated in one engine; bicubic 5 %).
+    /// photo and of the frame the cache holds (a 12×12 wave at 1024², bilinear: 7–15 %
+    /// faster than in the mesh's order, frames alternated in one engine; bicubic 4–6 %).
     fn draw_moving(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
         const BAND: u32 = 16;
         let mut spans: Vec<(usize, i64, i64)> = (0..self.dst_tris.len())
