@@ -105,7 +105,7 @@ proptest! {
         let src = spread(w, h, n, &jitter);
         if warper.set_anchors(&src, &vec![None; n]).is_ok() {
             if warper.render(&src).is_ok() {
-                prop_assert!(warper.output() == &img.data()[..], "{} changed the photo for the identity pose", m.name());
+                prop_assert!(warper.output() == img.data(), "{} changed the photo for the identity pose", m.name());
             }
         }
     }
