@@ -817,10 +817,8 @@ console.log(`resampling kernels in the wasm: ${results.kernel}`);
   if (cv) {
     const pc = results.filters.find((r) => r.method === 'piecewise' && r.filter === 'bicubic').ms;
     console.log(`OpenCV ${cv.opencv} remap 1024² (one thread, fractional map): linear ${cv.linear.toFixed(2)} ms, cubic ${cv.cubic.toFixed(2)} ms, lanczos4 ${cv.lanczos4.toFixed(2)} ms; piecewise bicubic ÷ remap cubic = ${(pc / cv.cubic).toFixed(2)}`);
-    const hard = results.core.find((r) => r.method === 'piecewise†');
     const g = results.generalPath;
-    if (hard && g) console.log(`the general path: piecewise† ${g.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${g.remapIdentityMs.toFixed(2)} ms, medians of five rounds alternated: ${(g.ms / g.remapIdentityMs).toFixed(2)} × (target ≤ 1; per round ${g.rounds.map((r) => (r.ms / r.remapMs).toFixed(2)).join(' / ')})`);
-    else if (hard && cv.identityLinear) console.log(`the general path: piecewise† ${hard.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${cv.identityLinear.toFixed(2)} ms: ${(hard.ms / cv.identityLinear).toFixed(2)} × (target ≤ 1)`);
+    if (g) console.log(`the general path: piecewise† ${g.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${g.remapIdentityMs.toFixed(2)} ms, medians of five rounds alternated: ${(g.ms / g.remapIdentityMs).toFixed(2)} × (target ≤ 1; per round ${g.rounds.map((r) => (r.ms / r.remapMs).toFixed(2)).join(' / ')})`);
   } else console.log('OpenCV remap baseline: not run (python3 with OpenCV not found: pip install opencv-python-headless)');
 }
 console.log(`CLI PNG encoding (pngjs) of a warped 1024² frame: ${results.pngEncodeMs.toFixed(0)} ms (the warp itself ${results.pngWarpMs.toFixed(1)} ms): a 1000-frame folder at 1024² spends about ${(results.pngEncodeMs).toFixed(0)} s encoding`);

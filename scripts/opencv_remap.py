@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""Benchmark baseline: OpenCV's remap on a 1024x1024 RGBA frame, one thread: through the
-identity map (float32 maps, INTER_LINEAR: the baseline the general piecewise path is held
-to), and through a map that moves every pixel by a fraction of a pixel (nothing is a
-whole-pixel copy) with INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4, edge-replicated.
+"""Benchmark baseline: OpenCV's remap on a 1024x1024 RGBA frame, one thread, through a map
+that moves every pixel by a fraction of a pixel (nothing is a whole-pixel copy) with
+INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4, edge-replicated.
 Prints JSON: median ms per frame for each. Used by scripts/bench.mjs when Python with
 OpenCV is present; nothing in the app needs it.
 
-With --serve, it measures only the identity map, once per line read from stdin (printing
+With --serve, it measures only the identity map (float32 maps, INTER_LINEAR: the baseline
+the general piecewise path is held to), once per line read from stdin (printing
 the median ms of 15 runs per line), so the bench can alternate it with its own general-path
 measurement: the two then see the machine at the same moments."""
 import json, statistics, sys, time
@@ -34,7 +34,7 @@ if "--serve" in sys.argv:
         print(json.dumps(identity_ms()), flush=True)
     sys.exit(0)
 out = {"opencv": cv2.__version__, "side": side}
-for name, interp, (ax, ay) in [("identityLinear", cv2.INTER_LINEAR, (xs, ys)), ("linear", cv2.INTER_LINEAR, (mx, my)), ("cubic", cv2.INTER_CUBIC, (mx, my)), ("lanczos4", cv2.INTER_LANCZOS4, (mx, my))]:
+for name, interp, (ax, ay) in [("linear", cv2.INTER_LINEAR, (mx, my)), ("cubic", cv2.INTER_CUBIC, (mx, my)), ("lanczos4", cv2.INTER_LANCZOS4, (mx, my))]:
     for _ in range(3):
         cv2.remap(img, ax, ay, interp, borderMode=cv2.BORDER_REPLICATE)
     times = []

@@ -194,24 +194,24 @@ impl<'m> Piecewise<'m> {
     /// faster than in the mesh's order, frames alternated in one engine; bicubic 4–6 %).
     fn draw_moving(&self, img: &RgbaImage, out: &mut [u8], filter: Filter) {
         const BAND: u32 = 16;
-        let mut spans: Vec<(usize, i64, i64)> = (0..self.dst_tris.len())
+        // Each moving triangle with its rows and its centroid's x (3×).
+        let mut spans: Vec<(usize, i64, i64, f64)> = (0..self.dst_tris.len())
             .filter(|&t| !self.still[t] && self.affines[t].is_some())
             .map(|t| {
                 let d = &self.dst_tris[t];
                 let lo = d.iter().map(|p| p.y).fold(f64::MAX, f64::min).floor() as i64;
                 let hi = d.iter().map(|p| p.y).fold(f64::MIN, f64::max).ceil() as i64;
-                (t, lo, hi)
+                (t, lo, hi, d.iter().map(|p| p.x).sum::<f64>())
             })
             .collect();
         if self.covers && self.folded.is_empty() {
-            let x3 = |t: usize| self.dst_tris[t].iter().map(|p| p.x).sum::<f64>();
-            spans.sort_by(|a, b| x3(a.0).total_cmp(&x3(b.0)));
+            spans.sort_by(|a, b| a.3.total_cmp(&b.3));
         }
         let (first, last) = self.rows;
         let mut y = first;
         while y < last {
             let band = (y, (y + BAND).min(last));
-            for &(t, lo, hi) in &spans {
+            for &(t, lo, hi, _) in &spans {
                 if hi >= band.0 as i64 && lo < band.1 as i64 {
                     self.draw_in(t, band, img, out, filter, |_, _, _| {});
                 }
