@@ -36,21 +36,28 @@ pub fn still_sigmas(src: &[DVec2], dst: &[DVec2], sigma: &[f64]) -> Vec<f64> {
 /// report stay). Returns the fold pixels left and how many triangles were redrawn.
 pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst: &[DVec2], img: &RgbaImage, out: &mut [u8], fold_mask: &mut [u8], filter: Filter, rows: (u32, u32)) -> (u32, u32, Option<(u32, u32, u32, u32)>) {
     let (w, h) = (img.width, img.height);
-    let count = |m: &[u8]| m.iter().filter(|&&v| v != 0).count() as u32;
+    // Every fold mark lies in this box: the triangles and the count look nowhere else (a
+    // whole-frame scan of the mask per triangle cost 0.7 ms of a 5 ms frame at 1024²).
+    let Some(marks) = marked_box(fold_mask, w, rows) else { return (0, 0, None) };
+    let count = |m: &[u8]| {
+        let (x0, y0, x1, y1) = marks;
+        (y0..=y1).map(|y| m[(y * w + x0) as usize..=(y * w + x1) as usize].iter().map(|&v| (v != 0) as u32).sum::<u32>()).sum::<u32>()
+    };
     let pw = Piecewise::new(mesh, src, dst, w, h).in_rows(rows.0, rows.1);
     if !pw.folded.is_empty() {
         return (count(fold_mask), 0, None);
     }
-    // Triangles with a fold pixel among their pixels.
+    // Triangles with a fold pixel among their pixels (only the marks' rows are rasterised).
     let which: Vec<bool> = mesh
         .triangles
         .iter()
         .enumerate()
         .map(|(t, tri)| {
             let mut hit = false;
-            raster_spans_in(tri.map(|i| dst[i as usize]), mesh.outer[t], w, rows, |y, x0, x1| {
+            raster_spans_in(tri.map(|i| dst[i as usize]), mesh.outer[t], w, (marks.1, marks.3 + 1), |y, x0, x1| {
+                let (x0, x1) = (x0.max(marks.0), x1.min(marks.2));
                 let row = y as usize * w as usize;
-                hit = hit || fold_mask[row + x0 as usize..=row + x1 as usize].iter().any(|&m| m != 0);
+                hit = hit || (x0 <= x1 && fold_mask[row + x0 as usize..=row + x1 as usize].iter().any(|&m| m != 0));
             });
             hit
         })
@@ -63,6 +70,26 @@ pub fn redraw_folds_piecewise(mesh: &Mesh, field: &RbfField, src: &[DVec2], dst:
         drawn = Some(drawn.map_or((x0, y, x1, y), |(a, b, c, d)| (a.min(x0), b.min(y), c.max(x1), d.max(y))));
     }
     (count(fold_mask), which.iter().filter(|&&b| b).count() as u32, drawn)
+}
+
+/// The box (inclusive) holding every nonzero byte of the `w`-wide `mask` in `rows`; None if
+/// none. Rows are tested eight bytes at a time.
+fn marked_box(mask: &[u8], w: u32, rows: (u32, u32)) -> Option<(u32, u32, u32, u32)> {
+    let w = w as usize;
+    let mut found: Option<(u32, u32, u32, u32)> = None;
+    for y in rows.0 as usize..rows.1 as usize {
+        let row = &mask[y * w..(y + 1) * w];
+        let (words, rest) = row.split_at(w - w % 8);
+        let any = words.chunks_exact(8).any(|c| u64::from_ne_bytes(c.try_into().unwrap()) != 0) || rest.iter().any(|&m| m != 0);
+        if !any {
+            continue;
+        }
+        let first = row.iter().position(|&m| m != 0).unwrap_or(0) as u32;
+        let last = row.iter().rposition(|&m| m != 0).unwrap_or(0) as u32;
+        let y = y as u32;
+        found = Some(found.map_or((first, y, last, y), |(a, b, c, _)| (a.min(first), b, c.max(last), y)));
+    }
+    found
 }
 
 /// Where the piecewise map and the RBF map differ by more than this (px) along an edge of the

@@ -77,3 +77,19 @@ fn the_rendered_map_is_the_fitted_map_at_every_pixel() {
     }
     assert!(worst < 0.01, "worst {worst} px");
 }
+
+#[test]
+fn the_marked_box_holds_every_mark_and_no_more() {
+    // 21 wide (two words and five bytes a row), 6 rows; marks in a word, in the tail, alone.
+    let (w, h) = (21u32, 6u32);
+    let mut mask = vec![0u8; (w * h) as usize];
+    assert_eq!(marked_box(&mask, w, (0, h)), None);
+    mask[(2 * w + 9) as usize] = 1;
+    assert_eq!(marked_box(&mask, w, (0, h)), Some((9, 2, 9, 2)));
+    mask[(4 * w + 19) as usize] = 1;
+    mask[(3 * w + 3) as usize] = 1;
+    assert_eq!(marked_box(&mask, w, (0, h)), Some((3, 2, 19, 4)));
+    // Only the rows asked for.
+    assert_eq!(marked_box(&mask, w, (3, 4)), Some((3, 3, 3, 3)));
+    assert_eq!(marked_box(&mask, w, (5, 6)), None);
+}
