@@ -80,6 +80,44 @@ test('dragging an anchor warps near it, not far away (RBF, pins), and undo resto
   expect(changedCount(after, await grey(page))).toBe(0);
 });
 
+test('an anchor dragged onto another, through it, or into a pinned corner stops beside it: no error, the preview keeps up (RBF)', async ({ page }) => {
+  await page.getByLabel('Warp method').selectOption('rbf');
+  await showPose(page);
+  // Everything the alert says from here on.
+  await page.evaluate(() => {
+    const w = window as unknown as { alerts: string[] };
+    w.alerts = [];
+    const el = document.getElementById('alert')!;
+    new MutationObserver(() => { if (!el.hidden && el.textContent) w.alerts.push(el.textContent); }).observe(el, { childList: true, characterData: true, subtree: true, attributes: true });
+  });
+  const alerts = () => page.evaluate(() => (window as unknown as { alerts: string[] }).alerts);
+  // Onto anchor 21's centre, then on through it.
+  const a = await centre(page, 'Anchor 20');
+  const b = await centre(page, 'Anchor 21');
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; i++) await page.mouse.move(a.x + ((b.x - a.x) * i) / 10, a.y + ((b.y - a.y) * i) / 10);
+  await page.waitForTimeout(300);
+  for (let i = 11; i <= 14; i++) await page.mouse.move(a.x + ((b.x - a.x) * i) / 10, a.y + ((b.y - a.y) * i) / 10);
+  await page.mouse.move(b.x, b.y);
+  await page.mouse.up();
+  await showPose(page);
+  const k = await imagePerScreen(page);
+  const [p, q] = [await centre(page, 'Anchor 20'), await centre(page, 'Anchor 21')];
+  const apart = Math.hypot(p.x - q.x, p.y - q.y) * k;
+  expect(apart).toBeGreaterThanOrEqual(0.45);
+  expect(apart).toBeLessThan(1.5);
+  // Another anchor into the top-left corner, where a pin holds the frame, and past the
+  // photo's edge.
+  const box = (await page.getByRole('img', { name: 'Preview' }).boundingBox())!;
+  const o = await centre(page, 'Anchor 1');
+  await drag(page, 'Anchor 1', box.x - 30 - o.x, box.y - 30 - o.y);
+  await showPose(page);
+  expect(await alerts()).toEqual([]);
+  const c = await centre(page, 'Anchor 1');
+  expect(Math.hypot(c.x - box.x, c.y - box.y) * k).toBeLessThan(2);
+});
+
 test('the keyboard moves an anchor, one step per key', async ({ page }) => {
   await showPoseAfterMethod(page);
   const before = await grey(page);

@@ -7,8 +7,9 @@ import { imagePoint, screenPoint } from '../render/view.ts';
 import { Editor, type EditorEvents, type Photo } from './editor.ts';
 
 let validate: (d: RecipeDoc) => void;
+let core: Awaited<ReturnType<typeof loadCoreNode>>;
 beforeAll(async () => {
-  const core = await loadCoreNode();
+  core = await loadCoreNode();
   validate = (d) => core.Recipe.parse(JSON.stringify(d)).free();
 });
 
@@ -83,6 +84,50 @@ describe('Editor', () => {
     expect(e.committed).toBe(before);
     expect((refused as { code?: string }).code).toBe('BAD_RECIPE');
     expect(seen).toEqual(['refused']);
+  });
+
+  it('a dragged anchor slides round another and the pins, never nearer than the engine allows: every frame of the drag renders', () => {
+    const { e } = editorOn();
+    const d0 = e.committed;
+    // The engine's pins, as the render session takes them from its mesh.
+    const gray = new Uint8Array(200 * 200 * 4).fill(128);
+    const engine = () => { const r = core.Recipe.parse(JSON.stringify(e.doc)); const w = r.createWarper(gray); r.free(); w.setMethod('rbf'); return w; };
+    const w0 = engine();
+    const all = w0.allSources();
+    w0.free();
+    for (let i = d0.anchors.length; i < all.length / 2; i++) e.enginePins.push([all[2 * i], all[2 * i + 1]]);
+    expect(e.enginePins).toContainEqual([0, 0]);
+    const failures: string[] = [];
+    // Anchor 1 dragged straight through anchor 0 (80, 80), then into the corner pin (0, 0).
+    const path: Pair[] = [];
+    for (let x = 90; x >= 70; x -= 0.25) path.push([x, 80]);
+    for (let t = 0; t <= 1; t += 0.05) path.push([70 * (1 - t) - 3 * t, 80 * (1 - t) - 3 * t]);
+    for (const [x, y] of path) {
+      e.applyEffects([{ type: 'move', view: 'destination', moves: new Map([[1, [x, y]]]), final: false }]);
+      const p = positionsOf(e.doc, 1);
+      const nearest = Math.min(Math.hypot(p[1][0] - 80, p[1][1] - 80), Math.hypot(p[1][0], p[1][1]));
+      if (nearest < 0.5) failures.push(`at (${x}, ${y}) the anchor is ${nearest.toFixed(3)} px from another`);
+      const w = engine();
+      try { w.render(new Float64Array(p.flat())).free(); } catch (err) { failures.push(`at (${x}, ${y}): ${(err as Error).message}`); } finally { w.free(); }
+    }
+    expect(failures).toEqual([]);
+    // It followed the pointer elsewhere: right beside anchor 0 when the pointer was on it.
+    e.applyEffects([{ type: 'move', view: 'destination', moves: new Map([[1, [80, 80]]]), final: true }]);
+    const p = positionsOf(e.committed, 1)[1];
+    expect(Math.hypot(p[0] - 80, p[1] - 80)).toBeGreaterThanOrEqual(0.5);
+    expect(Math.hypot(p[0] - 80, p[1] - 80)).toBeLessThan(0.6);
+    // In the source pane too: dropped onto another anchor, it is committed beside it, not refused.
+    let refused = false;
+    e.on('refused', () => (refused = true));
+    e.applyEffects([{ type: 'move', view: 'source', moves: new Map([[3, [116, 131]]]), final: true }]);
+    expect(refused).toBe(false);
+    const s = e.committed.anchors[3];
+    expect(Math.hypot(s.x - 116, s.y - 131)).toBeGreaterThanOrEqual(0.5);
+    // Arrow-key nudges keep the distance as well.
+    const before = e.committed.anchors[4];
+    e.nudge('source', 4, s.x - before.x, s.y - before.y, true);
+    const n = e.committed.anchors[4];
+    expect(Math.hypot(n.x - s.x, n.y - s.y)).toBeGreaterThanOrEqual(0.5);
   });
 
   it('selection: only anchors that exist, and deleted anchors leave it', () => {

@@ -8,6 +8,7 @@
 // an element, the worker or storage.
 import { addAnchor, deleteAnchors, moveAnchors, positionsOf, setSigma, sources, type Pair, type RecipeDoc, type Space } from '../editor/document.ts';
 import { History } from '../editor/history.ts';
+import { keepApart } from '../editor/spacing.ts';
 import { Tool, type Effect } from '../editor/tool.ts';
 import type { DetectedFace } from '../face/detect.ts';
 import { shapeExpression, type ExpressionSession } from '../face/shaping.ts';
@@ -100,6 +101,8 @@ export class Editor {
   expression: ExpressionSession | null = null;
   /** Effective sigmas of the anchors as the engine last reported them (rings, hit tests). */
   engineSigmas: ArrayLike<number> = [];
+  /** The frame's pins as the engine placed them (moved anchors keep their distance). */
+  enginePins: Pair[] = [];
   readonly tool: Tool;
 
   constructor(start: Project, private readonly validate: Validate) {
@@ -322,7 +325,16 @@ export class Editor {
     const moves = new Map<number, Pair>([[id, [pos[id][0] + dx, pos[id][1] + dy]]]);
     const m = d.anchors[id].mirror;
     if (m !== undefined && !alone) moves.set(m, [pos[m][0] - dx, pos[m][1] + dy]);
-    this.commit(moveAnchors(d, view, moves, this.poseKey(d)));
+    this.commit(this.moved(view, moves));
+  }
+
+  /** The committed document with `moves` made in `view`: the anchors kept on the photo and
+   * apart (editor/spacing.ts). */
+  private moved(view: Space, moves: Map<number, Pair>): RecipeDoc {
+    const d = this.committed;
+    const { width: w, height: h } = this.photo;
+    for (const [id, [x, y]] of moves) moves.set(id, [Math.min(w - 1, Math.max(0, x)), Math.min(h - 1, Math.max(0, y))]);
+    return moveAnchors(d, view, keepApart(moves, this.positions(view, d), this.enginePins, w, h), this.poseKey(d));
   }
 
   /** Change the sigma of the selected anchors by `factor`, live (commit with `commitLive`). */
@@ -349,10 +361,7 @@ export class Editor {
           break;
         }
         case 'move': {
-          // Anchors stay on the photo.
-          const { width: w, height: h } = this.photo;
-          for (const [id, [x, y]] of e.moves) e.moves.set(id, [Math.min(w - 1, Math.max(0, x)), Math.min(h - 1, Math.max(0, y))]);
-          const next = moveAnchors(this.committed, e.view, e.moves, this.poseKey(this.committed));
+          const next = this.moved(e.view, e.moves);
           if (e.final) this.commit(next);
           else this.preview(next);
           break;

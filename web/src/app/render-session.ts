@@ -155,7 +155,7 @@ export class RenderSession {
     const v = this.editor.frameKey;
     const frame = this.renderLatest({ positions: new Float64Array(positionsOf(d, this.editor.poseKey(d)).flat()), t: this.editor.mix }, false);
     this.catchingUp = Promise.all([sent, loaded, frame]).then(([, { mesh }, f]) => {
-      this.meshIs(mesh);
+      this.meshIs(mesh, d.anchors.length);
       if (!f) return;
       this.showing = 'pose';
       this.lastFrame = f;
@@ -208,9 +208,13 @@ export class RenderSession {
   }
 
   /** The engine's mesh and sigmas for the recipe just loaded. */
-  private meshIs(mesh: MeshInfo): void {
+  private meshIs(mesh: MeshInfo, anchors: number): void {
     this.mesh = mesh;
     this.editor.engineSigmas = mesh.sigmas;
+    // The engine lists the pins after the document's anchors.
+    const all = mesh.allSources;
+    this.editor.enginePins = [];
+    for (let i = anchors; i < all.length / 2; i++) this.editor.enginePins.push([all[2 * i], all[2 * i + 1]]);
     this.emit('mesh', {});
   }
 
@@ -221,7 +225,7 @@ export class RenderSession {
     this.appliedKey = key;
     try {
       const { mesh } = await this.pool.loadRecipe(JSON.stringify(d));
-      this.meshIs(mesh);
+      this.meshIs(mesh, d.anchors.length);
     } catch (e) {
       this.appliedKey = '';
       throw e;

@@ -3,7 +3,7 @@ import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCoreNode } from './node.js';
-import { MAX_KEYFRAMES, MAX_RECIPE_BYTES } from './limits.ts';
+import { MAX_KEYFRAMES, MAX_RECIPE_BYTES, MIN_ANCHOR_SPACING } from './limits.ts';
 
 type Core = Awaited<ReturnType<typeof loadCoreNode>>;
 let core: Core;
@@ -168,6 +168,12 @@ describe('Recipe', () => {
     const withPoses = (n: number) => JSON.stringify({ ...doc, keyframes: [doc.keyframes[0], ...Array.from({ length: n - 1 }, () => ({ ...pose, duration: 0.01, hold: 0 }))] });
     expect(() => core.Recipe.parse(withPoses(MAX_KEYFRAMES)).free()).not.toThrow();
     expect(() => core.Recipe.parse(withPoses(MAX_KEYFRAMES + 1))).toThrow(expect.objectContaining({ code: 'BAD_RECIPE', message: expect.stringContaining(`1 to ${MAX_KEYFRAMES} keyframes`) }));
+  });
+
+  it('keeps anchors as far apart as the page says (core/limits.ts): at the distance drawn, a little under it refused', () => {
+    const doc = (gap: number) => JSON.stringify({ format: 'facewarp-recipe', version: 1, image: { width: 64, height: 64 }, anchors: [{ x: 20, y: 20 }, { x: 20 + gap, y: 20 }, { x: 30, y: 40 }], keyframes: [{ name: 'neutral' }] });
+    expect(() => core.Recipe.parse(doc(MIN_ANCHOR_SPACING)).free()).not.toThrow();
+    expect(() => core.Recipe.parse(doc(MIN_ANCHOR_SPACING * 0.98))).toThrow(expect.objectContaining({ code: 'BAD_RECIPE', message: expect.stringContaining(`at least ${MIN_ANCHOR_SPACING} px apart`) }));
   });
 
   it('reads the sample and interpolates between keyframes', () => {

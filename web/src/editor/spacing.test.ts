@@ -1,0 +1,44 @@
+import { describe, expect, it } from 'vitest';
+import type { Pair } from './document.ts';
+import { ANCHOR_GAP, keepApart } from './spacing.ts';
+
+const dist = (a: Pair, b: Pair) => Math.hypot(a[0] - b[0], a[1] - b[1]);
+
+describe('keepApart', () => {
+  const still: Pair[] = [[10, 10], [20, 10], [15, 18]];
+
+  it('leaves a move alone when nothing is near', () => {
+    const moves = new Map<number, Pair>([[1, [30, 30]]]);
+    expect(keepApart(moves, still, [], 100, 100).get(1)).toEqual([30, 30]);
+  });
+
+  it('pushes a moved anchor straight out from the one it comes near, to just past the minimum', () => {
+    const got = keepApart(new Map([[1, [10.2, 10]]]), still, [], 100, 100).get(1)!;
+    expect(got[1]).toBeCloseTo(10, 9);
+    expect(got[0]).toBeCloseTo(10 + ANCHOR_GAP, 9);
+    // Landing exactly on it: pushed towards the photo's centre.
+    const on = keepApart(new Map([[1, [10, 10]]]), still, [], 100, 100).get(1)!;
+    expect(dist(on, [10, 10])).toBeCloseTo(ANCHOR_GAP, 9);
+    expect(on[0]).toBeGreaterThan(10);
+    expect(on[1]).toBeGreaterThan(10);
+  });
+
+  it('keeps clear of pins and of other moved anchors (mirror partners meeting), and stays on the photo', () => {
+    const pins: Pair[] = [[0, 0], [99, 0]];
+    const corner = keepApart(new Map([[2, [0, 0]]]), still, pins, 100, 100).get(2)!;
+    expect(dist(corner, [0, 0])).toBeGreaterThanOrEqual(0.5);
+    expect(corner[0]).toBeGreaterThanOrEqual(0);
+    expect(corner[1]).toBeGreaterThanOrEqual(0);
+    const both = keepApart(new Map<number, Pair>([[0, [15, 12]], [1, [15.1, 12]]]), still, pins, 100, 100);
+    expect(dist(both.get(0)!, both.get(1)!)).toBeGreaterThanOrEqual(0.5);
+  });
+
+  it('pushed from one neighbour onto another, it ends clear of both', () => {
+    // Two anchors 1 px apart; a move between them.
+    const pair: Pair[] = [[50, 50], [51, 50], [0, 0]];
+    const got = keepApart(new Map([[2, [50.5, 50]]]), pair, [], 100, 100).get(2)!;
+    expect(dist(got, pair[0])).toBeGreaterThan(0.5);
+    expect(dist(got, pair[1])).toBeGreaterThan(0.5);
+    expect(dist(got, [50.5, 50])).toBeLessThan(0.15);
+  });
+});
