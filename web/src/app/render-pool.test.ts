@@ -1,5 +1,9 @@
-import { describe, expect, it } from 'vitest';
-import { balance, costCurve, type CostCurve } from './render-pool.ts';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCoreNode } from '../core/node.js';
+import type { RenderClient } from '../worker/client.ts';
+import type { FrameResult } from '../worker/protocol.ts';
+import type { Photo } from './editor.ts';
+import { balance, costCurve, RenderPool, WHOLE_AFTER_FOLD, type CostCurve } from './render-pool.ts';
 
 describe('balancing the bands of a frame between render workers', () => {
   it('moves the cut toward the band that took longer, so both take about as long', () => {
@@ -57,5 +61,44 @@ describe('balancing the bands of a frame between render workers', () => {
     expect(balance([0, 512, 1024], [9, 1], [[0, 0], [100, 0.95], [1024, 1]])).toEqual(alone);
     // One that agrees moves it: half the time above row 200 (of the 0.9 above 512).
     expect(balance([0, 512, 1024], [9, 1], [[0, 0], [200, 0.5], [1024, 1]])[1]).toBe(200);
+  });
+});
+
+describe('the render pool', () => {
+  beforeAll(async () => {
+    await loadCoreNode();
+  });
+
+  it('after a band came back whole (it folded), draws the next frames whole on one worker, then tries bands again', async () => {
+    const side = 64;
+    let folding = false;
+    const calls: string[] = [];
+    const fake = (i: number) => ({
+      render: async (_pose: unknown, _preview: boolean, _session: number, rows?: [number, number], into?: ArrayBuffer): Promise<FrameResult> => {
+        calls.push(`${i}:${rows ? 'band' : 'whole'}`);
+        // Worker 0's band holds the fold: it draws the whole frame and sends it whole.
+        const whole = !rows || (i === 0 && folding);
+        return { ...(whole ? {} : { rows }), width: side, height: side, pixels: into ?? new ArrayBuffer(side * side * 4), foldedTriangles: new Uint32Array(0), foldPixels: 0, condition: 1, illConditioned: false, secondPhotoFolds: 0, preview: false, renderMs: 6 };
+      },
+      setPhoto: async () => {},
+      loadRecipe: async () => ({}),
+      terminate: () => {},
+    }) as unknown as RenderClient;
+    let next = 0;
+    const pool = new RenderPool(() => fake(next++), 2, 0);
+    const photo: Photo = { name: 'p.png', width: side, height: side, data: new Uint8ClampedArray(side * side * 4) };
+    await pool.setPhoto(photo);
+    pool.start();
+    const frame = async () => {
+      calls.length = 0;
+      await pool.render({ positions: new Float64Array(0) }, false, { method: 'rbf', morph: false });
+      return calls.join(' ');
+    };
+    expect(await frame()).toBe('0:band 1:band');
+    folding = true;
+    expect(await frame()).toBe('0:band 1:band');
+    for (let k = 0; k < WHOLE_AFTER_FOLD; k++) expect(await frame(), `frame ${k} after the fold`).toBe('0:whole');
+    folding = false;
+    expect(await frame()).toBe('0:band 1:band');
   });
 });

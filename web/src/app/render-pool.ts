@@ -77,6 +77,12 @@ export interface FrameContext {
   alone?: boolean;
 }
 
+/** Frames drawn whole by one worker after a band came back whole (it folded): a drag's
+ * next frames fold as a rule, and a fold in bands costs its band and then the whole frame
+ * (measured in Node at 1024², RBF, a lip dragged almost onto its neighbour: the band holding
+ * the fold 6.4 ms, the frame drawn whole 4.1). */
+export const WHOLE_AFTER_FOLD = 8;
+
 export class RenderPool {
   /** Worker 0. */
   first: RenderClient;
@@ -103,6 +109,8 @@ export class RenderPool {
   private bandMethods: Set<string> | null = null;
   /** Frame buffers the page is done with, drawn into again (frame-buffers.ts). */
   private readonly buffers = new FrameBuffers();
+  /** Frames still to draw whole since a band drew the whole frame (`WHOLE_AFTER_FOLD`). */
+  private wholeFrames = 0;
 
   constructor(
     private readonly connect: () => RenderClient,
@@ -186,6 +194,10 @@ export class RenderPool {
     const parts = await Promise.all(this.all.map((c, i) => c.render(pose, preview, 0, [cuts[i], cuts[i + 1]], this.buffers.take(bytes))));
     const full = parts.find((f) => !f.rows);
     if (full) {
+      // A band that folds draws the whole frame after its band (an RBF fold's repair): the
+      // next frames of the pose, folding too as a rule, are drawn whole by one worker from
+      // the start, and bands tried again after them.
+      this.wholeFrames = WHOLE_AFTER_FOLD;
       for (const f of parts) if (f !== full) this.buffers.give(f.pixels);
       return full;
     }
@@ -234,6 +246,10 @@ export class RenderPool {
     // frames take 0.5–0.7 of one worker's time in bands; light ones gain less than the
     // messages and the putting together cost.
     if (!this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || ctx.alone) return true;
+    if (this.wholeFrames > 0 && !ctx.force) {
+      this.wholeFrames--;
+      return true;
+    }
     const gains = ctx.force || this.bandFromMs <= 0 || this.engineMs >= this.bandFromMs;
     this.bandMethods ??= new Set(methods().filter((m) => m.bands).map((m) => m.name));
     return !gains || !this.bandMethods.has(ctx.method);
