@@ -21,6 +21,7 @@ impl Mat {
     pub fn set(&mut self, i: usize, j: usize, v: f64) {
         self.a[i * self.n + j] = v;
     }
+    #[cfg(test)]
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         (0..self.n).map(|i| (0..self.n).map(|j| self.at(i, j) * x[j]).sum()).collect()
     }
@@ -91,6 +92,7 @@ impl Lu {
     }
 
     /// Solve Aᵀ x = b.
+    #[cfg(test)]
     pub fn solve_transposed(&self, b: &[f64]) -> Vec<f64> {
         let n = self.n;
         let a = &self.lu;
@@ -120,6 +122,11 @@ impl Lu {
 
 /// 2-norm condition number estimate: power iteration on AᵀA for the largest singular
 /// value, inverse iteration (through the LU factors) for the smallest.
+///
+/// An estimate (to 0.1 %), so its sums need not run in one order: each is four running
+/// sums (`dot`) and the triangular solves go column by column (`axpy`), which lets the
+/// processor overlap them. (Summed one term after another, every addition waited for the
+/// one before: 0.29 ms of an RBF fit's 0.47 at 80 anchors, every frame and every band.)
 pub fn condition(m: &Mat, lu: &Lu) -> f64 {
     let n = m.n;
     if n == 0 {
@@ -134,12 +141,13 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
         }
         t
     };
+    let mul = |a: &Mat, x: &[f64]| -> Vec<f64> { a.a.chunks_exact(n).map(|row| dot(row, x)).collect() };
     let start: Vec<f64> = (0..n).map(|i| 1.0 + 0.01 * (i % 7) as f64).collect();
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = |v: &[f64]| dot(v, v).sqrt();
     let mut v = start.clone();
     let mut smax2 = 0.0;
     for _ in 0..30 {
-        let w = mt.mul_vec(&m.mul_vec(&v));
+        let w = mul(&mt, &mul(m, &v));
         let nw = norm(&w);
         if nw == 0.0 || !nw.is_finite() {
             break;
@@ -155,7 +163,7 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
     let mut v = start;
     let mut inv_smin2 = 0.0;
     for _ in 0..30 {
-        let w = lu.solve(&lu.solve_transposed(&v));
+        let w = lu.solve_columns(lu.solve_transposed_columns(v.clone()));
         let nw = norm(&w);
         if !nw.is_finite() || nw == 0.0 {
             return f64::INFINITY;
@@ -168,6 +176,67 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
         }
     }
     (smax2 * inv_smin2).sqrt()
+}
+
+/// Σ a·b as four running sums (independent additions the processor overlaps).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (mut s, n) = ([0.0f64; 4], a.len().min(b.len()));
+    let (a4, b4) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
+    let (ra, rb) = (a4.remainder(), b4.remainder());
+    for (x, y) in a4.zip(b4) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
+}
+
+/// y −= f · x, element by element (no sum: the compiler vectorises it).
+fn axpy(y: &mut [f64], f: f64, x: &[f64]) {
+    for (a, b) in y.iter_mut().zip(x) {
+        *a -= f * b;
+    }
+}
+
+impl Lu {
+    /// `solve`, with its sums in another order (`condition`'s estimate; the weights use
+    /// `solve`): the forward pass as dot products, the backward one column by column.
+    fn solve_columns(&self, b: Vec<f64>) -> Vec<f64> {
+        let n = self.n;
+        let a = &self.lu;
+        let mut x: Vec<f64> = self.perm.iter().map(|&p| b[p]).collect();
+        for i in 1..n {
+            x[i] -= dot(&a[i * n..i * n + i], &x[..i]);
+        }
+        for i in (0..n).rev() {
+            x[i] = (x[i] - dot(&a[i * n + i + 1..i * n + n], &x[i + 1..])) / a[i * n + i];
+        }
+        x
+    }
+
+    /// `solve_transposed`, column by column: each solved unknown taken out of the rest at
+    /// once (rows of the factors, contiguous), not each unknown's sum down a column.
+    fn solve_transposed_columns(&self, mut z: Vec<f64>) -> Vec<f64> {
+        let n = self.n;
+        let a = &self.lu;
+        // Uᵀ z = b: z[k] is final once divided; the rows below lose its share.
+        for k in 0..n {
+            z[k] /= a[k * n + k];
+            let (head, tail) = z.split_at_mut(k + 1);
+            axpy(tail, head[k], &a[k * n + k + 1..k * n + n]);
+        }
+        // Lᵀ y = z (unit diagonal), from the last unknown up.
+        for k in (0..n).rev() {
+            let (head, tail) = z.split_at_mut(k);
+            axpy(head, tail[0], &a[k * n..k * n + k]);
+        }
+        let mut x = vec![0.0; n];
+        for (i, &p) in self.perm.iter().enumerate() {
+            x[p] = z[i];
+        }
+        x
+    }
 }
 
 /// Solve A x = b (A row-major n×n). None if singular.
@@ -214,6 +283,33 @@ mod tests {
         // Symmetric: eigenvalues 1.2679, 3, 4.7321 → condition 3.732.
         assert!((condition(&m, &lu) - 3.7320508).abs() < 1e-4);
         assert!(Lu::factor(&Mat { n: 2, a: vec![1.0, 1.0, 1.0, 1.0] }).is_none());
+    }
+
+    #[test]
+    fn the_estimates_solves_are_the_solves() {
+        // A non-symmetric 11×11 system that needs pivoting (11: the four-wide sums' tails).
+        let n = 11;
+        let mut seed = 3u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let m = Mat { n, a: (0..n * n).map(|k| rnd() + if k % (n + 1) == 0 { 0.3 } else { 0.0 }).collect() };
+        let lu = Lu::factor(&m).unwrap();
+        let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+        for (u, v) in lu.solve_columns(b.clone()).iter().zip(lu.solve(&b)) {
+            assert!((u - v).abs() < 1e-9 * v.abs().max(1.0), "{u} against {v}");
+        }
+        for (u, v) in lu.solve_transposed_columns(b.clone()).iter().zip(lu.solve_transposed(&b)) {
+            assert!((u - v).abs() < 1e-9 * v.abs().max(1.0), "{u} against {v}");
+        }
+        // A permuted diagonal: singular values 1 … 40, condition 40.
+        let mut d = Mat::zeros(4);
+        for (i, (j, v)) in [(2, 40.0), (0, 1.0), (3, 7.0), (1, 3.0)].into_iter().enumerate() {
+            d.set(i, j, v);
+        }
+        let lud = Lu::factor(&d).unwrap();
+        assert!((condition(&d, &lud) - 40.0).abs() < 0.04, "{}", condition(&d, &lud));
     }
 
     #[test]
