@@ -120,6 +120,9 @@ async function main(messages: Messages): Promise<void> {
   });
   await session.settled();
   mark('first');
+  // On the screen before the rest of the page is built: built straight after it, the
+  // frame's paint waited behind the build (measured: drawn at 414 ms, painted at 527).
+  await new Promise<void>((painted) => afterPaint(painted));
 
   overlaysPanel(app);
   chipsPanel(app);
