@@ -495,20 +495,31 @@ async function browserBench() {
     await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
     // The first warped frame after navigation, and when each step before it finished: the
     // median of five fresh visits (a new browser profile each: nothing cached but the HTTP
-    // cache's own).
+    // cache's own), alternated with five the test driver watches as they boot. Playwright's
+    // first wait for a selector or a function puts its own script into the page (a 330 KB
+    // evaluation, 30–40 ms of the page's thread in a trace, there just before the render
+    // worker was created); a person's browser has none. So the figure is read from visits
+    // left alone until they are done (the boot's marks are times on the page's clock, read
+    // afterwards), and the watched ones are printed beside it (measured, ten of each
+    // alternated: the first frame 372 ms left alone, 384 watched).
     {
-      const visits = [];
-      for (let k = 0; k < 5; k++) {
+      const quiet = [];
+      const watched = [];
+      for (let k = 0; k < 10; k++) {
         const c = await browser.newContext();
         const p = await c.newPage();
-        await p.goto('http://127.0.0.1:4173/');
+        if (k % 2 === 0) {
+          await p.goto('http://127.0.0.1:4173/', { waitUntil: 'commit' });
+          await new Promise((r) => setTimeout(r, 3000));
+        } else await p.goto('http://127.0.0.1:4173/');
         await p.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
         await p.waitForFunction(() => window.__facewarp.boot.shown !== undefined);
-        visits.push(await p.evaluate(() => window.__facewarp.boot));
+        (k % 2 === 0 ? quiet : watched).push(await p.evaluate(() => window.__facewarp.boot));
         await c.close();
       }
-      visits.sort((a, b) => a.firstFrame - b.firstFrame);
-      results.browser.boot = visits[2];
+      for (const v of [quiet, watched]) v.sort((a, b) => a.firstFrame - b.firstFrame);
+      results.browser.boot = quiet[2];
+      results.browser.bootWatched = watched[2];
     }
     results.browser.firstFrameMs = results.browser.boot.firstFrame;
     // A 1024×1024 photo at the default working size, then a 3-second scripted drag.
@@ -837,7 +848,7 @@ console.log(`first load, app JS + wasm: ${((results.sizes.firstJsGzip + results.
 {
   const b = results.browser.boot ?? {};
   const at = (k) => (b[k] === undefined ? '?' : b[k].toFixed(0));
-  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, first frame ${at('firstFrame')}, painted by ${at('shown')}, the rest of the page built after it ${at('built')}`);
+  console.log(`\nheadless Chromium: first warped frame ${results.browser.firstFrameMs?.toFixed(0)} ms after navigation (median of 5 fresh visits left alone while they boot; target ≤ 500). Steps, ms after navigation: the app's script runs ${at('main')}, engine ready on the page ${at('core')}, in the worker ${at('worker')}, project read and its photo decoded ${at('project')}, first frame ${at('firstFrame')}, painted by ${at('shown')}, the rest of the page built after it ${at('built')}. Visits the test driver watched while they booted (its script in the page): first frame ${results.browser.bootWatched?.firstFrame?.toFixed(0)} ms, painted by ${results.browser.bootWatched?.shown?.toFixed(0)}`);
 }
 const sizesOf = (o) => Object.entries(o ?? {}).map(([k, n]) => `${n} at ${k}`).join(', ');
 for (const m of ['piecewise', 'rbf']) console.log(`  drag at 1024×1024: ${m} ${results.browser[`dragFps_${m}`]?.toFixed(1)} frames/s shown (target ≥ 60; the first ${results.browser[`dragFirstMs_${m}`]?.toFixed(0)} ms after the first move; ${results.browser[`dragDrawn_${m}`]?.toFixed(1)} drawn and ${results.browser[`dragPointerEvents_${m}`]?.toFixed(0)} pointer moves/s; previews shown: ${sizesOf(results.browser[`dragSizes_${m}`])})`);

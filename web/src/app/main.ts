@@ -3,6 +3,8 @@
 // bind the commands, and play.
 // First, so the sample's files are asked for before the rest is evaluated (sample-files.ts).
 import './sample-files.ts';
+// Then the first render worker, started at once (early-worker.ts).
+import { appWorker } from './early-worker.ts';
 import { loadCore, Recipe } from '../core/index.ts';
 import wasmUrl from '../core/wasm-url.ts';
 import { pngOf } from '../photo/png.ts';
@@ -15,24 +17,9 @@ import { Editor, type Project } from './editor.ts';
 import { Messages } from './messages.ts';
 import { registerOffline } from './offline.ts';
 import { openSample, openSaved } from './open.ts';
-import { hintsPanel } from './panels/hints.ts';
-import { foldsPanel } from './panels/folds.ts';
-import { cameraPanel } from './panels/camera.ts';
-import { chipsPanel } from './panels/chips.ts';
-import { exportPanel } from './panels/export.ts';
-import { facePanel } from './panels/face.ts';
-import { inspectorPanel } from './panels/inspector.ts';
-import { morphPanel } from './panels/morph.ts';
-import { overlaysPanel } from './panels/overlays.ts';
-import { photoPanel } from './panels/photo.ts';
-import { timelinePanel } from './panels/timeline.ts';
 import { viewportPanel } from './panels/viewport.ts';
 import { RenderSession } from './render-session.ts';
 
-/** The app's worker, bundled beside the app by Vite (its export code loads on export).
- * Only the app names it: a module the widget imports must not, or the widget's bundle
- * would carry it. */
-const appWorker = () => new Worker(new URL('../worker/render.worker.ts', import.meta.url), { type: 'module' });
 
 /**
  * The render pool's settings: how many workers may draw a frame (each a band of its rows),
@@ -70,6 +57,9 @@ async function main(messages: Messages): Promise<void> {
   });
   const boot: Record<string, number> = { main: performance.now() };
   const mark = (k: string) => (boot[k] = performance.now());
+  // The other panels' code, fetched meanwhile and evaluated when it comes (this thread
+  // waits for the engines then), built after the first frame.
+  const later = import('./later-panels.ts');
   // All at once: the engine compiles (here and in the worker) while the project is read and
   // its photo decoded.
   const core = Promise.all([loadCore(wasmUrl).then(() => mark('core')), session.whenReady().then(() => mark('worker'))]);
@@ -123,6 +113,7 @@ async function main(messages: Messages): Promise<void> {
   // On the screen before the rest of the page is built: built straight after it, the
   // frame's paint waited behind the build (measured: drawn at 414 ms, painted at 527).
   await new Promise<void>((painted) => afterPaint(painted));
+  const { overlaysPanel, chipsPanel, hintsPanel, foldsPanel, photoPanel, inspectorPanel, timelinePanel, facePanel, exportPanel, morphPanel, cameraPanel } = await later;
 
   overlaysPanel(app);
   chipsPanel(app);
