@@ -20,7 +20,6 @@ import { openSample, openSaved } from './open.ts';
 import { viewportPanel } from './panels/viewport.ts';
 import { RenderSession } from './render-session.ts';
 
-
 /**
  * The render pool's settings: how many workers may draw a frame (each a band of its rows),
  * one per core up to four, and from what engine time a frame is drawn in bands
@@ -60,6 +59,7 @@ async function main(messages: Messages): Promise<void> {
   // The other panels' code, fetched meanwhile and evaluated when it comes (this thread
   // waits for the engines then), built after the first frame.
   const later = import('./later-panels.ts');
+  later.catch(() => {});
   // All at once: the engine compiles (here and in the worker) while the project is read and
   // its photo decoded.
   const core = Promise.all([loadCore(wasmUrl).then(() => mark('core')), session.whenReady().then(() => mark('worker'))]);

@@ -42,3 +42,20 @@ describe('keepApart', () => {
     expect(dist(got, [50.5, 50])).toBeLessThan(0.15);
   });
 });
+
+describe('keepApart with many anchors', () => {
+  it('moves ten thousand anchors at once, each kept clear of the still ones it lands among', () => {
+    // A 100×100 grid 2 px apart; every other anchor moved 2 px right, onto its still
+    // neighbour's spot (a grid cell of its own for each: the search is local).
+    const positions: Pair[] = [];
+    for (let y = 0; y < 100; y++) for (let x = 0; x < 100; x++) positions.push([10 + 2 * x, 10 + 2 * y]);
+    const moves = new Map<number, Pair>();
+    positions.forEach(([x, y], i) => { if (i % 2 === 0) moves.set(i, [x + 2, y]); });
+    const out = keepApart(moves, positions, [], 400, 400);
+    let worst = Infinity;
+    for (const [id, p] of out) for (const j of [id - 1, id + 1]) if (j >= 0 && j < positions.length) worst = Math.min(worst, dist(p, positions[j]));
+    expect(worst).toBeGreaterThan(0.5);
+    // Each stops right beside the spot it was taken to.
+    for (const [id, p] of out) expect(dist(p, moves.get(id)!)).toBeLessThan(0.52);
+  });
+});

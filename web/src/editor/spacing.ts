@@ -17,13 +17,37 @@ export const ANCHOR_GAP = MIN_ANCHOR_SPACING * 1.02;
  */
 export function keepApart(moves: Map<number, Pair>, positions: readonly Pair[], pins: readonly Pair[], width: number, height: number): Map<number, Pair> {
   const out = new Map(moves);
+  if (!moves.size) return out;
+  // Every anchor (where it goes) and pin in a grid of cells as wide as `nearestClear` looks,
+  // so a move of many anchors among many (a box selection of thousands) stays linear.
+  const cell = NEAR * ANCHOR_GAP;
+  const grid = new Map<string, { id: number; p: Pair }[]>();
+  const key = (p: Pair, dx = 0, dy = 0) => `${Math.floor(p[0] / cell) + dx},${Math.floor(p[1] / cell) + dy}`;
+  const put = (id: number, p: Pair) => {
+    const k = key(p);
+    const list = grid.get(k);
+    if (list) list.push({ id, p });
+    else grid.set(k, [{ id, p }]);
+  };
+  pins.forEach((p) => put(-1, p));
+  positions.forEach((p, i) => put(i, out.get(i) ?? p));
   for (const [id, target] of moves) {
-    const others: Pair[] = [...pins];
-    for (let j = 0; j < positions.length; j++) if (j !== id) others.push(out.get(j) ?? positions[j]);
-    out.set(id, nearestClear(target, others, width, height));
+    const others: Pair[] = [];
+    for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) for (const o of grid.get(key(target, dx, dy)) ?? []) if (o.id !== id) others.push(o.p);
+    const p = nearestClear(target, others, width, height);
+    if (p !== target) {
+      // Where it goes now, for the anchors moved after it.
+      const list = grid.get(key(target))!;
+      list.splice(list.findIndex((o) => o.id === id), 1);
+      put(id, p);
+    }
+    out.set(id, p);
   }
   return out;
 }
+
+/** How far round a point `nearestClear` looks, in `ANCHOR_GAP`s. */
+const NEAR = 4;
 
 /**
  * The point nearest `t` on the photo whose distance to every point of `others` is at least
@@ -32,7 +56,7 @@ export function keepApart(moves: Map<number, Pair>, positions: readonly Pair[], 
  */
 function nearestClear(t: Pair, others: readonly Pair[], width: number, height: number): Pair {
   const r = ANCHOR_GAP;
-  const near = others.filter((q) => dist(q, t) < 4 * r);
+  const near = others.filter((q) => dist(q, t) < NEAR * r);
   const clear = (p: Pair) => near.every((q) => dist(q, p) >= r * (1 - 1e-9));
   if (clear(t)) return t;
   const onPhoto = (p: Pair): Pair => [Math.min(width - 1, Math.max(0, p[0])), Math.min(height - 1, Math.max(0, p[1]))];
