@@ -105,8 +105,10 @@ test('an anchor dragged onto another, through it, or into a pinned corner stops 
   const k = await imagePerScreen(page);
   const [p, q] = [await centre(page, 'Anchor 20'), await centre(page, 'Anchor 21')];
   const apart = Math.hypot(p.x - q.x, p.y - q.y) * k;
-  expect(apart).toBeGreaterThanOrEqual(0.45);
-  expect(apart).toBeLessThan(1.5);
+  // The core's 0.5 px (and a little) at the smallest export size, 256 px (editor/spacing.ts).
+  const gap = 0.51 * Math.max(1, (await canvasSize(page)).width / 256);
+  expect(apart).toBeGreaterThanOrEqual(gap - 0.1);
+  expect(apart).toBeLessThan(gap + 0.5);
   // Another anchor into the top-left corner, where a pin holds the frame, and past the
   // photo's edge.
   const box = (await page.getByRole('img', { name: 'Preview' }).boundingBox())!;

@@ -130,6 +130,31 @@ describe('Editor', () => {
     expect(Math.hypot(n.x - s.x, n.y - s.y)).toBeGreaterThanOrEqual(0.5);
   });
 
+  it('anchors dropped onto others on a 1024² photo stay apart in every export size (256, 512 px) and at the working size', () => {
+    let d = emptyDoc(1024, 1024, 'p.png');
+    for (const [x, y] of [[400, 400], [600, 400], [500, 560], [430, 700], [590, 700]]) d = addAnchor(d, x, y);
+    d = { ...d, keyframes: [...d.keyframes, { name: 'pose', positions: d.anchors.map((a) => [a.x, a.y] as Pair), duration: 1 }] };
+    const e = new Editor({ doc: d, photo: photo(1024, 1024) }, validate);
+    e.setActivePose(1);
+    // Source 1 onto source 0; in the pose, destination 3 onto destination 4.
+    e.applyEffects([{ type: 'move', view: 'source', moves: new Map([[1, [400, 400]]]), final: true }]);
+    e.applyEffects([{ type: 'move', view: 'destination', moves: new Map([[3, [590, 700]]]), final: true }]);
+    const failures: string[] = [];
+    for (const side of [256, 512, 1024]) for (const method of ['piecewise', 'rbf']) {
+      const r = core.Recipe.parse(JSON.stringify({ ...e.committed, method })).scaledTo(side, side);
+      try {
+        const w = r.createWarper(new Uint8Array(side * side * 4));
+        for (const t of [0, 0.5, 1]) w.render(r.positionsAt(t)).free();
+        w.free();
+      } catch (err) {
+        failures.push(`${method} at ${side} px: ${(err as Error).message}`);
+      } finally {
+        r.free();
+      }
+    }
+    expect(failures).toEqual([]);
+  });
+
   it('selection: only anchors that exist, and deleted anchors leave it', () => {
     const { e } = editorOn();
     e.select([1, 4, 9, -1]);

@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import type { Pair } from './document.ts';
-import { ANCHOR_GAP, keepApart } from './spacing.ts';
+import { readFileSync } from 'node:fs';
+import { ANCHOR_GAP, SMALLEST_EXPORT_SIDE, anchorGap, keepApart } from './spacing.ts';
 
 const dist = (a: Pair, b: Pair) => Math.hypot(a[0] - b[0], a[1] - b[1]);
 
@@ -56,6 +57,17 @@ describe('keepApart with many anchors', () => {
     for (const [id, p] of out) for (const j of [id - 1, id + 1]) if (j >= 0 && j < positions.length) worst = Math.min(worst, dist(p, positions[j]));
     expect(worst).toBeGreaterThan(0.5);
     // Each stops right beside the spot it was taken to.
-    for (const [id, p] of out) expect(dist(p, moves.get(id)!)).toBeLessThan(0.52);
+    for (const [id, p] of out) expect(dist(p, moves.get(id)!)).toBeLessThan(anchorGap(400, 400) + 0.01);
+  });
+});
+
+describe('the gap kept', () => {
+  it('is the core\'s minimum at the smallest export size, which is the Export size menu\'s smallest', () => {
+    const html = readFileSync(new URL('../../index.html', import.meta.url), 'utf8');
+    const menu = html.match(/<select id="gif-size">([\s\S]*?)<\/select>/)![1];
+    const sides = [...menu.matchAll(/value="(\d+)"/g)].map((m) => Number(m[1])).filter((v) => v > 0);
+    expect(Math.min(...sides)).toBe(SMALLEST_EXPORT_SIDE);
+    expect(anchorGap(200, 100)).toBe(ANCHOR_GAP);
+    expect(anchorGap(1024, 768) * (SMALLEST_EXPORT_SIDE / 1024)).toBeCloseTo(ANCHOR_GAP, 12);
   });
 });
