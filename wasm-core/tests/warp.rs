@@ -519,6 +519,14 @@ fn landmark_recipe(w: u32, h: u32) -> facewarp_core::Recipe {
     facewarp_core::Recipe::parse(&text).unwrap()
 }
 
+/// A warper on `img` set up as `recipe` says, drawing with `method`.
+fn configured(img: &facewarp_core::RgbaImage, recipe: &facewarp_core::Recipe, method: Method) -> Warper {
+    let mut wp = Warper::new(img.clone());
+    recipe.configure(&mut wp).unwrap();
+    wp.set_method(method);
+    wp
+}
+
 /// The landmarks `src` with the lower lip and jaw (56–59, 65–67) `by` px down: the mouth opens.
 fn mouth_open(src: &[DVec2], by: f64) -> Vec<DVec2> {
     src.iter().enumerate().map(|(i, p)| if (56..=59).contains(&i) || (65..=67).contains(&i) { *p + DVec2::new(0.0, by) } else { *p }).collect()
@@ -534,12 +542,7 @@ fn a_frame_with_the_mouth_open_drawn_in_bands_is_the_frame_drawn_whole() {
     let src = recipe.sources();
     let dst = mouth_open(&src, 9.0);
     for method in [Method::Piecewise, Method::Smooth, Method::Rbf(facewarp_core::RbfForm::Displacement)] {
-        let make = || {
-            let mut wp = Warper::new(img.clone());
-            recipe.configure(&mut wp).unwrap();
-            wp.set_method(method);
-            wp
-        };
+        let make = || configured(&img, &recipe, method);
         let mut whole = make();
         whole.render(&dst).unwrap();
         // Cuts through the mouth (rows 140–160 of the 512² sample) and away from it.
@@ -565,12 +568,7 @@ fn an_rbf_band_that_folds_draws_the_whole_frame() {
     let recipe = Recipe::parse(&std::fs::read_to_string(format!("{}/../public/samples/astronaut.recipe.json", env!("CARGO_MANIFEST_DIR"))).unwrap()).unwrap();
     let mut dst = recipe.timeline.positions_at(recipe.timeline.duration());
     dst[20] += DVec2::new(2.0, 15.0);
-    let make = || {
-        let mut wp = Warper::new(img.clone());
-        recipe.configure(&mut wp).unwrap();
-        wp.set_method(Method::Rbf(facewarp_core::RbfForm::Displacement));
-        wp
-    };
+    let make = || configured(&img, &recipe, Method::Rbf(facewarp_core::RbfForm::Displacement));
     let mut whole = make();
     let report = whole.render(&dst).unwrap();
     assert!(report.piecewise_triangles > 0, "the pose folds, and its folds are redrawn piecewise");
@@ -606,11 +604,7 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
     let (w, h) = (img.width, img.height);
     let recipe = landmark_recipe(w, h);
     let src = recipe.sources();
-    let make = || {
-        let mut wp = Warper::new(img.clone());
-        recipe.configure(&mut wp).unwrap();
-        wp
-    };
+    let make = || configured(&img, &recipe, Method::Piecewise);
     let mut rng = Rng(5);
     // The lower lip and jaw down (the mouth opens), the corners up, the brows: then bigger,
     // a fold, back to the photo, a move elsewhere.

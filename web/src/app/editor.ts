@@ -1,5 +1,5 @@
 // The Editor: the one owner of the app's state, free of the DOM (tests drive it in Node).
-// (About 430 lines, on purpose: it is the one place the app's state changes, and each change
+// (About 440 lines, on purpose: it is the one place the app's state changes, and each change
 // says what it changed; the document's edits, the tool and the history are files of their own.)
 // It holds the undo history of projects (recipe document + photo), the live document
 // during a drag, the selection, the active pose, the pointer tool, the view transform, the
@@ -101,7 +101,8 @@ export class Editor {
   expression: ExpressionSession | null = null;
   /** Effective sigmas of the anchors as the engine last reported them (rings, hit tests). */
   engineSigmas: ArrayLike<number> = [];
-  /** The frame's pins as the engine placed them (moved anchors keep their distance). */
+  /** The frame's pins as the engine placed them, for the mesh the engine last reported (the
+   * mesh overlay; moved anchors keep their distance from them). */
   enginePins: Pair[] = [];
   readonly tool: Tool;
 

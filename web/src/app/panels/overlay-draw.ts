@@ -26,11 +26,9 @@ export function drawOverlay(canvas: HTMLCanvasElement, w: number, h: number, { e
   const view = editor.view;
   const user = v === 'source' ? sources(d) : positionsOf(d, editor.poseKey(d));
   const n = user.length;
-  // All vertices of the mesh: user anchors (in this view) then pins (never move).
-  const all: Pair[] = [...user];
-  if (mesh && mesh.allSources.length / 2 >= n) {
-    for (let i = n; i < mesh.allSources.length / 2; i++) all.push([mesh.allSources[2 * i], mesh.allSources[2 * i + 1]]);
-  }
+  // All vertices of the mesh: user anchors (in this view) then pins (never move; the
+  // engine's, as the render session took them from this mesh).
+  const all: Pair[] = mesh ? [...user, ...editor.enginePins] : [...user];
   const S = all.map(([x, y]) => view.toScreen({ x, y }));
   const meshOk = mesh !== null && mesh.allSources.length / 2 === all.length;
   const sel = editor.selection;
