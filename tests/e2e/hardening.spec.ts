@@ -169,16 +169,17 @@ test('importing: a recipe valid in the CLI is valid here to the last digit; one 
   await expect(page.locator('#notice')).toContainText('Imported "near.recipe.json": 37 anchors');
   await expect(page.getByRole('alert')).toBeHidden();
 
-  // On a 24×24 photo the sample's anchors collide: the import says why, and nothing else.
+  // On a 12×12 photo the sample's anchors collide past what a nudge can part: the import
+  // says why, and nothing else.
   const { PNG } = await import('pngjs');
-  const tiny = new PNG({ width: 24, height: 24 });
+  const tiny = new PNG({ width: 12, height: 12 });
   tiny.data.fill(128);
   await page.getByLabel('Upload photo').setInputFiles({ name: 'tiny.png', mimeType: 'image/png', buffer: PNG.sync.write(tiny) });
-  await expect(page.locator('#notice')).toContainText('Loaded "tiny.png" (24×24)');
+  await expect(page.locator('#notice')).toContainText('Loaded "tiny.png" (12×12)');
   await page.getByLabel('Import recipe').setInputFiles({ name: 'sample.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(sample)) });
   const alert = page.getByRole('alert');
   await expect(alert).toContainText('Could not import "sample.recipe.json"');
-  await expect(alert).toContainText("after scaling the recipe from 512×512 to this photo's 24×24");
+  await expect(alert).toContainText("after scaling the recipe from 512×512 to this photo's 12×12");
   await expect(alert).not.toContainText('That edit was not applied');
   await expect(page.locator('#notice')).not.toContainText('Imported');
   await expect(page.locator('#anchor-count')).toHaveText('0');

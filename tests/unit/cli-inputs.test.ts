@@ -128,14 +128,24 @@ describe('CLI inputs', () => {
     expect(Date.now() - t0).toBeLessThan(5000);
   });
 
-  it('says when scaling the recipe to a smaller photo brought anchors together, and to what size', () => {
+  it('draws a recipe on a smaller photo with anchors it brings together nudged apart, and says when they are too crowded to part', () => {
     const dir = project();
-    const tiny = new PNG({ width: 24, height: 24 });
-    tiny.data.fill(128);
-    writeFileSync(join(dir, 'tiny.png'), PNG.sync.write(tiny));
-    const r = cli(['render', join(dir, 'r.json'), '--image', join(dir, 'tiny.png'), '--out', join(dir, 'o.png')]);
+    const square = (side: number) => {
+      const png = new PNG({ width: side, height: side });
+      png.data.fill(128);
+      writeFileSync(join(dir, `p${side}.png`), PNG.sync.write(png));
+      return join(dir, `p${side}.png`);
+    };
+    // At 24×24 two of the sample's anchors come 0.28 px apart: nudged apart, it draws.
+    const ok = cli(['render', join(dir, 'r.json'), '--image', square(24), '--out', join(dir, 'o24.png')]);
+    expect(ok.stderr).not.toMatch(/ANCHORS_TOO_CLOSE/);
+    expect(ok.status).toBe(0);
+    const out = PNG.sync.read(readFileSync(join(dir, 'o24.png')));
+    expect([out.width, out.height]).toEqual([24, 24]);
+    // At 12×12 they are 0.14 px apart, more than half a pixel from room: it says so.
+    const r = cli(['render', join(dir, 'r.json'), '--image', square(12), '--out', join(dir, 'o12.png')]);
     expect(r.status).toBe(1);
-    expect(r.stderr).toMatch(/after scaling the recipe from 512×512 to the photo's 24×24/);
+    expect(r.stderr).toMatch(/after scaling the recipe from 512×512 to the photo's 12×12/);
     oneLine(r);
   });
 

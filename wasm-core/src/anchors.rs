@@ -92,6 +92,90 @@ pub fn check_spacing(points: &[DVec2], what: &'static str) -> Result<()> {
     }
 }
 
+/// The gap `keep_apart` leaves between two anchors: a little over the minimum, so that
+/// writing a recipe (to 1/1000 px) cannot bring them under it.
+pub const NUDGE_GAP: f64 = MIN_ANCHOR_SPACING * 1.02;
+/// The farthest `keep_apart` moves an anchor, in pixels of the smaller photo: no more
+/// than the minimum spacing itself, under what resampling a pixel blurs.
+pub const MAX_NUDGE: f64 = MIN_ANCHOR_SPACING;
+
+/// Anchors a smaller photo brought together, nudged apart: a recipe made on a large photo
+/// may keep lids or lips 0.75 px apart, and drawn at a quarter of that size they would be
+/// 0.19 px apart, which the engine must refuse. `shrink` (≤ 1) is how much smaller the photo
+/// is than the one the positions were made on: a pair (of `points`, or one of them and a
+/// `fixed` pin) at least `MIN_ANCHOR_SPACING × shrink` apart was far enough apart there, and
+/// is pushed apart to `NUDGE_GAP`. Closer pairs were too close already and are left for the
+/// checks to name. Nothing moves unless every such pair ends up apart with no anchor moved
+/// more than `MAX_NUDGE`; then the checks say which two are too close.
+pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64) {
+    if shrink >= 1.0 || closest_pair_below_all(points, fixed, NUDGE_GAP).is_none() {
+        return;
+    }
+    let n = points.len();
+    let orig: Vec<DVec2> = points.iter().chain(fixed).copied().collect();
+    let mut all = orig.clone();
+    let floor = MIN_ANCHOR_SPACING * shrink * (1.0 - 1e-9);
+    let made_apart = |i: usize, j: usize| orig[i].distance(orig[j]) >= floor;
+    // Push each close pair apart along the line between them (both halfway, or the anchor
+    // all the way from a pin); a few sweeps settle anchors pushed into a third.
+    for _ in 0..64 {
+        let close: Vec<(usize, usize)> = pairs_below(&all, NUDGE_GAP).into_iter().filter(|&(i, j)| (i < n || j < n) && made_apart(i, j)).collect();
+        if close.is_empty() {
+            break;
+        }
+        for (i, j) in close {
+            let d = all[j] - all[i];
+            let len = d.length();
+            let push = NUDGE_GAP * (1.0 + 1e-6) - len;
+            if push <= 0.0 {
+                continue;
+            }
+            let dir = if len > 1e-12 { d / len } else { (orig[j] - orig[i]).normalize_or(DVec2::X) };
+            match (i < n, j < n) {
+                (true, true) => {
+                    all[i] -= dir * (push / 2.0);
+                    all[j] += dir * (push / 2.0);
+                }
+                (true, false) => all[i] -= dir * push,
+                _ => all[j] += dir * push,
+            }
+        }
+    }
+    let apart = pairs_below(&all, MIN_ANCHOR_SPACING * 1.01).into_iter().all(|(i, j)| !made_apart(i, j) || (i >= n && j >= n));
+    let near = all[..n].iter().zip(&orig[..n]).all(|(a, o)| a.distance(*o) <= MAX_NUDGE);
+    if apart && near {
+        points.copy_from_slice(&all[..n]);
+    }
+}
+
+/// `closest_pair_below` over `points` and `fixed` together, without gathering them when
+/// `fixed` is empty.
+fn closest_pair_below_all(points: &[DVec2], fixed: &[DVec2], min: f64) -> Option<(usize, usize, f64)> {
+    if fixed.is_empty() {
+        closest_pair_below(points, min)
+    } else {
+        closest_pair_below(&points.iter().chain(fixed).copied().collect::<Vec<_>>(), min)
+    }
+}
+
+/// Every pair of points closer than `min` (indices ascending), by a sweep in x.
+fn pairs_below(points: &[DVec2], min: f64) -> Vec<(usize, usize)> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x));
+    let mut out = Vec::new();
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if points[j].x - points[i].x >= min {
+                break;
+            }
+            if points[i].distance(points[j]) < min {
+                out.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    out
+}
+
 /// The pins for an image, leaving out any that would sit within one pixel of a user anchor.
 pub fn pins(width: u32, height: u32, pinning: Pinning, user: &[DVec2]) -> Vec<DVec2> {
     let (w, h) = (width as f64 - 1.0, height as f64 - 1.0);

@@ -24,6 +24,10 @@ impl Scale {
     pub fn point(self, p: DVec2) -> DVec2 {
         DVec2::new((p.x + 0.5) * self.sx - 0.5, (p.y + 0.5) * self.sy - 0.5)
     }
+    /// The larger of the two factors: a distance grows by at most this much.
+    pub fn largest_factor(self) -> f64 {
+        self.sx.max(self.sy)
+    }
     pub fn length(self, v: f64) -> f64 {
         v * (self.sx * self.sy).sqrt()
     }
@@ -36,14 +40,16 @@ pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
     let r = Recipe::parse(text)?;
     let mut v: Value = serde_json::from_str(text).map_err(|e| CoreError::BadRecipe { field: String::new(), message: e.to_string() })?;
     let scale = Scale::between((r.width, r.height), (width, height));
+    // The positions as `scaled_to` puts them (anchors a smaller photo brought together
+    // nudged apart), written where the document has them.
+    let scaled = r.scaled_to(width, height);
     let length = |v: &mut Value| {
         if let Some(x) = v.as_f64() {
             *v = json!(scale.length(x));
         }
     };
-    let point = |x: &mut Value, y: &mut Value| {
-        if let (Some(px), Some(py)) = (x.as_f64(), y.as_f64()) {
-            let q = scale.point(DVec2::new(px, py));
+    let put = |x: &mut Value, y: &mut Value, q: DVec2| {
+        if x.is_number() && y.is_number() {
             (*x, *y) = (json!(q.x), json!(q.y));
         }
     };
@@ -52,18 +58,18 @@ pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
     if let Some(s) = v.get_mut("sigma") {
         length(s);
     }
-    for a in v["anchors"].as_array_mut().into_iter().flatten() {
+    for (a, q) in v["anchors"].as_array_mut().into_iter().flatten().zip(&scaled.anchors) {
         let (mut x, mut y) = (a["x"].take(), a["y"].take());
-        point(&mut x, &mut y);
+        put(&mut x, &mut y, q.pos);
         (a["x"], a["y"]) = (x, y);
         if let Some(s) = a.get_mut("sigma") {
             length(s);
         }
     }
-    for k in v["keyframes"].as_array_mut().into_iter().flatten() {
-        for p in k.get_mut("positions").and_then(|p| p.as_array_mut()).into_iter().flatten() {
+    for (k, kf) in v["keyframes"].as_array_mut().into_iter().flatten().zip(&scaled.timeline.keyframes) {
+        for (p, q) in k.get_mut("positions").and_then(|p| p.as_array_mut()).into_iter().flatten().zip(&kf.positions) {
             if let Some([x, y]) = p.as_array_mut().map(|a| a.as_mut_slice()) {
-                point(x, y);
+                put(x, y, *q);
             }
         }
     }
@@ -83,7 +89,7 @@ mod tests {
         // The implicit neutral pose stays implicit; pixels follow the pixel-centre rule.
         assert!(v["keyframes"][0].get("positions").is_none());
         assert_eq!(v["anchors"][1]["x"], json!(100.5));
-        assert_eq!(Recipe::parse(&doc).unwrap(), Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160));
+        assert_eq!(Recipe::parse(&doc).unwrap().to_value(), Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160).to_value());
         assert_eq!(scale_document("{}", 2, 2).unwrap_err().code(), "BAD_RECIPE");
     }
 }

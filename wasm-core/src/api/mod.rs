@@ -276,7 +276,7 @@ impl Recipe {
     /// Anchor destinations at normalised time t ∈ [0, 1].
     #[wasm_bindgen(js_name = positionsAt)]
     pub fn positions_at(&self, t: f64) -> Vec<f64> {
-        flatten(&self.inner.timeline.positions_at(t))
+        flatten(&self.inner.positions_at(t))
     }
     /// Seconds from the first pose to the last, holds included.
     #[wasm_bindgen(getter)]

@@ -1,6 +1,7 @@
 import { readFileSync } from 'node:fs';
-import { describe, expect, it } from 'vitest';
-import type { Pair } from '../editor/document.ts';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCoreNode } from '../core/node.js';
+import { emptyDoc, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { landmarksToAnchors } from './anchors.ts';
 import { ACTION_UNITS, EXPRESSIONS, MIRROR, applyBlend, blend, expressionPose, faceFrame, fromFace, toFace } from './presets.ts';
 
@@ -210,5 +211,51 @@ describe('action units on their own', () => {
     const alone = blend([{ expression: 'au26', intensity: 1 }]);
     const surprise = blend([{ expression: 'surprise', intensity: 1 }]);
     expect(surprise.moves.get(8)![1]).toBeCloseTo(alone.moves.get(8)![1], 12);
+  });
+});
+
+describe('presets in every export size', () => {
+  let core: Awaited<ReturnType<typeof loadCoreNode>>;
+  beforeAll(async () => {
+    core = await loadCoreNode();
+  });
+
+  it('every expression and unit, at full and 1.5 intensity, on 1024² and 2048² photos, draws in the 256 and 512 px exports', () => {
+    // A closed lid sits 0.75 px above the lower one on the photo (keepFaceShape); a quarter or
+    // an eighth of that size would put them under the engine's 0.5 px without the core's nudge.
+    const failures: string[] = [];
+    let nudged = 0;
+    for (const side of [1024, 2048]) {
+      const lm = LM.map(([x, y]) => [((x + 0.5) * side) / 512 - 0.5, ((y + 0.5) * side) / 512 - 0.5] as Pair);
+      const base = { ...emptyDoc(side, side, 'p.png'), anchors: landmarksToAnchors(lm, side, side) };
+      const neutral = base.anchors.map((a) => [a.x, a.y] as Pair);
+      for (const expression of Object.keys(EXPRESSIONS)) for (const intensity of [1, 1.5]) {
+        const pose = expressionPose(base.anchors, neutral, [{ expression, intensity }]);
+        const doc: RecipeDoc = { ...base, method: 'rbf', keyframes: [base.keyframes[0], { ...base.keyframes[1], positions: pose }] };
+        for (const exportSide of [256, 512]) {
+          const r = core.Recipe.parse(JSON.stringify(doc)).scaledTo(exportSide, exportSide);
+          const w = r.createWarper(new Uint8Array(exportSide * exportSide * 4));
+          try {
+            for (const t of [0.5, 1]) w.render(r.positionsAt(t)).free();
+            const s = exportSide / side;
+            const plain = pose.map(([x, y]) => [(x + 0.5) * s - 0.5, (y + 0.5) * s - 0.5]);
+            const at = r.keyframePositions(1)!;
+            plain.forEach(([x, y], i) => {
+              const d = Math.hypot(at[2 * i] - x, at[2 * i + 1] - y);
+              if (d > 1e-9) nudged++;
+              if (d > 0.5) failures.push(`${expression} ×${intensity} on ${side}² at ${exportSide}: anchor ${i} moved ${d.toFixed(3)} px`);
+            });
+          } catch (err) {
+            failures.push(`${expression} ×${intensity} on ${side}² at ${exportSide}: ${(err as Error).message}`);
+          } finally {
+            w.free();
+            r.free();
+          }
+        }
+      }
+    }
+    expect(failures).toEqual([]);
+    // Some lids and lips did need it (what this test is about).
+    expect(nudged).toBeGreaterThan(0);
   });
 });
