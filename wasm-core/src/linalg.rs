@@ -128,6 +128,21 @@ impl Lu {
 /// processor overlap them. (Summed one term after another, every addition waited for the
 /// one before: 0.29 ms of an RBF fit's 0.47 at 80 anchors, every frame and every band.)
 pub fn condition(m: &Mat, lu: &Lu) -> f64 {
+    condition_from(m, lu, &mut ConditionStart::default())
+}
+
+/// Where [`condition_from`] starts its two iterations, and where it leaves them: the
+/// vectors the last estimate converged to. A drag's next system is close to its last, so
+/// from there each iteration settles in two or three steps instead of ten or more (the
+/// estimate was most of an RBF fit: 0.27 of 0.60 ms at 80 anchors, every frame and band).
+#[derive(Clone, Debug, Default)]
+pub struct ConditionStart {
+    top: Vec<f64>,
+    bottom: Vec<f64>,
+}
+
+/// [`condition`], its iterations started where `start` says (and left there for the next).
+pub fn condition_from(m: &Mat, lu: &Lu, start: &mut ConditionStart) -> f64 {
     let n = m.n;
     if n == 0 {
         return 1.0;
@@ -142,9 +157,18 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
         t
     };
     let mul = |a: &Mat, x: &[f64]| -> Vec<f64> { a.a.chunks_exact(n).map(|row| dot(row, x)).collect() };
-    let start: Vec<f64> = (0..n).map(|i| 1.0 + 0.01 * (i % 7) as f64).collect();
+    let cold: Vec<f64> = (0..n).map(|i| 1.0 + 0.01 * (i % 7) as f64).collect();
     let norm = |v: &[f64]| dot(v, v).sqrt();
-    let mut v = start.clone();
+    // The last estimate's vector (unit length) with a hundredth of the cold start added, so
+    // no direction is missing from it whatever the last system was.
+    let from = |last: &[f64]| -> Vec<f64> {
+        if last.len() != n {
+            return cold.clone();
+        }
+        let k = 0.01 / norm(&cold);
+        last.iter().zip(&cold).map(|(l, c)| l + k * c).collect()
+    };
+    let mut v = from(&start.top);
     let mut smax2 = 0.0;
     for _ in 0..30 {
         let w = mul(&mt, &mul(m, &v));
@@ -160,12 +184,14 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
             break;
         }
     }
-    let mut v = start;
+    start.top = v;
+    let mut v = from(&start.bottom);
     let mut inv_smin2 = 0.0;
     for _ in 0..30 {
         let w = lu.solve_columns(lu.solve_transposed_columns(v.clone()));
         let nw = norm(&w);
         if !nw.is_finite() || nw == 0.0 {
+            start.bottom.clear();
             return f64::INFINITY;
         }
         let prev = inv_smin2;
@@ -175,6 +201,7 @@ pub fn condition(m: &Mat, lu: &Lu) -> f64 {
             break;
         }
     }
+    start.bottom = v;
     (smax2 * inv_smin2).sqrt()
 }
 
@@ -283,6 +310,28 @@ mod tests {
         // Symmetric: eigenvalues 1.2679, 3, 4.7321 → condition 3.732.
         assert!((condition(&m, &lu) - 3.7320508).abs() < 1e-4);
         assert!(Lu::factor(&Mat { n: 2, a: vec![1.0, 1.0, 1.0, 1.0] }).is_none());
+    }
+
+    #[test]
+    fn an_estimate_started_where_another_ended_gives_its_own_systems_condition() {
+        // Started from a system whose largest and smallest directions are the other way
+        // round (the worst start there is), it still finds this one's: 40 / 0.5.
+        let diag = |d: &[f64]| {
+            let n = d.len();
+            Mat { n, a: (0..n * n).map(|k| if k % (n + 1) == 0 { d[k / n] } else { 0.0 }).collect() }
+        };
+        let (a, b) = (diag(&[40.0, 1.0, 1.0, 1.0, 0.5]), diag(&[0.5, 1.0, 1.0, 1.0, 40.0]));
+        let mut start = ConditionStart::default();
+        let ca = condition_from(&a, &Lu::factor(&a).unwrap(), &mut start);
+        assert!((ca - 80.0).abs() < 0.08, "{ca}");
+        let cb = condition_from(&b, &Lu::factor(&b).unwrap(), &mut start);
+        assert!((cb - 80.0).abs() < 0.08, "{cb}");
+        // And from its own last vectors, the same as from the cold start.
+        let again = condition_from(&b, &Lu::factor(&b).unwrap(), &mut start);
+        assert!((again - condition(&b, &Lu::factor(&b).unwrap())).abs() < 0.08, "{again}");
+        // A start of another size is not used.
+        let c = diag(&[2.0, 1.0]);
+        assert!((condition_from(&c, &Lu::factor(&c).unwrap(), &mut start) - 2.0).abs() < 2e-3);
     }
 
     #[test]

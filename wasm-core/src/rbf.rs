@@ -19,7 +19,7 @@
 //! estimated and reported; above `MAX_CONDITION` the fit is refused.
 
 use crate::error::{CoreError, Result};
-use crate::linalg::{condition, Lu, Mat};
+use crate::linalg::{condition_from, ConditionStart, Lu, Mat};
 use crate::piecewise::Affine;
 use glam::DVec2;
 
@@ -50,7 +50,13 @@ pub fn taper(q: f64) -> f64 {
 /// The RBF kernel at squared distance `d2` for sigma² `s2`: the tapered Gaussian.
 #[inline]
 pub fn kernel(d2: f64, s2: f64) -> f64 {
-    (-0.5 * d2 / s2).exp() * taper(d2 / s2)
+    let q = d2 / s2;
+    // Beyond the taper's end the kernel is 0: no exponential (most pairs of a face's
+    // anchors and pins in a fit's matrix lie that far apart).
+    if q >= TAPER_TO * TAPER_TO {
+        return 0.0;
+    }
+    (-0.5 * d2 / s2).exp() * taper(q)
 }
 
 /// Fits whose system is worse conditioned than this are refused (`SINGULAR_SYSTEM`).
@@ -140,6 +146,12 @@ impl RbfField {
     /// Fit the backward map. `src`, `dst`, `sigma` have one entry per anchor; `smoothing`
     /// is the ridge λ ≥ 0 (0 = exact interpolation).
     pub fn fit(form: Form, src: &[DVec2], dst: &[DVec2], sigma: &[f64], smoothing: f64) -> Result<RbfField> {
+        Self::fit_from(form, src, dst, sigma, smoothing, &mut ConditionStart::default())
+    }
+
+    /// [`fit`](Self::fit), its condition estimate started where the last one ended
+    /// (`linalg::ConditionStart`: a warper's frames, one after another).
+    pub fn fit_from(form: Form, src: &[DVec2], dst: &[DVec2], sigma: &[f64], smoothing: f64, start: &mut ConditionStart) -> Result<RbfField> {
         let n = dst.len();
         let (affine, affine_from) = match form {
             Form::Displacement => (IDENTITY, AffineFrom::None),
@@ -183,7 +195,7 @@ impl RbfField {
         let lu = Lu::factor(&g).ok_or_else(|| {
             CoreError::SingularSystem("the RBF system is singular: move anchors apart or lower sigma".into())
         })?;
-        let cond = condition(&g, &lu);
+        let cond = condition_from(&g, &lu, start);
         if !(cond <= MAX_CONDITION) {
             return Err(CoreError::SingularSystem(format!(
                 "the RBF system is too ill-conditioned (condition number {cond:.1e}): lower sigma or add smoothing"

@@ -70,6 +70,8 @@ pub struct Warper {
     rows: Option<(u32, u32)>,
     /// Where `out` may differ from the photo (see `Dirty`).
     dirty: Dirty,
+    /// Where the next RBF fit's condition estimate starts: where the last one ended.
+    condition_start: std::cell::RefCell<crate::linalg::ConditionStart>,
 }
 
 impl Warper {
@@ -82,6 +84,7 @@ impl Warper {
             mouth: None,
             rows: None,
             dirty: Dirty::Clean,
+            condition_start: Default::default(),
             image,
             method: Method::Piecewise,
             pinning: Pinning::default(),
@@ -235,7 +238,8 @@ impl Warper {
     /// The RBF field of one frame (`all_dst`: every anchor's destination, pins included),
     /// with the still anchors' sigmas narrowed (`still_sigmas`).
     fn fit_frame(&self, form: crate::rbf::Form, all_dst: &[DVec2]) -> Result<RbfField> {
-        RbfField::fit(form, &self.src, all_dst, &crate::rbf_render::still_sigmas(&self.src, all_dst, &self.sigma), self.smoothing)
+        let sigmas = crate::rbf_render::still_sigmas(&self.src, all_dst, &self.sigma);
+        RbfField::fit_from(form, &self.src, all_dst, &sigmas, self.smoothing, &mut self.condition_start.borrow_mut())
     }
 
     /// The RBF system's condition number at the neutral pose (every anchor where it is):
