@@ -155,6 +155,18 @@ describe('Editor', () => {
     expect(failures).toEqual([]);
   });
 
+  it('moveTo (Fix folds\' pull-back) keeps anchors apart as a drag does, in one undo step', () => {
+    const { e } = editorOn();
+    e.setActivePose(1);
+    const before = e.committed;
+    expect(e.moveTo('destination', new Map([[1, [80, 80]]]))).toBe(true);
+    const p = positionsOf(e.committed, 1);
+    expect(Math.hypot(p[1][0] - 80, p[1][1] - 80)).toBeGreaterThanOrEqual(0.5);
+    expect(Math.hypot(p[1][0] - 80, p[1][1] - 80)).toBeLessThan(0.6);
+    e.undo();
+    expect(e.committed).toBe(before);
+  });
+
   it('selection: only anchors that exist, and deleted anchors leave it', () => {
     const { e } = editorOn();
     e.select([1, 4, 9, -1]);

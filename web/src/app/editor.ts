@@ -329,6 +329,12 @@ export class Editor {
     this.commit(this.moved(view, moves));
   }
 
+  /** Move anchors of `view` to `moves` in one undo step, kept on the photo and apart (as a
+   * drag puts them); false if the engine refused it. */
+  moveTo(view: Space, moves: Map<number, Pair>): boolean {
+    return this.commit(this.moved(view, moves));
+  }
+
   /** The committed document with `moves` made in `view`: the anchors kept on the photo and
    * apart (editor/spacing.ts). */
   private moved(view: Space, moves: Map<number, Pair>): RecipeDoc {

@@ -180,7 +180,13 @@ export class RenderPool {
    */
   async render(pose: Pose, preview: boolean, ctx: FrameContext): Promise<FrameResult> {
     const p = this.photo;
-    if (!p || this.drawsWhole(preview, ctx)) {
+    let whole = !p || this.cannotBand(preview, ctx);
+    if (!whole && this.wholeFrames > 0 && !ctx.force) {
+      // One of the frames drawn whole after a fold (`WHOLE_AFTER_FOLD`).
+      this.wholeFrames--;
+      whole = true;
+    }
+    if (!p || whole || !this.bandsGain(ctx)) {
       const half = preview && !!p && p.width * p.height > FULL_PREVIEW_PIXELS;
       const bytes = p ? (half ? Math.max(1, p.width >> 1) * Math.max(1, p.height >> 1) : p.width * p.height) * 4 : 0;
       const f = await this.first.render(pose, preview, 0, undefined, this.buffers.take(bytes));
@@ -237,22 +243,22 @@ export class RenderPool {
     };
   }
 
-  /** Whether a frame is drawn whole, by one worker (else in bands, by all of them). */
-  private drawsWhole(preview: boolean, ctx: FrameContext): boolean {
+  /** Whether a frame must be drawn whole, by one worker: no other workers, a half-size
+   * preview, a morph, a photo too short to share, or the benchmark's baseline. */
+  private cannotBand(preview: boolean, ctx: FrameContext): boolean {
     const p = this.photo;
-    // Which methods' frames can be drawn in bands is the core's (the local ones; global maps
-    // draw every pixel; an RBF band that folds draws the whole frame, taken as it is in
-    // `render`). Measured (`npm run bench -- --only pool`, two workers on two cores): heavy
-    // frames take 0.5–0.7 of one worker's time in bands; light ones gain less than the
-    // messages and the putting together cost.
-    if (!this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || ctx.alone) return true;
-    if (this.wholeFrames > 0 && !ctx.force) {
-      this.wholeFrames--;
-      return true;
-    }
-    const gains = ctx.force || this.bandFromMs <= 0 || this.engineMs >= this.bandFromMs;
+    return !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || !!ctx.alone;
+  }
+
+  /** Whether drawing a frame of `ctx`'s method in bands gains. Which methods' frames can be
+   * drawn in bands is the core's (the local ones; global maps draw every pixel; an RBF band
+   * that folds draws the whole frame, taken as it is in `render`). Measured (`npm run bench
+   * -- --only pool`, two workers on two cores): heavy frames take 0.5–0.7 of one worker's
+   * time in bands; light ones gain less than the messages and the putting together cost. */
+  private bandsGain(ctx: FrameContext): boolean {
+    const heavy = ctx.force || this.bandFromMs <= 0 || this.engineMs >= this.bandFromMs;
     this.bandMethods ??= new Set(methods().filter((m) => m.bands).map((m) => m.name));
-    return !gains || !this.bandMethods.has(ctx.method);
+    return heavy && this.bandMethods.has(ctx.method);
   }
 
   /** The bands' cuts for a frame `height` rows high over `n` workers: the last frame's,

@@ -2,7 +2,7 @@
 // the photo over; pressed, it pulls back the anchors that moved furthest for their place
 // until the pose no longer folds (app/fix-folds.ts, against the engine's own fold count),
 // in one undo step.
-import { moveAnchors, positionsOf, sources, type Pair } from '../../editor/document.ts';
+import { positionsOf, sources, type Pair } from '../../editor/document.ts';
 import type { AppContext } from '../context.ts';
 import { unfold } from '../fix-folds.ts';
 import { PanelDom } from './dom.ts';
@@ -47,8 +47,9 @@ export function foldsPanel(app: AppContext): void {
         messages.status('This pose does not fold over: nothing to fix.');
         return;
       }
-      const moves = new Map<number, Pair>(r.positions.map((p, i) => [i, p]));
-      if (!editor.commit(moveAnchors(d, 'destination', moves, k))) return;
+      // The anchors pulled back, kept apart from the others as a drag keeps them.
+      const moves = new Map<number, Pair>(r.pulledBack.map((i) => [i, r.positions[i]]));
+      if (!editor.moveTo('destination', moves)) return;
       const n = r.pulledBack.length;
       const names = r.pulledBack.slice(0, 3).map((i) => `${i + 1}`).join(', ') + (n > 3 ? ', …' : '');
       messages.notice(`Pulled back ${n === 1 ? `anchor ${names}, which moved` : `${n} anchors (${names}), which moved`} furthest for ${n === 1 ? 'its' : 'their'} place: "${d.keyframes[k].name ?? 'this pose'}" no longer folds over, and its other anchors are where they were. Undo goes back.`);
