@@ -50,13 +50,7 @@ pub fn taper(q: f64) -> f64 {
 /// The RBF kernel at squared distance `d2` for sigma² `s2`: the tapered Gaussian.
 #[inline]
 pub fn kernel(d2: f64, s2: f64) -> f64 {
-    let q = d2 / s2;
-    // Beyond the taper's end the kernel is 0: no exponential (most pairs of a face's
-    // anchors and pins in a fit's matrix lie that far apart).
-    if q >= TAPER_TO * TAPER_TO {
-        return 0.0;
-    }
-    (-0.5 * d2 / s2).exp() * taper(q)
+    (-0.5 * d2 / s2).exp() * taper(d2 / s2)
 }
 
 /// Fits whose system is worse conditioned than this are refused (`SINGULAR_SYSTEM`).
