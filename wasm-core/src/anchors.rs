@@ -105,9 +105,10 @@ pub const MAX_NUDGE: f64 = MIN_ANCHOR_SPACING;
 /// is than the one the positions were made on: a pair (of `points`, or one of them and a
 /// `fixed` pin) at least `MIN_ANCHOR_SPACING × shrink` apart was far enough apart there, and
 /// is pushed apart to `NUDGE_GAP`. Closer pairs were too close already and are left for the
-/// checks to name. Nothing moves unless every such pair ends up apart with no anchor moved
-/// more than `MAX_NUDGE`; then the checks say which two are too close.
-pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64) {
+/// checks to name. Nudged anchors stay where a `width`×`height` photo allows them (its
+/// margin). Nothing moves unless every such pair ends up apart with no anchor moved more
+/// than `MAX_NUDGE`; then the checks say which two are too close.
+pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64, width: u32, height: u32) {
     if shrink >= 1.0 || closest_pair_below_all(points, fixed, NUDGE_GAP).is_none() {
         return;
     }
@@ -116,6 +117,9 @@ pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64) {
     let mut all = orig.clone();
     let floor = MIN_ANCHOR_SPACING * shrink * (1.0 - 1e-9);
     let made_apart = |i: usize, j: usize| orig[i].distance(orig[j]) >= floor;
+    let m = margin(width, height);
+    let (lo, hi) = (DVec2::splat(-m), DVec2::new(width as f64 - 1.0 + m, height as f64 - 1.0 + m));
+    let inside = |p: DVec2| p.clamp(lo, hi);
     // Push each close pair apart along the line between them (both halfway, or the anchor
     // all the way from a pin); a few sweeps settle anchors pushed into a third.
     for _ in 0..64 {
@@ -133,11 +137,11 @@ pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64) {
             let dir = if len > 1e-12 { d / len } else { (orig[j] - orig[i]).normalize_or(DVec2::X) };
             match (i < n, j < n) {
                 (true, true) => {
-                    all[i] -= dir * (push / 2.0);
-                    all[j] += dir * (push / 2.0);
+                    all[i] = inside(all[i] - dir * (push / 2.0));
+                    all[j] = inside(all[j] + dir * (push / 2.0));
                 }
-                (true, false) => all[i] -= dir * push,
-                _ => all[j] += dir * push,
+                (true, false) => all[i] = inside(all[i] - dir * push),
+                _ => all[j] = inside(all[j] + dir * push),
             }
         }
     }
@@ -352,6 +356,26 @@ mod tests {
             let want = (DEFAULT_SIGMA_FACTOR * 0.5 * (d[0] + d[1])).clamp(MIN_SIGMA, 1000.0);
             assert!((fast[i] - want).abs() < 1e-9, "point {i}: {} vs {want}", fast[i]);
         }
+    }
+
+    #[test]
+    fn anchors_nudged_apart_stay_within_the_photos_margin() {
+        // Two anchors side by side at the leftmost place the margin allows, 0.2 px apart on a
+        // photo a quarter of the size they were made on: the outer one cannot go further out,
+        // so the inner one goes in.
+        let (w, h) = (64, 64);
+        let m = margin(w, h);
+        let mut pts = [DVec2::new(-m, 30.0), DVec2::new(-m + 0.2, 30.0)];
+        keep_apart(&mut pts, &[], 0.25, w, h);
+        assert!(check_points(&pts, w, h, "source").is_ok(), "{pts:?}");
+        assert!(closest_pair_below(&pts, MIN_ANCHOR_SPACING).is_none(), "{pts:?}");
+        assert_eq!(pts[0], DVec2::new(-m, 30.0));
+        // A crowd in the margin's corner with no room within half a pixel: left where they
+        // are, for the checks to name.
+        let mut crowd: Vec<DVec2> = (0..9).map(|k| DVec2::new(-m + 0.05 * (k % 3) as f64, -m + 0.05 * (k / 3) as f64)).collect();
+        let before = crowd.clone();
+        keep_apart(&mut crowd, &[], 0.05, w, h);
+        assert_eq!(crowd, before);
     }
 
     #[test]

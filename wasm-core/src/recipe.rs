@@ -407,7 +407,7 @@ impl Recipe {
             a.sigma = a.sigma.map(|v| scale.length(v));
         }
         let mut sources = r.sources();
-        anchors::keep_apart(&mut sources, &[], r.made_at);
+        anchors::keep_apart(&mut sources, &[], r.made_at, width, height);
         for (a, p) in r.anchors.iter_mut().zip(&sources) {
             a.pos = *p;
         }
@@ -416,7 +416,7 @@ impl Recipe {
             for p in &mut k.positions {
                 *p = scale.point(*p);
             }
-            anchors::keep_apart(&mut k.positions, &pins, r.made_at);
+            anchors::keep_apart(&mut k.positions, &pins, r.made_at, width, height);
         }
         r
     }
@@ -428,7 +428,7 @@ impl Recipe {
         let mut p = self.timeline.positions_at(t);
         if self.made_at < 1.0 {
             let pins = anchors::pins(self.width, self.height, self.pinning, &self.sources());
-            anchors::keep_apart(&mut p, &pins, self.made_at);
+            anchors::keep_apart(&mut p, &pins, self.made_at, self.width, self.height);
         }
         p
     }
