@@ -120,28 +120,25 @@ impl Lu {
     }
 }
 
-/// 2-norm condition number estimate: power iteration on AᵀA for the largest singular
-/// value, inverse iteration (through the LU factors) for the smallest.
-///
-/// An estimate (to 0.1 %), so its sums need not run in one order: each is four running
-/// sums (`dot`) and the triangular solves go column by column (`axpy`), which lets the
-/// processor overlap them. (Summed one term after another, every addition waited for the
-/// one before: 0.29 ms of an RBF fit's 0.47 at 80 anchors, every frame and every band.)
-pub fn condition(m: &Mat, lu: &Lu) -> f64 {
-    condition_from(m, lu, &mut ConditionStart::default())
-}
-
 /// Where [`condition_from`] starts its two iterations, and where it leaves them: the
 /// vectors the last estimate converged to. A drag's next system is close to its last, so
 /// from there each iteration settles in two or three steps instead of ten or more (the
 /// estimate was most of an RBF fit: 0.27 of 0.60 ms at 80 anchors, every frame and band).
+/// A default one starts cold.
 #[derive(Clone, Debug, Default)]
 pub struct ConditionStart {
     top: Vec<f64>,
     bottom: Vec<f64>,
 }
 
-/// [`condition`], its iterations started where `start` says (and left there for the next).
+/// 2-norm condition number estimate: power iteration on AᵀA for the largest singular
+/// value, inverse iteration (through the LU factors) for the smallest, each started where
+/// `start` says (and left there for the next estimate).
+///
+/// An estimate (to 0.1 %), so its sums need not run in one order: each is four running
+/// sums (`dot`) and the triangular solves go column by column (`axpy`), which lets the
+/// processor overlap them. (Summed one term after another, every addition waited for the
+/// one before: 0.29 ms of an RBF fit's 0.47 at 80 anchors, every frame and every band.)
 pub fn condition_from(m: &Mat, lu: &Lu, start: &mut ConditionStart) -> f64 {
     let n = m.n;
     if n == 0 {
@@ -294,6 +291,11 @@ pub fn least_squares(x: &[f64], y: &[f64], k: usize) -> Option<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The estimate from a cold start.
+    fn condition(m: &Mat, lu: &Lu) -> f64 {
+        condition_from(m, lu, &mut ConditionStart::default())
+    }
 
     #[test]
     fn lu_solves_both_ways_and_estimates_condition() {

@@ -80,7 +80,10 @@ pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
 mod tests {
     use super::*;
 
+    use crate::anchors;
+    use crate::error::Result;
     use crate::recipe::tests::MINIMAL;
+    use crate::warp::Warper;
 
     #[test]
     fn scaling_a_document_keeps_its_shape_and_agrees_with_scaled_to() {
@@ -91,5 +94,90 @@ mod tests {
         assert_eq!(v["anchors"][1]["x"], json!(100.5));
         assert_eq!(Recipe::parse(&doc).unwrap().to_value(), Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160).to_value());
         assert_eq!(scale_document("{}", 2, 2).unwrap_err().code(), "BAD_RECIPE");
+    }
+
+    /// A 1024² RBF recipe on a ring of anchors, with `extra` anchors (source, destination).
+    fn ring_with(extra: &[([f64; 2], [f64; 2])]) -> String {
+        let mut src: Vec<[f64; 2]> = (0..24).map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 24.0;
+            [512.0 + 300.0 * a.cos(), 512.0 + 300.0 * a.sin()]
+        }).collect();
+        let mut dst = src.clone();
+        for (s, d) in extra {
+            src.push(*s);
+            dst.push(*d);
+        }
+        let anchors: Vec<String> = src.iter().map(|p| format!(r#"{{"x":{},"y":{}}}"#, p[0], p[1])).collect();
+        let pos: Vec<String> = dst.iter().map(|p| format!("[{},{}]", p[0], p[1])).collect();
+        format!(
+            r#"{{"format":"facewarp-recipe","version":1,"image":{{"width":1024,"height":1024}},"method":"rbf","anchors":[{}],"keyframes":[{{}},{{"positions":[{}],"duration":1}}]}}"#,
+            anchors.join(","),
+            pos.join(",")
+        )
+    }
+
+    fn renders_at(r: &Recipe, t: &[f64]) -> Result<()> {
+        let img = crate::image::RgbaImage::new(r.width, r.height, vec![128; (r.width * r.height * 4) as usize]).unwrap();
+        let mut w = Warper::new(img);
+        r.configure(&mut w)?;
+        for &t in t {
+            w.render(&r.positions_at(t))?;
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn a_smaller_photo_nudges_apart_the_anchors_it_brings_together() {
+        // A lid closed to 0.75 px above the other on a 1024² photo, and two sources 0.6 px
+        // apart: a quarter of that size would put them 0.19 and 0.15 px apart.
+        let text = ring_with(&[([500.0, 500.0], [500.0, 520.0]), ([500.0, 530.0], [500.0, 520.75]), ([600.0, 600.0], [604.0, 600.0]), ([600.6, 600.0], [604.6, 600.0])]);
+        let r = Recipe::parse(&text).unwrap();
+        renders_at(&r, &[0.0, 0.5, 1.0]).unwrap();
+        for side in [512, 256, 128] {
+            let s = r.scaled_to(side, side);
+            renders_at(&s, &[0.0, 0.25, 0.5, 0.75, 1.0]).unwrap_or_else(|e| panic!("at {side}: {e}"));
+            // By no more than MAX_NUDGE from where plain scaling puts them, and only those.
+            let scale = Scale::between((1024, 1024), (side, side));
+            let plain: Vec<DVec2> = r.timeline.keyframes[1].positions.iter().map(|p| scale.point(*p)).collect();
+            let moved: Vec<f64> = plain.iter().zip(&s.timeline.keyframes[1].positions).map(|(a, b)| a.distance(*b)).collect();
+            assert!(moved.iter().all(|&d| d <= anchors::MAX_NUDGE), "at {side}: {moved:?}");
+            assert!(moved[..24].iter().all(|&d| d == 0.0), "at {side}: the ring moved: {moved:?}");
+            assert!(anchors::closest_pair_below(&s.timeline.keyframes[1].positions, 0.5).is_none());
+            assert!(anchors::closest_pair_below(&s.sources(), 0.5).is_none());
+            // Written out and read back, the scaled recipe still draws.
+            renders_at(&Recipe::parse(&s.to_json()).unwrap(), &[1.0]).unwrap_or_else(|e| panic!("at {side}, written: {e}"));
+        }
+        // Plain scaling would have refused it (what this test is about).
+        let scale = Scale::between((1024, 1024), (256, 256));
+        assert!(scale.point(DVec2::new(500.0, 520.0)).distance(scale.point(DVec2::new(500.0, 520.75))) < 0.5);
+    }
+
+    #[test]
+    fn anchors_that_pass_close_between_two_poses_are_kept_apart_there_too() {
+        // Two anchors that trade places, passing 0.6 px apart half way (fine at 1024²,
+        // 0.15 px at 256).
+        let text = ring_with(&[([500.0, 500.0], [540.0, 500.6]), ([540.0, 500.0], [500.0, 499.4])]);
+        let r = Recipe::parse(&text).unwrap();
+        renders_at(&r, &[0.5]).unwrap();
+        let s = r.scaled_to(256, 256);
+        let mid = s.positions_at(0.5);
+        assert!(mid[24].distance(mid[25]) >= 0.5, "{:?} {:?}", mid[24], mid[25]);
+        renders_at(&s, &[0.0, 0.45, 0.5, 0.55, 1.0]).unwrap();
+    }
+
+    #[test]
+    fn anchors_a_smaller_photo_crowds_too_far_or_that_were_too_close_still_say_so() {
+        // A 5×5 cluster 0.6 px apart: 0.075 px at 128, more than half a pixel from room.
+        let cluster: Vec<([f64; 2], [f64; 2])> = (0..25).map(|k| {
+            let p = [500.0 + 0.6 * (k % 5) as f64, 500.0 + 0.6 * (k / 5) as f64];
+            (p, p)
+        }).collect();
+        let s = Recipe::parse(&ring_with(&cluster)).unwrap().scaled_to(128, 128);
+        assert_eq!(renders_at(&s, &[0.0]).unwrap_err().code(), "ANCHORS_TOO_CLOSE");
+        // Destinations 0.3 px apart on the photo the recipe was made for: refused there,
+        // and not made acceptable by drawing it smaller.
+        let r = Recipe::parse(&ring_with(&[([500.0, 500.0], [500.0, 520.0]), ([500.0, 530.0], [500.0, 520.3])])).unwrap();
+        assert_eq!(renders_at(&r, &[1.0]).unwrap_err().code(), "ANCHORS_TOO_CLOSE");
+        assert_eq!(renders_at(&r.scaled_to(256, 256), &[1.0]).unwrap_err().code(), "ANCHORS_TOO_CLOSE");
     }
 }
