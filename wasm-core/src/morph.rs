@@ -149,6 +149,10 @@ pub struct Morph {
     dissolve: Easing,
     shape: Vec<DVec2>,
     out: Vec<u8>,
+    /// The recipe's `scaled_by`, and both warpers' pins: an in-between shape that a smaller
+    /// photo brings together is nudged apart from them, as `Recipe::positions_at` does.
+    scaled_by: f64,
+    pins: Vec<DVec2>,
 }
 
 impl Morph {
@@ -160,7 +164,7 @@ impl Morph {
         let sb = Scale::between((spec.width, spec.height), (b.width, b.height));
         let b_pts: Vec<DVec2> = spec.anchors.iter().map(|p| sb.point(*p)).collect();
         let to_a = alignment(spec, (b.width, b.height), &b_pts, (recipe.width, recipe.height), &a_src)?;
-        let b_src: Vec<DVec2> = b_pts.iter().map(|p| to_a.transform_point2(*p)).collect();
+        let mut b_src: Vec<DVec2> = b_pts.iter().map(|p| to_a.transform_point2(*p)).collect();
         let (w, h) = (recipe.width, recipe.height);
         let m = anchors::margin(w, h);
         for (i, p) in b_src.iter().enumerate() {
@@ -168,6 +172,9 @@ impl Morph {
                 return Err(bad(format!("morph.anchors[{i}]"), format!("lands at ({:.1}, {:.1}), outside photo A ({w}×{h}), once photo B is aligned to it", p.x, p.y)));
             }
         }
+        // Drawn smaller than it was made, B's anchors too are kept apart (`anchors::keep_apart`).
+        anchors::keep_apart(&mut b_src, &[], recipe.scaled_by, w, h);
+        let pins = [anchors::pins(w, h, recipe.pinning, &a_src), anchors::pins(w, h, recipe.pinning, &b_src)].concat();
         let b_img = resample_into(&b, to_a, w, h, recipe.filter)?;
         let mut wa = Warper::new(a);
         recipe.configure(&mut wa)?;
@@ -177,7 +184,7 @@ impl Morph {
             other => bad("morph.anchors", format!("on photo B: {other}")),
         })?;
         let out = wa.output().to_vec();
-        Ok(Morph { a: wa, b: wb, a_src, b_src, easing: spec.easing, dissolve: spec.dissolve, shape: Vec::new(), out })
+        Ok(Morph { a: wa, b: wb, a_src, b_src, easing: spec.easing, dissolve: spec.dissolve, shape: Vec::new(), out, scaled_by: recipe.scaled_by, pins })
     }
 
     pub fn width(&self) -> u32 {
@@ -228,6 +235,8 @@ impl Morph {
         }
         let t = t.clamp(0.0, 1.0);
         self.shape = self.shape_at(dst, t);
+        let (w, h) = (self.width(), self.height());
+        anchors::keep_apart(&mut self.shape, &self.pins, self.scaled_by, w, h);
         let d = self.dissolve.apply(t).clamp(0.0, 1.0);
         // Weight of B in 1/256: the ends show one photo alone, exactly.
         let wb = (d * 256.0).round() as u32;
@@ -294,6 +303,28 @@ mod tests {
         for ((o, x), y) in m.output().iter().zip(wa.output()).zip(wb.output()) {
             assert!((*o as i32 - (*x as i32 + *y as i32) / 2).abs() <= 1);
         }
+    }
+
+    #[test]
+    fn a_morph_drawn_smaller_keeps_both_photos_anchors_apart() {
+        // On photo B two anchors sit 0.8 px apart; in photo A's pose two others close to 0.75
+        // px. Drawn at a quarter of the size (0.2 and 0.19 px apart), both still draw, with RBF
+        // (which needs its destinations apart) all the way from A to B.
+        let text = r#"{"format":"facewarp-recipe","version":1,"image":{"width":256,"height":192},"method":"rbf",
+            "anchors":[{"x":60,"y":50},{"x":190,"y":50},{"x":128,"y":140},{"x":100,"y":90},{"x":100,"y":110}],
+            "keyframes":[{},{"positions":[[60,50],[190,50],[128,140],[100,99.6],[100,100.35]],"duration":1}],
+            "morph":{"image":{"width":256,"height":192},"anchors":[[60,50],[190,50],[128,140],[150,90],[150.8,90]]}}"#;
+        let r = Recipe::parse(text).unwrap();
+        let small = r.scaled_to(64, 48);
+        let mut m = Morph::new(&small, photo(64, 48, 0), photo(64, 48, 90)).unwrap();
+        assert!(anchors::closest_pair_below(m.b_sources(), anchors::MIN_ANCHOR_SPACING).is_none());
+        for k in 0..=10 {
+            let t = k as f64 / 10.0;
+            m.render(&small.positions_at(t), t).unwrap_or_else(|e| panic!("at t = {t}: {e}"));
+        }
+        // Without the nudge the smaller photo's B anchors would be 0.2 px apart.
+        let s = crate::scale::Scale::between((256, 192), (64, 48));
+        assert!(s.point(DVec2::new(150.0, 90.0)).distance(s.point(DVec2::new(150.8, 90.0))) < 0.5);
     }
 
     #[test]
