@@ -109,7 +109,7 @@ pub const MAX_NUDGE: f64 = MIN_ANCHOR_SPACING;
 /// margin). Nothing moves unless every such pair ends up apart with no anchor moved more
 /// than `MAX_NUDGE`; then the checks say which two are too close.
 pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64, width: u32, height: u32) {
-    if shrink >= 1.0 || closest_pair_below_all(points, fixed, NUDGE_GAP).is_none() {
+    if shrink >= 1.0 {
         return;
     }
     let n = points.len();
@@ -122,8 +122,13 @@ pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64, width: u32
     let inside = |p: DVec2| p.clamp(lo, hi);
     // Push each close pair apart along the line between them (both halfway, or the anchor
     // all the way from a pin); a few sweeps settle anchors pushed into a third.
+    // A crowd of more than `CROWD` close pairs per anchor cannot be parted within half a
+    // pixel (in a disc that far round an anchor fewer than 50 fit 0.51 px apart): given up
+    // at once, its pairs not even all listed (10 000 anchors in one place: 50 million).
+    let cap = CROWD * all.len();
     for _ in 0..64 {
-        let close: Vec<(usize, usize)> = pairs_below(&all, NUDGE_GAP).into_iter().filter(|&(i, j)| (i < n || j < n) && made_apart(i, j)).collect();
+        let Some(close) = pairs_below(&all, NUDGE_GAP, cap) else { return };
+        let close: Vec<(usize, usize)> = close.into_iter().filter(|&(i, j)| (i < n || j < n) && made_apart(i, j)).collect();
         if close.is_empty() {
             break;
         }
@@ -144,40 +149,48 @@ pub fn keep_apart(points: &mut [DVec2], fixed: &[DVec2], shrink: f64, width: u32
                 _ => all[j] = inside(all[j] + dir * push),
             }
         }
+        // Past half a pixel somewhere: it will not do (nothing moves).
+        if all[..n].iter().zip(&orig[..n]).any(|(a, o)| a.distance(*o) > MAX_NUDGE) {
+            return;
+        }
     }
-    let apart = pairs_below(&all, MIN_ANCHOR_SPACING * 1.01).into_iter().all(|(i, j)| !made_apart(i, j) || (i >= n && j >= n));
+    let Some(left) = pairs_below(&all, MIN_ANCHOR_SPACING * 1.01, cap) else { return };
+    let apart = left.into_iter().all(|(i, j)| !made_apart(i, j) || (i >= n && j >= n));
     let near = all[..n].iter().zip(&orig[..n]).all(|(a, o)| a.distance(*o) <= MAX_NUDGE);
     if apart && near {
         points.copy_from_slice(&all[..n]);
     }
 }
 
-/// `closest_pair_below` over `points` and `fixed` together, without gathering them when
-/// `fixed` is empty.
-fn closest_pair_below_all(points: &[DVec2], fixed: &[DVec2], min: f64) -> Option<(usize, usize, f64)> {
-    if fixed.is_empty() {
-        closest_pair_below(points, min)
-    } else {
-        closest_pair_below(&points.iter().chain(fixed).copied().collect::<Vec<_>>(), min)
-    }
-}
+/// Close pairs per anchor past which `keep_apart` gives up (see there).
+const CROWD: usize = 25;
 
-/// Every pair of points closer than `min` (indices ascending), by a sweep in x.
-fn pairs_below(points: &[DVec2], min: f64) -> Vec<(usize, usize)> {
+/// Every pair of points closer than `min` (indices ascending), by a sweep in x; None as
+/// soon as there are more than `cap` of them, or the sweep has compared more than `cap`
+/// pairs beyond them (points stacked in one column), so the time and memory stay bounded.
+fn pairs_below(points: &[DVec2], min: f64, cap: usize) -> Option<Vec<(usize, usize)>> {
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x));
     let mut out = Vec::new();
+    let mut compared = 0usize;
     for (k, &i) in order.iter().enumerate() {
         for &j in &order[k + 1..] {
             if points[j].x - points[i].x >= min {
                 break;
             }
+            compared += 1;
+            if compared > 2 * cap {
+                return None;
+            }
             if points[i].distance(points[j]) < min {
+                if out.len() == cap {
+                    return None;
+                }
                 out.push((i.min(j), i.max(j)));
             }
         }
     }
-    out
+    Some(out)
 }
 
 /// The pins for an image, leaving out any that would sit within one pixel of a user anchor.
@@ -376,6 +389,24 @@ mod tests {
         let before = crowd.clone();
         keep_apart(&mut crowd, &[], 0.05, w, h);
         assert_eq!(crowd, before);
+        // Ten thousand anchors 0.075 px apart (0.6 px on a photo eight times the size): left
+        // as they are, and at once (no 64 sweeps of 700 000 pairs).
+        let mut dense: Vec<DVec2> = (0..10_000).map(|k| DVec2::new(20.0 + 0.075 * (k % 100) as f64, 20.0 + 0.075 * (k / 100) as f64)).collect();
+        let before = dense.clone();
+        keep_apart(&mut dense, &[], 0.125, w, h);
+        assert_eq!(dense, before);
+        // And ten thousand in one place (a piecewise pose may collapse a region): 50 million
+        // pairs, not listed.
+        let mut one = vec![DVec2::new(30.0, 30.0); 10_000];
+        keep_apart(&mut one, &[], 0.125, w, h);
+        assert!(one.iter().all(|p| *p == DVec2::new(30.0, 30.0)));
+        // Ten thousand in one column 0.005 px apart (0.01 on a photo twice the size, too close
+        // there already): left as they are, the sweep giving up early (the 50 million pairs
+        // it would compare all lie in one strip).
+        let mut column: Vec<DVec2> = (0..10_000).map(|k| DVec2::new(30.0, 0.005 * k as f64)).collect();
+        let before = column.clone();
+        keep_apart(&mut column, &[], 0.5, w, h);
+        assert_eq!(column, before);
     }
 
     #[test]
