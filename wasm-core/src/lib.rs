@@ -22,6 +22,7 @@ mod mesh;
 mod method;
 mod morph;
 mod mouth;
+mod nudge;
 mod piecewise;
 mod raster;
 mod rbf;

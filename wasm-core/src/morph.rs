@@ -10,6 +10,7 @@
 //! anchors best on A's (`align: "face"`, least squares: for photos framed differently).
 
 use crate::anchors;
+use crate::nudge;
 use crate::error::{CoreError, Result};
 use crate::image::RgbaImage;
 use crate::recipe::Recipe;
@@ -172,9 +173,8 @@ impl Morph {
                 return Err(bad(format!("morph.anchors[{i}]"), format!("lands at ({:.1}, {:.1}), outside photo A ({w}×{h}), once photo B is aligned to it", p.x, p.y)));
             }
         }
-        // Drawn smaller than it was made, B's anchors too are kept apart (`anchors::keep_apart`).
-        anchors::keep_apart(&mut b_src, &[], recipe.scaled_by, w, h);
-        let pins = [anchors::pins(w, h, recipe.pinning, &a_src), anchors::pins(w, h, recipe.pinning, &b_src)].concat();
+        // Drawn smaller than it was made, B's anchors too are kept apart (`nudge::keep_apart`).
+        nudge::keep_apart(&mut b_src, &[], recipe.scaled_by, w, h);
         let b_img = resample_into(&b, to_a, w, h, recipe.filter)?;
         let mut wa = Warper::new(a);
         recipe.configure(&mut wa)?;
@@ -183,6 +183,8 @@ impl Morph {
             CoreError::BadRecipe { .. } => e,
             other => bad("morph.anchors", format!("on photo B: {other}")),
         })?;
+        // Both warpers' pins (each drops those beside its own anchors).
+        let pins = [&wa, &wb].iter().flat_map(|w| w.all_sources()[w.user_count()..].to_vec()).collect();
         let out = wa.output().to_vec();
         Ok(Morph { a: wa, b: wb, a_src, b_src, easing: spec.easing, dissolve: spec.dissolve, shape: Vec::new(), out, scaled_by: recipe.scaled_by, pins })
     }
@@ -236,7 +238,7 @@ impl Morph {
         let t = t.clamp(0.0, 1.0);
         self.shape = self.shape_at(dst, t);
         let (w, h) = (self.width(), self.height());
-        anchors::keep_apart(&mut self.shape, &self.pins, self.scaled_by, w, h);
+        nudge::keep_apart(&mut self.shape, &self.pins, self.scaled_by, w, h);
         let d = self.dissolve.apply(t).clamp(0.0, 1.0);
         // Weight of B in 1/256: the ends show one photo alone, exactly.
         let wb = (d * 256.0).round() as u32;

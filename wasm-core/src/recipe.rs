@@ -1,4 +1,4 @@
-//! The recipe (about 630 lines with its tests, on purpose: with `configure`, the one recipe →
+//! The recipe (about 660 lines with its tests, on purpose: with `configure`, the one recipe →
 //! warper mapping, sigma by face region included; the format is read, checked
 //! field by field and written in one place, so the reader and the writer cannot drift
 //! apart): a versioned JSON document describing one animation (photo size, anchors,
@@ -12,6 +12,7 @@
 
 use crate::anchors::{self, Pinning, MAX_ANCHORS};
 use crate::error::{CoreError, Result};
+use crate::nudge;
 use crate::scale::Scale;
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
 use crate::method::Method;
@@ -68,7 +69,7 @@ pub struct Recipe {
     pub morph: Option<MorphSpec>,
     /// How much larger or smaller this photo is than the one the recipe was made on (1 as
     /// parsed; `scaled_to` multiplies it). Not written out. Below 1, anchors the smaller
-    /// photo brought together are nudged apart (`anchors::keep_apart`).
+    /// photo brought together are nudged apart (`nudge::keep_apart`).
     pub scaled_by: f64,
 }
 
@@ -393,7 +394,7 @@ impl Recipe {
 
     /// The same recipe in pixels of a `width`×`height` version of the photo. Anchors a
     /// smaller photo brings closer than the engine allows are nudged apart, by at most
-    /// `anchors::MAX_NUDGE` (see `positions_at`), so a project drawn on a large photo also
+    /// `nudge::MAX_NUDGE` (see `positions_at`), so a project drawn on a large photo also
     /// draws at a small export size.
     pub fn scaled_to(&self, width: u32, height: u32) -> Recipe {
         let scale = Scale::between((self.width, self.height), (width, height));
@@ -407,7 +408,7 @@ impl Recipe {
             a.sigma = a.sigma.map(|v| scale.length(v));
         }
         let mut sources = r.sources();
-        anchors::keep_apart(&mut sources, &[], r.scaled_by, width, height);
+        nudge::keep_apart(&mut sources, &[], r.scaled_by, width, height);
         for (a, p) in r.anchors.iter_mut().zip(&sources) {
             a.pos = *p;
         }
@@ -416,7 +417,7 @@ impl Recipe {
             for p in &mut k.positions {
                 *p = scale.point(*p);
             }
-            anchors::keep_apart(&mut k.positions, &pins, r.scaled_by, width, height);
+            nudge::keep_apart(&mut k.positions, &pins, r.scaled_by, width, height);
         }
         r
     }
@@ -428,7 +429,7 @@ impl Recipe {
         let mut p = self.timeline.positions_at(t);
         if self.scaled_by < 1.0 {
             let pins = anchors::pins(self.width, self.height, self.pinning, &self.sources());
-            anchors::keep_apart(&mut p, &pins, self.scaled_by, self.width, self.height);
+            nudge::keep_apart(&mut p, &pins, self.scaled_by, self.width, self.height);
         }
         p
     }

@@ -80,7 +80,7 @@ pub fn scale_document(text: &str, width: u32, height: u32) -> Result<String> {
 mod tests {
     use super::*;
 
-    use crate::anchors;
+    use crate::{anchors, nudge};
     use crate::error::Result;
     use crate::recipe::tests::MINIMAL;
     use crate::warp::Warper;
@@ -140,7 +140,7 @@ mod tests {
             let scale = Scale::between((1024, 1024), (side, side));
             let plain: Vec<DVec2> = r.timeline.keyframes[1].positions.iter().map(|p| scale.point(*p)).collect();
             let moved: Vec<f64> = plain.iter().zip(&s.timeline.keyframes[1].positions).map(|(a, b)| a.distance(*b)).collect();
-            assert!(moved.iter().all(|&d| d <= anchors::MAX_NUDGE), "at {side}: {moved:?}");
+            assert!(moved.iter().all(|&d| d <= nudge::MAX_NUDGE), "at {side}: {moved:?}");
             assert!(moved[..24].iter().all(|&d| d == 0.0), "at {side}: the ring moved: {moved:?}");
             assert!(anchors::closest_pair_below(&s.timeline.keyframes[1].positions, 0.5).is_none());
             assert!(anchors::closest_pair_below(&s.sources(), 0.5).is_none());

@@ -180,7 +180,7 @@ export class RenderPool {
    */
   async render(pose: Pose, preview: boolean, ctx: FrameContext): Promise<FrameResult> {
     const p = this.photo;
-    let whole = !p || this.cannotBand(preview, ctx);
+    let whole = !p || this.cannotBand(p, preview, ctx);
     if (!whole && this.wholeFrames > 0 && !ctx.force) {
       // One of the frames drawn whole after a fold (`WHOLE_AFTER_FOLD`).
       this.wholeFrames--;
@@ -245,9 +245,8 @@ export class RenderPool {
 
   /** Whether a frame must be drawn whole, by one worker: no other workers, a half-size
    * preview, a morph, a photo too short to share, or the benchmark's baseline. */
-  private cannotBand(preview: boolean, ctx: FrameContext): boolean {
-    const p = this.photo;
-    return !this.helpers.length || !p || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || !!ctx.alone;
+  private cannotBand(p: Photo, preview: boolean, ctx: FrameContext): boolean {
+    return !this.helpers.length || (preview && p.width * p.height > FULL_PREVIEW_PIXELS) || ctx.morph || p.height < 2 * this.all.length || !!ctx.alone;
   }
 
   /** Whether drawing a frame of `ctx`'s method in bands gains. Which methods' frames can be
