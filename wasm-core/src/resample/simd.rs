@@ -88,14 +88,15 @@ fn lerp(t: v128, b: v128, w: v128) -> v128 {
     i16x8_add(v128_xor(i16x8_shl(t, 8), u16x8_splat(0x8080)), i16x8_mul(i16x8_sub(b, t), w))
 }
 
-/// The 16 result bytes of four pixels' lanes whose byte 2 is the channel minus 128:
-/// the lanes' high halves, their low bytes, the top bit flipped.
+/// The 16 result bytes of four pixels' lanes whose byte 2 is the channel minus 128: each
+/// lane is `(channel − 128)·65536 + r` with `0 ≤ r < 65536`, so its high half is
+/// `channel − 128` as a signed 16-bit value; the signed narrowing to bytes cannot
+/// saturate, and flipping the top bit adds the 128 back.
 #[inline(always)]
 fn unbias_bytes(h0: v128, h1: v128, h2: v128, h3: v128) -> v128 {
     let lo = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(h0, h1);
     let hi = i16x8_shuffle::<1, 3, 5, 7, 9, 11, 13, 15>(h2, h3);
-    let bytes = i8x16_shuffle::<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(lo, hi);
-    v128_xor(bytes, u8x16_splat(0x80))
+    v128_xor(i8x16_narrow_i16x8(lo, hi), u8x16_splat(0x80))
 }
 
 /// Four pixels of an interior run: positions `a + j·d` (j = 0..4, 1/2²⁴ px, rounding
