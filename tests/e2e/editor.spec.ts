@@ -1,5 +1,7 @@
 // The editor as a person uses it: real files through the file input, real mouse drags
-// and keys, pixels read back from the preview canvas.
+// and keys, pixels read back from the preview canvas. (Past 400 lines: one test per task a
+// person does in the editor's two views, sharing this file's setup; the timeline, export,
+// Find face, morph, camera and hardening have files of their own.)
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { canvasSize, changedCount, grey, openApp, waitShown, importSample } from './helpers.ts';

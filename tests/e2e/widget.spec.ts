@@ -1,5 +1,7 @@
 // <face-warp> on other people's pages: the example page under a strict CSP, hover and
 // click starts, interactive drags, the single-file build, and errors that stay local.
+// (Past 400 lines: the element's whole public surface, one test per attribute or
+// behaviour a host page relies on, with the helpers that open those pages.)
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { PNG } from 'pngjs';

@@ -1,6 +1,8 @@
 // How real the faces look, measured on the photo with the Find-face anchor layout and each
 // named expression at 100 %: the paper's RBF form stays local (the moving parts of the face
-// change, nothing else).
+// change, nothing else). (Past 400 lines: every block measures the same two faces, their
+// Find-face layouts and the same pixel helpers, which load once per file; split, each part
+// would decode and lay out the faces again.)
 import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import { describe, expect, it } from 'vitest';

@@ -3,7 +3,7 @@ import { loadCoreNode } from '../core/node.js';
 import type { RenderClient } from '../worker/client.ts';
 import type { FrameResult } from '../worker/protocol.ts';
 import type { Photo } from './editor.ts';
-import { balance, costCurve, RenderPool, WHOLE_AFTER_FOLD, type CostCurve } from './render-pool.ts';
+import { balance, costCurve, RenderPool, type CostCurve } from './render-pool.ts';
 
 describe('balancing the bands of a frame between render workers', () => {
   it('moves the cut toward the band that took longer, so both take about as long', () => {
@@ -69,16 +69,17 @@ describe('the render pool', () => {
     await loadCoreNode();
   });
 
-  it('after a band came back whole (it folded), draws the next frames whole on one worker, then tries bands again', async () => {
+  it('after a band came back whole (it folded), draws the frames whole on one worker while they fold, and bands from the first that does not', async () => {
     const side = 64;
     let folding = false;
     const calls: string[] = [];
     const fake = (i: number) => ({
       render: async (_pose: unknown, _preview: boolean, _session: number, rows?: [number, number], into?: ArrayBuffer): Promise<FrameResult> => {
         calls.push(`${i}:${rows ? 'band' : 'whole'}`);
-        // Worker 0's band holds the fold: it draws the whole frame and sends it whole.
+        // Worker 0's band holds the fold: it draws the whole frame and sends it whole, its
+        // folds repaired (no fold pixels left, triangles drawn piecewise).
         const whole = !rows || (i === 0 && folding);
-        return { ...(whole ? {} : { rows }), width: side, height: side, pixels: into ?? new ArrayBuffer(side * side * 4), foldedTriangles: new Uint32Array(0), foldPixels: 0, condition: 1, illConditioned: false, secondPhotoFolds: 0, preview: false, renderMs: 6 };
+        return { ...(whole ? {} : { rows }), width: side, height: side, pixels: into ?? new ArrayBuffer(side * side * 4), foldedTriangles: new Uint32Array(0), foldPixels: 0, piecewiseTriangles: whole && folding ? 3 : 0, condition: 1, illConditioned: false, secondPhotoFolds: 0, preview: false, renderMs: 6 };
       },
       setPhoto: async () => {},
       loadRecipe: async () => ({}),
@@ -89,16 +90,26 @@ describe('the render pool', () => {
     const photo: Photo = { name: 'p.png', width: side, height: side, data: new Uint8ClampedArray(side * side * 4) };
     await pool.setPhoto(photo);
     pool.start();
-    const frame = async () => {
+    const frame = async (method = 'rbf') => {
       calls.length = 0;
-      await pool.render({ positions: new Float64Array(0) }, false, { method: 'rbf', morph: false });
+      await pool.render({ positions: new Float64Array(0) }, false, { method, morph: false });
       return calls.join(' ');
     };
     expect(await frame()).toBe('0:band 1:band');
     folding = true;
     expect(await frame()).toBe('0:band 1:band');
-    for (let k = 0; k < WHOLE_AFTER_FOLD; k++) expect(await frame(), `frame ${k} after the fold`).toBe('0:whole');
+    // However long the drag keeps folding: whole frames, no band tried (each try cost a band and then the whole frame).
+    for (let k = 0; k < 30; k++) expect(await frame(), `frame ${k} after the fold`).toBe('0:whole');
     folding = false;
+    // The first frame that does not fold is still drawn whole (it is what tells); bands from the next.
+    expect(await frame()).toBe('0:whole');
     expect(await frame()).toBe('0:band 1:band');
+    expect(await frame()).toBe('0:band 1:band');
+    // Another method's frames are banded whatever the last method's folds.
+    folding = true;
+    expect(await frame()).toBe('0:band 1:band');
+    expect(await frame()).toBe('0:whole');
+    folding = false;
+    expect(await frame('smooth')).toBe('0:band 1:band');
   });
 });

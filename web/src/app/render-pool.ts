@@ -77,11 +77,11 @@ export interface FrameContext {
   alone?: boolean;
 }
 
-/** Frames drawn whole by one worker after a band came back whole (it folded): a drag's
- * next frames fold as a rule, and a fold in bands costs its band and then the whole frame
- * (measured in Node at 1024², RBF, a lip dragged almost onto its neighbour: the band holding
- * the fold 6.4 ms, the frame drawn whole 4.1). */
-export const WHOLE_AFTER_FOLD = 8;
+/** Whether the map of frame `f` folds somewhere (RBF: before its repair): a band of the
+ * same pose would draw the whole frame after its band. */
+function folds(f: FrameResult): boolean {
+  return f.foldPixels > 0 || f.piecewiseTriangles > 0;
+}
 
 export class RenderPool {
   /** Worker 0. */
@@ -109,8 +109,14 @@ export class RenderPool {
   private bandMethods: Set<string> | null = null;
   /** Frame buffers the page is done with, drawn into again (frame-buffers.ts). */
   private readonly buffers = new FrameBuffers();
-  /** Frames still to draw whole since a band drew the whole frame (`WHOLE_AFTER_FOLD`). */
-  private wholeFrames = 0;
+  /** The method whose frames are drawn whole by one worker since a band came back whole
+ * (its frame folded), until one of them does not fold: a drag's next frames fold as a rule,
+ * and a fold in bands costs its band and then the whole frame (measured in Node at 1024²,
+ * RBF, a lip dragged almost onto its neighbour: the band holding the fold 6.4 ms, the frame
+ * drawn whole 4.1). (A fixed count of whole frames, then bands tried again, cost a slow
+ * frame at every try while a drag kept folding, and whole frames after it had stopped:
+ * the bench's RBF drag missed a paint at most of those.) */
+  private folding: string | null = null;
 
   constructor(
     private readonly connect: () => RenderClient,
@@ -180,18 +186,17 @@ export class RenderPool {
    */
   async render(pose: Pose, preview: boolean, ctx: FrameContext): Promise<FrameResult> {
     const p = this.photo;
-    let whole = !p || this.cannotBand(p, preview, ctx);
-    if (!whole && this.wholeFrames > 0 && !ctx.force) {
-      // One of the frames drawn whole after a fold (`WHOLE_AFTER_FOLD`).
-      this.wholeFrames--;
-      whole = true;
-    }
+    if (this.folding !== null && this.folding !== ctx.method) this.folding = null;
+    // While the method's frames fold (`folding`), one worker draws them whole.
+    const whole = !p || this.cannotBand(p, preview, ctx) || (this.folding !== null && !ctx.force);
     if (!p || whole || !this.bandsGain(ctx)) {
       const half = preview && !!p && p.width * p.height > FULL_PREVIEW_PIXELS;
       const bytes = p ? (half ? Math.max(1, p.width >> 1) * Math.max(1, p.height >> 1) : p.width * p.height) * 4 : 0;
       const f = await this.first.render(pose, preview, 0, undefined, this.buffers.take(bytes));
       // (A half-size preview says nothing of a whole frame's time.)
       if (f.width === p?.width) this.engineMs = f.renderMs ?? 0;
+      // The first frame that does not fold: bands again from the next.
+      if (this.folding !== null && !folds(f)) this.folding = null;
       return f;
     }
     const n = this.all.length;
@@ -201,9 +206,9 @@ export class RenderPool {
     const full = parts.find((f) => !f.rows);
     if (full) {
       // A band that folds draws the whole frame after its band (an RBF fold's repair): the
-      // next frames of the pose, folding too as a rule, are drawn whole by one worker from
-      // the start, and bands tried again after them.
-      this.wholeFrames = WHOLE_AFTER_FOLD;
+      // next frames, folding too as a rule, are drawn whole by one worker from the start,
+      // until one does not fold.
+      this.folding = ctx.method;
       for (const f of parts) if (f !== full) this.buffers.give(f.pixels);
       return full;
     }
@@ -238,6 +243,7 @@ export class RenderPool {
       condition: Math.max(...parts.map((f) => f.condition)),
       illConditioned: parts.some((f) => f.illConditioned),
       secondPhotoFolds: 0,
+      piecewiseTriangles: parts.reduce((s, f) => s + f.piecewiseTriangles, 0),
       preview: parts[0].preview,
       renderMs: Math.max(...parts.map((f) => f.renderMs ?? 0)),
     };

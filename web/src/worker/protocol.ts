@@ -89,6 +89,9 @@ export interface FrameResult {
   illConditioned: boolean;
   /** A morph: folds in the second photo's warp. */
   secondPhotoFolds: number;
+  /** RBF: triangles drawn piecewise where its map folded (their folds repaired, so
+   * `foldPixels` may be 0 all the same). */
+  piecewiseTriangles: number;
   /** Rendered at half size (a drag preview). */
   preview: boolean;
   /** The engine's time for this frame (ms), without the copy to the page. */

@@ -160,6 +160,7 @@ function frameOf(w: Warper | FrameSource, size: { width: number; height: number 
     condition: info.condition,
     illConditioned: info.illConditioned,
     secondPhotoFolds: info.secondPhotoFolds,
+    piecewiseTriangles: info.piecewiseTriangles ?? 0,
     preview,
     renderMs,
   };

@@ -7,7 +7,7 @@
 
 /**
  * @typedef {{ width: number, height: number, rgba: Uint8Array }} Photo
- * @typedef {{ foldedTriangles: Uint32Array, foldPixels: number, condition: number, illConditioned: boolean, secondPhotoFolds: number, drewWhole?: boolean, free(): void }} Info
+ * @typedef {{ foldedTriangles: Uint32Array, foldPixels: number, condition: number, illConditioned: boolean, secondPhotoFolds: number, piecewiseTriangles?: number, drewWhole?: boolean, free(): void }} Info
  * @typedef {{
  *   morph: boolean,
  *   render(positions: Float64Array, t: number): Info,
