@@ -212,7 +212,9 @@ pub unsafe fn span4(px: *const u32, stride: usize, dst: *mut u32, n: usize, ax: 
 /// [`span4`]'s loop, its groups' addresses as [`group`] says for `NEAR`.
 #[inline(always)]
 unsafe fn run<const NEAR: bool>(px: *const u32, stride: usize, dst: *mut u32, n: usize, mut ax: i64, mut ay: i64, dx: i64, dy: i64) -> usize {
-    let lanes = |a: i64, d: i64| i32x4(a as i32, a.wrapping_add(d) as i32, a.wrapping_add(2 * d) as i32, a.wrapping_add(3 * d) as i32);
+    // The four lanes' low 32 bits as one splat and one multiply-add (the same as building
+    // them lane by lane: wrapping arithmetic keeps the low bits).
+    let lanes = |a: i64, d: i64| i32x4_add(i32x4_splat(a as i32), i32x4_mul(i32x4_splat(d as i32), i32x4(0, 1, 2, 3)));
     let (mut fx, mut fy) = (lanes(ax, dx), lanes(ay, dy));
     let (dx4, dy4) = (i32x4_splat(dx.wrapping_mul(4) as i32), i32x4_splat(dy.wrapping_mul(4) as i32));
     let mut k = 0;
