@@ -110,12 +110,12 @@ export class RenderPool {
   /** Frame buffers the page is done with, drawn into again (frame-buffers.ts). */
   private readonly buffers = new FrameBuffers();
   /** The method whose frames are drawn whole by one worker since a band came back whole
- * (its frame folded), until one of them does not fold: a drag's next frames fold as a rule,
- * and a fold in bands costs its band and then the whole frame (measured in Node at 1024²,
- * RBF, a lip dragged almost onto its neighbour: the band holding the fold 6.4 ms, the frame
- * drawn whole 4.1). (A fixed count of whole frames, then bands tried again, cost a slow
- * frame at every try while a drag kept folding, and whole frames after it had stopped:
- * the bench's RBF drag missed a paint at most of those.) */
+   * (its frame folded), until one of them does not fold: a drag's next frames fold as a
+   * rule, and a fold in bands costs its band and then the whole frame (measured in Node at
+   * 1024², RBF, a lip dragged almost onto its neighbour: the band holding the fold 6.4 ms,
+   * the frame drawn whole 4.1). (A fixed count of whole frames, then bands tried again, cost
+   * that slow frame at every try while a drag kept folding, and whole frames for up to the
+   * count after it had stopped.) */
   private folding: string | null = null;
 
   constructor(
