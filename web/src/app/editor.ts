@@ -326,7 +326,7 @@ export class Editor {
     const moves = new Map<number, Pair>([[id, [pos[id][0] + dx, pos[id][1] + dy]]]);
     const m = d.anchors[id].mirror;
     if (m !== undefined && !alone) moves.set(m, [pos[m][0] - dx, pos[m][1] + dy]);
-    this.commit(this.moved(view, moves));
+    this.moveTo(view, moves);
   }
 
   /** Move anchors of `view` to `moves` in one undo step, kept on the photo and apart (as a
