@@ -2,10 +2,10 @@
 // recipe at the limit, without wasm on its page). The core enforces the same numbers;
 // `core.test.ts` checks that they agree.
 
-/** Recipes larger than this are refused (wasm-core/src/recipe.rs `MAX_RECIPE_BYTES`). */
+/** Recipes larger than this are refused (wasm-core/src/recipe/mod.rs `MAX_RECIPE_BYTES`). */
 export const MAX_RECIPE_BYTES = 10 * 1024 * 1024;
 
-/** Keyframes a recipe may hold, the neutral among them (wasm-core/src/recipe.rs
+/** Keyframes a recipe may hold, the neutral among them (wasm-core/src/recipe/mod.rs
  * `MAX_KEYFRAMES`: one per frame of the longest animation, so a recorded performance fits). */
 export const MAX_KEYFRAMES = 1000;
 

@@ -1,7 +1,7 @@
-//! The recipe (about 660 lines with its tests, on purpose: with `configure`, the one recipe →
-//! warper mapping, sigma by face region included; the format is read, checked
-//! field by field and written in one place, so the reader and the writer cannot drift
-//! apart): a versioned JSON document describing one animation (photo size, anchors,
+//! The recipe (about 500 lines, on purpose: `from_value` reads and checks every section of
+//! the format and `to_value` writes it back, beside each other so the reader and the writer
+//! cannot drift apart, with `configure`, the one recipe → warper mapping, sigma by face
+//! region included; reading one field is `fields.rs`, the tests are `tests.rs`): a versioned JSON document describing one animation (photo size, anchors,
 //! keyframes, method, timing, and a second photo to morph into). The app, the CLI and the widget all read and write it
 //! through this module; its JSON Schema is `public/schema/recipe.v1.json`, and the tests
 //! check that the two agree.
@@ -20,7 +20,10 @@ use crate::morph::{Align, MorphSpec};
 use crate::resample::Filter;
 use crate::warp::Warper;
 use glam::DVec2;
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
+
+mod fields;
+use fields::{bad, easing, easing_value, integer, join, number, object, point, string};
 
 pub const FORMAT: &str = "facewarp-recipe";
 pub const VERSION: u64 = 1;
@@ -73,82 +76,6 @@ pub struct Recipe {
     pub scaled_by: f64,
 }
 
-fn bad(field: impl Into<String>, message: impl Into<String>) -> CoreError {
-    CoreError::BadRecipe { field: field.into(), message: message.into() }
-}
-
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
-}
-
-fn object<'a>(v: &'a Value, path: &str, allowed: &[&str]) -> Result<&'a Map<String, Value>> {
-    let o = v.as_object().ok_or_else(|| bad(path, format!("must be an object, got {}", kind(v))))?;
-    if let Some(k) = o.keys().find(|k| !allowed.contains(&k.as_str())) {
-        let at = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
-        return Err(bad(at, format!("is not a known field (expected one of: {})", allowed.join(", "))));
-    }
-    Ok(o)
-}
-
-fn join(path: &str, key: &str) -> String {
-    if path.is_empty() {
-        key.to_string()
-    } else {
-        format!("{path}.{key}")
-    }
-}
-
-fn number(v: &Value, path: &str, lo: f64, hi: f64) -> Result<f64> {
-    let x = v.as_f64().ok_or_else(|| bad(path, format!("must be a number, got {}", kind(v))))?;
-    if !(lo..=hi).contains(&x) {
-        return Err(bad(path, format!("{x} is outside [{lo}, {hi}]")));
-    }
-    Ok(x)
-}
-
-fn integer(v: &Value, path: &str, lo: u64, hi: u64) -> Result<u64> {
-    let x = v.as_u64().ok_or_else(|| bad(path, format!("must be a non-negative integer, got {v}")))?;
-    if !(lo..=hi).contains(&x) {
-        return Err(bad(path, format!("{x} is outside [{lo}, {hi}]")));
-    }
-    Ok(x)
-}
-
-fn string(v: &Value, path: &str) -> Result<String> {
-    v.as_str().map(str::to_string).ok_or_else(|| bad(path, format!("must be a string, got {}", kind(v))))
-}
-
-fn point(v: &Value, path: &str, w: u32, h: u32) -> Result<DVec2> {
-    let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| bad(path, "must be an [x, y] pair"))?;
-    let m = anchors::margin(w, h);
-    let x = number(&a[0], &format!("{path}[0]"), -m, w as f64 - 1.0 + m)?;
-    let y = number(&a[1], &format!("{path}[1]"), -m, h as f64 - 1.0 + m)?;
-    Ok(DVec2::new(x, y))
-}
-
-fn easing(v: &Value, path: &str) -> Result<Easing> {
-    if let Some(name) = v.as_str() {
-        return Easing::from_name(name).ok_or_else(|| {
-            bad(path, format!("unknown easing \"{name}\" (expected linear, ease-in, ease-out, ease-in-out or {{\"cubicBezier\": [x1, y1, x2, y2]}})"))
-        });
-    }
-    let o = object(v, path, &["cubicBezier"])?;
-    let p = join(path, "cubicBezier");
-    let a = o.get("cubicBezier").and_then(Value::as_array).filter(|a| a.len() == 4).ok_or_else(|| bad(&p, "must be [x1, y1, x2, y2]"))?;
-    let x1 = number(&a[0], &format!("{p}[0]"), 0.0, 1.0)?;
-    let y1 = number(&a[1], &format!("{p}[1]"), -2.0, 3.0)?;
-    let x2 = number(&a[2], &format!("{p}[2]"), 0.0, 1.0)?;
-    let y2 = number(&a[3], &format!("{p}[3]"), -2.0, 3.0)?;
-    Ok(Easing::CubicBezier(x1, y1, x2, y2))
-}
-
 /// The `morph` section: the second photo's size, its anchors (one per anchor, in its own
 /// pixels), how it is aligned, and the two curves.
 fn morph_spec(v: &Value, count: usize) -> Result<MorphSpec> {
@@ -182,14 +109,6 @@ fn morph_spec(v: &Value, count: usize) -> Result<MorphSpec> {
     let shape = o.get("easing").map(|e| easing(e, "morph.easing")).transpose()?.unwrap_or(Easing::Linear);
     let dissolve = o.get("dissolve").map(|e| easing(e, "morph.dissolve")).transpose()?.unwrap_or(Easing::Linear);
     Ok(MorphSpec { image_src, width, height, anchors, align, easing: shape, dissolve })
-}
-
-fn easing_value(e: Easing) -> Value {
-    match e {
-        e if e.name().is_some() => json!(e.name()),
-        Easing::CubicBezier(a, b, c, d) => json!({ "cubicBezier": [a, b, c, d] }),
-        Easing::Linear => json!("linear"),
-    }
 }
 
 impl Recipe {
@@ -576,82 +495,4 @@ impl Recipe {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
-    use super::*;
-
-    /// A small valid recipe the tests of other modules start from too.
-    pub(crate) const MINIMAL: &str = r#"{"format":"facewarp-recipe","version":1,"image":{"width":100,"height":80},
-        "anchors":[{"x":10,"y":10},{"x":50,"y":40}],
-        "keyframes":[{},{"positions":[[12,10],[50,45]],"duration":2,"easing":"ease-in-out"}]}"#;
-
-    #[test]
-    fn parses_and_round_trips() {
-        let r = Recipe::parse(MINIMAL).unwrap();
-        assert_eq!(r.timeline.keyframes[0].positions, r.sources());
-        assert_eq!(r.frame_count(), 51);
-        let again = Recipe::parse(&r.to_json()).unwrap();
-        assert_eq!(again, r);
-    }
-
-    #[test]
-    fn names_the_bad_field() {
-        let cases = [
-            (MINIMAL.replace("\"version\":1", "\"version\":2"), "version"),
-            (MINIMAL.replace("[[12,10],[50,45]]", "[[12,10]]"), "keyframes[1].positions"),
-            (MINIMAL.replace("[50,45]", "[50,1e308]"), "keyframes[1].positions[1][1]"),
-            (MINIMAL.replace("\"ease-in-out\"", "\"bouncy\""), "keyframes[1].easing"),
-            (MINIMAL.replace("\"duration\":2", "\"duration\":-1"), "keyframes[1].duration"),
-            (MINIMAL.replace("{\"x\":50,\"y\":40}", "{\"x\":10.1,\"y\":10.1}"), "anchors[1]"),
-            (MINIMAL.replace("\"version\":1,", "\"version\":1,\"colour\":3,"), "colour"),
-            (MINIMAL.replace("\"image\":{\"width\":100,", "\"image\":{"), "image.width"),
-            ("[1,2".to_string(), ""),
-        ];
-        for (text, field) in cases {
-            let e = Recipe::parse(&text).unwrap_err();
-            assert_eq!(e.code(), "BAD_RECIPE");
-            assert_eq!(e.field(), Some(field), "{e}");
-        }
-    }
-
-    #[test]
-    fn refuses_more_anchors_than_rbf_supports_only_for_rbf() {
-        let anchors: Vec<String> = (0..1000).map(|i| format!("{{\"x\":{},\"y\":{}}}", 5 + (i % 40) * 12, 5 + (i / 40) * 12)).collect();
-        let text = |method: &str| format!(
-            r#"{{"format":"facewarp-recipe","version":1,"image":{{"width":512,"height":512}},"method":"{method}","anchors":[{}],"keyframes":[{{}}]}}"#,
-            anchors.join(",")
-        );
-        let e = Recipe::parse(&text("rbf")).unwrap_err();
-        assert_eq!(e.field(), Some("anchors"), "{e}");
-        assert!(e.to_string().contains("1000"), "{e}");
-        assert!(Recipe::parse(&text("piecewise")).is_ok());
-    }
-
-    #[test]
-    fn scaling_keeps_relative_positions() {
-        let r = Recipe::parse(MINIMAL).unwrap().scaled_to(200, 160);
-        assert!((r.anchors[1].pos.x - 100.5).abs() < 1e-9);
-        assert!((r.timeline.keyframes[1].positions[1].y - 90.5).abs() < 1e-9);
-    }
-
-    #[test]
-    fn a_byte_order_mark_is_not_part_of_the_json() {
-        assert_eq!(Recipe::parse(&format!("\u{feff}{MINIMAL}")).unwrap(), Recipe::parse(MINIMAL).unwrap());
-    }
-
-    #[test]
-    fn configure_sets_the_warper_up_as_the_recipe_says() {
-        let text = MINIMAL.replace("\"image\"", "\"method\":\"rbf\",\"sigma\":7,\"smoothing\":0.5,\"pinning\":{\"corners\":false,\"border\":1},\"image\"");
-        let r = Recipe::parse(&text).unwrap();
-        let img = crate::image::RgbaImage::new(100, 80, vec![128; 100 * 80 * 4]).unwrap();
-        let mut w = Warper::new(img.clone());
-        r.configure(&mut w).unwrap();
-        assert_eq!(w.method().name(), "rbf");
-        assert_eq!(w.user_count(), 2);
-        // Two user anchors plus one border pin per side (no corners).
-        assert_eq!(w.all_sources().len(), 2 + 4);
-        assert!(w.sigmas()[..2].iter().all(|&s| s == 7.0));
-        // A photo of another size is refused, not silently misread.
-        let mut small = Warper::new(crate::image::RgbaImage::new(50, 40, vec![0; 50 * 40 * 4]).unwrap());
-        assert_eq!(r.configure(&mut small).unwrap_err().code(), "BAD_PARAMETER");
-    }
-}
+pub(crate) mod tests;
