@@ -10,7 +10,7 @@
 
 use crate::image::RgbaImage;
 use crate::mesh::Mesh;
-use crate::raster::raster_spans_in;
+use crate::raster::{raster_spans_in, RowSpans};
 use crate::resample::{sample_span, sample_span_inside, Filter};
 use glam::DVec2;
 
@@ -182,13 +182,17 @@ impl<'m> Piecewise<'m> {
         if self.covers && self.folded.is_empty() {
             spans.sort_by(|a, b| a.3.total_cmp(&b.3));
         }
+        // Each triangle's rows, set up once and handed out band by band.
+        let w = img.width;
+        let mut rows: Vec<Option<RowSpans>> = spans.iter().map(|&(t, ..)| RowSpans::new(self.dst_tris[t], self.mesh.outer[t], w, self.rows)).collect();
         let (first, last) = self.rows;
         let mut y = first;
         while y < last {
             let band = (y, (y + BAND).min(last));
-            for &(t, lo, hi, _) in &spans {
+            for (&(t, lo, hi, _), r) in spans.iter().zip(rows.iter_mut()) {
+                let Some(r) = r else { continue };
                 if hi >= band.0 as i64 && lo < band.1 as i64 {
-                    self.draw_in(t, band, img, out, filter, |_, _, _| {});
+                    self.draw_rows(t, r, band.1, img, out, filter, |_, _, _| {});
                 }
             }
             y = band.1;
@@ -214,13 +218,20 @@ impl<'m> Piecewise<'m> {
     }
 
     /// `draw`, in the rows `rows` only (within this warp's own).
-    fn draw_in(&self, t: usize, rows: (u32, u32), img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
-        let w = img.width;
-        let stride = w as usize * 4;
+    fn draw_in(&self, t: usize, rows: (u32, u32), img: &RgbaImage, out: &mut [u8], filter: Filter, span: impl FnMut(u32, u32, u32)) {
+        if let Some(mut r) = RowSpans::new(self.dst_tris[t], self.mesh.outer[t], img.width, rows) {
+            self.draw_rows(t, &mut r, rows.1, img, out, filter, span);
+        }
+    }
+
+    /// `draw` of triangle `t`, the rows `r` hands out up to row `end`.
+    #[inline(always)]
+    fn draw_rows(&self, t: usize, r: &mut RowSpans, end: u32, img: &RgbaImage, out: &mut [u8], filter: Filter, mut span: impl FnMut(u32, u32, u32)) {
+        let stride = img.width as usize * 4;
         let Some(SpanMap { m, inside }) = self.spans[t] else { return };
         let inside = inside[filter as usize];
         let still = self.still[t];
-        raster_spans_in(self.dst_tris[t], self.mesh.outer[t], w, rows, |y, x0, x1| {
+        r.until(end, |y, x0, x1| {
             span(y, x0, x1);
             let r = y as usize * stride + x0 as usize * 4..y as usize * stride + (x1 as usize + 1) * 4;
             if still {
