@@ -194,8 +194,12 @@ pub unsafe fn shift4(px: *const u32, len: usize, stride: usize, dst: *mut u32, n
     k
 }
 
-/// The interior span loop, eight pixels per iteration, then four if that many are left,
-/// then the last one to three through [`tail`]. Positions `a + k·d` are in 1/2²⁴ px with
+/// The interior span loop: four pixels per group, the last group ending at the span's end
+/// (a span of one to three pixels through [`tail`]). A span's loop then has one exit and
+/// no branch on its length's remainder (eight pixels per iteration, then four if left,
+/// then the last one to three, took the 12×12 wave 5 % longer, frames alternated in one
+/// engine, the same bytes: its spans are about 40 pixels, and the branches on what was
+/// left went wrong as often as not). Positions `a + k·d` are in 1/2²⁴ px with
 /// the rounding half already added. Writes all `n` pixels and returns `n`.
 ///
 /// Safety: `px` is an image `stride` pixels wide, every position `a + k·d` (k < n) is
@@ -217,34 +221,24 @@ unsafe fn run<const NEAR: bool>(px: *const u32, stride: usize, dst: *mut u32, n:
     let lanes = |a: i64, d: i64| i32x4_add(i32x4_splat(a as i32), i32x4_mul(i32x4_splat(d as i32), i32x4(0, 1, 2, 3)));
     let (mut fx, mut fy) = (lanes(ax, dx), lanes(ay, dy));
     let (dx4, dy4) = (i32x4_splat(dx.wrapping_mul(4) as i32), i32x4_splat(dy.wrapping_mul(4) as i32));
-    let mut k = 0;
-    while k + 8 <= n {
-        group::<NEAR>(px, stride, dst.add(k), ax, ay, dx, dy, fx, fy);
-        let (fx2, fy2) = (i32x4_add(fx, dx4), i32x4_add(fy, dy4));
-        group::<NEAR>(px, stride, dst.add(k + 4), ax + 4 * dx, ay + 4 * dy, dx, dy, fx2, fy2);
-        (fx, fy) = (i32x4_add(fx2, dx4), i32x4_add(fy2, dy4));
-        (ax, ay) = (ax + 8 * dx, ay + 8 * dy);
-        k += 8;
+    if n < 4 {
+        if n > 0 {
+            tail(px, stride, dst, n, ax, ay, dx, dy);
+        }
+        return n;
     }
-    if k + 4 <= n {
+    // Every group but the last, then the last one ending at the run's end (when the run is
+    // not a multiple of four, its first pixels are the group before's, written twice).
+    let mut k = 0;
+    while k + 4 < n {
         group::<NEAR>(px, stride, dst.add(k), ax, ay, dx, dy, fx, fy);
         (fx, fy) = (i32x4_add(fx, dx4), i32x4_add(fy, dy4));
         (ax, ay) = (ax + 4 * dx, ay + 4 * dy);
         k += 4;
     }
-    if k < n {
-        if n >= 4 {
-            // The last one to three pixels of a run of four or more: its last four again, one
-            // group ending at its end (the pixels before them come out the same, written
-            // twice), with no per-lane setup.
-            let back = (4 - (n - k)) as i64;
-            let (bx, by) = (back * dx, back * dy);
-            let (fxb, fyb) = (i32x4_sub(fx, i32x4_splat(bx as i32)), i32x4_sub(fy, i32x4_splat(by as i32)));
-            group::<NEAR>(px, stride, dst.add(n - 4), ax - bx, ay - by, dx, dy, fxb, fyb);
-        } else {
-            tail(px, stride, dst.add(k), n - k, ax, ay, dx, dy);
-        }
-    }
+    let back = (k + 4 - n) as i64;
+    let (bx, by) = (back * dx, back * dy);
+    group::<NEAR>(px, stride, dst.add(n - 4), ax - bx, ay - by, dx, dy, i32x4_sub(fx, i32x4_splat(bx as i32)), i32x4_sub(fy, i32x4_splat(by as i32)));
     n
 }
 
