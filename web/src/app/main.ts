@@ -5,7 +5,7 @@
 import './sample-files.ts';
 // Then the first render worker, started at once (early-worker.ts).
 import { appWorker } from './early-worker.ts';
-import { loadCore, Recipe } from '../core/index.ts';
+import { compileCore, loadCore, Recipe } from '../core/index.ts';
 import wasmUrl from '../core/wasm-url.ts';
 import { pngOf } from '../photo/png.ts';
 import { forgetAll, isQuotaError, loadProject, saveProject, setAside } from '../storage/idb.ts';
@@ -40,7 +40,10 @@ function poolSettings(): [workers: number, bandFromMs: number | undefined] {
 }
 
 async function main(messages: Messages): Promise<void> {
-  const session = new RenderSession(appWorker, wasmUrl, ...poolSettings());
+  // The engine compiled once, here, and handed to the render workers as it is (each compiling
+  // its own took both cores at start-up, beside the page's).
+  const engine = { url: wasmUrl, compiled: compileCore(wasmUrl) };
+  const session = new RenderSession(appWorker, engine, ...poolSettings());
   let ready = false;
   // Each panel adds the services it provides (zoom, export, Find face…) before any runs.
   const services = { ready: () => ready, notice: (t: string) => messages.notice(t) } as Services;
@@ -60,9 +63,9 @@ async function main(messages: Messages): Promise<void> {
   // waits for the engines then), built after the first frame.
   const later = import('./later-panels.ts');
   later.catch(() => {});
-  // All at once: the engine compiles (here and in the worker) while the project is read and
-  // its photo decoded.
-  const core = Promise.all([loadCore(wasmUrl).then(() => mark('core')), session.whenReady().then(() => mark('worker'))]);
+  // All at once: the engine compiles (here, once: the worker instantiates the same module)
+  // while the project is read and its photo decoded.
+  const core = Promise.all([loadCore(engine.compiled).then(() => mark('core')), session.whenReady().then(() => mark('worker'))]);
   core.catch(() => {});
   // The sample is fetched and decoded meanwhile too (it opens unless a saved project does).
   const sample = openSample(core);

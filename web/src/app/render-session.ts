@@ -6,7 +6,7 @@ import { Recipe } from '../core/index.ts';
 import { codeOf } from '../errors.ts';
 import { positionsOf, sources, type Pair, type RecipeDoc } from '../editor/document.ts';
 import { Player } from '../render/player.ts';
-import { RenderClient, newestWins, type WorkerLike } from '../worker/client.ts';
+import { RenderClient, newestWins, type EngineSource, type WorkerLike } from '../worker/client.ts';
 import type { ExportHandle } from '../worker/pool-export.ts';
 import type { ExportJob, FrameResult, MeshInfo, Pose } from '../worker/protocol.ts';
 
@@ -73,7 +73,7 @@ export class RenderSession {
   /** The worker starts at once (it loads the engine while the project opens). */
   constructor(
     private readonly makeWorker: () => WorkerLike,
-    private readonly wasm: string | ArrayBuffer,
+    private readonly wasm: EngineSource,
     /** Render workers in all (1: no pool). */
     poolSize = 1,
     /** The engine time (ms) from which a frame is drawn in bands (render-pool.ts's default

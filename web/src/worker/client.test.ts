@@ -30,6 +30,47 @@ const tick = () => new Promise((r) => setTimeout(r, 0));
 const frame = (tag: number) => ({ width: 1, height: 1, pixels: new ArrayBuffer(4), foldedTriangles: new Uint32Array(0), foldPixels: tag, condition: 1, illConditioned: false, preview: false });
 
 describe('RenderClient', () => {
+  it('hands the worker the page\'s compiled engine: requests made while it compiles follow init, in order', async () => {
+    const w = new FakeWorker();
+    let done!: (m: WebAssembly.Module) => void;
+    const compiled = new Promise<WebAssembly.Module>((r) => (done = r));
+    const c = new RenderClient(w, { url: 'x.wasm', compiled });
+    const photo = c.setPhoto(1, 1, new Uint8ClampedArray(4));
+    const recipe = c.loadRecipe('{}', null);
+    await tick();
+    // Nothing goes before the engine does.
+    expect(w.sent).toHaveLength(0);
+    // The smallest valid module (its magic number and version).
+    const module = new WebAssembly.Module(new Uint8Array([0, 97, 115, 109, 1, 0, 0, 0]));
+    done(module);
+    await tick();
+    expect(w.sent.map((r) => r.type)).toEqual(['init', 'photo', 'recipe']);
+    expect((w.sent[0] as Extract<Request, { type: 'init' }>).wasm).toBe(module);
+    w.answer('init');
+    w.answer('photo');
+    w.answer('recipe', { mesh: null });
+    await expect(c.whenReady()).resolves.toBeNull();
+    await photo;
+    await recipe;
+    // And later requests go at once.
+    void c.wasmBytes();
+    expect(w.sent.at(-1)!.type).toBe('stats');
+  });
+
+  it('gives the worker the URL when the page could not compile the engine, so the worker tries itself', async () => {
+    const w = new FakeWorker();
+    const compiled = Promise.reject(new Error('no wasm here'));
+    compiled.catch(() => {});
+    const c = new RenderClient(w, { url: 'x.wasm', compiled });
+    const photo = c.setPhoto(1, 1, new Uint8ClampedArray(4));
+    await tick();
+    expect(w.sent.map((r) => r.type)).toEqual(['init', 'photo']);
+    expect((w.sent[0] as Extract<Request, { type: 'init' }>).wasm).toBe('x.wasm');
+    w.answer('init');
+    w.answer('photo');
+    await photo;
+  });
+
   it('renders the latest pose: poses that arrive while one renders replace each other, never queue', async () => {
     const w = new FakeWorker();
     const c = new RenderClient(w, 'x.wasm');

@@ -66,6 +66,32 @@ export interface WorkerLike {
 
 const failed = (message: string): Reply => ({ id: 0, ok: false, error: { code: 'WORKER_FAILED', message } });
 
+/** The engine as the page compiled it (`compileCore`), with its URL: a worker is handed the
+ * compiled module (no compile of its own), or the URL where the module cannot be posted. */
+export interface CompiledEngine {
+  url: string;
+  compiled: Promise<WebAssembly.Module>;
+}
+
+/** What a worker loads its engine from: the .wasm's URL or bytes, or the page's compiled one. */
+export type EngineSource = string | ArrayBuffer | CompiledEngine;
+
+/** Whether this browser can post compiled module `m` to a worker (tried on a channel of its
+ * own: a browser that cannot throws there, not on the worker's message). */
+function postable(m: WebAssembly.Module): boolean {
+  if (typeof MessageChannel !== 'function') return false;
+  const c = new MessageChannel();
+  try {
+    c.port1.postMessage(m);
+    return true;
+  } catch {
+    return false;
+  } finally {
+    c.port1.close();
+    c.port2.close();
+  }
+}
+
 export class RenderClient {
   private nextId = 1;
   private pending = new Map<number, Pending>();
@@ -78,13 +104,16 @@ export class RenderClient {
   private readonly watch: Watchdog;
   /** Found dead (or stopped): every call fails at once. */
   dead = false;
+  /** Messages held back until `init` is sent (the page's compiled engine still to come), in
+   * order; null once it is. */
+  private held: Array<() => void> | null = null;
 
-  /** `wasm`: the .wasm URL or bytes, handed to the worker once; null: a worker that only
-   * decodes photos (app/decoder.ts), which needs no engine. */
-  constructor(private readonly worker: WorkerLike, wasm: string | ArrayBuffer | null, watch: Partial<Watchdog> | false = {}) {
+  /** `wasm`: the .wasm URL or bytes, or the page's compiled engine, handed to the worker once;
+   * null: a worker that only decodes photos (app/decoder.ts), which needs no engine. */
+  constructor(private readonly worker: WorkerLike, wasm: EngineSource | null, watch: Partial<Watchdog> | false = {}) {
     this.watch = { ...WATCHDOG, ...(watch || {}) };
     if (watch !== false) this.timer = setInterval(() => this.check(), TICK_MS);
-    this.ready = wasm === null ? Promise.resolve() : this.call('init', { wasm });
+    this.ready = wasm === null ? Promise.resolve() : typeof wasm === 'object' && 'compiled' in wasm ? this.initCompiled(wasm) : this.call('init', { wasm });
     // Whoever waits on `whenReady()` hears of a failure; nobody else needs to.
     this.ready.catch(() => {});
     this.worker.onerror = (ev) => {
@@ -101,6 +130,21 @@ export class RenderClient {
       this.pending.delete(ev.data.id);
       p?.resolve(ev.data);
     };
+  }
+
+  /** `init` with the page's compiled module once it is there (its URL if it failed to
+   * compile, or cannot be posted here), every request made meanwhile held back and sent after
+   * it, in order. */
+  private initCompiled(engine: CompiledEngine): Promise<unknown> {
+    this.held = [];
+    const send = (wasm: string | WebAssembly.Module) => {
+      const held = this.held ?? [];
+      this.held = null;
+      const sent = this.call('init', { wasm: typeof wasm === 'string' || postable(wasm) ? wasm : engine.url });
+      for (const post of held) post();
+      return sent;
+    };
+    return engine.compiled.then(send, () => send(engine.url));
   }
 
   private failAll(message: string): void {
@@ -147,7 +191,9 @@ export class RenderClient {
       // Counting starts when the worker gets something to do.
       if (!this.pending.size) this.lastHeard = Date.now();
       this.pending.set(id, { resolve, progress, ping, sentAt: Date.now() });
-      this.worker.postMessage({ ...payload, type, id }, transfer);
+      const post = () => this.worker.postMessage({ ...payload, type, id }, transfer);
+      if (this.held) this.held.push(post);
+      else post();
     }).then((res) => {
       if ('progress' in res) throw new FacewarpError('WORKER_ERROR', 'the render worker answered with progress only');
       if (!res.ok) throw new FacewarpError(res.error.code as FacewarpError['code'], res.error.message, res.error.field);

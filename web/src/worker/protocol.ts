@@ -115,7 +115,7 @@ export type Pose = { t: number } | { positions: Float64Array; t?: number };
  * widgets share one worker (the app uses session 0).
  */
 export interface Api {
-  init: { req: { wasm: string | ArrayBuffer }; res: null };
+  init: { req: { wasm: string | ArrayBuffer | WebAssembly.Module }; res: null };
   /** A photo file decoded here (off the page's thread) to at most `workingSize` px on its
    * long side: its RGBA pixels (transferred). Needs no engine. */
   decode: { req: { file: Blob; name: string; workingSize: number }; res: { photo: Omit<LoadedPhoto, 'data'>; pixels: ArrayBuffer } };

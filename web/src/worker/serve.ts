@@ -25,7 +25,7 @@ let core: Promise<void> | null = null;
 /** The engine a worker loads on `init` (core/index.ts's `loadCore` and memory): passed in by
  * the entries that draw, so a worker that only decodes photos carries none of it. */
 export interface Engine {
-  load(wasm: string | ArrayBuffer): Promise<void>;
+  load(wasm: string | ArrayBuffer | WebAssembly.Module): Promise<void>;
   memoryBytes(): number;
 }
 let engine: Engine | null = null;
