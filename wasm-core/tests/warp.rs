@@ -622,27 +622,31 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
     };
     let mut over = make();
     let mut rbf_known = 0;
-    let steps: [(usize, &str); 24] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole"), (1, "smooth"), (2, "smooth"), (5, "smooth"), (1, "band"), (3, "smooth"), (0, "smooth"), (2, "whole")];
+    // (RBF bands of rows, cut in two places: a band is drawn over the last frame too.)
+    let steps: [(usize, &str); 33] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole"), (1, "smooth"), (2, "smooth"), (5, "smooth"), (1, "band"), (3, "smooth"), (0, "smooth"), (2, "whole"), (1, "rbf band"), (2, "rbf band 2"), (5, "rbf band"), (4, "rbf"), (0, "rbf band 2"), (1, "rbf band 2"), (3, "rbf band"), (2, "rbf band"), (1, "whole")];
+    let band_of = |how: &str| match how {
+        "band" | "rbf band" => Some((100, 300)),
+        "rbf band 2" => Some((250, h)),
+        _ => None,
+    };
     for (n, &(k, how)) in steps.iter().enumerate() {
         let dst = pose(k, &mut rng);
         over.set_method(match how {
-            "rbf" => Method::Rbf(facewarp_core::RbfForm::Displacement),
+            "rbf" | "rbf band" | "rbf band 2" => Method::Rbf(facewarp_core::RbfForm::Displacement),
             "smooth" => Method::Smooth,
             _ => Method::Piecewise,
         });
-        if how == "band" {
-            over.set_rows(100, 300).unwrap();
-        } else {
-            over.set_rows(0, h).unwrap();
-        }
+        let band = band_of(how);
+        let (lo, hi) = band.unwrap_or((0, h));
+        over.set_rows(lo, hi).unwrap();
         over.render(&dst).unwrap();
         let mut fresh = make();
         fresh.set_method(over.method());
-        if how == "band" {
-            fresh.set_rows(100, 300).unwrap();
+        if band.is_some() {
+            fresh.set_rows(lo, hi).unwrap();
         }
         fresh.render(&dst).unwrap();
-        let rows = if how == "band" { 100 * w as usize * 4..300 * w as usize * 4 } else { 0..(w * h * 4) as usize };
+        let rows = lo as usize * w as usize * 4..hi as usize * w as usize * 4;
         let differ = over.output()[rows.clone()].iter().zip(&fresh.output()[rows]).filter(|(a, b)| a != b).count();
         assert_eq!(differ, 0, "step {n} (pose {k}, {how}): {differ} bytes differ from a fresh warper's frame");
         let inside = |x: u32, y: u32| match over.dirty() {
@@ -653,7 +657,7 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
         if how == "whole" || how == "smooth" {
             assert_ne!(over.dirty(), WarpDirty::Unknown, "step {n}: a whole piecewise or smooth frame knows where it changed");
         }
-        if how == "rbf" && matches!(over.dirty(), WarpDirty::Within(..)) {
+        if how.starts_with("rbf") && matches!(over.dirty(), WarpDirty::Within(..)) {
             rbf_known += 1;
         }
         for y in 0..h {
