@@ -623,17 +623,17 @@ fn a_frame_drawn_over_the_last_one_is_the_frame_drawn_fresh() {
     let mut over = make();
     let mut rbf_known = 0;
     // (RBF bands of rows, cut in two places: a band is drawn over the last frame too.)
-    let steps: [(usize, &str); 33] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole"), (1, "smooth"), (2, "smooth"), (5, "smooth"), (1, "band"), (3, "smooth"), (0, "smooth"), (2, "whole"), (1, "rbf band"), (2, "rbf band 2"), (5, "rbf band"), (4, "rbf"), (0, "rbf band 2"), (1, "rbf band 2"), (3, "rbf band"), (2, "rbf band"), (1, "whole")];
+    let steps: [(usize, &str); 40] = [(1, "whole"), (2, "whole"), (3, "whole"), (0, "whole"), (4, "whole"), (1, "band"), (2, "whole"), (5, "rbf"), (3, "whole"), (5, "whole"), (1, "whole"), (0, "whole"), (1, "rbf"), (2, "rbf"), (4, "rbf"), (0, "rbf"), (3, "whole"), (1, "smooth"), (2, "smooth"), (5, "smooth"), (1, "band"), (3, "smooth"), (0, "smooth"), (2, "whole"), (1, "rbf band"), (2, "rbf band 2"), (5, "rbf band"), (4, "rbf"), (0, "rbf band 2"), (1, "rbf band 2"), (3, "rbf band"), (2, "rbf band"), (1, "whole"), (1, "band 2"), (2, "band"), (4, "smooth band"), (1, "smooth band 2"), (0, "band 2"), (5, "smooth band"), (2, "whole")];
     let band_of = |how: &str| match how {
-        "band" | "rbf band" => Some((100, 300)),
-        "rbf band 2" => Some((250, h)),
+        "band" | "rbf band" | "smooth band" => Some((100, 300)),
+        "band 2" | "rbf band 2" | "smooth band 2" => Some((250, h)),
         _ => None,
     };
     for (n, &(k, how)) in steps.iter().enumerate() {
         let dst = pose(k, &mut rng);
         over.set_method(match how {
             "rbf" | "rbf band" | "rbf band 2" => Method::Rbf(facewarp_core::RbfForm::Displacement),
-            "smooth" => Method::Smooth,
+            "smooth" | "smooth band" | "smooth band 2" => Method::Smooth,
             _ => Method::Piecewise,
         });
         let band = band_of(how);

@@ -21,7 +21,7 @@ mod dirty;
 mod probes;
 mod rbf;
 pub use dirty::Dirty;
-use dirty::restore_photo;
+use dirty::{after, restore_photo, restore_photo_in};
 
 /// What a render found besides the pixels.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -321,40 +321,34 @@ impl Warper {
             Method::Piecewise => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let pw = Piecewise::new(mesh, &self.src, &all_dst, w, h).in_rows(rows.0, rows.1);
-                if self.rows.is_none() {
-                    // The whole frame: the photo back where the last frame changed it, then
-                    // the moving triangles (the same frame as `render`).
-                    // Whichever copies less of the photo: its still triangles (when the
-                    // triangles cover the frame), or where the last frame changed it. Either
-                    // way the frame is the photo outside the moving triangles.
-                    let restore = match self.dirty {
-                        Dirty::Clean => 0.0,
-                        Dirty::Unknown => w as f64 * h as f64,
-                        Dirty::Within(x0, y0, x1, y1) => (x1 - x0 + 1) as f64 * (y1 - y0 + 1) as f64,
-                    };
-                    if pw.covers() && pw.still_area() < restore {
-                        pw.render(&self.image, &mut self.out, self.filter);
-                    } else {
-                        restore_photo(self.dirty, &self.image, &mut self.out);
-                        pw.render_over_photo(&self.image, &mut self.out, self.filter);
-                    }
-                    changed = Some(pw.moving_bounds(w, h));
-                } else {
+                // The frame (or a band of its rows) over the last one: the photo back where the
+                // last frame changed it, then the moving triangles (the same frame as
+                // `render`). Whichever copies less of the photo: its still triangles (when the
+                // triangles cover the frame), or where the last frame changed it. Either way
+                // the frame is the photo outside the moving triangles. (A band that copied the
+                // photo's still triangles, and so said nothing of where it changed, left the
+                // next frame a copy of the whole photo.)
+                let restore = match self.dirty {
+                    Dirty::Clean => 0.0,
+                    Dirty::Unknown => w as f64 * h as f64,
+                    Dirty::Within(x0, y0, x1, y1) => (x1 - x0 + 1) as f64 * (y1 - y0 + 1) as f64,
+                };
+                if pw.covers() && pw.still_area() < restore {
                     pw.render(&self.image, &mut self.out, self.filter);
+                } else {
+                    restore_photo_in(self.dirty, &self.image, &mut self.out, rows);
+                    pw.render_over_photo(&self.image, &mut self.out, self.filter);
                 }
+                // (A band's other rows keep what they held: the last frame's changes too.)
+                changed = after(self.dirty, self.rows.is_some(), pw.moving_bounds(w, h));
                 report.folded_triangles = pw.folded;
             }
             Method::Smooth => {
                 let Some(mesh) = self.mesh.as_ref() else { return Err(CoreError::SingularSystem("no mesh".into())) };
                 let sm = crate::smooth::Smooth::new(mesh, &self.src, &all_dst);
-                if self.rows.is_none() {
-                    // The whole frame: over the last one, as piecewise.
-                    restore_photo(self.dirty, &self.image, &mut self.out);
-                    changed = Some(sm.changed_bounds(w, h));
-                } else {
-                    let band = rows.0 as usize * w as usize * 4..rows.1 as usize * w as usize * 4;
-                    self.out[band.clone()].copy_from_slice(&self.image.data()[band]);
-                }
+                // The frame (or a band of its rows) over the last one, as piecewise.
+                restore_photo_in(self.dirty, &self.image, &mut self.out, rows);
+                changed = after(self.dirty, self.rows.is_some(), sm.changed_bounds(w, h));
                 sm.render(&self.image, &mut self.out, self.filter, rows);
                 report.folded_triangles = sm.folded;
             }

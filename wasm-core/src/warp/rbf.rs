@@ -19,19 +19,18 @@ impl Warper {
         // takes every row of it).
         let mut folds = 0;
         if let Some(rows) = self.rows {
-            // The photo back where the last frame changed it (in every row: the next band may
-            // be cut elsewhere), then this band's rows of the support; the band's other rows
-            // are the photo already. (Copying all the band's rows from the photo cost the
-            // band of a face's frame that holds the neck and the background most of its
-            // time outside the engine's support.)
-            restore_photo(self.dirty, &self.image, &mut self.out);
+            // Over the last frame: the photo back in this band's rows where that one changed
+            // them, then the band's rows of the support. (Copying all the band's rows from the
+            // photo cost the band of a face's frame that holds the neck and the background
+            // most of its time outside the engine's support.)
+            restore_photo_in(self.dirty, &self.image, &mut self.out, rows);
             folds = crate::rbf_render::render(&field, &self.image, &mut self.out, &mut self.fold_mask, self.filter, rows, true);
             if folds > 0 {
                 self.fold_mask.fill(0);
                 self.dirty = Dirty::Unknown;
                 report.drew_whole = true;
             } else {
-                changed = Some(crate::rbf_render::changed_box(&field, w, h));
+                changed = after(self.dirty, true, crate::rbf_render::changed_box(&field, w, h));
             }
         }
         if self.rows.is_none() || report.drew_whole {
