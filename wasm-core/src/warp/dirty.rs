@@ -53,7 +53,8 @@ pub(super) fn after(dirty: Dirty, band: bool, drawn: Option<(u32, u32, u32, u32)
 /// still parts again (most of a face's frame); a GIF compares and maps only there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Dirty {
-    /// Anywhere (a band, another method).
+    /// Anywhere (not known: a global method's frame, a band drawn over such a frame, an RBF
+    /// frame whose folds were redrawn).
     Unknown,
     /// Nowhere: the frame is the photo.
     Clean,
