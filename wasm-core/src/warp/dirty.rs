@@ -5,17 +5,7 @@ use crate::image::RgbaImage;
 
 /// Put the photo back into `out` where `dirty` says it may differ from it.
 pub(super) fn restore_photo(dirty: Dirty, image: &RgbaImage, out: &mut [u8]) {
-    let w = image.width as usize;
-    match dirty {
-        Dirty::Clean => {}
-        Dirty::Unknown => out.copy_from_slice(image.data()),
-        Dirty::Within(x0, y0, x1, y1) => {
-            for y in y0 as usize..=y1 as usize {
-                let r = 4 * (y * w + x0 as usize)..4 * (y * w + x1 as usize + 1);
-                out[r.clone()].copy_from_slice(&image.data()[r]);
-            }
-        }
-    }
+    restore_photo_in(dirty, image, out, (0, image.height));
 }
 
 /// [`restore_photo`] in the rows `rows.0..rows.1` only (a band of the frame drawn over the
