@@ -132,6 +132,9 @@ test('a .wasm that fails to load gives a clear message, not a blank page', async
   await expect(page.getByRole('alert')).toContainText('could not be loaded', { timeout: 20_000 });
   await expect(page.getByRole('heading', { name: 'facewarp' })).toBeVisible();
   await expect(page.locator('#status')).toContainText('could not start');
+  // The whole page, not only the part laid out before the first frame (app.css).
+  await expect(page.getByLabel('Warp method')).toBeVisible();
+  await expect(page.getByRole('button', { name: 'Download GIF' })).toBeVisible();
 });
 
 test('a .wasm served with the wrong MIME type still loads; one that is not wasm gives the message', async ({ page }) => {

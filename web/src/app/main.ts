@@ -144,6 +144,9 @@ async function main(messages: Messages): Promise<void> {
   commands.bindKeys(document);
   editor.start();
   mark('built');
+  // The page below the panes is laid out from now on (app.css: until the first frame was on
+  // the screen and the panels were built, it was not).
+  document.body.dataset.built = 'true';
   await session.settled();
   ready = true;
   for (const p of panels) p.update();
@@ -166,6 +169,8 @@ async function main(messages: Messages): Promise<void> {
 
 const messages = new Messages(document);
 main(messages).catch((e) => {
+  // The whole page, whatever it got to (app.css).
+  document.body.dataset.built = 'true';
   messages.status('The editor could not start.');
   messages.error(e);
 });
