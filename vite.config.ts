@@ -23,7 +23,9 @@ export default defineConfig({
     // when someone presses Find face.
     chunkSizeWarningLimit: 1400,
     rollupOptions: {
-      input: { main: here('./web/index.html'), embed: here('./web/embed.html') },
+      // The app's boot script is an entry of its own, so the page can name it first
+      // (scripts/vite-preload.mjs).
+      input: { main: here('./web/index.html'), embed: here('./web/embed.html'), boot: here('./web/src/app/boot.ts') },
     },
   },
   worker: { format: 'es' },
@@ -32,7 +34,7 @@ export default defineConfig({
   // mid-session.
   optimizeDeps: { include: ['@vladmandic/face-api', 'mediabunny', 'fflate'] },
   // dist/sw.js: the app opens and works offline (web/src/offline/sw.js).
-  // The engine's wasm and the sample are asked for beside the scripts (scripts/vite-preload.mjs).
+  // The boot script first, and the engine's wasm asked for beside the scripts (scripts/vite-preload.mjs).
   plugins: [offline({ publicDir: here('./public'), source: here('./web/src/offline/sw.js') }), preloadEngine()],
   server: {
     host: '127.0.0.1',

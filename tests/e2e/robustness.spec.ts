@@ -126,6 +126,34 @@ test('if the engine crashes mid-export, the export stops with a message and a ne
   expect((await download).suggestedFilename()).toBe('astronaut.gif');
 });
 
+test('the sample opens when its first requests at start fail (the server busy): they are made again', async ({ page }) => {
+  // The built page, whose boot script asks for the sample before the rest of the app has come.
+  const failed: string[] = [];
+  for (const file of ['astronaut.png', 'astronaut.recipe.json']) {
+    let first = true;
+    await page.route(`**/samples/${file}`, (route) => {
+      if (!first) return route.continue();
+      first = false;
+      failed.push(file);
+      return route.abort('connectionreset');
+    });
+  }
+  await page.goto('http://127.0.0.1:4174/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  expect(failed.sort()).toEqual(['astronaut.png', 'astronaut.recipe.json']);
+  await expect(page.getByRole('alert')).toBeHidden();
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  // The photo itself, not a blank canvas.
+  const colours = await page.evaluate(() => {
+    const c = document.getElementById('source') as HTMLCanvasElement;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    const seen = new Set<number>();
+    for (let i = 0; i < d.length; i += 4 * 97) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+    return seen.size;
+  });
+  expect(colours).toBeGreaterThan(100);
+});
+
 test('a .wasm that fails to load gives a clear message, not a blank page', async ({ page }) => {
   await page.route(/\.wasm$/, (route) => route.fulfill({ status: 404, body: 'not found' }));
   await page.goto('/');

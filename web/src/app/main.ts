@@ -1,12 +1,10 @@
 // The app's boot: start the render worker and the engine, open the saved project (or the
 // sample), make the Editor, show the first frame in the panes, then build the other panels,
 // bind the commands, and play.
-// First, so the sample's files are asked for before the rest is evaluated (sample-files.ts).
-import './sample-files.ts';
-// Then the first render worker, started at once (early-worker.ts).
-import { appWorker } from './early-worker.ts';
-import { compileCore, loadCore, Recipe } from '../core/index.ts';
-import wasmUrl from '../core/wasm-url.ts';
+// First: the sample's files, the engine's compile and the first render worker, begun by the
+// boot script before the rest of the app has come (boot.ts).
+import { appWorker, engine } from './boot.ts';
+import { loadCore, Recipe } from '../core/index.ts';
 import { pngOf } from '../photo/png.ts';
 import { forgetAll, isQuotaError, loadProject, saveProject, setAside } from '../storage/idb.ts';
 import { afterPaint } from './after-paint.ts';
@@ -40,9 +38,8 @@ function poolSettings(): [workers: number, bandFromMs: number | undefined] {
 }
 
 async function main(messages: Messages): Promise<void> {
-  // The engine compiled once, here, and handed to the render workers as it is (each compiling
-  // its own took both cores at start-up, beside the page's).
-  const engine = { url: wasmUrl, compiled: compileCore(wasmUrl) };
+  // The engine compiled once, on the page (begun by boot.ts), and handed to the render
+  // workers as it is (each compiling its own took both cores at start-up, beside the page's).
   const session = new RenderSession(appWorker, engine, ...poolSettings());
   let ready = false;
   // Each panel adds the services it provides (zoom, export, Find face…) before any runs.

@@ -4,7 +4,7 @@
 import { Recipe } from '../core/index.ts';
 import { setMorph, type RecipeDoc } from '../editor/document.ts';
 import { FacewarpError, messageOf } from '../errors.ts';
-import { fetchAgain, SAMPLE_PHOTO, SAMPLE_RECIPE, sampleFiles } from './sample-files.ts';
+import { readFile, SAMPLE_PHOTO, SAMPLE_RECIPE, sampleFiles } from './sample-files.ts';
 import { MAX_WORKING_SIZE } from '../photo/decode.ts';
 import { decodePhoto } from './decoder.ts';
 import { loadProject, setAside } from '../storage/idb.ts';
@@ -23,14 +23,14 @@ export async function openSample(core: Promise<unknown> = Promise.resolve()): Pr
   const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
   const files = sampleFiles();
   const res = await files.recipe;
-  if (!res.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
-  const text = await res.text();
+  if (!res.ok || res.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
+  const text = res.body;
   let d = JSON.parse(text) as RecipeDoc;
   const name = typeof d.image?.src === 'string' ? d.image.src : 'sample.png';
   // The photo asked for with the recipe, if it is the one the recipe names.
-  const img = await (name === SAMPLE_PHOTO ? files.photo : fetchAgain(new URL(name, recipeUrl)));
-  if (!img.ok) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
-  const file = await img.blob();
+  const img = await (name === SAMPLE_PHOTO ? files.photo : readFile(new URL(name, recipeUrl), (r) => r.blob()));
+  if (!img.ok || img.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
+  const file = img.body;
   const photo = await decodePhoto(file, name, MAX_WORKING_SIZE);
   await core;
   Recipe.parse(text).free();

@@ -1,14 +1,13 @@
-// The sample's files (public/samples/, beside the page wherever the app is served from),
-// asked for the moment the app's script starts: main.ts imports this module first, so its
-// body runs before the rest of the app is evaluated, and it imports nothing that is not
-// tiny. Both files are asked for at once (the photo's name is known here; the recipe
-// still says which photo it is for, and `open.ts` checks it). Measured: asked for by
-// `openSample` after the recipe came, the photo's request started 352 ms after navigation.
+// The sample's files (public/samples/, beside the page wherever the app is served from):
+// asked for and read by the boot script (boot.ts) the moment it runs, taken here, and asked
+// for again, with a coded message if that fails too, when its request did not come through.
+// Both files are asked for at once (the photo's name is known; the recipe still says which
+// photo it is for, and `open.ts` checks it). Measured: asked for by `openSample` after the
+// recipe came, the photo's request started 352 ms after navigation.
 import { FacewarpError, messageOf } from '../errors.ts';
+import { earlySample, readOnce, SAMPLE_PHOTO, SAMPLE_RECIPE, type FileRead } from './boot.ts';
 
-export const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';
-/** The photo the sample recipe names (its `image.src`), beside it. */
-export const SAMPLE_PHOTO = 'astronaut.png';
+export { SAMPLE_PHOTO, SAMPLE_RECIPE, type FileRead };
 
 /** A file of this site, asked for again (twice, a moment apart) when the request itself
  * fails (the local server busy at start): then a coded message. */
@@ -23,24 +22,25 @@ export async function fetchAgain(url: URL): Promise<Response> {
   }
 }
 
-/** The sample's recipe and photo responses, asked for once (at start) and taken once. */
-let early: { recipe: Promise<Response>; photo: Promise<Response> } | null = null;
+/** `url` fetched (`fetchAgain`) and its body read by `as`: a Blob, or text. */
+export function readFile<T>(url: URL, as: (r: Response) => Promise<T>): Promise<FileRead<T>> {
+  return readOnce(url, as, fetchAgain);
+}
 
-function ask(): { recipe: Promise<Response>; photo: Promise<Response> } {
+type Sample = { recipe: Promise<FileRead<string>>; photo: Promise<FileRead<Blob>> };
+/** The files the boot script asked for, until taken. */
+let early: Sample | null = earlySample;
+
+/** The sample's files: those the boot script asked for the first time (asked for again if
+ * its request failed: the local server busy at start), new requests after that (New opens
+ * the sample again). */
+export function sampleFiles(): Sample {
   const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
-  const files = { recipe: fetchAgain(recipeUrl), photo: fetchAgain(new URL(SAMPLE_PHOTO, recipeUrl)) };
-  // Whoever takes them hears of a failure.
-  files.recipe.catch(() => {});
-  files.photo.catch(() => {});
-  return files;
-}
-
-/** The sample's files: those asked for at start the first time, new requests after that
- * (New opens the sample again). */
-export function sampleFiles(): { recipe: Promise<Response>; photo: Promise<Response> } {
-  const f = early ?? ask();
+  const photoUrl = new URL(SAMPLE_PHOTO, recipeUrl);
+  const f = early;
   early = null;
-  return f;
+  return {
+    recipe: f ? f.recipe.catch(() => readFile(recipeUrl, (r) => r.text())) : readFile(recipeUrl, (r) => r.text()),
+    photo: f ? f.photo.catch(() => readFile(photoUrl, (r) => r.blob())) : readFile(photoUrl, (r) => r.blob()),
+  };
 }
-
-if (typeof document !== 'undefined') early = ask();

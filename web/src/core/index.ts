@@ -22,23 +22,6 @@ export function filters(): FilterInfo[] {
  * the module compiled already (by the page, handed to a worker; or to come). */
 export type WasmSource = string | URL | ArrayBuffer | Uint8Array | WebAssembly.Module | Promise<WebAssembly.Module>;
 
-let compiled: Promise<WebAssembly.Module> | null = null;
-
-/** The engine compiled from `url` once, on this thread (streamed as it downloads when the
- * server says it is wasm): what `loadCore` can instantiate here and what the page hands its
- * render workers, so the engine is compiled once, not once per thread (on two cores, the
- * page's compile and the worker's competed at start-up). */
-export function compileCore(url: string | URL): Promise<WebAssembly.Module> {
-  compiled ??= (async () => {
-    const res = await fetch(url);
-    if (!res.ok) throw new Error(`could not fetch ${String(url)} (HTTP ${res.status})`);
-    const streamed = typeof WebAssembly.compileStreaming === 'function' && res.headers.get('Content-Type')?.startsWith('application/wasm');
-    return streamed ? WebAssembly.compileStreaming(res) : WebAssembly.compile(await res.arrayBuffer());
-  })();
-  compiled.catch(() => (compiled = null));
-  return compiled;
-}
-
 let ready: Promise<void> | null = null;
 let memory: WebAssembly.Memory | null = null;
 

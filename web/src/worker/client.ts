@@ -66,7 +66,7 @@ export interface WorkerLike {
 
 const failed = (message: string): Reply => ({ id: 0, ok: false, error: { code: 'WORKER_FAILED', message } });
 
-/** The engine as the page compiled it (`compileCore`), with its URL: a worker is handed the
+/** The engine as the page compiled it (`compileEngine`, app/boot.ts), with its URL: a worker is handed the
  * compiled module (no compile of its own), or the URL where the module cannot be posted. */
 export interface CompiledEngine {
   url: string;
