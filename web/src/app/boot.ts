@@ -38,7 +38,9 @@ export const earlySample = {
 earlySample.recipe.catch(() => {});
 earlySample.photo.catch(() => {});
 
-/** The engine's wasm, as the build emits it (hashed, beside this script). */
+/** The engine's wasm, as the build emits it (hashed, beside this script): the file
+ * `core/wasm-url.ts` names for the other pages, named here without importing it (it is
+ * shared with them, so it would come as a chunk this script waited for). */
 const wasmUrl = new URL('../core/pkg/facewarp_core_bg.wasm', import.meta.url).href;
 
 /** The engine compiled from `url` (streamed as it downloads when the server says it is

@@ -7,7 +7,7 @@
 import { FacewarpError, messageOf } from '../errors.ts';
 import { earlySample, readOnce, SAMPLE_PHOTO, SAMPLE_RECIPE, type FileRead } from './boot.ts';
 
-export { SAMPLE_PHOTO, SAMPLE_RECIPE, type FileRead };
+export { SAMPLE_PHOTO, SAMPLE_RECIPE };
 
 /** A file of this site, asked for again (twice, a moment apart) when the request itself
  * fails (the local server busy at start): then a coded message. */
