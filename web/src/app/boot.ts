@@ -12,7 +12,7 @@
 // Measured, fresh visits in ABBA order: see README ("the boot script").
 
 /** The sample's recipe, beside the page (public/samples/). */
-export const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';
+const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';
 /** The photo the sample recipe names (its `image.src`), beside it. */
 export const SAMPLE_PHOTO = 'astronaut.png';
 
@@ -29,11 +29,17 @@ export async function readOnce<T>(url: URL, as: (r: Response) => Promise<T>, get
   return { ok: r.ok, status: r.status, body: r.ok ? await as(r) : null };
 }
 
-const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
+/** Where the sample's files are: beside the page, wherever the app is served from. */
+export function sampleUrls(): { recipe: URL; photo: URL } {
+  const recipe = new URL(SAMPLE_RECIPE, document.baseURI);
+  return { recipe, photo: new URL(SAMPLE_PHOTO, recipe) };
+}
+
+const urls = sampleUrls();
 /** The sample's files, asked for now (taken once, by `sample-files.ts`). */
 export const earlySample = {
-  recipe: readOnce(recipeUrl, (r) => r.text()),
-  photo: readOnce(new URL(SAMPLE_PHOTO, recipeUrl), (r) => r.blob()),
+  recipe: readOnce(urls.recipe, (r) => r.text()),
+  photo: readOnce(urls.photo, (r) => r.blob()),
 };
 earlySample.recipe.catch(() => {});
 earlySample.photo.catch(() => {});

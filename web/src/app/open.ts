@@ -4,7 +4,7 @@
 import { Recipe } from '../core/index.ts';
 import { setMorph, type RecipeDoc } from '../editor/document.ts';
 import { FacewarpError, messageOf } from '../errors.ts';
-import { readFile, SAMPLE_PHOTO, SAMPLE_RECIPE, sampleFiles } from './sample-files.ts';
+import { readFile, SAMPLE_PHOTO, sampleFiles, sampleUrls } from './sample-files.ts';
 import { MAX_WORKING_SIZE } from '../photo/decode.ts';
 import { decodePhoto } from './decoder.ts';
 import { loadProject, setAside } from '../storage/idb.ts';
@@ -20,7 +20,7 @@ export function scaleDoc(d: RecipeDoc, width: number, height: number): RecipeDoc
 /** The sample. `core` resolves when the engine is loaded: the files are fetched and the
  * photo decoded meanwhile (the start does both at once). */
 export async function openSample(core: Promise<unknown> = Promise.resolve()): Promise<Project> {
-  const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
+  const recipeUrl = sampleUrls().recipe;
   const files = sampleFiles();
   const res = await files.recipe;
   if (!res.ok || res.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);

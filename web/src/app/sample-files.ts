@@ -5,9 +5,9 @@
 // photo it is for, and `open.ts` checks it). Measured: asked for by `openSample` after the
 // recipe came, the photo's request started 352 ms after navigation.
 import { FacewarpError, messageOf } from '../errors.ts';
-import { earlySample, readOnce, SAMPLE_PHOTO, SAMPLE_RECIPE, type FileRead } from './boot.ts';
+import { earlySample, readOnce, SAMPLE_PHOTO, sampleUrls, type FileRead } from './boot.ts';
 
-export { SAMPLE_PHOTO, SAMPLE_RECIPE };
+export { SAMPLE_PHOTO, sampleUrls };
 
 /** A file of this site, asked for again (twice, a moment apart) when the request itself
  * fails (the local server busy at start): then a coded message. */
@@ -35,12 +35,11 @@ let early: Sample | null = earlySample;
  * its request failed: the local server busy at start), new requests after that (New opens
  * the sample again). */
 export function sampleFiles(): Sample {
-  const recipeUrl = new URL(SAMPLE_RECIPE, document.baseURI);
-  const photoUrl = new URL(SAMPLE_PHOTO, recipeUrl);
+  const urls = sampleUrls();
+  // Asked for only when needed (never twice at once).
+  const recipe = () => readFile(urls.recipe, (r) => r.text());
+  const photo = () => readFile(urls.photo, (r) => r.blob());
   const f = early;
   early = null;
-  return {
-    recipe: f ? f.recipe.catch(() => readFile(recipeUrl, (r) => r.text())) : readFile(recipeUrl, (r) => r.text()),
-    photo: f ? f.photo.catch(() => readFile(photoUrl, (r) => r.blob())) : readFile(photoUrl, (r) => r.blob()),
-  };
+  return f ? { recipe: f.recipe.catch(recipe), photo: f.photo.catch(photo) } : { recipe: recipe(), photo: photo() };
 }

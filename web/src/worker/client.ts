@@ -76,20 +76,25 @@ export interface CompiledEngine {
 /** What a worker loads its engine from: the .wasm's URL or bytes, or the page's compiled one. */
 export type EngineSource = string | ArrayBuffer | CompiledEngine;
 
-/** Whether this browser can post compiled module `m` to a worker (tried on a channel of its
- * own: a browser that cannot throws there, not on the worker's message). */
+/** Whether this browser can post a compiled module to a worker, once tried (by `postable`). */
+let canPost: boolean | undefined;
+
+/** Whether this browser can post compiled module `m` to a worker (tried once per page, on a
+ * channel of its own: a browser that cannot throws there, not on the worker's message). */
 function postable(m: WebAssembly.Module): boolean {
-  if (typeof MessageChannel !== 'function') return false;
+  if (canPost !== undefined) return canPost;
+  if (typeof MessageChannel !== 'function') return (canPost = false);
   const c = new MessageChannel();
   try {
     c.port1.postMessage(m);
-    return true;
+    canPost = true;
   } catch {
-    return false;
+    canPost = false;
   } finally {
     c.port1.close();
     c.port2.close();
   }
+  return canPost;
 }
 
 export class RenderClient {
