@@ -489,10 +489,17 @@ async function browserBench() {
     await new Promise((r) => setTimeout(r, 2500));
     const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'] });
     results.machine.chromium = browser.version();
-    const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-    const page = await ctx.newPage();
-    await page.goto('http://127.0.0.1:4173/');
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+    // One warm visit first (the server's first answers), closed before the measured ones: a
+    // tab left playing the sample beside a fresh visit takes the two cores' time from it
+    // (measured, eight visits each alternated: the first frame 331 ms alone, 480 ms with the
+    // sample playing in another tab), and a person opening the app has no such tab.
+    {
+      const c = await browser.newContext();
+      const p = await c.newPage();
+      await p.goto('http://127.0.0.1:4173/');
+      await p.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+      await c.close();
+    }
     // The first warped frame after navigation, and when each step before it finished: the
     // median of five fresh visits (a new browser profile each: nothing cached but the HTTP
     // cache's own), alternated with five the test driver watches as they boot. Playwright's
@@ -522,6 +529,10 @@ async function browserBench() {
       results.browser.bootWatched = watched[2];
     }
     results.browser.firstFrameMs = results.browser.boot.firstFrame;
+    const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    const page = await ctx.newPage();
+    await page.goto('http://127.0.0.1:4173/');
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
     // A 1024×1024 photo at the default working size, then a 3-second scripted drag.
     const dir = await open1024(page);
     // The sample's recipe on the photo in `p`, then the scripted drag with each method.
