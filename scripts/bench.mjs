@@ -697,7 +697,7 @@ async function poolBench() {
     await page.close();
     // A 300-frame GIF, a zip of 300 PNG frames and their sprite sheets at 1024² (the sample's recipe): worker 0
     // alone, then the whole pool (its default size, one worker per core up to four) side by
-    // side, each its runs of the frames; twice each, alternating, the faster of each pair.
+    // side, each its runs of the frames; three times each, alternated, the fastest of each.
     // And a WebM of the same frames (one worker: one encoder), against the GIF's time.
     {
       const p = await browser.newPage({ viewport: { width: 1280, height: 900 } });
@@ -737,10 +737,10 @@ async function poolBench() {
       for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames'], ['sprite300', 'Download sprite sheet']]) {
         const one = [];
         const pooled = [];
-        for (let i = 0; i < 2; i++) {
-          one.push(await exportMs(button, false));
-          pooled.push(await exportMs(button, true));
-        }
+        // Three of each, in the order one, pool, pool, one, one, pool (so a drift of the
+        // machine's over the minute weighs on both sides alike), the fastest of each: two of
+        // each read 1343 and 2147 ms for the same one-worker GIF in one run.
+        for (const pooledRun of [false, true, true, false, false, true]) (pooledRun ? pooled : one).push(await exportMs(button, pooledRun));
         results.pool[key] = {
           workers,
           oneMs: Math.min(...one.map((x) => x.ms)),
@@ -893,7 +893,7 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
     for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} × (${r.pool.banded ?? '?'} of 30 frames in bands; medians of three rounds alternated, per round ${(r.rounds ?? []).map((x) => (x.pool / x.one).toFixed(2)).join(' / ')})`);
     console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
     const e = p.export300;
-    if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
+    if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; the fastest of three each, alternated: one ${e.runs.one.join(' / ')}, pool ${e.runs.pool.join(' / ')} ms; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
     const f = p.frames300;
     if (f) console.log(`  the same 300 frames as a zip of PNGs: one worker ${(f.oneMs / 1000).toFixed(2)} s, ${f.workers} workers side by side ${(f.poolMs / 1000).toFixed(2)} s: ${(f.poolMs / f.oneMs).toFixed(2)} × (${f.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(f.bytes / 2 ** 20).toFixed(1)} MB)`);
     const sp = p.sprite300;
