@@ -655,7 +655,7 @@ async function browserBench() {
  * The render-worker pool against one worker, on a 1024² photo: a light frame (the sample's
  * recipe scaled: most of the frame still) and a heavy one (68 face-like anchors all moving,
  * bicubic), each method's median time per frame on the page's clock, and the engine's part
- * of it (the slowest band's), in three rounds alternated; and each worker's wasm memory. The page is told to use two
+ * of it (the slowest band's), in five rounds alternated; and each worker's wasm memory. The page is told to use two
  * workers (`facewarp.renderWorkers`), whatever its default.
  */
 async function poolBench() {
@@ -679,17 +679,19 @@ async function poolBench() {
       for (const method of ['piecewise', 'smooth', 'rbf']) {
         await page.getByLabel('Warp method').selectOption(method);
         await page.waitForTimeout(400);
-        // Three rounds, one worker then the pool in each, so a moment of the machine's (on
-        // two cores shared with other machines, a band drawn beside the other took 1.8 ms in
-        // one round and 3.1 in the next, measured in Node) weighs on both: each side's
-        // median round, and each round's ratio.
+        // Five rounds, one worker then the pool in each (the pool first in every other), so
+        // a moment of the machine's (on two cores shared with other machines, a band drawn
+        // beside the other took 1.8 ms in one round and 3.1 in the next, measured in Node)
+        // weighs on both: each side's median round, and each round's ratio. (Three rounds
+        // read 0.44 / 0.73 / 0.88 for the same heavy frame in one run.)
         const rounds = [];
-        for (let k = 0; k < 3; k++) {
-          const one = await page.evaluate(() => window.__facewarp.timeFrames(30, false));
-          const pool = await page.evaluate(() => window.__facewarp.timeFrames(30, true));
-          rounds.push({ one, pool });
+        for (let k = 0; k < 5; k++) {
+          const time = (pooled) => page.evaluate((on) => window.__facewarp.timeFrames(30, on), pooled);
+          const first = await time(k % 2 === 1);
+          const second = await time(k % 2 === 0);
+          rounds.push(k % 2 ? { one: second, pool: first } : { one: first, pool: second });
         }
-        const mid = (side) => rounds.map((r) => r[side]).sort((a, b) => a.ms - b.ms)[1];
+        const mid = (side) => rounds.map((r) => r[side]).sort((a, b) => a.ms - b.ms)[2];
         results.pool.rows.push({ recipe: label, method, one: mid('one'), pool: mid('pool'), rounds: rounds.map((r) => ({ one: r.one.ms, pool: r.pool.ms })) });
       }
     }
@@ -890,7 +892,7 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
   if (p) {
     console.log(`  render-worker pool (${p.workers} workers, each a band of rows) against one worker, 1024², ms per frame on the page's clock (engine's part, the slowest band's); target pool ≤ 0.6 × one:`);
     // (A frame whose band had to draw it whole, an RBF frame that folds, is not "in bands".)
-    for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} × (${r.pool.banded ?? '?'} of 30 frames in bands; medians of three rounds alternated, per round ${(r.rounds ?? []).map((x) => (x.pool / x.one).toFixed(2)).join(' / ')})`);
+    for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} × (${r.pool.banded ?? '?'} of 30 frames in bands; medians of five rounds alternated, per round ${(r.rounds ?? []).map((x) => (x.pool / x.one).toFixed(2)).join(' / ')})`);
     console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
     const e = p.export300;
     if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; the fastest of three each, alternated: one ${e.runs.one.join(' / ')}, pool ${e.runs.pool.join(' / ')} ms; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
