@@ -717,7 +717,8 @@ async function poolBench() {
       const exportMs = async (button, pooled) => {
         await p.evaluate((on) => window.__facewarp.exportInPool(on), pooled);
         const paths = [];
-        const on = (d) => paths.push(d.path());
+        // (A download the browser cancels, one of a sprite export's many, is not received.)
+        const on = (d) => paths.push(d.path().catch(() => null));
         p.on('download', on);
         const t0 = Date.now();
         const first = p.waitForEvent('download', { timeout: 600_000 });
@@ -732,8 +733,9 @@ async function poolBench() {
         }
         p.off('download', on);
         let bytes = 0;
-        for (const f of await Promise.all(paths)) bytes += statSync(f).size;
-        return { ms, bytes, files: paths.length };
+        const got = (await Promise.all(paths)).filter((f) => f !== null);
+        for (const f of got) bytes += statSync(f).size;
+        return { ms, bytes, files: got.length };
       };
       const workers = (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length;
       for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames'], ['sprite300', 'Download sprite sheet']]) {
