@@ -36,6 +36,30 @@ function time(fn, { warm = 3, runs = 15, warmMs = 300, minMs = 400 } = {}) {
   return median(ts);
 }
 
+/**
+ * `fn` run with this process (each of its threads) and the processes it starts held to one
+ * CPU (`taskset`, where there is one), given that CPU's number (null when not held). On this
+ * machine's two virtual CPUs, one can run at half the other's speed for seconds at a time
+ * (measured: the general path 2.3–2.5 ms in one stretch, 4.3–5.6 in the next, within one
+ * process; JS loops slowed by 1.5–1.8 × at the same moments), and Python's remap and Node's
+ * warp, each on its own CPU, then saw different machines: alternated but unpinned, the
+ * ratio read 0.95–2.50 over forty pairs; both on one CPU, 1.08–1.74.
+ */
+async function onOneCpu(fn) {
+  let was = null;
+  try {
+    was = execFileSync('taskset', ['-cp', String(process.pid)], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).split(':').pop().trim();
+    execFileSync('taskset', ['-a', '-cp', String(cpus().length - 1), String(process.pid)], { stdio: 'ignore' });
+  } catch {
+    was = null;
+  }
+  try {
+    return await fn(was === null ? null : cpus().length - 1);
+  } finally {
+    if (was !== null) execFileSync('taskset', ['-a', '-cp', was, String(process.pid)], { stdio: 'ignore' });
+  }
+}
+
 /** OpenCV's remap through the identity map, measured on request by a Python process kept
  * running (`scripts/opencv_remap.py --serve`): `measure()` resolves to the median ms of 15
  * runs, taken now. Null when Python with OpenCV is not there. */
@@ -174,25 +198,29 @@ async function coreBench() {
     w.setAnchors(new Float64Array(src), new Float64Array(0));
     const d = new Float64Array(dst);
     // Alternated with OpenCV's remap through the identity map (the baseline it is held to)
-    // when Python with OpenCV is present: five rounds of each, side by side, so a moment of
-    // the machine's (it varies by a third here from one minute to the next) weighs on both.
-    const cv = await remapIdentityServer();
-    const rounds = [];
-    for (let k = 0; k < (cv ? 5 : 1); k++) {
-      const ms = time(() => w.render(d).free());
-      rounds.push({ ms, remapMs: cv ? await cv.measure() : null });
-    }
-    cv?.close();
+    // when Python with OpenCV is present: five rounds of each, side by side and on one CPU
+    // (`onOneCpu`), so a moment of the machine's weighs on both.
+    const { rounds, cpu } = await onOneCpu(async (cpu) => {
+      const cv = await remapIdentityServer();
+      const rounds = [];
+      for (let k = 0; k < (cv ? 5 : 1); k++) {
+        const ms = time(() => w.render(d).free());
+        rounds.push({ ms, remapMs: cv ? await cv.measure() : null });
+      }
+      cv?.close();
+      return { rounds: cv ? rounds : rounds.map((r) => ({ ms: r.ms })), cpu };
+    });
     const ms = median(rounds.map((r) => r.ms));
     results.core.push({ where: 'wasm (Node)', method: 'piecewise†', side: 1024, anchors: 144, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
-    if (cv) results.generalPath = { ms, remapIdentityMs: median(rounds.map((r) => r.remapMs)), rounds };
+    if (rounds[0].remapMs !== undefined) results.generalPath = { ms, remapIdentityMs: median(rounds.map((r) => r.remapMs)), rounds, cpu };
     w.free();
   }
   // The resampling filters at 1024², 68 face-like anchors moving (bicubic is the default),
   // beside OpenCV's remap (one thread, a map moving every pixel by a fraction) measured in
   // the same run when Python with OpenCV is present.
   results.filters = [];
-  {
+  // (On one CPU, both sides, as the general path is.)
+  await onOneCpu(async () => {
     const { src, dst } = anchors(68, 1024);
     for (const method of ['piecewise', 'smooth', 'rbf']) for (const f of core.filterList()) {
       const w = new core.Warper(1024, 1024, big);
@@ -207,7 +235,7 @@ async function coreBench() {
     } catch (e) {
       results.opencvRemap = null;
     }
-  }
+  });
   results.kernel = core.kernelSelfTest(10_000);
   // The CLI's PNG encoding (pngjs) of a warped 1024² frame: what a frame folder or a sprite
   // sheet spends per frame besides the warp.
@@ -853,7 +881,7 @@ console.log(`resampling kernels in the wasm: ${results.kernel}`);
     const pc = results.filters.find((r) => r.method === 'piecewise' && r.filter === 'bicubic').ms;
     console.log(`OpenCV ${cv.opencv} remap 1024² (one thread, fractional map): linear ${cv.linear.toFixed(2)} ms, cubic ${cv.cubic.toFixed(2)} ms, lanczos4 ${cv.lanczos4.toFixed(2)} ms; piecewise bicubic ÷ remap cubic = ${(pc / cv.cubic).toFixed(2)}`);
     const g = results.generalPath;
-    if (g) console.log(`the general path: piecewise† ${g.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${g.remapIdentityMs.toFixed(2)} ms, medians of five rounds alternated: ${(g.ms / g.remapIdentityMs).toFixed(2)} × (target ≤ 1; per round ${g.rounds.map((r) => (r.ms / r.remapMs).toFixed(2)).join(' / ')})`);
+    if (g) console.log(`the general path: piecewise† ${g.ms.toFixed(2)} ms against OpenCV remap with the identity map (INTER_LINEAR, one thread) ${g.remapIdentityMs.toFixed(2)} ms, medians of five rounds alternated, ${g.cpu === null ? 'each on whichever CPU it was given (no taskset here)' : `both held to CPU ${g.cpu}`}: ${(g.ms / g.remapIdentityMs).toFixed(2)} × (target ≤ 1; per round ${g.rounds.map((r) => (r.ms / r.remapMs).toFixed(2)).join(' / ')})`);
   } else console.log('OpenCV remap baseline: not run (python3 with OpenCV not found: pip install opencv-python-headless)');
 }
 console.log(`CLI PNG encoding (pngjs) of a warped 1024² frame: ${results.pngEncodeMs.toFixed(0)} ms (the warp itself ${results.pngWarpMs.toFixed(1)} ms): a 1000-frame folder at 1024² spends about ${(results.pngEncodeMs).toFixed(0)} s encoding`);
