@@ -714,9 +714,9 @@ async function poolBench() {
         // read 0.44 / 0.73 / 0.88 for the same heavy frame in one run.)
         const rounds = [];
         for (let k = 0; k < 5; k++) {
-          const time = (pooled) => page.evaluate((on) => window.__facewarp.timeFrames(30, on), pooled);
-          const first = await time(k % 2 === 1);
-          const second = await time(k % 2 === 0);
+          const frames = (pooled) => page.evaluate((on) => window.__facewarp.timeFrames(30, on), pooled);
+          const first = await frames(k % 2 === 1);
+          const second = await frames(k % 2 === 0);
           rounds.push(k % 2 ? { one: second, pool: first } : { one: first, pool: second });
         }
         const mid = (side) => rounds.map((r) => r[side]).sort((a, b) => a.ms - b.ms)[2];
