@@ -454,3 +454,21 @@ test('a drag changes only the dragged handle on the page, not the other anchors 
   expect(writes).toContain('Anchor 21');
   expect([...new Set(writes)].filter((w) => w !== 'Anchor 21' && w !== 'preview')).toEqual([]);
 });
+
+test('a handle says whom its anchor mirrors, and no longer once that is undone', async ({ page }) => {
+  const handle = page.getByRole('button', { name: 'Anchor 15', exact: true });
+  await expect(handle).not.toHaveAttribute('title', /mirrors/);
+  await page.getByRole('button', { name: 'Guess mirror pairs' }).click();
+  await expect(page.locator('#notice')).toContainText('Paired');
+  // Anchors 15 and 19 are the mouth corners.
+  await expect(handle).toHaveAttribute('title', 'Anchor 15 (mouth right corner), mirrors 19');
+  await expect(handle).toHaveClass(/mirrored/);
+  await page.getByRole('button', { name: 'Undo' }).click();
+  await expect(handle).toHaveAttribute('title', 'Anchor 15 (mouth right corner)');
+  await expect(handle).not.toHaveClass(/mirrored/);
+  // And a click selects it (pressed), the next click elsewhere does not leave it so.
+  await handle.click();
+  await expect(handle).toHaveAttribute('aria-pressed', 'true');
+  await page.getByRole('button', { name: 'Anchor 19', exact: true }).click();
+  await expect(handle).toHaveAttribute('aria-pressed', 'false');
+});

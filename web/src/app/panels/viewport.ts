@@ -95,10 +95,20 @@ export function viewportPanel(app: AppContext): void {
     (panes[v].handles.children[id] as HTMLElement | undefined)?.focus({ preventScroll: false });
   }
 
+  /** What each handle was last given, per pane: its number and the anchor's label and
+   * mirror (its names follow from them), where it was put, and its states. A drag then
+   * builds strings and reads the page only for the handle that moved (measured: laying out
+   * the 74 handles of the sample made 2.8 of the page's 12 MB of garbage in a 3-second RBF
+   * drag at 1024², each handle's names and transform built and the page's copies read back
+   * to compare, 60 times a second). */
+  type Given = { label: string | undefined; mirror: number | undefined; x: number; y: number; states: number };
+  const given: Record<Space, (Given | undefined)[]> = { source: [], destination: [] };
+
   function layoutHandles(): void {
     const d = editor.doc;
     for (const v of VIEWS) {
       const layer = panes[v].handles;
+      const was = given[v];
       if (roving[v] >= d.anchors.length) roving[v] = 0;
       while (layer.children.length > d.anchors.length) layer.lastElementChild!.remove();
       while (layer.children.length < d.anchors.length) {
@@ -107,28 +117,47 @@ export function viewportPanel(app: AppContext): void {
         b.className = 'handle';
         b.dataset.anchor = String(layer.children.length);
         b.dataset.view = v;
+        was[layer.children.length] = undefined;
         layer.appendChild(b);
       }
+      was.length = d.anchors.length;
       const pts = screenPositions(v);
       // Only what changed is written (a drag moves one handle per pointer move; panels/dom.ts
       // says why).
-      [...layer.children].forEach((node, i) => {
-        const b = node as HTMLButtonElement;
+      const nodes = layer.children;
+      for (let i = 0; i < nodes.length; i++) {
+        const b = nodes[i] as HTMLButtonElement;
         const a = d.anchors[i];
-        const name = v === 'destination' ? `Anchor ${i + 1}` : `Source point ${i + 1}`;
-        setAttr(b, 'aria-label', name);
-        setAttr(b, 'title', `${name}${a.label ? ` (${a.label})` : ''}${a.mirror !== undefined ? `, mirrors ${a.mirror + 1}` : ''}`);
+        const g = (was[i] ??= { label: undefined, mirror: undefined, x: NaN, y: NaN, states: -1 });
+        if (g.states === -1 || g.label !== a.label || g.mirror !== a.mirror) {
+          const name = v === 'destination' ? `Anchor ${i + 1}` : `Source point ${i + 1}`;
+          setAttr(b, 'aria-label', name);
+          setAttr(b, 'title', `${name}${a.label ? ` (${a.label})` : ''}${a.mirror !== undefined ? `, mirrors ${a.mirror + 1}` : ''}`);
+          g.label = a.label;
+          g.mirror = a.mirror;
+        }
         // A transform, not left/top: a handle on its own layer (app.css) moves without
         // layout or paint (moved by left/top, the 148 handles cost the page 2.6 ms a frame
         // of a drag: ~35 % of its main thread).
-        setStyle(b, 'transform', `translate(${pts[i].x}px, ${pts[i].y}px)`);
+        const { x, y } = pts[i];
+        if (g.x !== x || g.y !== y) {
+          setStyle(b, 'transform', `translate(${x}px, ${y}px)`);
+          g.x = x;
+          g.y = y;
+        }
         const selected = editor.selection.has(i);
-        if (b.classList.contains('selected') !== selected) b.classList.toggle('selected', selected);
-        if (b.classList.contains('mirrored') !== (a.mirror !== undefined)) b.classList.toggle('mirrored', a.mirror !== undefined);
-        if (b.classList.contains('placing') !== (editor.placing === i)) b.classList.toggle('placing', editor.placing === i);
-        setAttr(b, 'aria-pressed', String(selected));
-        setAttr(b, 'tabindex', i === roving[v] ? '0' : '-1');
-      });
+        const mirrored = a.mirror !== undefined;
+        const placing = editor.placing === i;
+        const states = (selected ? 1 : 0) | (mirrored ? 2 : 0) | (placing ? 4 : 0) | (i === roving[v] ? 8 : 0);
+        if (g.states !== states) {
+          b.classList.toggle('selected', selected);
+          b.classList.toggle('mirrored', mirrored);
+          b.classList.toggle('placing', placing);
+          setAttr(b, 'aria-pressed', String(selected));
+          setAttr(b, 'tabindex', i === roving[v] ? '0' : '-1');
+          g.states = states;
+        }
+      }
     }
   }
 
