@@ -200,7 +200,7 @@ async function coreBench() {
     // Alternated with OpenCV's remap through the identity map (the baseline it is held to)
     // when Python with OpenCV is present: five rounds of each, side by side and on one CPU
     // (`onOneCpu`), so a moment of the machine's weighs on both.
-    const { rounds, cpu } = await onOneCpu(async (cpu) => {
+    const { rounds, remap, cpu } = await onOneCpu(async (cpu) => {
       const cv = await remapIdentityServer();
       const rounds = [];
       for (let k = 0; k < (cv ? 5 : 1); k++) {
@@ -208,11 +208,11 @@ async function coreBench() {
         rounds.push({ ms, remapMs: cv ? await cv.measure() : null });
       }
       cv?.close();
-      return { rounds: cv ? rounds : rounds.map((r) => ({ ms: r.ms })), cpu };
+      return { rounds, remap: cv !== null, cpu };
     });
     const ms = median(rounds.map((r) => r.ms));
     results.core.push({ where: 'wasm (Node)', method: 'piecewise†', side: 1024, anchors: 144, ms, mpixPerS: (1024 * 1024) / ms / 1000 });
-    if (rounds[0].remapMs !== undefined) results.generalPath = { ms, remapIdentityMs: median(rounds.map((r) => r.remapMs)), rounds, cpu };
+    if (remap) results.generalPath = { ms, remapIdentityMs: median(rounds.map((r) => r.remapMs)), rounds, cpu };
     w.free();
   }
   // The resampling filters at 1024², 68 face-like anchors moving (bicubic is the default),

@@ -16,9 +16,9 @@ const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';
 /** The photo the sample recipe names (its `image.src`), beside it. */
 export const SAMPLE_PHOTO = 'astronaut.png';
 
-/** A file of this site as it came: its HTTP status, and its body if it came (`ok`). */
+/** A file of this site as it came: its HTTP status, and its body (null: it did not come,
+ * the status says why). */
 export interface FileRead<T> {
-  ok: boolean;
   status: number;
   body: T | null;
 }
@@ -26,7 +26,7 @@ export interface FileRead<T> {
 /** `url` fetched once, its body read by `as` (a Blob, or text) as it comes. */
 export async function readOnce<T>(url: URL, as: (r: Response) => Promise<T>, get: (u: URL) => Promise<Response> = fetch): Promise<FileRead<T>> {
   const r = await get(url);
-  return { ok: r.ok, status: r.status, body: r.ok ? await as(r) : null };
+  return { status: r.status, body: r.ok ? await as(r) : null };
 }
 
 /** Where the sample's files are: beside the page, wherever the app is served from. */
@@ -53,7 +53,7 @@ const wasmUrl = new URL('../core/pkg/facewarp_core_bg.wasm', import.meta.url).hr
  * wasm): what the page instantiates and hands its render workers, so the engine is compiled
  * once, not once per thread (on two cores, the page's compile and the worker's competed at
  * start-up). */
-export async function compileEngine(url: string): Promise<WebAssembly.Module> {
+async function compileEngine(url: string): Promise<WebAssembly.Module> {
   const res = await fetch(url);
   if (!res.ok) throw new Error(`could not fetch ${url} (HTTP ${res.status})`);
   const streamed = typeof WebAssembly.compileStreaming === 'function' && res.headers.get('Content-Type')?.startsWith('application/wasm');

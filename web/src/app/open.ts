@@ -23,13 +23,13 @@ export async function openSample(core: Promise<unknown> = Promise.resolve()): Pr
   const recipeUrl = sampleUrls().recipe;
   const files = sampleFiles();
   const res = await files.recipe;
-  if (!res.ok || res.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
+  if (res.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample recipe (HTTP ${res.status})`);
   const text = res.body;
   let d = JSON.parse(text) as RecipeDoc;
   const name = typeof d.image?.src === 'string' ? d.image.src : 'sample.png';
   // The photo asked for with the recipe, if it is the one the recipe names.
   const img = await (name === SAMPLE_PHOTO ? files.photo : readFile(new URL(name, recipeUrl), (r) => r.blob()));
-  if (!img.ok || img.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
+  if (img.body === null) throw new FacewarpError('SAMPLE_LOAD_FAILED', `could not load the sample photo (HTTP ${img.status})`);
   const file = img.body;
   const photo = await decodePhoto(file, name, MAX_WORKING_SIZE);
   await core;
