@@ -58,6 +58,9 @@ export function newestWins<J, R>(draw: (job: J) => Promise<R>): (job: J) => Prom
 
 /** What `postMessage` needs of a worker (a real one, or a test double). */
 export interface WorkerLike {
+  /** What stops this worker if it fails before it ever answers (a widget's worker started
+   * through a blob: URL: the page's policy), said in that failure's message. */
+  readonly cannotStart?: string;
   postMessage(message: unknown, transfer: Transferable[]): void;
   terminate(): void;
   onmessage: ((ev: MessageEvent) => void) | null;
@@ -104,6 +107,8 @@ export class RenderClient {
   private latest = new Map<number, (job: { pose: Pose; preview: boolean }) => Promise<FrameResult | null>>();
   private ready: Promise<unknown>;
   private lastHeard = Date.now();
+  /** Whether the worker ever answered. */
+  private heard = false;
   private lastTick = Date.now();
   private timer: ReturnType<typeof setInterval> | undefined;
   private readonly watch: Watchdog;
@@ -123,10 +128,12 @@ export class RenderClient {
     this.ready.catch(() => {});
     this.worker.onerror = (ev) => {
       // A worker that fails to start (or dies) fails every pending call with a clear error.
-      this.failAll(`the render worker stopped: ${ev.message || 'it could not be started'}`);
+      const hint = this.heard ? undefined : this.worker.cannotStart;
+      this.failAll(hint ? `the render worker could not be started: ${hint}` : `the render worker stopped: ${ev.message || 'it could not be started'}`);
     };
     this.worker.onmessage = (ev: MessageEvent<Reply>) => {
       this.lastHeard = Date.now();
+      this.heard = true;
       const p = this.pending.get(ev.data.id);
       if ('progress' in ev.data) {
         p?.progress?.(ev.data.progress);

@@ -1,0 +1,87 @@
+// <face-warp> loaded from another site than the page's (a CDN, a static host): the page on
+// one origin, the widget's files on another (both served by the test, from the production
+// build). A worker cannot be started from another origin's URL; the widget
+// starts it through a blob: URL of the page, and says what to allow where the page's policy
+// forbids that.
+import { createServer, type Server } from 'node:http';
+import type { AddressInfo } from 'node:net';
+import { expect, test } from '@playwright/test';
+
+const BUILD = 'http://127.0.0.1:4174';
+const TYPES: Record<string, string> = { js: 'text/javascript', wasm: 'application/wasm', png: 'image/png', json: 'application/json' };
+
+/** Two sites on ports of their own (two origins): the host page at `/blog/2026/` under the
+ * policy `?csp=` names, and a CDN serving the widget's files, photo and recipe from the build
+ * under `/npm/facewarp@1/dist/widget/` with CORS headers, as CDNs send. (Real servers: a
+ * worker's own requests pass by Playwright's routes.) `asked`: the file names the CDN was
+ * asked for. */
+const cdnPath = '/npm/facewarp@1/dist/widget/';
+let site: Server, cdn: Server, SITE: string, CDN: string;
+const asked: string[] = [];
+const CSPS: Record<string, string> = {
+  blob: "default-src 'self'; script-src 'self' CDN 'wasm-unsafe-eval'; img-src CDN; connect-src CDN; worker-src blob: CDN",
+  noblob: "default-src 'self'; script-src 'self' CDN 'wasm-unsafe-eval'; img-src CDN; connect-src CDN; worker-src 'self' CDN",
+};
+
+function listen(s: Server): Promise<string> {
+  return new Promise((ok) => s.listen(0, '127.0.0.1', () => ok(`http://127.0.0.1:${(s.address() as AddressInfo).port}`)));
+}
+
+test.beforeAll(async () => {
+  cdn = createServer(async (req, res) => {
+    const name = new URL(req.url!, 'http://x').pathname.slice(cdnPath.length);
+    asked.push(name);
+    const from = await fetch(name.startsWith('astronaut') ? `${BUILD}/samples/${name}` : `${BUILD}/widget/${name}`);
+    res.writeHead(from.ok ? 200 : 404, { 'content-type': TYPES[name.split('.').pop()!] ?? 'text/plain', 'access-control-allow-origin': '*' });
+    res.end(Buffer.from(await from.arrayBuffer()));
+  });
+  CDN = (await listen(cdn)) + cdnPath;
+  const origin = new URL(CDN).origin;
+  site = createServer((req, res) => {
+    const csp = CSPS[new URL(req.url!, 'http://x').searchParams.get('csp') ?? 'blob'].replaceAll('CDN', origin);
+    res.writeHead(200, { 'content-type': 'text/html', 'content-security-policy': csp });
+    res.end(`<!doctype html><meta charset="utf-8"><title>a post</title>
+<script type="module" src="${CDN}face-warp.js"></script>
+<p>A blog post with an animation from a CDN.</p>
+<face-warp id="w" src="${CDN}astronaut.png" recipe="${CDN}astronaut.recipe.json" autoplay loop></face-warp>`);
+  });
+  SITE = (await listen(site)) + '/blog/2026/';
+});
+
+test.afterAll(() => {
+  site?.close();
+  cdn?.close();
+});
+
+test('loaded from a CDN on another origin, the widget plays: its worker starts through a blob: URL and its files come from the CDN', async ({ page }) => {
+  const problems: string[] = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
+  page.on('pageerror', (e) => problems.push(e.message));
+  asked.length = 0;
+  await page.goto(`${SITE}index.html?csp=blob`);
+  await expect.poll(() => page.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
+  const frame = () => page.evaluate(() => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 64 === 0));
+  });
+  const a = await frame();
+  // Not a blank canvas, and it moves.
+  expect(a.some((v) => v > 0 && v < 255)).toBe(true);
+  await expect.poll(async () => (await frame()).some((v, i) => v !== a[i]), { timeout: 10_000 }).toBe(true);
+  expect(asked).toEqual(expect.arrayContaining(['face-warp.js', 'face-warp.worker.js', 'facewarp_core_bg.wasm', 'astronaut.png', 'astronaut.recipe.json']));
+  await expect(page.locator('#w').locator('[part=message]')).toBeHidden();
+  expect(problems).toEqual([]);
+});
+
+test('loaded from another origin on a page whose policy forbids blob: workers, the widget says so, with its code', async ({ page }) => {
+  await page.addInitScript(() => {
+    (window as unknown as { codes: string[] }).codes = [];
+    addEventListener('error', (e) => { const d = (e as unknown as CustomEvent<{ code: string }>).detail; if (d) (window as unknown as { codes: string[] }).codes.push(d.code); }, true);
+  });
+  await page.goto(`${SITE}index.html?csp=noblob`);
+  await expect.poll(() => page.evaluate(() => (window as unknown as { codes: string[] }).codes), { timeout: 30_000 }).toEqual(['WORKER_FAILED']);
+  const message = page.locator('#w').locator('[part=message]');
+  await expect(message).toBeVisible();
+  await expect(message).toContainText(`worker-src blob: ${new URL(CDN).origin}`);
+  await expect(message).toContainText(new URL(CDN).origin);
+});
