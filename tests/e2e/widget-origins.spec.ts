@@ -11,7 +11,8 @@ const BUILD = 'http://127.0.0.1:4174';
 const TYPES: Record<string, string> = { js: 'text/javascript', wasm: 'application/wasm', png: 'image/png', json: 'application/json' };
 
 /** Two sites on ports of their own (two origins): the host page at `/blog/2026/` under the
- * policy `?csp=` names, and a CDN serving the widget's files, photo and recipe from the build
+ * policy `?csp=` names (with `?wasm=`, its wasm-url attribute; `CDN/` stands for the CDN's
+ * folder), answering every other path with that page too, and a CDN serving the widget's files, photo and recipe from the build
  * under `/npm/facewarp@1/dist/widget/` with CORS headers, as CDNs send. (Real servers: a
  * worker's own requests pass by Playwright's routes.) `asked`: the file names the CDN was
  * asked for. */
@@ -19,7 +20,7 @@ const cdnPath = '/npm/facewarp@1/dist/widget/';
 let site: Server, cdn: Server, SITE: string, CDN: string;
 const asked: string[] = [];
 const CSPS: Record<string, string> = {
-  blob: "default-src 'self'; script-src 'self' CDN 'wasm-unsafe-eval'; img-src CDN; connect-src CDN; worker-src blob: CDN",
+  blob: "default-src 'self'; script-src 'self' CDN 'wasm-unsafe-eval'; img-src CDN; connect-src 'self' CDN; worker-src blob: CDN",
   noblob: "default-src 'self'; script-src 'self' CDN 'wasm-unsafe-eval'; img-src CDN; connect-src CDN; worker-src 'self' CDN",
 };
 
@@ -32,18 +33,22 @@ test.beforeAll(async () => {
     const name = new URL(req.url!, 'http://x').pathname.slice(cdnPath.length);
     asked.push(name);
     const from = await fetch(name.startsWith('astronaut') ? `${BUILD}/samples/${name}` : `${BUILD}/widget/${name}`);
-    res.writeHead(from.ok ? 200 : 404, { 'content-type': TYPES[name.split('.').pop()!] ?? 'text/plain', 'access-control-allow-origin': '*' });
+    // (The build's server answers a missing file with its app page.)
+    const there = from.ok && !(from.headers.get('content-type') ?? '').startsWith('text/html');
+    res.writeHead(there ? 200 : 404, { 'content-type': TYPES[name.split('.').pop()!] ?? 'text/plain', 'access-control-allow-origin': '*' });
     res.end(Buffer.from(await from.arrayBuffer()));
   });
   CDN = (await listen(cdn)) + cdnPath;
   const origin = new URL(CDN).origin;
   site = createServer((req, res) => {
-    const csp = CSPS[new URL(req.url!, 'http://x').searchParams.get('csp') ?? 'blob'].replaceAll('CDN', origin);
+    const q = new URL(req.url!, 'http://x').searchParams;
+    const csp = CSPS[q.get('csp') ?? 'blob'].replaceAll('CDN', origin);
+    const wasm = q.get('wasm') ? ` wasm-url="${q.get('wasm')!.replace('CDN/', CDN)}"` : '';
     res.writeHead(200, { 'content-type': 'text/html', 'content-security-policy': csp });
     res.end(`<!doctype html><meta charset="utf-8"><title>a post</title>
 <script type="module" src="${CDN}face-warp.js"></script>
 <p>A blog post with an animation from a CDN.</p>
-<face-warp id="w" src="${CDN}astronaut.png" recipe="${CDN}astronaut.recipe.json" autoplay loop></face-warp>`);
+<face-warp id="w" src="${CDN}astronaut.png" recipe="${CDN}astronaut.recipe.json"${wasm} autoplay loop></face-warp>`);
   });
   SITE = (await listen(site)) + '/blog/2026/';
 });
@@ -84,4 +89,20 @@ test('loaded from another origin on a page whose policy forbids blob: workers, t
   await expect(message).toBeVisible();
   await expect(message).toContainText(`worker-src blob: ${new URL(CDN).origin}`);
   await expect(message).toContainText(new URL(CDN).origin);
+});
+
+test('a .wasm that is not where it is looked for is said as such, not as the engine’s bytes: a 404, a web page in its place', async ({ page }) => {
+  for (const [wasm, said] of [
+    ['CDN/gone/facewarp_core_bg.wasm', 'answered HTTP 404: the .wasm is not there'],
+    ['/blog/2026/facewarp_core_bg.wasm', 'answered with a web page, not the .wasm'],
+    // Bytes that are not WebAssembly, sent as if they were.
+    ['CDN/astronaut.png', 'does not start as WebAssembly does'],
+  ]) {
+    await page.goto(`${SITE}index.html?csp=blob&wasm=${encodeURIComponent(wasm)}`);
+    const message = page.locator('#w').locator('[part=message]');
+    await expect(message).toBeVisible({ timeout: 30_000 });
+    await expect(message).toContainText('the warp engine (WebAssembly) could not be loaded');
+    await expect(message).toContainText(said);
+    await expect(message).not.toContainText('magic word');
+  }
 });

@@ -60,7 +60,7 @@ describe('the npm package', () => {
     expect(JSON.parse(r.stdout)).toContain('piecewise');
   });
 
-  it('a page built with Vite imports facewarp/widget, and a TypeScript host compiles against its types', () => {
+  it('a page built with Vite imports facewarp/widget (its worker and .wasm carried along), and a TypeScript host compiles against its types', () => {
     writeFileSync(join(host, 'index.html'), '<!doctype html><meta charset="utf-8"><title>host</title><face-warp src="a.png" recipe="a.json"></face-warp><script type="module" src="./main.ts"></script>\n');
     writeFileSync(join(host, 'main.ts'), [
       "import 'facewarp/widget';",
@@ -84,5 +84,16 @@ describe('the npm package', () => {
     const js = readdirSync(join(host, 'out', 'assets')).filter((f) => f.endsWith('.js')).map((f) => readFileSync(join(host, 'out', 'assets', f), 'utf8')).join('\n');
     expect(js).toContain('face-warp');
     expect(existsSync(join(host, 'out', 'index.html'))).toBe(true);
+    // The host's build carries the widget's worker and .wasm along (the widget names both as
+    // literals a bundler sees), and its code points at them: without the .wasm the widget
+    // failed on the built page with WASM_LOAD_FAILED.
+    const assets = readdirSync(join(host, 'out', 'assets'));
+    const wasm = assets.find((f) => /^facewarp_core_bg.*\.wasm$/.test(f));
+    const worker = assets.find((f) => /^face-warp\.worker.*\.js$/.test(f));
+    expect(wasm, assets.join(', ')).toBeDefined();
+    expect(worker, assets.join(', ')).toBeDefined();
+    expect(readFileSync(join(host, 'out', 'assets', wasm!)).subarray(0, 4)).toEqual(Buffer.from([0, 0x61, 0x73, 0x6d]));
+    expect(js).toContain(wasm!);
+    expect(js).toContain(worker!);
   });
 });

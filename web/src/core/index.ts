@@ -30,9 +30,28 @@ export function wasmMemoryBytes(): number {
   return memory?.buffer.byteLength ?? 0;
 }
 
-/** Load and instantiate the wasm module once. */
+/** Load and instantiate the wasm module once. A URL is fetched here, so that a file that is
+ * not there (a host that answers 404, or a web page in its place) is said as such, not as
+ * the engine's "expected magic word" (the widget's .wasm left behind by a host's build). */
 export function loadCore(source: WasmSource): Promise<void> {
-  ready ??= init({ module_or_path: source instanceof Uint8Array ? source.slice().buffer : source }).then(
+  ready ??= (async () => {
+    let input: WasmSource | Response = source instanceof Uint8Array ? source.slice().buffer : source;
+    const url = typeof source === 'string' || source instanceof URL ? new URL(source, self.location.href).href : null;
+    if (url) {
+      const res = await fetch(url).catch((e: unknown) => {
+        throw new Error(`${url} could not be fetched (${e instanceof Error ? e.message : String(e)}: offline, blocked by this page's Content-Security-Policy (connect-src), or on another site that sends no CORS headers)`);
+      });
+      if (!res.ok) throw new Error(`${url} answered HTTP ${res.status}: the .wasm is not there (FaceWarpConfig.wasmUrl or the wasm-url attribute names where it is)`);
+      if (/^text\/html/i.test(res.headers.get('Content-Type') ?? '')) throw new Error(`${url} answered with a web page, not the .wasm: the file is not there (FaceWarpConfig.wasmUrl or the wasm-url attribute names where it is)`);
+      input = res;
+    }
+    try {
+      return await init({ module_or_path: input });
+    } catch (e) {
+      const why = e instanceof Error ? e.message : String(e);
+      throw new Error(/magic word/.test(why) ? `${url ?? 'the file given'} is not the engine's .wasm: it does not start as WebAssembly does (a web page or another file in its place?)` : why);
+    }
+  })().then(
     (exports) => {
       memory = exports.memory;
     },

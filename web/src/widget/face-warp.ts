@@ -54,6 +54,9 @@ export class FaceWarpElement extends HTMLElement {
   private shown: ImageData | null = null;
   private comparing: () => boolean;
   private loadToken = 0;
+  /** The load that failed (its token): its photo, decoded after the failure, is not shown
+   * over the message as a poster. */
+  private failedLoad = -1;
   private loadQueued = false;
   private visible = true;
   private wantPlaying = false;
@@ -247,6 +250,7 @@ export class FaceWarpElement extends HTMLElement {
   private fail(e: unknown): void {
     const code = codeOf(e) ?? 'ERROR';
     const message = messageOf(e);
+    this.failedLoad = this.loadToken;
     this.player.pause();
     this.message.textContent = `This animation could not be shown: ${message}`;
     this.message.hidden = false;
@@ -306,7 +310,7 @@ export class FaceWarpElement extends HTMLElement {
       const photoRead = readPhoto(srcUrl, eng.client);
       // The photo as the poster as soon as it is decoded, while the engine and the recipe
       // get ready for the first frame.
-      photoRead.then((p) => { if (token === this.loadToken) this.poster(p); }, () => {});
+      photoRead.then((p) => { if (token === this.loadToken && this.failedLoad !== token) this.poster(p); }, () => {});
       const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), photoRead, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
