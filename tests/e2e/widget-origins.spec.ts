@@ -13,7 +13,8 @@ const TYPES: Record<string, string> = { js: 'text/javascript', wasm: 'applicatio
 /** Two sites on ports of their own (two origins): the host page at `/blog/2026/` under the
  * policy `?csp=` names (with `?wasm=`, its wasm-url attribute; `CDN/` stands for the CDN's
  * folder), answering every other path with that page too, and a CDN serving the widget's files, photo and recipe from the build
- * under `/npm/facewarp@1/dist/widget/` with CORS headers, as CDNs send. (Real servers: a
+ * under `/npm/facewarp@1/dist/widget/` with CORS headers, as CDNs send (under `as-html/`,
+ * the same files sent as web pages). (Real servers: a
  * worker's own requests pass by Playwright's routes.) `asked`: the file names the CDN was
  * asked for. */
 const cdnPath = '/npm/facewarp@1/dist/widget/';
@@ -30,12 +31,15 @@ function listen(s: Server): Promise<string> {
 
 test.beforeAll(async () => {
   cdn = createServer(async (req, res) => {
-    const name = new URL(req.url!, 'http://x').pathname.slice(cdnPath.length);
+    const path = new URL(req.url!, 'http://x').pathname.slice(cdnPath.length);
+    // `as-html/…`: the file sent as a web page (a misconfigured host).
+    const name = path.replace(/^as-html\//, '');
     asked.push(name);
     const from = await fetch(name.startsWith('astronaut') ? `${BUILD}/samples/${name}` : `${BUILD}/widget/${name}`);
     // (The build's server answers a missing file with its app page.)
     const there = from.ok && !(from.headers.get('content-type') ?? '').startsWith('text/html');
-    res.writeHead(there ? 200 : 404, { 'content-type': TYPES[name.split('.').pop()!] ?? 'text/plain', 'access-control-allow-origin': '*' });
+    const type = path !== name ? 'text/html' : TYPES[name.split('.').pop()!] ?? 'text/plain';
+    res.writeHead(there ? 200 : 404, { 'content-type': type, 'access-control-allow-origin': '*' });
     res.end(Buffer.from(await from.arrayBuffer()));
   });
   CDN = (await listen(cdn)) + cdnPath;
@@ -105,4 +109,10 @@ test('a .wasm that is not where it is looked for is said as such, not as the eng
     await expect(message).toContainText(said);
     await expect(message).not.toContainText('magic word');
   }
+});
+
+test('the .wasm sent as a web page by a misconfigured host still loads: its bytes are WebAssembly\'s', async ({ page }) => {
+  await page.goto(`${SITE}index.html?csp=blob&wasm=${encodeURIComponent('CDN/as-html/facewarp_core_bg.wasm')}`);
+  await expect.poll(() => page.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
+  await expect(page.locator('#w').locator('[part=message]')).toBeHidden();
 });

@@ -42,8 +42,15 @@ export function loadCore(source: WasmSource): Promise<void> {
         throw new Error(`${url} could not be fetched (${e instanceof Error ? e.message : String(e)}: offline, blocked by this page's Content-Security-Policy (connect-src), or on another site that sends no CORS headers)`);
       });
       if (!res.ok) throw new Error(`${url} answered HTTP ${res.status}: the .wasm is not there (FaceWarpConfig.wasmUrl or the wasm-url attribute names where it is)`);
-      if (/^text\/html/i.test(res.headers.get('Content-Type') ?? '')) throw new Error(`${url} answered with a web page, not the .wasm: the file is not there (FaceWarpConfig.wasmUrl or the wasm-url attribute names where it is)`);
       input = res;
+      // A web page where the .wasm should be (a host's fallback page for a missing file), or
+      // the .wasm sent as if it were one (its bytes then tell).
+      if (/^text\/html/i.test(res.headers.get('Content-Type') ?? '')) {
+        const bytes = await res.arrayBuffer();
+        const magic = new Uint8Array(bytes, 0, Math.min(4, bytes.byteLength));
+        if (magic.join() !== '0,97,115,109') throw new Error(`${url} answered with a web page, not the .wasm: the file is not there (FaceWarpConfig.wasmUrl or the wasm-url attribute names where it is)`);
+        input = bytes;
+      }
     }
     try {
       return await init({ module_or_path: input });
