@@ -59,9 +59,46 @@ describe('Player memory', () => {
     expect(peak).toBeLessThanOrEqual(10 * MB);
     expect(p.cacheBytes).toBeGreaterThanOrEqual(9 * MB); // it does cache, up to the budget
     await p.seek(199);
-    expect(calls.filter((k) => k === 199)).toHaveLength(1); // recent: still cached
+    expect(calls.filter((k) => k === 199)).toHaveLength(1); // shown now: still cached
     await p.seek(0);
-    expect(calls.filter((k) => k === 0)).toHaveLength(2); // fell out: rendered again
+    expect(calls.filter((k) => k === 0)).toHaveLength(1); // due next round the loop: kept
+    await p.seek(150);
+    expect(calls.filter((k) => k === 150)).toHaveLength(2); // due last: fell out, rendered again
+  });
+
+  it('an animation longer than the budget renders again only the frames that do not fit, each time round', async () => {
+    // 40 frames of 1 MB within 30 MB, played round three times (a ping-pong order too).
+    for (const order of [Array.from({ length: 40 }, (_, k) => k), [...Array.from({ length: 40 }, (_, k) => k), ...Array.from({ length: 38 }, (_, k) => 38 - k)]]) {
+      const p = new Player(() => {}, () => {}, (e) => { throw e; }, () => {}, 30 * MB);
+      const calls: number[] = [];
+      p.setSource({ ...big(calls, 40), order });
+      let peak = 0;
+      for (let round = 0; round < 3; round++) {
+        for (const k of order) {
+          await p.seek(k);
+          peak = Math.max(peak, p.cacheBytes);
+        }
+      }
+      expect(peak).toBeLessThanOrEqual(30 * MB + MB);
+      // The least recently shown dropped first, every frame was rendered every time round
+      // (3 × the order); now about what does not fit (10 of 40 frames a round, after the first).
+      expect(calls.length).toBeLessThan(order.length + 2 * (order.length - 25));
+    }
+  });
+
+  it('asks a budget given as a function each time (a widget’s share of its page’s)', async () => {
+    let budget = 20 * MB;
+    const p = new Player(() => {}, () => {}, (e) => { throw e; }, () => {}, () => budget);
+    const calls: number[] = [];
+    p.setSource(big(calls, 40));
+    for (let k = 0; k < 40; k++) await p.seek(k);
+    expect(p.cacheBytes).toBeLessThanOrEqual(20 * MB);
+    budget = 5 * MB;
+    // The next frame rendered keeps within the new budget; so does a trim meanwhile.
+    p.trim();
+    expect(p.cacheBytes).toBeLessThanOrEqual(5 * MB);
+    await p.seek(20);
+    expect(p.cacheBytes).toBeLessThanOrEqual(5 * MB);
   });
 
   it('the budget follows the device memory, between 64 and 256 MB', () => {

@@ -1,6 +1,7 @@
 // Plays an animation in real time from frames rendered elsewhere (the worker): caches
-// them within a memory budget (the least recently shown go first, and are rendered again
-// when due), prefetches the next ones, and drops the cache when the document changes.
+// them within a memory budget (past it, the frames due furthest ahead in the playing order
+// go first, and are rendered again when due), prefetches the next ones, and drops the cache
+// when the document changes.
 
 const MB = 1024 * 1024;
 
@@ -29,7 +30,7 @@ export interface PlayerSource {
 }
 
 export class Player {
-  /** Frames by index, least recently used first (Map order). */
+  /** Frames by index. */
   private cache = new Map<number, ImageData>();
   private bytes = 0;
   private inflight = new Map<number, Promise<ImageData>>();
@@ -48,8 +49,15 @@ export class Player {
     private readonly onState: (playing: boolean) => void,
     private readonly onError: (e: unknown) => void,
     private readonly onEnded: () => void = () => {},
-    readonly budgetBytes: number = cacheBudget(),
+    /** Bytes the cache may hold: a number, or asked each time (a widget's share of its
+     * page's budget, which changes as widgets come and go). */
+    private readonly budget: number | (() => number) = cacheBudget(),
   ) {}
+
+  /** The cache's budget now (bytes). */
+  get budgetBytes(): number {
+    return typeof this.budget === 'function' ? this.budget() : this.budget;
+  }
 
   /** Bytes of the frames cached now (at most the budget, but for the frames due next). */
   get cacheBytes(): number {
@@ -63,30 +71,40 @@ export class Player {
     this.cache.delete(k);
   }
 
-  /** Cache frame k as the most recent, then drop the least recent past the budget; the
-   * frames due next (and k) stay. */
+  /** Cache frame k, then, past the budget, drop the frames due furthest ahead in the
+   * playing order from here; the frames due next (and k) stay. (Dropping the least recently
+   * shown instead, an animation longer than the budget missed every frame: played in order,
+   * the frame dropped was always the next one due. Now the frames that fit stay, and only
+   * the rest are rendered again each time round.) */
   private keep(k: number, img: ImageData): void {
     this.forget(k);
     this.cache.set(k, img);
     this.bytes += img.data.byteLength;
-    if (this.bytes <= this.budgetBytes) return;
-    const due = new Set<number>([k]);
+    this.trim(k);
+  }
+
+  /** Drop frames past the budget (as `keep` does; after the budget shrank: a widget joined
+   * its page), all but the frames due next and `k`. */
+  trim(k = this.frame): void {
+    const budget = this.budgetBytes;
+    if (this.bytes <= budget) return;
     const order = this.source?.order ?? [];
-    for (let i = 1; i <= AHEAD && order.length; i++) due.add(order[(this.step + i) % order.length]);
-    for (const old of [...this.cache.keys()]) {
-      if (this.bytes <= this.budgetBytes) break;
-      if (!due.has(old)) this.forget(old);
+    // Steps until each frame is due again (frames of another order: furthest of all).
+    const dueIn = new Map<number, number>();
+    for (let i = 1; i <= order.length; i++) {
+      const f = order[(this.step + i) % order.length];
+      if (!dueIn.has(f)) dueIn.set(f, i);
+    }
+    const keepAnyway = (f: number) => f === k || (dueIn.get(f) ?? Infinity) <= AHEAD;
+    const furthest = [...this.cache.keys()].filter((f) => !keepAnyway(f)).sort((a, b) => (dueIn.get(b) ?? Infinity) - (dueIn.get(a) ?? Infinity));
+    for (const f of furthest) {
+      if (this.bytes <= budget) break;
+      this.forget(f);
     }
   }
 
   private cached(k: number): ImageData | undefined {
-    const img = this.cache.get(k);
-    if (img) {
-      // Most recently used now.
-      this.cache.delete(k);
-      this.cache.set(k, img);
-    }
-    return img;
+    return this.cache.get(k);
   }
 
   /**

@@ -2,6 +2,7 @@
 // replacement when it stops: a widget registers while it is on the page, and a new worker
 // gets every registered widget's session again.
 import { codeOf, FacewarpError } from '../errors.ts';
+import { cacheBudget } from '../render/player.ts';
 import { RenderClient } from '../worker/client.ts';
 import { defaultWasm } from './wasm-source.ts';
 import { createWorker } from './worker-factory.ts';
@@ -13,8 +14,9 @@ export interface Engine {
 }
 
 let shared: Engine | null = null;
-/** The widgets on the page: a new worker gets each one's session again. */
-const live = new Set<{ resume(): void }>();
+/** The widgets on the page: a new worker gets each one's session again; each trims its
+ * cached frames to its share of the page's budget when another joins. */
+const live = new Set<{ resume(): void; trim(): void }>();
 /** When the worker was last restarted (at most three a minute, then widgets fail). */
 let restarts: number[] = [];
 
@@ -54,9 +56,19 @@ export function currentEngine(): Engine | null {
 }
 
 /** A widget on the page (it gets its session again after a restart) or leaving it. */
-export function register(w: { resume(): void }, on: boolean): void {
+export function register(w: { resume(): void; trim(): void }, on: boolean): void {
   if (on) live.add(w);
   else live.delete(w);
+  if (on) for (const other of live) other.trim();
+}
+
+/** The page's frame cache (the app's budget: 1/32 of the device's memory, 64–256 MB), shared
+ * by its widgets: each may cache its share (measured: with 16–32 MB each, twelve widgets of
+ * the sample held 450–500 MB of JS heap on one page, twenty-four 798–961; sharing, 276–334
+ * and 461–570). A widget always keeps the frames due next, whatever its share. */
+const PAGE_BUDGET = cacheBudget();
+export function frameShare(): number {
+  return PAGE_BUDGET / Math.max(1, live.size);
 }
 
 /**

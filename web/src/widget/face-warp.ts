@@ -5,11 +5,11 @@
 // element's whole public surface, attributes, properties and lifecycle, in one class; the
 // engine, fetching, comparing, styles and attribute parsing are already files of their own.)
 import { codeOf, messageOf } from '../errors.ts';
-import { cacheBudget, Player } from '../render/player.ts';
+import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { boolAttr, filterAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
 import { readPhoto, readRecipe, secondPhotoUrl } from './fetch.ts';
-import { currentEngine, engine, nextSession, register, withEngine } from './engine.ts';
+import { currentEngine, engine, frameShare, nextSession, register, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
 import { css } from './style.ts';
 
@@ -94,9 +94,8 @@ export class FaceWarpElement extends HTMLElement {
         else if (this.wantPlaying && !this.userPaused && this.visible) queueMicrotask(() => this.player.play());
       },
       () => this.emit('ended', {}),
-      // Each widget caches within an eighth of the app's budget (16–32 MB), so a page
-      // of many widgets stays within a few hundred MB.
-      Math.max(16 * 2 ** 20, cacheBudget() / 8),
+      // Each widget caches within its share of the page's budget (engine.ts).
+      frameShare,
     );
     this.playBtn.addEventListener('click', () => (this.player.playing ? this.pause() : this.play()));
     this.scrubber.addEventListener('input', () => {
@@ -282,6 +281,11 @@ export class FaceWarpElement extends HTMLElement {
 
   /** The page's worker was replaced: send the session again and carry on where it was
    * (frames already shown stay cached; they are the same). Says so with a `restart` event. */
+  /** Its cached frames within its share of the page's budget again (another widget came). */
+  trim(): void {
+    this.player.trim();
+  }
+
   resume(): void {
     if (!this.loaded) {
       this.queueLoad();
