@@ -1,0 +1,90 @@
+// A finger on a phone-sized screen: dragging an anchor in the editor moves it with the
+// finger (the page does not scroll instead), Undo brings it back; an interactive widget
+// follows a finger too; two fingers pinch the view larger. Touches go through Chromium's own touch input (CDP), as a
+// touchscreen sends them, not synthetic pointer events.
+import { expect, test, type BrowserContext, type Page } from '@playwright/test';
+import { openApp } from './helpers.ts';
+
+test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 2 });
+
+/** A finger put down at (x, y), moved by (dx, dy) in `steps`, and lifted. */
+async function fingerDrag(context: BrowserContext, page: Page, x: number, y: number, dx: number, dy: number, steps = 10): Promise<void> {
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y }] });
+  for (let i = 1; i <= steps; i++) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x + (dx * i) / steps, y: y + (dy * i) / steps }] });
+    await page.waitForTimeout(16);
+  }
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await cdp.detach();
+}
+
+test('a finger drags an anchor on a phone: it follows, the page stays put, Undo brings it back', async ({ page, context }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const handle = page.locator('[data-view="destination"] [data-anchor]').nth(30);
+  const view = page.locator('.viewport[data-view="destination"]');
+  await handle.scrollIntoViewIfNeeded();
+  const before = (await handle.boundingBox())!;
+  const v0 = (await view.boundingBox())!;
+  // Where the handle is in its view (the page may scroll to reach Undo).
+  const moved = async () => {
+    const [b, v] = [(await handle.boundingBox())!, (await view.boundingBox())!];
+    return [Math.round(b.x - v.x - (before.x - v0.x)), Math.round(b.y - v.y - (before.y - v0.y))];
+  };
+  const scrolled = await page.evaluate(() => scrollY);
+  const frame = await page.locator('#preview').getAttribute('data-frame');
+  await fingerDrag(context, page, before.x + before.width / 2, before.y + before.height / 2, 24, 18);
+  await expect.poll(moved).toEqual([24, 18]);
+  expect(await page.evaluate(() => scrollY)).toBe(scrolled);
+  // The preview was drawn again for the new pose.
+  await expect.poll(() => page.locator('#preview').getAttribute('data-frame')).not.toBe(frame);
+  await page.getByRole('button', { name: 'Undo' }).tap();
+  await expect.poll(moved).toEqual([0, 0]);
+});
+
+test('an interactive widget follows a finger, and the host page does not scroll', async ({ page, context }) => {
+  await page.goto('http://127.0.0.1:4174/embed.html');
+  await expect.poll(() => page.evaluate(() => (window as unknown as { widgetEvents?: Record<string, number> }).widgetEvents?.['hover:ready'] ?? 0), { timeout: 30_000 }).toBe(1);
+  await page.locator('#hover').scrollIntoViewIfNeeded();
+  await page.evaluate(() => (document.getElementById('hover') as unknown as { pause(): void }).pause());
+  const pixels = () => page.evaluate(() => {
+    const c = document.getElementById('hover')!.shadowRoot!.querySelector('canvas')!;
+    return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 16 === 0));
+  });
+  const shown = await pixels();
+  const box = (await page.locator('#hover').boundingBox())!;
+  const scrolled = await page.evaluate(() => scrollY);
+  // Anchor 21, the lower lip, near (220, 158) of 512 in the expression pose.
+  await fingerDrag(context, page, box.x + (220.5 / 512) * box.width, box.y + (158.5 / 512) * box.height, 0, 20, 6);
+  await expect.poll(async () => (await pixels()).some((v, i) => v !== shown[i]), { timeout: 10_000 }).toBe(true);
+  expect(await page.evaluate(() => scrollY)).toBe(scrolled);
+});
+
+test('two fingers pinch the photo larger, anchors and all, and move no anchor', async ({ page, context }) => {
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const view = page.locator('.viewport[data-view="destination"]');
+  await view.scrollIntoViewIfNeeded();
+  const a = page.locator('[data-view="destination"] [data-anchor]').nth(0);
+  const b = page.locator('[data-view="destination"] [data-anchor]').nth(16);
+  const apart = async () => {
+    const [p, q] = [(await a.boundingBox())!, (await b.boundingBox())!];
+    return Math.hypot(p.x - q.x, p.y - q.y);
+  };
+  const d0 = await apart();
+  const v = (await view.boundingBox())!;
+  const [cx, cy] = [v.x + v.width / 2, v.y + v.height / 2];
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: cx - 30, y: cy, id: 1 }, { x: cx + 30, y: cy, id: 2 }] });
+  for (let i = 1; i <= 10; i++) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: cx - 30 - 3 * i, y: cy, id: 1 }, { x: cx + 30 + 3 * i, y: cy, id: 2 }] });
+    await page.waitForTimeout(16);
+  }
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  // The fingers went from 60 to 120 px apart: the photo is drawn twice as large.
+  await expect.poll(async () => (await apart()) / d0).toBeGreaterThan(1.8);
+  expect((await apart()) / d0).toBeLessThan(2.2);
+  // Nothing was moved by the pinch: Undo has nothing to undo.
+  await expect(page.getByRole('button', { name: 'Undo' })).toBeDisabled();
+});
