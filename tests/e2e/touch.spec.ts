@@ -1,7 +1,7 @@
 // A finger on a phone-sized screen: dragging an anchor in the editor moves it with the
 // finger (the page does not scroll instead), Undo brings it back; an interactive widget
-// follows a finger too; two fingers pinch the view larger. Touches go through Chromium's own touch input (CDP), as a
-// touchscreen sends them, not synthetic pointer events.
+// follows a finger too; two fingers pinch the view larger. Touches go through Chromium's
+// own touch input (CDP), as a touchscreen sends them, not synthetic pointer events.
 import { expect, test, type BrowserContext, type Page } from '@playwright/test';
 import { openApp } from './helpers.ts';
 
