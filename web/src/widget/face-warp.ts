@@ -1,14 +1,14 @@
 // <face-warp>: a live facial-expression animation for other people's pages.
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
-// visible message, never an uncaught exception or a blank box. (Past 400 lines: it is the
-// element's whole public surface, attributes, properties and lifecycle, in one class; the
-// engine, fetching, comparing, styles and attribute parsing are already files of their own.)
+// visible message, never an uncaught exception or a blank box. The engine, fetching,
+// comparing, dragging a point (`drag.ts`), styles and attribute parsing are files of their own.
 import { codeOf, messageOf } from '../errors.ts';
 import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { boolAttr, filterAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
 import { readPhoto, readRecipe, secondPhotoUrl } from './fetch.ts';
+import { PointDrag } from './drag.ts';
 import { currentEngine, engine, frameShare, nextSession, register, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
 import { css } from './style.ts';
@@ -39,8 +39,6 @@ export class FaceWarpElement extends HTMLElement {
 
   private root: ShadowRoot;
   private canvas: HTMLCanvasElement;
-  /** The points a visitor may drag, shown on hover or focus (interactive widgets). */
-  private handles: HTMLElement;
   private moving: number[] = [];
   private message: HTMLElement;
   private controlsEl: HTMLElement;
@@ -62,7 +60,8 @@ export class FaceWarpElement extends HTMLElement {
   private wantPlaying = false;
   private userPaused = false;
   private pose: Float64Array | null = null;
-  private dragging: { id: number; startX: number; startY: number; origin: [number, number] } | null = null;
+  /** The points a visitor may drag (interactive widgets). */
+  private drag: PointDrag;
   private observer: IntersectionObserver | null = null;
 
   constructor() {
@@ -71,7 +70,6 @@ export class FaceWarpElement extends HTMLElement {
     this.root.adoptedStyleSheets = [styles()];
     this.root.innerHTML = `<div part="frame"><canvas part="canvas" role="img"></canvas><div part="handles" hidden></div><div part="controls" hidden><button part="play-button" type="button">Play</button><input part="scrubber" type="range" min="0" max="0" value="0" aria-label="Frame"></div></div><div part="message" role="alert" hidden></div>`;
     this.canvas = this.root.querySelector('canvas')!;
-    this.handles = this.root.querySelector('[part=handles]')!;
     this.message = this.root.querySelector('[part=message]')!;
     this.controlsEl = this.root.querySelector('[part=controls]')!;
     this.playBtn = this.root.querySelector('[part=play-button]')!;
@@ -103,15 +101,21 @@ export class FaceWarpElement extends HTMLElement {
       void this.player.seek(Number(this.scrubber.value));
     });
     this.addEventListener('pointerenter', () => { if (this.playOn === 'hover') this.play(); });
-    this.addEventListener('pointerleave', () => { if (this.playOn === 'hover' && !this.dragging) this.pause(); });
+    this.addEventListener('pointerleave', () => { if (this.playOn === 'hover' && !this.drag.active) this.pause(); });
     this.canvas.addEventListener('click', () => {
       if (this.playOn === 'click' && !this.interactive) this.player.playing ? this.pause() : this.play();
     });
-    this.comparing = holdToCompare(this, this.canvas, () => this.loaded?.photo ?? null, () => this.shown, () => this.dragging !== null);
-    this.canvas.addEventListener('pointerdown', (e) => this.dragStart(e));
-    this.canvas.addEventListener('pointermove', (e) => this.dragMove(e));
-    this.canvas.addEventListener('pointerup', () => this.dragEnd());
-    this.canvas.addEventListener('pointercancel', () => this.dragEnd());
+    this.drag = new PointDrag({
+      canvas: this.canvas,
+      handles: this.root.querySelector('[part=handles]')!,
+      interactive: () => this.interactive,
+      pose: () => this.pose,
+      moving: () => this.moving,
+      pause: () => this.player.pause(),
+      canDraw: () => currentEngine() !== null,
+      draw: (positions) => this.drawPose(positions),
+    });
+    this.comparing = holdToCompare(this, this.canvas, () => this.loaded?.photo ?? null, () => this.shown, () => this.drag.active);
   }
 
   // ------------------------------------------------------------ properties mirror attributes
@@ -205,7 +209,7 @@ export class FaceWarpElement extends HTMLElement {
     else if (name === 'controls') this.controlsEl.hidden = !this.showControls();
     else if (name === 'interactive' || name === 'play-on' || name === 'autoplay') {
       this.controlsEl.hidden = !this.showControls();
-      this.layoutHandles();
+      this.drag.layout();
     }
     else this.queueLoad();
   }
@@ -327,9 +331,9 @@ export class FaceWarpElement extends HTMLElement {
       // The canvas already has the photo's size (the poster); sizing it again would clear it.
       this.label();
       this.pose = r.pose;
-      this.dragPose = null;
+      this.drag.reset();
       this.moving = r.moving;
-      this.layoutHandles();
+      this.drag.layout();
       const session = this.session;
       this.player.setSource({
         frameCount: r.frameCount,
@@ -354,67 +358,8 @@ export class FaceWarpElement extends HTMLElement {
     }
   }
 
-  // ------------------------------------------------------------ interactive drag
-
-  private dragPose: Float64Array | null = null;
-
-  private toImage(e: PointerEvent): [number, number] {
-    const r = this.canvas.getBoundingClientRect();
-    return [((e.clientX - r.left) / r.width) * this.canvas.width - 0.5, ((e.clientY - r.top) / r.height) * this.canvas.height - 0.5];
-  }
-
-  /** Dots where the draggable points are (in % of the frame, so they follow its size). */
-  private layoutHandles(): void {
-    const pose = this.dragPose ?? this.pose;
-    this.handles.hidden = !this.interactive || !pose;
-    this.canvas.tabIndex = this.interactive ? 0 : -1;
-    if (!pose) return;
-    while (this.handles.children.length > this.moving.length) this.handles.lastElementChild!.remove();
-    while (this.handles.children.length < this.moving.length) {
-      const dot = document.createElement('span');
-      dot.setAttribute('part', 'handle');
-      this.handles.append(dot);
-    }
-    this.moving.forEach((i, n) => {
-      const dot = this.handles.children[n] as HTMLElement;
-      dot.style.left = `${((pose[2 * i] + 0.5) / this.canvas.width) * 100}%`;
-      dot.style.top = `${((pose[2 * i + 1] + 0.5) / this.canvas.height) * 100}%`;
-      dot.classList.toggle('active', this.dragging?.id === i);
-    });
-  }
-
-  private dragStart(e: PointerEvent): void {
-    if (!this.interactive || !this.pose) return;
-    const [x, y] = this.toImage(e);
-    const pose = this.dragPose ?? this.pose;
-    let best = -1;
-    let bestD = (24 * this.canvas.width) / Math.max(1, this.canvas.getBoundingClientRect().width);
-    // Only the points that move in the animation can be dragged: those the dots show.
-    for (const i of this.moving) {
-      const d = Math.hypot(pose[2 * i] - x, pose[2 * i + 1] - y);
-      if (d < bestD) {
-        bestD = d;
-        best = i;
-      }
-    }
-    if (best < 0) return;
-    e.preventDefault();
-    try { this.canvas.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
-    this.player.pause();
-    this.dragPose = new Float64Array(pose);
-    this.dragging = { id: best, startX: x, startY: y, origin: [pose[2 * best], pose[2 * best + 1]] };
-    this.handles.classList.add('dragging');
-    this.layoutHandles();
-  }
-
-  private dragMove(e: PointerEvent): void {
-    if (!this.dragging || !this.dragPose || !currentEngine()) return;
-    const [x, y] = this.toImage(e);
-    const { id, startX, startY, origin } = this.dragging;
-    this.dragPose[2 * id] = Math.min(this.canvas.width - 1, Math.max(0, origin[0] + x - startX));
-    this.dragPose[2 * id + 1] = Math.min(this.canvas.height - 1, Math.max(0, origin[1] + y - startY));
-    const positions = new Float64Array(this.dragPose);
-    this.layoutHandles();
+  /** A pose a visitor dragged to, drawn now (the newest wins). */
+  private drawPose(positions: Float64Array): void {
     void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions, t: 1 }, false, this.session)).then((f) => {
       if (!f) return;
       this.shown = new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
@@ -423,12 +368,6 @@ export class FaceWarpElement extends HTMLElement {
     }, (err) => {
       if (codeOf(err) !== 'ENGINE_RESTARTED') this.fail(err);
     });
-  }
-
-  private dragEnd(): void {
-    this.dragging = null;
-    this.handles.classList.remove('dragging');
-    this.layoutHandles();
   }
 }
 

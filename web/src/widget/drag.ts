@@ -1,0 +1,116 @@
+// An interactive widget's points: the dots shown where a visitor may drag (the anchors
+// that move in the animation), and a drag of one of them, the pose it makes drawn by the
+// host (`face-warp.ts`) as it goes.
+
+/** What the drag needs of its widget. */
+export interface DragHost {
+  readonly canvas: HTMLCanvasElement;
+  /** The dots' layer (`[part=handles]`). */
+  readonly handles: HTMLElement;
+  interactive(): boolean;
+  /** The recipe's pose (positions of every anchor, photo pixels), once loaded. */
+  pose(): Float64Array | null;
+  /** The anchors that move in the animation: the only ones a visitor may drag. */
+  moving(): readonly number[];
+  /** A drag began: stop playing. */
+  pause(): void;
+  /** Whether a dragged pose can be drawn now (the page's engine has started). */
+  canDraw(): boolean;
+  /** Draw `positions` (the dragged pose) now. */
+  draw(positions: Float64Array): void;
+}
+
+export class PointDrag {
+  /** The pose as the visitor left it (null: the recipe's). */
+  private dragPose: Float64Array | null = null;
+  private dragging: { id: number; startX: number; startY: number; origin: [number, number] } | null = null;
+
+  constructor(private readonly host: DragHost) {
+    const c = host.canvas;
+    c.addEventListener('pointerdown', (e) => this.start(e));
+    c.addEventListener('pointermove', (e) => this.move(e));
+    c.addEventListener('pointerup', () => this.end());
+    c.addEventListener('pointercancel', () => this.end());
+  }
+
+  /** Whether a point is being dragged now. */
+  get active(): boolean {
+    return this.dragging !== null;
+  }
+
+  /** A new recipe: its own pose from now on. */
+  reset(): void {
+    this.dragPose = null;
+  }
+
+  private toImage(e: PointerEvent): [number, number] {
+    const c = this.host.canvas;
+    const r = c.getBoundingClientRect();
+    return [((e.clientX - r.left) / r.width) * c.width - 0.5, ((e.clientY - r.top) / r.height) * c.height - 0.5];
+  }
+
+  /** Dots where the draggable points are (in % of the frame, so they follow its size). */
+  layout(): void {
+    const { canvas, handles } = this.host;
+    const pose = this.dragPose ?? this.host.pose();
+    const moving = this.host.moving();
+    handles.hidden = !this.host.interactive() || !pose;
+    canvas.tabIndex = this.host.interactive() ? 0 : -1;
+    if (!pose) return;
+    while (handles.children.length > moving.length) handles.lastElementChild!.remove();
+    while (handles.children.length < moving.length) {
+      const dot = document.createElement('span');
+      dot.setAttribute('part', 'handle');
+      handles.append(dot);
+    }
+    moving.forEach((i, n) => {
+      const dot = handles.children[n] as HTMLElement;
+      dot.style.left = `${((pose[2 * i] + 0.5) / canvas.width) * 100}%`;
+      dot.style.top = `${((pose[2 * i + 1] + 0.5) / canvas.height) * 100}%`;
+      dot.classList.toggle('active', this.dragging?.id === i);
+    });
+  }
+
+  private start(e: PointerEvent): void {
+    const recipePose = this.host.pose();
+    if (!this.host.interactive() || !recipePose) return;
+    const { canvas } = this.host;
+    const [x, y] = this.toImage(e);
+    const pose = this.dragPose ?? recipePose;
+    let best = -1;
+    let bestD = (24 * canvas.width) / Math.max(1, canvas.getBoundingClientRect().width);
+    // Only the points that move in the animation can be dragged: those the dots show.
+    for (const i of this.host.moving()) {
+      const d = Math.hypot(pose[2 * i] - x, pose[2 * i + 1] - y);
+      if (d < bestD) {
+        bestD = d;
+        best = i;
+      }
+    }
+    if (best < 0) return;
+    e.preventDefault();
+    try { canvas.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
+    this.host.pause();
+    this.dragPose = new Float64Array(pose);
+    this.dragging = { id: best, startX: x, startY: y, origin: [pose[2 * best], pose[2 * best + 1]] };
+    this.host.handles.classList.add('dragging');
+    this.layout();
+  }
+
+  private move(e: PointerEvent): void {
+    if (!this.dragging || !this.dragPose || !this.host.canDraw()) return;
+    const { canvas } = this.host;
+    const [x, y] = this.toImage(e);
+    const { id, startX, startY, origin } = this.dragging;
+    this.dragPose[2 * id] = Math.min(canvas.width - 1, Math.max(0, origin[0] + x - startX));
+    this.dragPose[2 * id + 1] = Math.min(canvas.height - 1, Math.max(0, origin[1] + y - startY));
+    this.layout();
+    this.host.draw(new Float64Array(this.dragPose));
+  }
+
+  private end(): void {
+    this.dragging = null;
+    this.host.handles.classList.remove('dragging');
+    this.layout();
+  }
+}
