@@ -7,17 +7,24 @@ import { openApp } from './helpers.ts';
 
 test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 2 });
 
-/** A finger put down at (x, y), moved by (dx, dy) in `steps`, and lifted. */
-async function fingerDrag(context: BrowserContext, page: Page, x: number, y: number, dx: number, dy: number, steps = 10): Promise<void> {
+type Point = { x: number; y: number };
+
+/** Fingers put down at `from`, moved to `to` (one point each) in `steps`, and lifted. */
+async function touches(context: BrowserContext, page: Page, from: Point[], to: Point[], steps = 10): Promise<void> {
   const cdp = await context.newCDPSession(page);
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y }] });
-  for (let i = 1; i <= steps; i++) {
-    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x + (dx * i) / steps, y: y + (dy * i) / steps }] });
+  const at = (k: number) => from.map((p, i) => ({ x: p.x + ((to[i].x - p.x) * k) / steps, y: p.y + ((to[i].y - p.y) * k) / steps, id: i + 1 }));
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at(0) });
+  for (let k = 1; k <= steps; k++) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: at(k) });
     await page.waitForTimeout(16);
   }
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
   await cdp.detach();
 }
+
+/** One finger put down at (x, y), moved by (dx, dy) in `steps`, and lifted. */
+const fingerDrag = (context: BrowserContext, page: Page, x: number, y: number, dx: number, dy: number, steps = 10) =>
+  touches(context, page, [{ x, y }], [{ x: x + dx, y: y + dy }], steps);
 
 test('a finger drags an anchor on a phone: it follows, the page stays put, Undo brings it back', async ({ page, context }) => {
   await openApp(page, { fresh: true });
@@ -75,13 +82,7 @@ test('two fingers pinch the photo larger, anchors and all, and move no anchor', 
   const d0 = await apart();
   const v = (await view.boundingBox())!;
   const [cx, cy] = [v.x + v.width / 2, v.y + v.height / 2];
-  const cdp = await context.newCDPSession(page);
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: cx - 30, y: cy, id: 1 }, { x: cx + 30, y: cy, id: 2 }] });
-  for (let i = 1; i <= 10; i++) {
-    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: cx - 30 - 3 * i, y: cy, id: 1 }, { x: cx + 30 + 3 * i, y: cy, id: 2 }] });
-    await page.waitForTimeout(16);
-  }
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await touches(context, page, [{ x: cx - 30, y: cy }, { x: cx + 30, y: cy }], [{ x: cx - 60, y: cy }, { x: cx + 60, y: cy }]);
   // The fingers went from 60 to 120 px apart: the photo is drawn twice as large.
   await expect.poll(async () => (await apart()) / d0).toBeGreaterThan(1.8);
   expect((await apart()) / d0).toBeLessThan(2.2);
