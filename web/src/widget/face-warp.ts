@@ -2,34 +2,21 @@
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
 // visible message, never an uncaught exception or a blank box. The engine, fetching,
-// comparing, dragging a point (`drag.ts`), styles and attribute parsing are files of their own.
+// comparing, dragging a point (`drag.ts`), the frames' size (`size.ts`), styles and
+// attribute parsing are files of their own.
 import { codeOf, messageOf } from '../errors.ts';
 import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
-import { boolAttr, filterAttr, methodAttr, playOnAttr, safeImageUrl, type PlayOn } from './attributes.ts';
-import { readPhoto, readRecipe, secondPhotoUrl } from './fetch.ts';
+import { filterAttr, methodAttr, safeImageUrl } from './attributes.ts';
+import { decodePhoto, fetchPhoto, readRecipe, secondPhotoUrl, WidgetPhotos } from './fetch.ts';
 import { PointDrag } from './drag.ts';
 import { currentEngine, engine, frameShare, nextSession, register, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
-import { css } from './style.ts';
+import { styles } from './style.ts';
+import { FaceWarpProps } from './props.ts';
+import { frameSize, keepLayout, shownWidth, watchShownWidth } from './size.ts';
 
-
-
-
-
-let sheet: CSSStyleSheet | null = null;
-function styles(): CSSStyleSheet {
-  // A constructed stylesheet: no <style> element, so a strict style-src CSP is no obstacle.
-  if (!sheet) {
-    sheet = new CSSStyleSheet();
-    sheet.replaceSync(css);
-  }
-  return sheet;
-}
-
-const BOOLEAN_PROPS = ['autoplay', 'loop', 'controls', 'interactive'] as const;
-
-export class FaceWarpElement extends HTMLElement {
+export class FaceWarpElement extends FaceWarpProps {
   /** Tests only: the page's render worker closes itself without a word. */
   static injectWorkerClose(): void {
     currentEngine()?.client.injectClose();
@@ -63,6 +50,8 @@ export class FaceWarpElement extends HTMLElement {
   /** The points a visitor may drag (interactive widgets). */
   private drag: PointDrag;
   private observer: IntersectionObserver | null = null;
+  /** Stops watching the canvas's size on the screen (while the widget is on a page). */
+  private unwatchSize: (() => void) | null = null;
 
   constructor() {
     super();
@@ -83,7 +72,8 @@ export class FaceWarpElement extends HTMLElement {
       },
       (playing) => {
         this.playBtn.textContent = playing ? 'Pause' : 'Play';
-        this.emit(playing ? 'play' : 'pause', {});
+        // (Not while the frames change size: the animation carries on.)
+        if (!this.refitting) this.emit(playing ? 'play' : 'pause', {});
       },
       (e) => {
         // The worker went away: a new one takes over and the animation carries on.
@@ -118,33 +108,8 @@ export class FaceWarpElement extends HTMLElement {
     this.comparing = holdToCompare(this, this.canvas, () => this.loaded?.photo ?? null, () => this.shown, () => this.drag.active);
   }
 
-  // ------------------------------------------------------------ properties mirror attributes
+  // ------------------------------------------------------------ properties (the attributes' in props.ts)
 
-  get src(): string { return this.getAttribute('src') ?? ''; }
-  set src(v: string) { this.setAttribute('src', v); }
-  /** A morph recipe's second photo (else its `morph.image.src`, beside the recipe). */
-  get src2(): string { return this.getAttribute('src2') ?? ''; }
-  set src2(v: string) { this.setAttribute('src2', v); }
-  get method(): string | null { return this.getAttribute('method'); }
-  set method(v: string | null) { v === null ? this.removeAttribute('method') : this.setAttribute('method', v); }
-  /** bilinear | bicubic | lanczos3: overrides the recipe's resampling filter. */
-  get filter(): string | null { return this.getAttribute('filter'); }
-  set filter(v: string | null) { v === null ? this.removeAttribute('filter') : this.setAttribute('filter', v); }
-  get playOn(): PlayOn | null {
-    const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
-    const p = playOnAttr(this.getAttribute('play-on'), boolAttr(this.getAttribute('autoplay')));
-    // Less motion wanted: nothing starts by itself; the play button is there instead.
-    return reduced && (p === 'load' || p === 'visible') ? null : p;
-  }
-  set playOn(v: PlayOn | null) { v === null ? this.removeAttribute('play-on') : this.setAttribute('play-on', v); }
-  get autoplay(): boolean { return boolAttr(this.getAttribute('autoplay')); }
-  set autoplay(v: boolean) { this.toggleAttribute('autoplay', !!v); }
-  get loop(): boolean { return boolAttr(this.getAttribute('loop')); }
-  set loop(v: boolean) { this.toggleAttribute('loop', !!v); }
-  get controls(): boolean { return boolAttr(this.getAttribute('controls')); }
-  set controls(v: boolean) { this.toggleAttribute('controls', !!v); }
-  get interactive(): boolean { return boolAttr(this.getAttribute('interactive')); }
-  set interactive(v: boolean) { this.toggleAttribute('interactive', !!v); }
   /** The recipe as an object or JSON text (overrides the attribute and inline script). */
   get recipe(): unknown { return this.recipeValue ?? this.getAttribute('recipe'); }
   set recipe(v: unknown) {
@@ -176,20 +141,14 @@ export class FaceWarpElement extends HTMLElement {
   // ------------------------------------------------------------ lifecycle
 
   connectedCallback(): void {
-    // Properties set before the element was defined shadow the accessors: re-apply them.
-    for (const p of ['src', 'src2', 'recipe', 'method', 'filter', 'playOn', ...BOOLEAN_PROPS] as const) {
-      if (Object.prototype.hasOwnProperty.call(this, p)) {
-        const v = (this as unknown as Record<string, unknown>)[p];
-        delete (this as unknown as Record<string, unknown>)[p];
-        (this as unknown as Record<string, unknown>)[p] = v;
-      }
-    }
+    this.applyEarlyProps();
     this.observer ??= new IntersectionObserver((entries) => {
       this.visible = entries.some((e) => e.isIntersecting);
       if (!this.visible) this.player.pause();
       else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.summary) this.play();
     });
     this.observer.observe(this);
+    this.unwatchSize ??= watchShownWidth(this.canvas, this, (w) => void this.refit(w), () => this.drag.active || this.comparing());
     register(this, true);
     this.queueLoad();
   }
@@ -199,6 +158,8 @@ export class FaceWarpElement extends HTMLElement {
     this.player.pause();
     this.observer?.disconnect();
     this.observer = null;
+    this.unwatchSize?.();
+    this.unwatchSize = null;
     void currentEngine()?.client.close(this.session).catch(() => {});
     this.loadToken++;
   }
@@ -231,6 +192,7 @@ export class FaceWarpElement extends HTMLElement {
   private poster(photo: ImageData): void {
     this.canvas.width = photo.width;
     this.canvas.height = photo.height;
+    keepLayout(this.canvas, photo);
     this.style.aspectRatio = `${photo.width} / ${photo.height}`;
     this.canvas.getContext('2d')!.putImageData(photo, 0, 0);
     this.message.hidden = true;
@@ -265,6 +227,8 @@ export class FaceWarpElement extends HTMLElement {
 
   /** What this widget sent its worker: sent again to a new one after a restart. */
   private loaded: { text: string; photo: ImageData; photo2: ImageData | null; method: string | null; filter: string | null } | null = null;
+  /** The photos' files, decoded again at the size the widget shows at when that changes. */
+  private files: WidgetPhotos | null = null;
 
   /** The last sending of this widget's session (renders wait for it). */
   private sent: Promise<unknown> = Promise.resolve();
@@ -283,13 +247,13 @@ export class FaceWarpElement extends HTMLElement {
     return sending;
   }
 
-  /** The page's worker was replaced: send the session again and carry on where it was
-   * (frames already shown stay cached; they are the same). Says so with a `restart` event. */
   /** Its cached frames within its share of the page's budget again (another widget came). */
   trim(): void {
     this.player.trim();
   }
 
+  /** The page's worker was replaced: send the session again and carry on where it was
+   * (frames already shown stay cached; they are the same). Says so with a `restart` event. */
   resume(): void {
     if (!this.loaded) {
       this.queueLoad();
@@ -315,48 +279,106 @@ export class FaceWarpElement extends HTMLElement {
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
-      const photoRead = readPhoto(srcUrl, eng.client);
+      const fileRead = fetchPhoto(srcUrl);
+      const photoRead = fileRead.then((f) => decodePhoto(f, eng.client));
       // The photo as the poster as soon as it is decoded, while the engine and the recipe
-      // get ready for the first frame.
+      // get ready for the first frame. It gives the widget its place on the page.
       photoRead.then((p) => { if (token === this.loadToken && this.failedLoad !== token) this.poster(p); }, () => {});
-      const [text, photo] = await Promise.all([readRecipe(this, this.recipeValue), photoRead, eng.client.whenReady()]);
+      const [text, file, full] = await Promise.all([readRecipe(this, this.recipeValue), fileRead, photoRead, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
-      const photo2 = url2 ? await readPhoto(url2, eng.client) : null;
+      const file2 = url2 ? await fetchPhoto(url2) : null;
+      const full2 = file2 ? await decodePhoto(file2, eng.client) : null;
+      if (token !== this.loadToken) return;
+      this.files = new WidgetPhotos(file, { width: full.width, height: full.height }, file2, full2 && { width: full2.width, height: full2.height });
+      // Frames at the size the widget shows at, where that is smaller than the photo.
+      const fit = frameSize(this.files.natural, shownWidth(this.canvas));
+      const [photo, photo2] = fit ? await this.files.at(fit.width, eng.client) : [full, full2];
       if (token !== this.loadToken) return;
       this.loaded = { text, photo, photo2, method, filter };
       const r = await this.sendSession();
       if (token !== this.loadToken) return;
-      this.summary = r;
-      // The canvas already has the photo's size (the poster); sizing it again would clear it.
+      this.begin(r);
       this.label();
-      this.pose = r.pose;
-      this.drag.reset();
-      this.moving = r.moving;
-      this.drag.layout();
-      const session = this.session;
-      this.player.setSource({
-        frameCount: r.frameCount,
-        fps: r.fps,
-        order: r.order,
-        once: this.loop ? false : r.loopMode === 'once',
-        render: async (k) => {
-          // Whichever worker is the page's now (a new one after a restart).
-          // After this widget's session has reached the worker (again, after a restart).
-          await this.sent.catch(() => {});
-          const f = await withEngine(this.getAttribute('wasm-url'), (c) => c.render({ t: r.times[k] ?? 0 }, false, session));
-          return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
-        },
-      });
-      this.scrubber.max = String(r.frameCount - 1);
-      this.controlsEl.hidden = !this.showControls();
       await this.player.seek(0);
+      // (Resized while it loaded: the size it has now.)
+      void this.refit(shownWidth(this.canvas));
       this.emit('ready', { frames: r.frameCount, width: photo.width, height: photo.height });
       if ((this.playOn === 'load' || (this.playOn === 'visible' && this.visible) || this.wantPlaying) && !this.userPaused) this.play();
     } catch (e) {
       if (token === this.loadToken) this.fail(e);
     }
   }
+
+  /** The session's frames from now on (a new recipe, or the same at a new size). The canvas
+   * takes the frames' size: the first frame drawn after this fills it. */
+  private begin(r: RecipeSummary): void {
+    this.summary = r;
+    const { width, height } = this.loaded!.photo;
+    if (this.canvas.width !== width || this.canvas.height !== height) {
+      // Sizing the canvas clears it: the photo at the new size until the frame comes.
+      this.canvas.width = width;
+      this.canvas.height = height;
+      this.canvas.getContext('2d')!.putImageData(this.loaded!.photo, 0, 0);
+    }
+    this.pose = r.pose;
+    this.drag.reset();
+    this.moving = r.moving;
+    this.drag.layout();
+    const session = this.session;
+    this.player.setSource({
+      frameCount: r.frameCount,
+      fps: r.fps,
+      order: r.order,
+      once: this.loop ? false : r.loopMode === 'once',
+      render: async (k) => {
+        // Whichever worker is the page's now (a new one after a restart).
+        // After this widget's session has reached the worker (again, after a restart).
+        await this.sent.catch(() => {});
+        const f = await withEngine(this.getAttribute('wasm-url'), (c) => c.render({ t: r.times[k] ?? 0 }, false, session));
+        return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
+      },
+    });
+    this.scrubber.max = String(r.frameCount - 1);
+    this.controlsEl.hidden = !this.showControls();
+  }
+
+  /**
+   * The canvas now shows `width` device pixels wide: frames drawn at that size from now on,
+   * when it differs enough from theirs (`frameSize`), the animation carrying on at the frame
+   * it was at (`watchShownWidth` asks; not during a drag or a compare). A photo that cannot
+   * be read again keeps the frames as they were.
+   */
+  private async refit(width: number): Promise<void> {
+    if (!this.loaded || !this.files || !this.summary || this.refitting) return;
+    const fit = frameSize(this.files.natural, width, this.loaded.photo);
+    if (!fit) return;
+    const token = this.loadToken;
+    this.refitting = true;
+    try {
+      const photos = await this.files.at(fit.width, engine(this.getAttribute('wasm-url')).client).catch(() => null);
+      if (!photos || token !== this.loadToken || !this.loaded) return;
+      const playing = this.player.playing;
+      const frame = this.player.frame;
+      this.player.pause();
+      this.loaded = { ...this.loaded, photo: photos[0], photo2: photos[1] };
+      const r = await this.sendSession();
+      if (token !== this.loadToken) return;
+      this.begin(r);
+      await this.player.seek(frame);
+      // Playing on, unless the visitor paused meanwhile.
+      if (playing && this.wantPlaying && !this.userPaused && this.visible) this.player.play();
+    } catch (e) {
+      if (token === this.loadToken) this.fail(e);
+    } finally {
+      this.refitting = false;
+    }
+    // The size it has now (it may have changed again meanwhile).
+    if (token === this.loadToken) void this.refit(shownWidth(this.canvas));
+  }
+
+  /** Whether the frames are changing size now (`refit`). */
+  private refitting = false;
 
   /** A pose a visitor dragged to, drawn now (the newest wins). */
   private drawPose(positions: Float64Array): void {

@@ -7,8 +7,9 @@ import { loadPhoto } from '../photo/decode.ts';
 import { decodeText } from '../text.js';
 import { safeImageUrl, safeRecipeUrl } from './attributes.ts';
 
-/** Photos are decoded to at most this long side (a widget is seldom bigger on screen). */
-const MAX_SIDE = 1024;
+/** Photos are decoded to at most this long side (a widget is seldom bigger on screen);
+ * frames are drawn at the widget's size on the screen when that is smaller (`size.ts`). */
+export const MAX_SIDE = 1024;
 
 const short = (u: string) => (u.length > 80 ? `${u.slice(0, 77)}…` : u);
 
@@ -90,11 +91,16 @@ export interface Decoder {
   decode(file: Blob, name: string, maxSide: number): Promise<ImageData>;
 }
 
-/** The photo's bytes, recognised and decoded as the app does (photo/decode.ts): SVG and
- * non-images refused, header sizes checked before decoding, EXIF orientation applied. By
- * `decode` (in the widgets' worker, so a big photo never holds up the host page) where it
- * can; on the page where that worker cannot (no OffscreenCanvas there, or it stopped). */
-export async function readPhoto(url: string, decode?: Decoder): Promise<ImageData> {
+/** A photo's file as fetched, kept while its widget is on the page: decoded again at
+ * another size when the widget's size on the screen changes (`size.ts`). */
+export interface PhotoFile {
+  url: string;
+  name: string;
+  blob: Blob;
+}
+
+/** The photo's file at `url`: every failure to get it said with its code. */
+export async function fetchPhoto(url: string): Promise<PhotoFile> {
   let res: Response;
   try {
     res = await fetchWatched(url, 'photo');
@@ -109,21 +115,61 @@ export async function readPhoto(url: string, decode?: Decoder): Promise<ImageDat
   if (!res.ok) throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} answered HTTP ${res.status}`);
   const name = decodeURIComponent(new URL(url, document.baseURI).pathname.split('/').pop() || 'photo');
   try {
-    const blob = await res.blob();
+    return { url, name, blob: await res.blob() };
+  } catch {
+    throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} could not be fetched`);
+  }
+}
+
+/** A photo file recognised and decoded as the app does (photo/decode.ts), its long side at
+ * most `maxSide`: SVG and non-images refused, header sizes checked before decoding, EXIF
+ * orientation applied. By `decode` (in the widgets' worker, so a big photo never holds up
+ * the host page) where it can; on the page where that worker cannot (no OffscreenCanvas
+ * there, or it stopped). */
+export async function decodePhoto(file: PhotoFile, decode?: Decoder, maxSide = MAX_SIDE): Promise<ImageData> {
+  try {
     if (decode) {
       try {
-        return await decode.decode(blob, name, MAX_SIDE);
+        return await decode.decode(file.blob, file.name, maxSide);
       } catch (e) {
         // The photo's own faults (not an image, too big, damaged) are said as they are.
         const code = codeOf(e);
         if (code !== 'WORKER_ERROR' && code !== 'WORKER_FAILED' && code !== 'ENGINE_CRASHED') throw e;
       }
     }
-    const p = await loadPhoto(blob, name, MAX_SIDE);
+    const p = await loadPhoto(file.blob, file.name, maxSide);
     return new ImageData(p.data, p.width, p.height);
   } catch (e) {
     if (codeOf(e)) throw e;
-    throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(url)} could not be decoded`);
+    throw new FacewarpError('IMAGE_LOAD_FAILED', `the photo ${short(file.url)} could not be decoded`);
+  }
+}
+
+/** The long side to decode a photo of `photo`'s shape at so that it comes out `width` wide. */
+function sideFor(photo: { width: number; height: number }, width: number): number {
+  return Math.round((width * Math.max(photo.width, photo.height)) / photo.width);
+}
+
+/** A widget's photo and a morph's second photo as files, kept while the widget is on the
+ * page, with their sizes as decoded at most (`MAX_SIDE`): decoded again at another width
+ * when the widget's size on the screen changes (size.ts). */
+export class WidgetPhotos {
+  constructor(
+    private readonly photo: PhotoFile,
+    /** The photo's size decoded at most. */
+    readonly natural: { width: number; height: number },
+    private readonly photo2: PhotoFile | null,
+    private readonly natural2: { width: number; height: number } | null,
+  ) {}
+
+  /** Both decoded `width` wide (the second photo at the same share of its own size). */
+  at(width: number, decode?: Decoder): Promise<[ImageData, ImageData | null]> {
+    const k = width / this.natural.width;
+    const n2 = this.natural2;
+    return Promise.all([
+      decodePhoto(this.photo, decode, sideFor(this.natural, width)),
+      this.photo2 && n2 ? decodePhoto(this.photo2, decode, sideFor(n2, Math.max(1, Math.round(n2.width * k)))) : null,
+    ]);
   }
 }
 

@@ -2,12 +2,15 @@
 // so a strict style-src policy is no obstacle). Hosts style it through its parts, and the
 // controls' colours through custom properties: --face-warp-button-bg, --face-warp-button-fg,
 // --face-warp-controls-shade, --face-warp-accent (the scrubber and the dragged point).
+// The canvas is given the photo's width (size.ts `keepLayout`) and kept to the widget's by
+// min- and max-width: without a width of its own the widget is as wide as its photo, with
+// one the canvas fills it, whatever the size its frames are drawn at.
 
 export const css = `
 :host { display: inline-block; position: relative; max-width: 100%; line-height: 0; contain: content; }
 :host([hidden]) { display: none; }
 [part=frame] { position: relative; width: 100%; }
-canvas { display: block; width: 100%; height: auto; border-radius: inherit; touch-action: none; }
+canvas { display: block; width: 100%; min-width: 100%; max-width: 100%; height: auto; border-radius: inherit; touch-action: none; }
 :host([interactive]) canvas { cursor: grab; }
 [part=message] { line-height: 1.35; font: 13px/1.35 system-ui, sans-serif; color: #7f1d1d; background: #fee2e2; border: 1px solid #fca5a5; padding: 0.6em 0.8em; border-radius: 6px; min-width: 12em; }
 [part=controls] { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; align-items: center; padding: 6px; background: linear-gradient(transparent, var(--face-warp-controls-shade, rgb(0 0 0 / 0.45))); line-height: 1; }
@@ -19,3 +22,13 @@ canvas { display: block; width: 100%; height: auto; border-radius: inherit; touc
 [part=handle].active { background: var(--face-warp-accent, #f97316); }
 [hidden] { display: none !important; }
 `;
+
+let sheet: CSSStyleSheet | null = null;
+/** The widgets' one constructed stylesheet (made on first use). */
+export function styles(): CSSStyleSheet {
+  if (!sheet) {
+    sheet = new CSSStyleSheet();
+    sheet.replaceSync(css);
+  }
+  return sheet;
+}

@@ -7,6 +7,8 @@ export type FaceWarpPlayOn = 'load' | 'visible' | 'hover' | 'click';
 
 /** What the element says happened, as `event.detail` (errors also carry it on the event). */
 export interface FaceWarpEventDetail {
+  /** `width`, `height`: the frames' size in pixels (the photo's, or smaller: the size the
+   * widget shows at on the screen, in device pixels). */
   ready: { frames: number; width: number; height: number };
   frame: { frame: number; interactive?: boolean };
   play: Record<string, never>;

@@ -1,0 +1,204 @@
+// A <face-warp> draws its frames at the size it shows at on the screen (in device pixels,
+// never above its photo's), keeps the place on the page a photo-sized canvas would take,
+// and follows its size when the page resizes it, the animation carrying on.
+import { expect, test, type Page } from '@playwright/test';
+
+const BUILD = 'http://127.0.0.1:4174';
+const SAMPLE = 'src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json"';
+
+async function open(page: Page, body: string): Promise<void> {
+  await page.route(`${BUILD}/size-test.html`, (route) => route.fulfill({
+    contentType: 'text/html',
+    body: `<!doctype html><meta charset="utf-8"><title>sizes</title><style>body { margin: 0 }</style><script type="module" src="/widget/face-warp.js"></script>${body}`,
+  }));
+  await page.addInitScript(() => {
+    const w = window as unknown as { events: string[] };
+    w.events = [];
+    for (const t of ['ready', 'play', 'pause', 'error']) document.addEventListener(t, (e) => { if ((e.target as Element).localName === 'face-warp') w.events.push(`${(e.target as Element).id}:${t}`); }, true);
+  });
+  await page.goto(`${BUILD}/size-test.html`);
+  await expect.poll(() => page.evaluate(() => [...document.querySelectorAll('face-warp')].every((w) => (w as unknown as { frameCount: number }).frameCount > 1)), { timeout: 30_000 }).toBe(true);
+}
+
+/** Each widget's box on the page (CSS px) and its frames' size. */
+const sizes = (page: Page) => page.evaluate(() => Object.fromEntries([...document.querySelectorAll('face-warp')].map((w) => {
+  const r = w.getBoundingClientRect();
+  const c = w.shadowRoot!.querySelector('canvas')!;
+  return [w.id, { box: [Math.round(r.width), Math.round(r.height)], frames: [c.width, c.height] }];
+})));
+
+test('a widget takes the place its photo would, and draws its frames at that size on the screen', async ({ browser }) => {
+  const body = `
+    <div><face-warp id="auto" ${SAMPLE}></face-warp></div>
+    <div><face-warp id="small" ${SAMPLE} style="width:150px"></face-warp></div>
+    <div><face-warp id="wide" ${SAMPLE} style="width:800px"></face-warp></div>
+    <div style="display:grid;grid-template-columns:300px 1fr"><face-warp id="cell" ${SAMPLE}></face-warp><span>beside</span></div>
+    <div style="display:flex"><face-warp id="flex" ${SAMPLE}></face-warp><span>beside</span></div>`;
+  for (const scale of [1, 2]) {
+    const page = await browser.newPage({ viewport: { width: 1000, height: 800 }, deviceScaleFactor: scale });
+    await open(page, body);
+    const s = await sizes(page);
+    // Its place on the page: the photo's size unless the page gives it another.
+    expect([s.auto.box, s.small.box, s.wide.box, s.cell.box, s.flex.box]).toEqual([[512, 512], [150, 150], [800, 800], [300, 300], [512, 512]]);
+    // Its frames: as many pixels as the screen shows, at most the photo's (at 2×, 300 px
+    // show 600 device pixels: the photo's 512 are drawn).
+    const small = 150 * scale;
+    expect(s.small.frames).toEqual([small, small]);
+    expect([s.auto.frames, s.wide.frames, s.flex.frames]).toEqual([[512, 512], [512, 512], [512, 512]]);
+    expect(s.cell.frames).toEqual(scale === 1 ? [300, 300] : [512, 512]);
+    await page.close();
+  }
+});
+
+test('a small widget’s frame is the photo at that size, not a corner of it', async ({ page }) => {
+  await open(page, `<face-warp id="w" ${SAMPLE} style="width:150px"></face-warp>`);
+  // Frame 0 is the neutral pose (the photo itself), against the photo scaled by the browser.
+  await page.evaluate(() => { const w = document.getElementById('w') as unknown as { pause(): void; currentFrame: number }; w.pause(); w.currentFrame = 0; });
+  await page.waitForTimeout(500);
+  const diff = await page.evaluate(async () => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    const shown = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    const photo = await createImageBitmap(await (await fetch('/samples/astronaut.png')).blob());
+    const o = new OffscreenCanvas(c.width, c.height);
+    const mean = (want: Uint8ClampedArray) => {
+      let s = 0;
+      for (let i = 0; i < want.length; i += 4) s += Math.abs(want[i] - shown[i]) + Math.abs(want[i + 1] - shown[i + 1]) + Math.abs(want[i + 2] - shown[i + 2]);
+      return s / (3 * (want.length / 4));
+    };
+    const ctx = o.getContext('2d')!;
+    ctx.drawImage(await createImageBitmap(photo, { resizeWidth: c.width, resizeHeight: c.height, resizeQuality: 'high' }), 0, 0);
+    const scaled = mean(ctx.getImageData(0, 0, c.width, c.height).data);
+    // What a frame of the wrong size would show: the photo's top-left corner.
+    ctx.drawImage(photo, 0, 0);
+    const corner = mean(ctx.getImageData(0, 0, c.width, c.height).data);
+    return { scaled, corner };
+  });
+  // (The worker's downscaling is a little sharper than the page's: edges differ by a few levels.)
+  expect(diff.scaled).toBeLessThan(8);
+  expect(diff.corner).toBeGreaterThan(30);
+});
+
+test('a widget the page makes wider or narrower draws its frames at the new size and plays on', async ({ page }) => {
+  await page.setViewportSize({ width: 1000, height: 800 });
+  await open(page, `<face-warp id="w" ${SAMPLE} style="width:150px" autoplay loop></face-warp><face-warp id="p" ${SAMPLE} style="width:150px" autoplay loop></face-warp>`);
+  const frames = (id: string) => page.evaluate((i) => document.getElementById(i)!.shadowRoot!.querySelector('canvas')!.width, id);
+  const state = (id: string) => page.evaluate((i) => {
+    const w = document.getElementById(i) as unknown as { playing: boolean; currentFrame: number };
+    return { playing: w.playing, frame: w.currentFrame };
+  }, id);
+  expect(await frames('w')).toBe(150);
+  // One keeps playing; the other is paused by its page.
+  await page.evaluate(() => (document.getElementById('p') as unknown as { pause(): void }).pause());
+  await page.evaluate(() => { (window as unknown as { events: string[] }).events = []; });
+  await page.evaluate(() => { for (const id of ['w', 'p']) document.getElementById(id)!.style.width = '480px'; });
+  await expect.poll(() => frames('w'), { timeout: 5000 }).toBe(480);
+  await expect.poll(() => frames('p'), { timeout: 5000 }).toBe(480);
+  // Playing on (the frame moves), the paused one still paused; no new ready, pause or play.
+  const a = await state('w');
+  await page.waitForTimeout(400);
+  const b = await state('w');
+  expect(b.playing).toBe(true);
+  expect(b.frame).not.toBe(a.frame);
+  expect((await state('p')).playing).toBe(false);
+  // The 480 px frame is drawn whole: its bottom-right quarter is not blank.
+  const filled = await page.evaluate(() => {
+    const c = document.getElementById('p')!.shadowRoot!.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(240, 240, 240, 240).data;
+    let opaque = 0;
+    for (let i = 3; i < d.length; i += 4) if (d[i] === 255) opaque++;
+    return opaque / (d.length / 4);
+  });
+  expect(filled).toBe(1);
+  await page.evaluate(() => { document.getElementById('w')!.style.width = '100px'; });
+  await expect.poll(() => frames('w'), { timeout: 5000 }).toBe(100);
+  // A change too small to matter changes nothing (100 → 110 px: the frames stay 100).
+  await page.evaluate(() => { document.getElementById('w')!.style.width = '110px'; });
+  await page.waitForTimeout(800);
+  expect(await frames('w')).toBe(100);
+  expect(await page.evaluate(() => (window as unknown as { events: string[] }).events)).toEqual([]);
+});
+
+test('an interactive widget shown small: its points sit on the face and a drag moves the face under the finger', async ({ page }) => {
+  await page.setViewportSize({ width: 800, height: 600 });
+  await open(page, `<face-warp id="w" ${SAMPLE} style="width:200px" interactive></face-warp>`);
+  expect((await sizes(page)).w.frames).toEqual([200, 200]);
+  const box = (await page.locator('#w').boundingBox())!;
+  // The lower lip centre: its point where the expression puts it, (220, 158) of 512.
+  const at = (x: number, y: number) => [box.x + ((x + 0.5) / 512) * box.width, box.y + ((y + 0.5) / 512) * box.height];
+  await page.mouse.move(at(220, 158)[0], at(220, 158)[1]);
+  const dots = await page.evaluate(() => [...document.getElementById('w')!.shadowRoot!.querySelector('[part=handles]')!.children].map((d) => [parseFloat((d as HTMLElement).style.left), parseFloat((d as HTMLElement).style.top)]));
+  expect(dots.some(([x, y]) => Math.abs(x - (220.5 / 512) * 100) < 0.5 && Math.abs(y - (158.5 / 512) * 100) < 0.5)).toBe(true);
+  const grey = () => page.evaluate(() => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    return Array.from({ length: d.length / 4 }, (_, i) => d[4 * i] + d[4 * i + 1] + d[4 * i + 2]);
+  });
+  const drag = async (y0: number, dy: number) => {
+    const [x, y] = at(220, y0);
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    await page.mouse.move(x, y + (dy / 512) * box.height, { steps: 6 });
+    await page.mouse.up();
+    await page.waitForTimeout(500);
+  };
+  // A first drag shows the dragged pose (the expression, the lip a little lower); a second
+  // moves the lip on: what it changes is the mouth's, nothing else.
+  await drag(158, 6);
+  const before = await grey();
+  await drag(164, 12);
+  const after = await grey();
+  // What changed is around the mouth (within 40 px of 512 of the lip), not far from it.
+  let near = 0;
+  let far = 0;
+  for (let i = 0; i < after.length; i++) {
+    if (Math.abs(after[i] - before[i]) < 30) continue;
+    const [x, y] = [((i % 200) + 0.5) * (512 / 200), (Math.floor(i / 200) + 0.5) * (512 / 200)];
+    if (Math.hypot(x - 220, y - 168) < 40) near++;
+    else far++;
+  }
+  expect(near).toBeGreaterThan(10);
+  expect(far).toBe(0);
+});
+
+test('a morph shown small: both photos drawn at its size, the last frame the second photo', async ({ page }) => {
+  const { readFileSync } = await import('node:fs');
+  const { PNG } = await import('pngjs');
+  const A = PNG.sync.read(readFileSync(new URL('../fixtures/astronaut.png', import.meta.url)));
+  const W = 512;
+  // Photo B: A mirrored and darkened.
+  const B = new PNG({ width: W, height: W });
+  for (let i = 0; i < W * W; i++) {
+    const x = i % W, y = Math.floor(i / W);
+    for (let c = 0; c < 4; c++) B.data[i * 4 + c] = c === 3 ? 255 : Math.round(A.data[(y * W + W - 1 - x) * 4 + c] * 0.7);
+  }
+  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  const anchors = sample.anchors.map((a: { x: number; y: number }) => ({ x: a.x, y: a.y }));
+  const recipe = JSON.stringify({
+    format: 'facewarp-recipe', version: 1, image: { width: W, height: W }, anchors, keyframes: [{}, { duration: 0.16 }], animation: { fps: 25, loop: 'once' },
+    morph: { image: { src: 'b.png', width: W, height: W }, anchors: anchors.map((a: { x: number; y: number }) => [W - 1 - a.x, a.y]) },
+  });
+  await page.route(`${BUILD}/m/b.png`, (route) => route.fulfill({ contentType: 'image/png', body: PNG.sync.write(B) }));
+  await page.route(`${BUILD}/m/a.png`, (route) => route.fulfill({ contentType: 'image/png', body: readFileSync(new URL('../fixtures/astronaut.png', import.meta.url)) }));
+  await page.route(`${BUILD}/m/morph.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: recipe }));
+  await open(page, `<face-warp id="w" src="/m/a.png" recipe="/m/morph.recipe.json" style="width:128px"></face-warp>`);
+  expect((await sizes(page)).w.frames).toEqual([128, 128]);
+  await page.evaluate(() => { (document.getElementById('w') as unknown as { currentFrame: number }).currentFrame = 4; });
+  await page.waitForTimeout(500);
+  // The last frame against each photo scaled to 128 by the browser.
+  const diffs = await page.evaluate(async () => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    const shown = c.getContext('2d')!.getImageData(0, 0, 128, 128).data;
+    const against = async (url: string) => {
+      const bmp = await createImageBitmap(await (await fetch(url)).blob(), { resizeWidth: 128, resizeHeight: 128, resizeQuality: 'high' });
+      const o = new OffscreenCanvas(128, 128);
+      o.getContext('2d')!.drawImage(bmp, 0, 0);
+      const want = o.getContext('2d')!.getImageData(0, 0, 128, 128).data;
+      let s = 0;
+      for (let i = 0; i < want.length; i += 4) s += Math.abs(want[i] - shown[i]) + Math.abs(want[i + 1] - shown[i + 1]) + Math.abs(want[i + 2] - shown[i + 2]);
+      return s / (3 * 128 * 128);
+    };
+    return { a: await against('/m/a.png'), b: await against('/m/b.png') };
+  });
+  expect(diffs.b).toBeLessThan(8);
+  expect(diffs.a).toBeGreaterThan(20);
+});
