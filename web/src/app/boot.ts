@@ -9,7 +9,7 @@
 // the dev server it simply runs first. What fails here is said by the app: `sample-files.ts`
 // asks again for a file whose request failed, and a failed compile reaches `loadCore`, whose
 // message says the engine could not be loaded (the workers are given the URL instead).
-// Measured, fresh visits in ABBA order: see README ("the boot script").
+// Measured, fresh visits in ABBA order: see docs/PERFORMANCE.md ("the boot script").
 
 /** The sample's recipe, beside the page (public/samples/). */
 const SAMPLE_RECIPE = 'samples/astronaut.recipe.json';

@@ -278,7 +278,7 @@ export class RenderPool {
    * Export the animation of `frames` frames. A GIF, a zip of PNG frames or sprite sheets of
    * a one-photo recipe are made by every worker side by side, each its runs of the frames
    * (of sheets), put together in order (the same files as one worker's); a video by worker
-   * 0 (one encoder, one stream; README's "Measured" says why its frames are not rendered
+   * 0 (one encoder, one stream; docs/PERFORMANCE.md says why its frames are not rendered
    * elsewhere: the encoder is what takes the time), and a morph (only worker 0 holds its
    * second photo). Resolves to null if cancelled.
    */
