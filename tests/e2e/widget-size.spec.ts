@@ -202,3 +202,12 @@ test('a morph shown small: both photos drawn at its size, the last frame the sec
   expect(diffs.b).toBeLessThan(8);
   expect(diffs.a).toBeGreaterThan(20);
 });
+
+test('a widget loaded while hidden (a closed tab or accordion) draws at its size once it shows', async ({ page }) => {
+  await open(page, `<div id="tab" hidden><face-warp id="w" ${SAMPLE} style="width:150px" autoplay loop></face-warp></div>`);
+  // Not laid out: nothing to measure, the photo's size meanwhile.
+  expect((await sizes(page)).w.frames).toEqual([512, 512]);
+  await page.evaluate(() => { document.getElementById('tab')!.hidden = false; });
+  await expect.poll(async () => (await sizes(page)).w.frames, { timeout: 5000 }).toEqual([150, 150]);
+  expect((await sizes(page)).w.box).toEqual([150, 150]);
+});
