@@ -2,7 +2,10 @@
 // click starts, interactive drags, the single-file build, and errors that stay local.
 // (Past 400 lines: the element's whole public surface, one test per attribute or
 // behaviour a host page relies on, with the helpers that open those pages.)
-import { readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { expect, test, type Page } from '@playwright/test';
 import { PNG } from 'pngjs';
 
@@ -185,6 +188,16 @@ test('Embed → Download all: the zip’s files work from a nested folder of ano
   expect(requested.every((p) => p.startsWith('/host/a/b/'))).toBe(true);
   expect(requested).toContain('/host/a/b/face-warp.worker.js');
   expect(problems).toEqual([]);
+  // Where the widget runs, the page's fallback inside the element (the photo) does not show.
+  await expect(page.locator('face-warp img')).toBeHidden();
+
+  // Opened from disk (file://), where browsers run no module scripts: the still photo, not
+  // a blank page.
+  const dir = mkdtempSync(join(tmpdir(), 'facewarp-zip-'));
+  for (const [name, body] of Object.entries(zip)) writeFileSync(join(dir, name), body);
+  await page.goto(pathToFileURL(join(dir, 'index.html')).href);
+  await expect(page.locator('face-warp img')).toBeVisible();
+  await expect.poll(() => page.locator('face-warp img').evaluate((i: HTMLImageElement) => i.naturalWidth)).toBe(512);
 });
 
 test('an interactive widget shows the points a visitor can drag when hovered (none when not)', async ({ page }) => {

@@ -194,7 +194,12 @@ export function exportPanel(app: AppContext): { update(): void } {
     embedZipStatus.textContent = 'Making the zip…';
     try {
       const { strToU8, zipSync } = await import('fflate');
-      const page = `<!doctype html>\n<meta charset="utf-8" />\n<title>${n.photo}</title>\n${embedSnippet()}\n`;
+      // What shows inside the element until it runs (its light DOM, not shown once the
+      // element is defined): the photo, so a page opened where the widget cannot run (from
+      // disk, file://: browsers run no module scripts there) shows the still photo, not
+      // nothing. (No text: it would flash on every page until the widget's script came.)
+      const fallback = `<img src="${n.photo}" alt="" title="The animation plays when this page is opened from a web server">`;
+      const page = `<!doctype html>\n<meta charset="utf-8" />\n<title>${n.photo}</title>\n${embedSnippet().replace('></face-warp>', `>${fallback}</face-warp>`)}\n`;
       const files: Record<string, Uint8Array> = { 'index.html': strToU8(page) };
       for (const [name, bytes] of await embedFilesOf(n)) files[name] = bytes;
       const widget: Record<string, Uint8Array> = {};
@@ -208,7 +213,7 @@ export function exportPanel(app: AppContext): { update(): void } {
       if (complete) Object.assign(files, widget);
       download(`${n.photo.replace(/\.png$/, '')}-embed.zip`, 'application/zip', zipSync(files, { level: 6 }).buffer as ArrayBuffer);
       embedZipStatus.textContent = complete
-        ? 'Saved: unzip it into any folder of your site; index.html shows the widget.'
+        ? 'Saved: unzip it into any folder of your site; index.html shows the widget (opened from disk, not a web server, it shows the still photo: browsers run no module scripts from files).'
         : `Saved the photo${n.photo2 ? 's' : ''}, the recipe and a page. This server does not serve the widget’s files (npm run build makes them, in dist/widget/): add face-warp.js, face-warp.worker.js and facewarp_core_bg.wasm beside them.`;
     } catch (e) {
       embedZipStatus.textContent = '';
