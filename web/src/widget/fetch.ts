@@ -9,7 +9,7 @@ import { safeImageUrl, safeRecipeUrl } from './attributes.ts';
 
 /** Photos are decoded to at most this long side (a widget is seldom bigger on screen);
  * frames are drawn at the widget's size on the screen when that is smaller (`size.ts`). */
-export const MAX_SIDE = 1024;
+const MAX_SIDE = 1024;
 
 const short = (u: string) => (u.length > 80 ? `${u.slice(0, 77)}…` : u);
 
