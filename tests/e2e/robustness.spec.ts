@@ -1,28 +1,8 @@
 // Photos from the real world and browsers without storage.
 import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
-import jpeg from 'jpeg-js';
 import { PNG } from 'pngjs';
-import { canvasSize, changedCount, grey, openApp, waitShown } from './helpers.ts';
-
-/** A JPEG of a 300×200 test card with an EXIF APP1 segment saying Orientation = `o` (6: rotate 90° cw). */
-function rotatedJpeg(o = 6): Buffer {
-  const w = 300, h = 200;
-  const data = Buffer.alloc(w * h * 4);
-  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
-    const i = (y * w + x) * 4;
-    // Red in the top-left quarter, so the rotation is visible too.
-    data[i] = x < w / 2 && y < h / 2 ? 230 : 40;
-    data[i + 1] = 60;
-    data[i + 2] = x >= w / 2 ? 200 : 50;
-    data[i + 3] = 255;
-  }
-  const jpg = jpeg.encode({ width: w, height: h, data }, 90).data;
-  const tiff = Buffer.from([0x49, 0x49, 0x2a, 0x00, 0x08, 0x00, 0x00, 0x00, 0x01, 0x00, 0x12, 0x01, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, o, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00]);
-  const payload = Buffer.concat([Buffer.from('Exif\0\0', 'binary'), tiff]);
-  const app1 = Buffer.concat([Buffer.from([0xff, 0xe1, (payload.length + 2) >> 8, (payload.length + 2) & 255]), payload]);
-  return Buffer.concat([jpg.subarray(0, 2), app1, jpg.subarray(2)]);
-}
+import { canvasSize, changedCount, grey, openApp, rotatedJpeg, waitShown } from './helpers.ts';
 
 test('an EXIF-rotated JPEG is shown upright', async ({ page }) => {
   await openApp(page, { fresh: true, autoFind: false });

@@ -2,6 +2,7 @@
 // never above its photo's), keeps the place on the page a photo-sized canvas would take,
 // and follows its size when the page resizes it, the animation carrying on.
 import { expect, test, type Page } from '@playwright/test';
+import { rotatedJpeg } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const SAMPLE = 'src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json"';
@@ -210,4 +211,46 @@ test('a widget loaded while hidden (a closed tab or accordion) draws at its size
   await page.evaluate(() => { document.getElementById('tab')!.hidden = false; });
   await expect.poll(async () => (await sizes(page)).w.frames, { timeout: 5000 }).toEqual([150, 150]);
   expect((await sizes(page)).w.box).toEqual([150, 150]);
+});
+
+test('a widget whose width the page sets decodes its photo once, at that size: its poster is already that size', async ({ page }) => {
+  // The engine arrives 2 s late: the poster shows meanwhile.
+  await page.route('**/widget/facewarp_core_bg.wasm', async (route) => {
+    await new Promise((r) => setTimeout(r, 2000));
+    await route.continue();
+  });
+  await page.route(`${BUILD}/size-test.html`, (route) => route.fulfill({
+    contentType: 'text/html',
+    body: `<!doctype html><meta charset="utf-8"><title>sizes</title><style>body { margin: 0 }</style><script type="module" src="/widget/face-warp.js"></script><face-warp id="w" ${SAMPLE} style="width:150px"></face-warp>`,
+  }));
+  await page.goto(`${BUILD}/size-test.html`);
+  const poster = () => page.evaluate(() => {
+    const w = document.getElementById('w') as unknown as { frameCount: number; shadowRoot: ShadowRoot };
+    const c = w.shadowRoot.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    let opaque = 0;
+    for (let i = 3; i < d.length; i += 4) if (d[i] === 255) opaque++;
+    return { frames: w.frameCount, width: c.width, filled: opaque / (d.length / 4) };
+  });
+  await expect.poll(async () => (await poster()).filled, { timeout: 1500 }).toBe(1);
+  expect(await poster()).toEqual({ frames: 0, width: 150, filled: 1 });
+  await expect.poll(async () => (await poster()).frames, { timeout: 30_000 }).toBeGreaterThan(1);
+  expect((await poster()).width).toBe(150);
+});
+
+test('a phone photo turned by its EXIF orientation, shown small: upright, its shape, drawn at its size', async ({ page }) => {
+  // 300×200 as stored, 200×300 upright (orientation 6), the red quarter top-right once turned.
+  await page.route(`${BUILD}/turned.jpg`, (route) => route.fulfill({ contentType: 'image/jpeg', body: rotatedJpeg(6) }));
+  await open(page, `<face-warp id="w" src="/turned.jpg" ${SAMPLE.replace(/src="[^"]*" /, '')} style="width:100px"></face-warp>`);
+  const s = await sizes(page);
+  expect(s.w.box).toEqual([100, 150]);
+  expect(s.w.frames).toEqual([100, 150]);
+  const [tl, tr] = await page.evaluate(() => {
+    const w = document.getElementById('w') as unknown as { pause(): void; currentFrame: number; shadowRoot: ShadowRoot };
+    w.pause();
+    const ctx = w.shadowRoot.querySelector('canvas')!.getContext('2d')!;
+    return [Array.from(ctx.getImageData(10, 10, 1, 1).data), Array.from(ctx.getImageData(90, 10, 1, 1).data)];
+  });
+  expect(tr[0]).toBeGreaterThan(180);
+  expect(tl[0]).toBeLessThan(100);
 });

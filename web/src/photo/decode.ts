@@ -210,7 +210,14 @@ export function isAnimated(b: Uint8Array, format: Format): boolean {
   return false;
 }
 
-/** Decode `file` to RGBA with its long side at most `workingSize` px. */
+/** The size `loadPhoto` decodes a photo of `size` to: its long side at most `workingSize`
+ * px (16 to MAX_WORKING_SIZE), its shape kept. */
+export function fittedSize(size: { width: number; height: number }, workingSize: number): { width: number; height: number } {
+  const ws = Math.max(16, Math.min(MAX_WORKING_SIZE, workingSize));
+  const k = Math.min(1, ws / Math.max(size.width, size.height));
+  return { width: Math.max(1, Math.round(size.width * k)), height: Math.max(1, Math.round(size.height * k)) };
+}
+
 /** What `loadPhoto` reads of a file's start (its format and size come from it). */
 export const HEAD_BYTES = 256 * 1024;
 
@@ -219,7 +226,8 @@ export async function readHead(file: Blob): Promise<Uint8Array> {
   return new Uint8Array(await file.slice(0, HEAD_BYTES).arrayBuffer());
 }
 
-/** `head`: the file's first `HEAD_BYTES` when the caller has read them already (`readHead`). */
+/** Decode `file` to RGBA with its long side at most `workingSize` px. `head`: the file's
+ * first `HEAD_BYTES` when the caller has read them already (`readHead`). */
 export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_WORKING_SIZE, head?: Uint8Array): Promise<LoadedPhoto> {
   if (file.size === 0) throw new FacewarpError('EMPTY_FILE', `"${name}" is empty.`);
   head ??= await readHead(file);
@@ -252,9 +260,7 @@ export async function loadPhoto(file: Blob, name: string, workingSize = DEFAULT_
   // The size before downscaling: the header's for a big photo (turned if EXIF turned it).
   const turned = big !== null && bitmap.width > bitmap.height !== big.width > big.height;
   const [ow, oh] = !big ? [bitmap.width, bitmap.height] : turned ? [big.height, big.width] : [big.width, big.height];
-  const k = Math.min(1, ws / Math.max(ow, oh));
-  const width = Math.max(1, Math.round(ow * k));
-  const height = Math.max(1, Math.round(oh * k));
+  const { width, height } = fittedSize({ width: ow, height: oh }, ws);
   try {
     if (bitmap.width !== width || bitmap.height !== height) {
       const scaled = await createImageBitmap(bitmap, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high', premultiplyAlpha: 'none' });

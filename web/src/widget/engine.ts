@@ -1,9 +1,10 @@
 // The one render worker all widgets on a page share (a session each), and its
 // replacement when it stops: a widget registers while it is on the page, and a new worker
-// gets every registered widget's session again.
+// gets every registered widget's session again (`WidgetSession`: what a widget sent).
 import { codeOf, FacewarpError } from '../errors.ts';
 import { cacheBudget } from '../render/player.ts';
 import { RenderClient } from '../worker/client.ts';
+import type { RecipeSummary } from '../worker/protocol.ts';
 import { defaultWasm } from './wasm-source.ts';
 import { createWorker } from './worker-factory.ts';
 
@@ -90,4 +91,38 @@ let sessions = 1;
 /** A new session number, one per widget. */
 export function nextSession(): number {
   return sessions++;
+}
+
+/** What a widget gives the page's worker for its session. */
+export interface SessionContent {
+  text: string;
+  photo: ImageData;
+  photo2: ImageData | null;
+  method: string | null;
+  filter: string | null;
+}
+
+/** One widget's session in the page's worker: what it sent last (sent again to a new worker
+ * after a restart), and the last sending, which its renders wait for. */
+export class WidgetSession {
+  readonly id = nextSession();
+  content: SessionContent | null = null;
+  sent: Promise<unknown> = Promise.resolve();
+
+  constructor(private readonly wasm: () => string | null) {}
+
+  /** `content` (else what was sent last) to the current worker; resolves to the recipe's summary. */
+  send(content = this.content!): Promise<RecipeSummary> {
+    this.content = content;
+    const { text, photo, photo2, method, filter } = content;
+    const eng = engine(this.wasm());
+    const sending = (async () => {
+      await eng.client.whenReady();
+      await eng.client.setPhoto(photo.width, photo.height, photo.data, this.id);
+      await eng.client.setPhoto2(photo2, this.id);
+      return (await eng.client.loadRecipe(text, method, this.id, filter)).summary;
+    })();
+    this.sent = sending;
+    return sending;
+  }
 }

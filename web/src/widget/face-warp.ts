@@ -8,13 +8,13 @@ import { codeOf, messageOf } from '../errors.ts';
 import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { filterAttr, methodAttr, safeImageUrl } from './attributes.ts';
-import { decodePhoto, fetchPhoto, readRecipe, secondPhotoUrl, WidgetPhotos } from './fetch.ts';
+import { decodePhoto, decodeToFit, fetchPhoto, readRecipe, secondPhotoUrl, WidgetPhotos } from './fetch.ts';
 import { PointDrag } from './drag.ts';
-import { currentEngine, engine, frameShare, nextSession, register, withEngine } from './engine.ts';
+import { currentEngine, engine, frameShare, register, WidgetSession, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
 import { styles } from './style.ts';
 import { FaceWarpProps } from './props.ts';
-import { frameSize, keepLayout, shownWidth, watchShownWidth } from './size.ts';
+import { frameSize, keepLayout, shownWidth, watchShownWidth, type Size } from './size.ts';
 
 export class FaceWarpElement extends FaceWarpProps {
   /** Tests only: the page's render worker closes itself without a word. */
@@ -31,7 +31,6 @@ export class FaceWarpElement extends FaceWarpProps {
   private controlsEl: HTMLElement;
   private playBtn: HTMLButtonElement;
   private scrubber: HTMLInputElement;
-  private session = nextSession();
   private summary: RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
@@ -105,7 +104,7 @@ export class FaceWarpElement extends FaceWarpProps {
       canDraw: () => currentEngine() !== null,
       draw: (positions) => this.drawPose(positions),
     });
-    this.comparing = holdToCompare(this, this.canvas, () => this.loaded?.photo ?? null, () => this.shown, () => this.drag.active);
+    this.comparing = holdToCompare(this, this.canvas, () => this.link.content?.photo ?? null, () => this.shown, () => this.drag.active);
   }
 
   // ------------------------------------------------------------ properties (the attributes' in props.ts)
@@ -160,7 +159,7 @@ export class FaceWarpElement extends FaceWarpProps {
     this.observer = null;
     this.unwatchSize?.();
     this.unwatchSize = null;
-    void currentEngine()?.client.close(this.session).catch(() => {});
+    void currentEngine()?.client.close(this.link.id).catch(() => {});
     this.loadToken++;
   }
 
@@ -189,11 +188,24 @@ export class FaceWarpElement extends FaceWarpProps {
     });
   }
 
-  private poster(photo: ImageData): void {
+  /** Whether load `token` is the current one and has not failed (its photo may show). */
+  private showing(token: number): boolean {
+    return token === this.loadToken && this.failedLoad !== token;
+  }
+
+  /** The place on the page of a photo of `natural` size (decoded at most), before it is. */
+  private reserve(natural: Size): void {
+    this.canvas.width = natural.width;
+    this.canvas.height = natural.height;
+    keepLayout(this.canvas, natural);
+    this.style.aspectRatio = `${natural.width} / ${natural.height}`;
+  }
+
+  /** `photo` shown, the widget in the place of a photo of `natural` size. */
+  private poster(photo: ImageData, natural: Size): void {
+    this.reserve(natural);
     this.canvas.width = photo.width;
     this.canvas.height = photo.height;
-    keepLayout(this.canvas, photo);
-    this.style.aspectRatio = `${photo.width} / ${photo.height}`;
     this.canvas.getContext('2d')!.putImageData(photo, 0, 0);
     this.message.hidden = true;
     this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
@@ -225,27 +237,10 @@ export class FaceWarpElement extends FaceWarpProps {
 
   // ------------------------------------------------------------ loading
 
-  /** What this widget sent its worker: sent again to a new one after a restart. */
-  private loaded: { text: string; photo: ImageData; photo2: ImageData | null; method: string | null; filter: string | null } | null = null;
+  /** Its session in the page's worker: what it sent (sent again after a restart). */
+  private link = new WidgetSession(() => this.getAttribute('wasm-url'));
   /** The photos' files, decoded again at the size the widget shows at when that changes. */
   private files: WidgetPhotos | null = null;
-
-  /** The last sending of this widget's session (renders wait for it). */
-  private sent: Promise<unknown> = Promise.resolve();
-
-  /** Give the (current) worker this widget's photo and recipe. */
-  private sendSession(): Promise<RecipeSummary> {
-    const { text, photo, photo2, method, filter } = this.loaded!;
-    const eng = engine(this.getAttribute('wasm-url'));
-    const sending = (async () => {
-      await eng.client.whenReady();
-      await eng.client.setPhoto(photo.width, photo.height, photo.data, this.session);
-      await eng.client.setPhoto2(photo2, this.session);
-      return (await eng.client.loadRecipe(text, method, this.session, filter)).summary;
-    })();
-    this.sent = sending;
-    return sending;
-  }
 
   /** Its cached frames within its share of the page's budget again (another widget came). */
   trim(): void {
@@ -255,13 +250,13 @@ export class FaceWarpElement extends FaceWarpProps {
   /** The page's worker was replaced: send the session again and carry on where it was
    * (frames already shown stay cached; they are the same). Says so with a `restart` event. */
   resume(): void {
-    if (!this.loaded) {
+    if (!this.link.content) {
       this.queueLoad();
       return;
     }
     const token = this.loadToken;
     const playing = this.wantPlaying && !this.userPaused;
-    this.sendSession().then(
+    this.link.send().then(
       () => {
         if (token !== this.loadToken) return;
         this.emit('restart', { code: 'WORKER_FAILED', message: 'the render worker stopped; a new one took over' });
@@ -279,24 +274,24 @@ export class FaceWarpElement extends FaceWarpProps {
       const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
-      const fileRead = fetchPhoto(srcUrl);
-      const photoRead = fileRead.then((f) => decodePhoto(f, eng.client));
+      // Decoded once, at the size the widget shows at, where the file says its size; the
+      // widget takes its place on the page before that.
+      const planned = fetchPhoto(srcUrl).then(async (file) => ({ file, ...await decodeToFit(file, this.canvas, (shape) => { if (this.showing(token)) this.reserve(shape); }, eng.client) }));
       // The photo as the poster as soon as it is decoded, while the engine and the recipe
-      // get ready for the first frame. It gives the widget its place on the page.
-      photoRead.then((p) => { if (token === this.loadToken && this.failedLoad !== token) this.poster(p); }, () => {});
-      const [text, file, full] = await Promise.all([readRecipe(this, this.recipeValue), fileRead, photoRead, eng.client.whenReady()]);
+      // get ready for the first frame.
+      planned.then(({ photo, natural }) => { if (this.showing(token)) this.poster(photo, natural); }, () => {});
+      const [text, { file, photo: first, natural }] = await Promise.all([readRecipe(this, this.recipeValue), planned, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
       const file2 = url2 ? await fetchPhoto(url2) : null;
       const full2 = file2 ? await decodePhoto(file2, eng.client) : null;
       if (token !== this.loadToken) return;
-      this.files = new WidgetPhotos(file, { width: full.width, height: full.height }, file2, full2 && { width: full2.width, height: full2.height });
-      // Frames at the size the widget shows at, where that is smaller than the photo.
-      const fit = frameSize(this.files.natural, shownWidth(this.canvas));
-      const [photo, photo2] = fit ? await this.files.at(fit.width, eng.client) : [full, full2];
-      if (token !== this.loadToken) return;
-      this.loaded = { text, photo, photo2, method, filter };
-      const r = await this.sendSession();
+      this.files = new WidgetPhotos(file, natural, file2, full2 && { width: full2.width, height: full2.height });
+      // Decoded again where that missed the size it shows at (a file that did not say its
+      // size, or one its EXIF orientation turned); a second photo at the first's share.
+      const fit = frameSize(natural, shownWidth(this.canvas), first);
+      const [photo, photo2] = fit ? await this.files.at(fit.width, eng.client) : [first, first.width < natural.width ? await this.files.secondAt(first.width, eng.client) : full2];
+      const r = await this.link.send({ text, photo, photo2, method, filter });
       if (token !== this.loadToken) return;
       this.begin(r);
       this.label();
@@ -314,18 +309,19 @@ export class FaceWarpElement extends FaceWarpProps {
    * takes the frames' size: the first frame drawn after this fills it. */
   private begin(r: RecipeSummary): void {
     this.summary = r;
-    const { width, height } = this.loaded!.photo;
+    const shown = this.link.content!.photo;
+    const { width, height } = shown;
     if (this.canvas.width !== width || this.canvas.height !== height) {
       // Sizing the canvas clears it: the photo at the new size until the frame comes.
       this.canvas.width = width;
       this.canvas.height = height;
-      this.canvas.getContext('2d')!.putImageData(this.loaded!.photo, 0, 0);
+      this.canvas.getContext('2d')!.putImageData(shown, 0, 0);
     }
     this.pose = r.pose;
     this.drag.reset();
     this.moving = r.moving;
     this.drag.layout();
-    const session = this.session;
+    const session = this.link.id;
     this.player.setSource({
       frameCount: r.frameCount,
       fps: r.fps,
@@ -334,7 +330,7 @@ export class FaceWarpElement extends FaceWarpProps {
       render: async (k) => {
         // Whichever worker is the page's now (a new one after a restart).
         // After this widget's session has reached the worker (again, after a restart).
-        await this.sent.catch(() => {});
+        await this.link.sent.catch(() => {});
         const f = await withEngine(this.getAttribute('wasm-url'), (c) => c.render({ t: r.times[k] ?? 0 }, false, session));
         return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
       },
@@ -350,19 +346,19 @@ export class FaceWarpElement extends FaceWarpProps {
    * be read again keeps the frames as they were.
    */
   private async refit(width: number): Promise<void> {
-    if (!this.loaded || !this.files || !this.summary || this.refitting) return;
-    const fit = frameSize(this.files.natural, width, this.loaded.photo);
+    const content = this.link.content;
+    if (!content || !this.files || !this.summary || this.refitting) return;
+    const fit = frameSize(this.files.natural, width, content.photo);
     if (!fit) return;
     const token = this.loadToken;
     this.refitting = true;
     try {
       const photos = await this.files.at(fit.width, engine(this.getAttribute('wasm-url')).client).catch(() => null);
-      if (!photos || token !== this.loadToken || !this.loaded) return;
+      if (!photos || token !== this.loadToken) return;
       const playing = this.player.playing;
       const frame = this.player.frame;
       this.player.pause();
-      this.loaded = { ...this.loaded, photo: photos[0], photo2: photos[1] };
-      const r = await this.sendSession();
+      const r = await this.link.send({ ...content, photo: photos[0], photo2: photos[1] });
       if (token !== this.loadToken) return;
       this.begin(r);
       await this.player.seek(frame);
@@ -382,7 +378,7 @@ export class FaceWarpElement extends FaceWarpProps {
 
   /** A pose a visitor dragged to, drawn now (the newest wins). */
   private drawPose(positions: Float64Array): void {
-    void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions, t: 1 }, false, this.session)).then((f) => {
+    void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions, t: 1 }, false, this.link.id)).then((f) => {
       if (!f) return;
       this.shown = new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
       this.canvas.getContext('2d')!.putImageData(this.shown, 0, 0);

@@ -3,9 +3,10 @@
 // Every failure is a FacewarpError with a code.
 import { MAX_RECIPE_BYTES } from '../core/limits.ts';
 import { codeOf, FacewarpError } from '../errors.ts';
-import { loadPhoto } from '../photo/decode.ts';
+import { fittedSize, loadPhoto, readHead, readSize, sniff } from '../photo/decode.ts';
 import { decodeText } from '../text.js';
 import { safeImageUrl, safeRecipeUrl } from './attributes.ts';
+import { frameSize, naturalOf, shownWidth, type Size } from './size.ts';
 
 /** Photos are decoded to at most this long side (a widget is seldom bigger on screen);
  * frames are drawn at the widget's size on the screen when that is smaller (`size.ts`). */
@@ -150,6 +151,37 @@ function sideFor(photo: { width: number; height: number }, width: number): numbe
   return Math.round((width * Math.max(photo.width, photo.height)) / photo.width);
 }
 
+/** The size `decodePhoto` gives `file` at most (`MAX_SIDE`), from its header, before
+ * anything is decoded: null where the file does not say. (Before EXIF orientation: a JPEG
+ * the camera turned decodes the other way round.) */
+export async function headerShape(file: PhotoFile): Promise<{ width: number; height: number } | null> {
+  try {
+    const head = await readHead(file.blob);
+    const size = await readSize(file.blob, head, sniff(head));
+    return size && size.width > 0 && size.height > 0 ? fittedSize(size, MAX_SIDE) : null;
+  } catch {
+    return null;
+  }
+}
+
+/**
+ * `file` decoded at the size its widget's `canvas` shows at on the screen where its header
+ * says its size (`reserve` hears that size first, so the widget takes its place on the page
+ * before anything is decoded), else at the most; and the photo's size as decoded at most.
+ */
+export async function decodeToFit(file: PhotoFile, canvas: HTMLCanvasElement, reserve: (shape: Size) => void, decode?: Decoder): Promise<{ photo: ImageData; natural: Size }> {
+  const shape = await headerShape(file);
+  if (shape) reserve(shape);
+  const fit = shape && frameSize(shape, shownWidth(canvas));
+  const photo = await (fit ? decodeWidth(file, shape, fit.width, decode) : decodePhoto(file, decode));
+  return { photo, natural: naturalOf(shape, photo) };
+}
+
+/** `file`, a photo of `shape` (as decoded at most), decoded `width` wide. */
+function decodeWidth(file: PhotoFile, shape: { width: number; height: number }, width: number, decode?: Decoder): Promise<ImageData> {
+  return decodePhoto(file, decode, sideFor(shape, width));
+}
+
 /** A widget's photo and a morph's second photo as files, kept while the widget is on the
  * page, with their sizes as decoded at most (`MAX_SIDE`): decoded again at another width
  * when the widget's size on the screen changes (size.ts). */
@@ -164,12 +196,15 @@ export class WidgetPhotos {
 
   /** Both decoded `width` wide (the second photo at the same share of its own size). */
   at(width: number, decode?: Decoder): Promise<[ImageData, ImageData | null]> {
-    const k = width / this.natural.width;
+    return Promise.all([decodeWidth(this.photo, this.natural, width, decode), this.secondAt(width, decode)]);
+  }
+
+  /** The second photo (none: null) at the share of its own size that `width` is of the
+   * first photo's. */
+  async secondAt(width: number, decode?: Decoder): Promise<ImageData | null> {
     const n2 = this.natural2;
-    return Promise.all([
-      decodePhoto(this.photo, decode, sideFor(this.natural, width)),
-      this.photo2 && n2 ? decodePhoto(this.photo2, decode, sideFor(n2, Math.max(1, Math.round(n2.width * k)))) : null,
-    ]);
+    if (!this.photo2 || !n2) return null;
+    return decodeWidth(this.photo2, n2, Math.max(1, Math.round((n2.width * width) / this.natural.width)), decode);
   }
 }
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { frameSize, GROW_AT, MIN_WIDTH, SHRINK_AT } from './size.ts';
+import { frameSize, GROW_AT, MIN_WIDTH, naturalOf, SHRINK_AT } from './size.ts';
 
 const photo = { width: 1024, height: 768 };
 
@@ -34,5 +34,17 @@ describe('frameSize', () => {
   it('draws no thumbnail narrower than MIN_WIDTH (a smaller photo at its own size)', () => {
     expect(frameSize(photo, 10)).toEqual({ width: MIN_WIDTH, height: 36 });
     expect(frameSize({ width: 40, height: 40 }, 10)).toBeNull();
+  });
+});
+
+describe('naturalOf', () => {
+  it('takes the header’s size, turned when the decoded photo is turned (EXIF), else the decoding’s', () => {
+    const shape = { width: 1024, height: 683 };
+    // Decoded smaller, the same way round.
+    expect(naturalOf(shape, { width: 300, height: 200 })).toEqual(shape);
+    // Turned by its orientation.
+    expect(naturalOf(shape, { width: 200, height: 300 })).toEqual({ width: 683, height: 1024 });
+    // No size in the header.
+    expect(naturalOf(null, { width: 640, height: 480 })).toEqual({ width: 640, height: 480 });
   });
 });

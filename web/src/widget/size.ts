@@ -36,6 +36,18 @@ export function frameSize(photo: Size, shownWidth: number, current: Size = photo
   return { width, height: Math.max(1, Math.round((width * photo.height) / photo.width)) };
 }
 
+/**
+ * A photo's size as decoded at most, from the size its header gave (`shape`, null when it
+ * did not say) and a decoding of it (`decoded`, at most that size): the header's when the
+ * decoding has its shape, else the header's turned (an EXIF orientation turned it), else,
+ * with no header size, the decoding's own.
+ */
+export function naturalOf(shape: Size | null, decoded: Size): Size {
+  if (!shape) return decoded;
+  const same = Math.abs(decoded.width / decoded.height - shape.width / shape.height) <= Math.abs(decoded.width / decoded.height - shape.height / shape.width);
+  return same ? shape : { width: shape.height, height: shape.width };
+}
+
 /** The canvas's width on the screen now, in device pixels (0 when it is not laid out). */
 export function shownWidth(canvas: HTMLCanvasElement): number {
   return canvas.getBoundingClientRect().width * (globalThis.devicePixelRatio || 1);
