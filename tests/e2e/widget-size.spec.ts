@@ -254,3 +254,18 @@ test('a phone photo turned by its EXIF orientation, shown small: upright, its sh
   expect(tr[0]).toBeGreaterThan(180);
   expect(tl[0]).toBeLessThan(100);
 });
+
+test('a widget inside a scaled container (a CSS transform) draws at its layout size from the start: no second size after it is ready', async ({ page }) => {
+  await page.addInitScript(() => {
+    const w = window as unknown as { widths: number[] };
+    w.widths = [];
+    document.addEventListener('frame', (e) => {
+      const c = (e.target as Element).shadowRoot?.querySelector('canvas');
+      if (c && w.widths[w.widths.length - 1] !== c.width) w.widths.push(c.width);
+    }, true);
+  });
+  await open(page, `<div style="transform: scale(0.5); transform-origin: 0 0"><face-warp id="w" ${SAMPLE} style="width:300px" autoplay loop></face-warp></div>`);
+  await page.waitForTimeout(1500);
+  // 300 px laid out (150 on the screen, scaled): its frames 300 wide from the first.
+  expect(await page.evaluate(() => (window as unknown as { widths: number[] }).widths)).toEqual([300]);
+});

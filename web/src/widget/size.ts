@@ -48,9 +48,12 @@ export function naturalOf(shape: Size | null, decoded: Size): Size {
   return same ? shape : { width: shape.height, height: shape.width };
 }
 
-/** The canvas's width on the screen now, in device pixels (0 when it is not laid out). */
+/** The canvas's width on the page now, in device pixels (0 when it is not laid out): its
+ * layout width, as the ResizeObserver of `watchShownWidth` measures it (a CSS transform
+ * scaling it is not counted, so the two agree and a load is not followed by a refit). */
 export function shownWidth(canvas: HTMLCanvasElement): number {
-  return canvas.getBoundingClientRect().width * (globalThis.devicePixelRatio || 1);
+  const w = parseFloat(getComputedStyle(canvas).width);
+  return (Number.isFinite(w) ? w : 0) * (globalThis.devicePixelRatio || 1);
 }
 
 /**
