@@ -103,10 +103,6 @@ export class Player {
     }
   }
 
-  private cached(k: number): ImageData | undefined {
-    return this.cache.get(k);
-  }
-
   /**
    * New frames (after an edit). `unchanged(k)` says which cached frames the edit did not
    * touch: those are kept, the rest re-rendered when needed.
@@ -126,7 +122,7 @@ export class Player {
   }
 
   private get(k: number): Promise<ImageData> {
-    const hit = this.cached(k);
+    const hit = this.cache.get(k);
     if (hit) return Promise.resolve(hit);
     let p = this.inflight.get(k);
     if (!p && this.source) {
@@ -175,7 +171,7 @@ export class Player {
       const src = this.source;
       const period = 1000 / src.fps;
       const next = src.order[(this.step + 1) % src.order.length];
-      const ready = this.cached(next);
+      const ready = this.cache.get(next);
       if (!ready) {
         this.get(next).catch((e) => {
           this.pause();

@@ -193,19 +193,18 @@ export class FaceWarpElement extends FaceWarpProps {
     return token === this.loadToken && this.failedLoad !== token;
   }
 
-  /** The place on the page of a photo of `natural` size (decoded at most), before it is. */
-  private reserve(natural: Size): void {
-    this.canvas.width = natural.width;
-    this.canvas.height = natural.height;
+  /** The canvas `size` pixels in the place on the page of a photo of `natural` size
+   * (decoded at most): before the photo is decoded, its own size. */
+  private reserve(natural: Size, size = natural): void {
+    this.canvas.width = size.width;
+    this.canvas.height = size.height;
     keepLayout(this.canvas, natural);
     this.style.aspectRatio = `${natural.width} / ${natural.height}`;
   }
 
   /** `photo` shown, the widget in the place of a photo of `natural` size. */
   private poster(photo: ImageData, natural: Size): void {
-    this.reserve(natural);
-    this.canvas.width = photo.width;
-    this.canvas.height = photo.height;
+    this.reserve(natural, photo);
     this.canvas.getContext('2d')!.putImageData(photo, 0, 0);
     this.message.hidden = true;
     this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;

@@ -5,7 +5,7 @@ import { boolAttr, playOnAttr, type PlayOn } from './attributes.ts';
 
 const BOOLEAN_PROPS = ['autoplay', 'loop', 'controls', 'interactive'] as const;
 /** Properties a page may set before the script defines the element. */
-export const EARLY_PROPS = ['src', 'src2', 'recipe', 'method', 'filter', 'playOn', ...BOOLEAN_PROPS] as const;
+const EARLY_PROPS = ['src', 'src2', 'recipe', 'method', 'filter', 'playOn', ...BOOLEAN_PROPS] as const;
 
 export class FaceWarpProps extends HTMLElement {
   get src(): string { return this.getAttribute('src') ?? ''; }
