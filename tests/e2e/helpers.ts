@@ -1,5 +1,7 @@
 import { expect, type Page, type Response } from '@playwright/test';
+import { readFileSync } from 'node:fs';
 import jpeg from 'jpeg-js';
+import { PNG } from 'pngjs';
 
 /** Open the app (the dev server, or `url`), optionally without a saved project, and
  * optionally with "Find faces in new photos" turned off (for tests about something else:
@@ -78,4 +80,25 @@ export function rotatedJpeg(o = 6): Buffer {
   const payload = Buffer.concat([Buffer.from('Exif\0\0', 'binary'), tiff]);
   const app1 = Buffer.concat([Buffer.from([0xff, 0xe1, (payload.length + 2) >> 8, (payload.length + 2) & 255]), payload]);
   return Buffer.concat([jpg.subarray(0, 2), app1, jpg.subarray(2)]);
+}
+
+/** A morph of the sample, 512²: photo A the astronaut (`a`, its file), photo B A mirrored
+ * and darkened (`b`), and the recipe from one to the other, its second photo at `src` (none
+ * named without it). */
+export function morphFixture(): { W: number; A: PNG; B: PNG; a: Buffer; b: Buffer; recipe: (src?: string) => string } {
+  const a = readFileSync(new URL('../fixtures/astronaut.png', import.meta.url));
+  const A = PNG.sync.read(a);
+  const W = 512;
+  const B = new PNG({ width: W, height: W });
+  for (let i = 0; i < W * W; i++) {
+    const x = i % W, y = Math.floor(i / W);
+    for (let c = 0; c < 4; c++) B.data[i * 4 + c] = c === 3 ? 255 : Math.round(A.data[(y * W + W - 1 - x) * 4 + c] * 0.7);
+  }
+  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  const anchors = sample.anchors.map((p: { x: number; y: number }) => ({ x: p.x, y: p.y }));
+  const recipe = (src?: string) => JSON.stringify({
+    format: 'facewarp-recipe', version: 1, image: { width: W, height: W }, anchors, keyframes: [{}, { duration: 0.16 }], animation: { fps: 25, loop: 'once' },
+    morph: { image: { ...(src ? { src } : {}), width: W, height: W }, anchors: anchors.map((p: { x: number; y: number }) => [W - 1 - p.x, p.y]) },
+  });
+  return { W, A, B, a, b: PNG.sync.write(B), recipe };
 }

@@ -2,7 +2,7 @@
 // never above its photo's), keeps the place on the page a photo-sized canvas would take,
 // and follows its size when the page resizes it, the animation carrying on.
 import { expect, test, type Page } from '@playwright/test';
-import { rotatedJpeg } from './helpers.ts';
+import { morphFixture, rotatedJpeg } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const SAMPLE = 'src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json"';
@@ -162,25 +162,10 @@ test('an interactive widget shown small: its points sit on the face and a drag m
 });
 
 test('a morph shown small: both photos drawn at its size, the last frame the second photo', async ({ page }) => {
-  const { readFileSync } = await import('node:fs');
-  const { PNG } = await import('pngjs');
-  const A = PNG.sync.read(readFileSync(new URL('../fixtures/astronaut.png', import.meta.url)));
-  const W = 512;
-  // Photo B: A mirrored and darkened.
-  const B = new PNG({ width: W, height: W });
-  for (let i = 0; i < W * W; i++) {
-    const x = i % W, y = Math.floor(i / W);
-    for (let c = 0; c < 4; c++) B.data[i * 4 + c] = c === 3 ? 255 : Math.round(A.data[(y * W + W - 1 - x) * 4 + c] * 0.7);
-  }
-  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
-  const anchors = sample.anchors.map((a: { x: number; y: number }) => ({ x: a.x, y: a.y }));
-  const recipe = JSON.stringify({
-    format: 'facewarp-recipe', version: 1, image: { width: W, height: W }, anchors, keyframes: [{}, { duration: 0.16 }], animation: { fps: 25, loop: 'once' },
-    morph: { image: { src: 'b.png', width: W, height: W }, anchors: anchors.map((a: { x: number; y: number }) => [W - 1 - a.x, a.y]) },
-  });
-  await page.route(`${BUILD}/m/b.png`, (route) => route.fulfill({ contentType: 'image/png', body: PNG.sync.write(B) }));
-  await page.route(`${BUILD}/m/a.png`, (route) => route.fulfill({ contentType: 'image/png', body: readFileSync(new URL('../fixtures/astronaut.png', import.meta.url)) }));
-  await page.route(`${BUILD}/m/morph.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: recipe }));
+  const { a, b, recipe } = morphFixture();
+  await page.route(`${BUILD}/m/b.png`, (route) => route.fulfill({ contentType: 'image/png', body: b }));
+  await page.route(`${BUILD}/m/a.png`, (route) => route.fulfill({ contentType: 'image/png', body: a }));
+  await page.route(`${BUILD}/m/morph.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: recipe('b.png') }));
   await open(page, `<face-warp id="w" src="/m/a.png" recipe="/m/morph.recipe.json" style="width:128px"></face-warp>`);
   expect((await sizes(page)).w.frames).toEqual([128, 128]);
   await page.evaluate(() => { (document.getElementById('w') as unknown as { currentFrame: number }).currentFrame = 4; });

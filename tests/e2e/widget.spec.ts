@@ -8,6 +8,7 @@ import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { expect, test, type Page } from '@playwright/test';
 import { PNG } from 'pngjs';
+import { morphFixture } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self' blob:";
@@ -278,29 +279,15 @@ test('the filter attribute: bicubic by default, bilinear or lanczos3 on request;
 });
 
 test('a morph recipe: the second photo beside the recipe (or src2), first frame photo A, last photo B; none is an error', async ({ page }) => {
-  const { PNG } = await import('pngjs');
-  const fx = (n: string) => readFileSync(new URL(`../fixtures/${n}`, import.meta.url));
-  const A = PNG.sync.read(fx('astronaut.png'));
-  const W = 512;
-  const B = new PNG({ width: W, height: W });
-  for (let i = 0; i < W * W; i++) {
-    const x = i % W, y = Math.floor(i / W);
-    for (let c = 0; c < 4; c++) B.data[i * 4 + c] = c === 3 ? 255 : Math.round(A.data[(y * W + W - 1 - x) * 4 + c] * 0.7);
-  }
-  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
-  const anchors = sample.anchors.map((a: { x: number; y: number }) => ({ x: a.x, y: a.y }));
-  const recipe = (src?: string) => JSON.stringify({
-    format: 'facewarp-recipe', version: 1, image: { width: W, height: W }, anchors, keyframes: [{}, { duration: 0.16 }], animation: { fps: 25, loop: 'once' },
-    morph: { image: { ...(src ? { src } : {}), width: W, height: W }, anchors: anchors.map((a: { x: number; y: number }) => [W - 1 - a.x, a.y]) },
-  });
+  const { W, A, a, b: photoB, B, recipe } = morphFixture();
   const files: Record<string, [Buffer | string, string]> = {
     '/site/x/page.html': [`<!doctype html><meta charset="utf-8"><link rel="icon" href="/favicon.svg"><title>morph</title>
       <script type="module" src="/widget/face-warp.js"></script>
       <face-warp id="beside" src="a.png" recipe="recipes/morph.recipe.json" style="width:256px"></face-warp>
       <face-warp id="attr" src="a.png" src2="photos/b.png" recipe="recipes/unnamed.recipe.json" style="width:256px"></face-warp>
       <face-warp id="none" src="a.png" recipe="recipes/unnamed.recipe.json" style="width:256px"></face-warp>`, 'text/html'],
-    '/site/x/a.png': [fx('astronaut.png'), 'image/png'],
-    '/site/x/photos/b.png': [PNG.sync.write(B), 'image/png'],
+    '/site/x/a.png': [a, 'image/png'],
+    '/site/x/photos/b.png': [photoB, 'image/png'],
     '/site/x/recipes/morph.recipe.json': [recipe('../photos/b.png'), 'application/json'],
     '/site/x/recipes/unnamed.recipe.json': [recipe(), 'application/json'],
   };
