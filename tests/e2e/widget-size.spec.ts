@@ -161,6 +161,62 @@ test('an interactive widget shown small: its points sit on the face and a drag m
   expect(far).toBe(0);
 });
 
+test('a pose a visitor dragged to stays on the screen when the page then resizes the widget: drawn again at the new size', async ({ page }) => {
+  await page.setViewportSize({ width: 800, height: 600 });
+  await open(page, `<face-warp id="w" ${SAMPLE} style="width:200px" interactive></face-warp>`);
+  const canvas = (side: number) => page.evaluate((n) => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    if (c.width !== n) return null;
+    // Averaged down to 100² (so both sizes compare), grey levels.
+    const d = c.getContext('2d')!.getImageData(0, 0, n, n).data;
+    const k = n / 100;
+    return Array.from({ length: 100 * 100 }, (_, i) => {
+      const [x0, y0] = [(i % 100) * k, Math.floor(i / 100) * k];
+      let s = 0;
+      for (let y = y0; y < y0 + k; y++) for (let x = x0; x < x0 + k; x++) s += d[4 * (y * n + x)] + d[4 * (y * n + x) + 1] + d[4 * (y * n + x) + 2];
+      return s / (k * k);
+    });
+  }, side);
+  const dots = () => page.evaluate(() => [...document.getElementById('w')!.shadowRoot!.querySelector('[part=handles]')!.children].map((d) => [parseFloat((d as HTMLElement).style.left), parseFloat((d as HTMLElement).style.top)]));
+  const recipeFrame = (await canvas(200))!;
+  // The lower lip dragged down by 40 px of 512.
+  const box = (await page.locator('#w').boundingBox())!;
+  const [x, y] = [box.x + (220.5 / 512) * box.width, box.y + (158.5 / 512) * box.height];
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x, y + (40 / 512) * box.height, { steps: 8 });
+  await page.mouse.up();
+  await page.waitForTimeout(500);
+  const dragged = (await canvas(200))!;
+  const draggedDots = await dots();
+  await page.evaluate(() => { document.getElementById('w')!.style.width = '400px'; });
+  await expect.poll(() => page.evaluate(() => document.getElementById('w')!.shadowRoot!.querySelector('canvas')!.width), { timeout: 5000 }).toBe(400);
+  await page.waitForTimeout(500);
+  const after = (await canvas(400))!;
+  // Around the mouth (within 30 px of 512 of the lip's new place), the 400 px frame is the
+  // dragged pose's, not the recipe's frame the widget showed before the drag.
+  const near = (a: number[], b: number[]) => {
+    let s = 0;
+    let n = 0;
+    for (let i = 0; i < a.length; i++) {
+      const [px, py] = [((i % 100) + 0.5) * 5.12, (Math.floor(i / 100) + 0.5) * 5.12];
+      if (Math.hypot(px - 220, py - 180) > 30) continue;
+      s += Math.abs(a[i] - b[i]);
+      n++;
+    }
+    return s / n;
+  };
+  expect(near(dragged, recipeFrame)).toBeGreaterThan(20);
+  expect(near(after, dragged)).toBeLessThan(near(after, recipeFrame) / 3);
+  // Its points where the visitor left them, in % of the frame.
+  const nowDots = await dots();
+  expect(nowDots.length).toBe(draggedDots.length);
+  nowDots.forEach(([l, t], i) => {
+    expect(Math.abs(l - draggedDots[i][0])).toBeLessThan(0.3);
+    expect(Math.abs(t - draggedDots[i][1])).toBeLessThan(0.3);
+  });
+});
+
 test('a morph shown small: both photos drawn at its size, the last frame the second photo', async ({ page }) => {
   const { a, b, recipe } = morphFixture();
   await page.route(`${BUILD}/m/b.png`, (route) => route.fulfill({ contentType: 'image/png', body: b }));

@@ -43,6 +43,28 @@ export class PointDrag {
     this.dragPose = null;
   }
 
+  /** The pose as the visitor left it (null: not dragged since the recipe came). */
+  get dragged(): Float64Array | null {
+    return this.dragPose;
+  }
+
+  /** The recipe again at another size (`was`: its pose and size before): the visitor's pose
+   * `dragged` carried over, each point they moved as far from the recipe's as it was, in the
+   * new size's pixels (a displacement scales by the sizes' ratio, whatever the pixel-centre
+   * rule); returned to be drawn (null if the recipe's points changed). */
+  carry(dragged: Float64Array, was: { pose: Float64Array; width: number; height: number }): Float64Array | null {
+    const now = this.host.pose();
+    const { width, height } = this.host.canvas;
+    if (!now || now.length !== dragged.length || was.pose.length !== dragged.length) return null;
+    const scale = [width / was.width, height / was.height];
+    this.dragPose = now.map((v, i) => {
+      const moved = dragged[i] - was.pose[i];
+      return moved === 0 ? v : Math.min((i % 2 ? height : width) - 1, Math.max(0, v + moved * scale[i % 2]));
+    });
+    this.layout();
+    return new Float64Array(this.dragPose);
+  }
+
   private toImage(e: PointerEvent): [number, number] {
     const c = this.host.canvas;
     const r = c.getBoundingClientRect();

@@ -65,6 +65,7 @@ export class FaceWarpElement extends FaceWarpProps {
     this.player = new Player(
       (img, k) => {
         this.shown = img;
+        this.posed = false;
         if (!this.comparing()) this.canvas.getContext('2d')!.putImageData(img, 0, 0);
         this.scrubber.value = String(k);
         this.emit('frame', { frame: k });
@@ -242,17 +243,12 @@ export class FaceWarpElement extends FaceWarpProps {
   private files: WidgetPhotos | null = null;
 
   /** Its cached frames within its share of the page's budget again (another widget came). */
-  trim(): void {
-    this.player.trim();
-  }
+  trim(): void { this.player.trim(); }
 
   /** The page's worker was replaced: send the session again and carry on where it was
    * (frames already shown stay cached; they are the same). Says so with a `restart` event. */
   resume(): void {
-    if (!this.link.content) {
-      this.queueLoad();
-      return;
-    }
+    if (!this.link.content) return this.queueLoad();
     const token = this.loadToken;
     const playing = this.wantPlaying && !this.userPaused;
     this.link.send().then(
@@ -356,11 +352,16 @@ export class FaceWarpElement extends FaceWarpProps {
       if (!photos || token !== this.loadToken) return;
       const playing = this.player.playing;
       const frame = this.player.frame;
+      // A pose the visitor dragged to, on the screen now: drawn again at the new size.
+      const dragged = this.posed ? this.drag.dragged : null;
+      const was = { pose: this.pose!, width: this.canvas.width, height: this.canvas.height };
       this.player.pause();
       const r = await this.link.send({ ...content, photo: photos[0], photo2: photos[1] });
       if (token !== this.loadToken) return;
       this.begin(r);
-      await this.player.seek(frame);
+      const pose = dragged && this.drag.carry(dragged, was);
+      if (pose) this.drawPose(pose);
+      else await this.player.seek(frame);
       // Playing on, unless the visitor paused meanwhile.
       if (playing && this.wantPlaying && !this.userPaused && this.visible) this.player.play();
     } catch (e) {
@@ -375,11 +376,13 @@ export class FaceWarpElement extends FaceWarpProps {
   /** Whether the frames are changing size now (`refit`). */
   private refitting = false;
 
-  /** A pose a visitor dragged to, drawn now (the newest wins). */
+  /** A pose a visitor dragged to, drawn now (the newest wins); `posed` while it shows. */
+  private posed = false;
   private drawPose(positions: Float64Array): void {
     void withEngine(this.getAttribute('wasm-url'), (c) => c.renderLatest({ positions, t: 1 }, false, this.link.id)).then((f) => {
       if (!f) return;
       this.shown = new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
+      this.posed = true;
       this.canvas.getContext('2d')!.putImageData(this.shown, 0, 0);
       this.emit('frame', { frame: -1, interactive: true });
     }, (err) => {

@@ -114,19 +114,24 @@ function meshOf(w: Warper): MeshInfo {
   return { allSources: w.allSources(), triangles: w.triangles(), sigmas: w.sigmas() };
 }
 
-function summaryOf(r: Recipe): RecipeSummary {
+/** The anchors that move in recipe `r`: any keyframe takes them a quarter pixel or more from
+ * their source, in the recipe's own pixels (read before it is scaled to a photo, so a widget
+ * shown small offers the same points to drag as one shown large). */
+function movingOf(r: Recipe): number[] {
   const src = r.sources();
-  const pose = r.positionsAt(1);
-  // An anchor moves if any keyframe takes it a quarter pixel or more from its source.
   const moving = new Set<number>();
   for (let k = 0; k < r.keyframeCount; k++) {
     const p = r.keyframePositions(k) ?? src;
     for (let i = 0; i < src.length / 2; i++) if (Math.hypot(p[2 * i] - src[2 * i], p[2 * i + 1] - src[2 * i + 1]) >= 0.25) moving.add(i);
   }
+  return [...moving].sort((a, b) => a - b);
+}
+
+function summaryOf(r: Recipe, moving = movingOf(r)): RecipeSummary {
   return {
     width: r.width, height: r.height, name: r.name ?? null, frameCount: r.frameCount, fps: r.fps,
     loopMode: r.loopMode as RecipeSummary['loopMode'], order: Array.from(r.playbackOrder()),
-    times: Array.from(r.frameTimes()), pose, moving: [...moving].sort((a, b) => a - b),
+    times: Array.from(r.frameTimes()), pose: r.positionsAt(1), moving,
   };
 }
 
@@ -237,6 +242,7 @@ export const sessionHandlers: Handlers = {
     if (!s.full || !s.photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
     // Parse in the worker (a widget's page needs no wasm of its own), scaled to the photo.
     let r = Recipe.parse(req.recipe);
+    const moving = movingOf(r);
     if (r.width !== s.photo.width || r.height !== s.photo.height) {
       const scaled = r.scaledTo(s.photo.width, s.photo.height);
       r.free();
@@ -266,7 +272,7 @@ export const sessionHandlers: Handlers = {
     }
     last.recipe?.free();
     configureHalf(s);
-    return { summary: summaryOf(r), mesh: meshOf(s.full), morph: morphInfoOf(s) };
+    return { summary: summaryOf(r, moving), mesh: meshOf(s.full), morph: morphInfoOf(s) };
   },
   render: (req) => {
     const s = sessionOf(req.session);
