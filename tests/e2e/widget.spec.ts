@@ -342,20 +342,17 @@ test('the photo shows as the poster before the first frame; alt names it; the co
   });
   await page.goto(`${BUILD}/poster-test.html`);
   const sample = PNG.sync.read(readFileSync(new URL('../../public/samples/astronaut.png', import.meta.url)));
-  await expect.poll(() => page.evaluate(() => {
-    const c = document.getElementById('plain')!.shadowRoot!.querySelector('canvas')!;
-    return c.width;
-  }), { timeout: 1500 }).toBe(sample.width);
-  const state = await page.evaluate(() => {
+  const want = Array.from(sample.data.filter((_, i) => i % 4000 === 0));
+  // Within 1.5 s the canvas holds the photo at its size (it takes the photo's place first,
+  // blank for the moment the photo decodes), and still no frame from the engine.
+  const state = () => page.evaluate(() => {
     const el = document.getElementById('plain') as unknown as { frameCount: number; shadowRoot: ShadowRoot };
     const c = el.shadowRoot.querySelector('canvas')!;
     const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
-    return { frames: el.frameCount, px: Array.from(d.filter((_, i) => i % 4000 === 0)) };
+    return { frames: el.frameCount, width: c.width, px: Array.from(d.filter((_, i) => i % 4000 === 0)) };
   });
-  // No frame from the engine yet, and the canvas holds the photo.
-  expect(state.frames).toBe(0);
-  const want = Array.from(sample.data.filter((_, i) => i % 4000 === 0));
-  expect(state.px).toEqual(want);
+  await expect.poll(async () => { const s = await state(); return s.width === sample.width && s.px.every((v, i) => v === want[i]); }, { timeout: 1500 }).toBe(true);
+  expect((await state()).frames).toBe(0);
   // Once ready: the accessible names.
   await expect.poll(() => page.evaluate(() => (document.getElementById('plain') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
   const label = (id: string) => page.evaluate((i) => document.getElementById(i)!.shadowRoot!.querySelector('canvas')!.getAttribute('aria-label'), id);
