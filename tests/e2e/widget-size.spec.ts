@@ -179,6 +179,10 @@ test('a pose a visitor dragged to stays on the screen when the page then resizes
   }, side);
   const dots = () => page.evaluate(() => [...document.getElementById('w')!.shadowRoot!.querySelector('[part=handles]')!.children].map((d) => [parseFloat((d as HTMLElement).style.left), parseFloat((d as HTMLElement).style.top)]));
   const recipeFrame = (await canvas(200))!;
+  // Its dots are as small as the face shown small needs (6 px at 200 px wide, where 10 px
+  // dots hid the whole face), back to 10 px at 400.
+  const dot = () => page.evaluate(() => getComputedStyle(document.getElementById('w')!.shadowRoot!.querySelector('[part=handle]')!).width);
+  expect(await dot()).toBe('6px');
   // The lower lip dragged down by 40 px of 512.
   const box = (await page.locator('#w').boundingBox())!;
   const [x, y] = [box.x + (220.5 / 512) * box.width, box.y + (158.5 / 512) * box.height];
@@ -193,6 +197,7 @@ test('a pose a visitor dragged to stays on the screen when the page then resizes
   await expect.poll(() => page.evaluate(() => document.getElementById('w')!.shadowRoot!.querySelector('canvas')!.width), { timeout: 5000 }).toBe(400);
   await page.waitForTimeout(500);
   const after = (await canvas(400))!;
+  expect(await dot()).toBe('10px');
   // Around the mouth (within 30 px of 512 of the lip's new place), the 400 px frame is the
   // dragged pose's, not the recipe's frame the widget showed before the drag.
   const near = (a: number[], b: number[]) => {

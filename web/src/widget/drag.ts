@@ -79,6 +79,10 @@ export class PointDrag {
     handles.hidden = !this.host.interactive() || !pose;
     canvas.tabIndex = this.host.interactive() ? 0 : -1;
     if (!pose) return;
+    // Dots no larger than the face can take: 10 px from 360 px wide, 5 px at 180 and below
+    // (at 200 px, 10 px dots covered the whole face).
+    const shown = canvas.getBoundingClientRect().width;
+    handles.style.setProperty('--handle-size', `${Math.round(Math.min(10, Math.max(5, shown / 36)))}px`);
     while (handles.children.length > moving.length) handles.lastElementChild!.remove();
     while (handles.children.length < moving.length) {
       const dot = document.createElement('span');

@@ -148,7 +148,7 @@ export class FaceWarpElement extends FaceWarpProps {
       else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.summary) this.play();
     });
     this.observer.observe(this);
-    this.unwatchSize ??= watchShownWidth(this.canvas, this, (w) => void this.refit(w), () => this.drag.active || this.comparing());
+    this.unwatchSize ??= watchShownWidth(this.canvas, this, (w) => { this.drag.layout(); void this.refit(w); }, () => this.drag.active || this.comparing());
     register(this, true);
     this.queueLoad();
   }
