@@ -315,3 +315,21 @@ test('a widget inside a scaled container (a CSS transform) draws at its layout s
   // 300 px laid out (150 on the screen, scaled): its frames 300 wide from the first.
   expect(await page.evaluate(() => (window as unknown as { widths: number[] }).widths)).toEqual([300]);
 });
+
+test('a widget in a zoomed container (CSS zoom) draws at the pixels it takes on the screen, one size from the start', async ({ page }) => {
+  await page.addInitScript(() => {
+    const w = window as unknown as { widths: Record<string, number[]> };
+    w.widths = {};
+    document.addEventListener('frame', (e) => {
+      const el = e.target as Element;
+      const c = el.shadowRoot?.querySelector('canvas');
+      const seen = (w.widths[el.id] ??= []);
+      if (c && seen[seen.length - 1] !== c.width) seen.push(c.width);
+    }, true);
+  });
+  // 150 px zoomed 2× takes 300 px of the screen; 400 px zoomed by a half, 200.
+  await open(page, `<div style="zoom: 2"><face-warp id="in" ${SAMPLE} style="width:150px" autoplay loop></face-warp></div><div style="zoom: 0.5"><face-warp id="out" ${SAMPLE} style="width:400px" autoplay loop></face-warp></div>`);
+  await page.waitForTimeout(1500);
+  expect(await page.evaluate(() => (window as unknown as { widths: Record<string, number[]> }).widths)).toEqual({ in: [300], out: [200] });
+  expect((await page.locator('#in').boundingBox())!.width).toBe(300);
+});

@@ -49,11 +49,16 @@ export function naturalOf(shape: Size | null, decoded: Size): Size {
 }
 
 /** The canvas's width on the page now, in device pixels (0 when it is not laid out): its
- * layout width, as the ResizeObserver of `watchShownWidth` measures it (a CSS transform
- * scaling it is not counted, so the two agree and a load is not followed by a refit). */
+ * layout width, times the CSS `zoom` of it and its ancestors (a page zoomed 2× shows it at
+ * twice the pixels), times the screen's pixel ratio. A CSS transform scaling it is not
+ * counted (it does not change the layout). The one measure of the widget's size: the
+ * ResizeObserver of `watchShownWidth` only says when to measure again (its device-pixel box
+ * counted zoom where this did not, and missed an emulated pixel ratio, so the two took
+ * turns: a widget in a `zoom: 2` container refitted to 400 px, then back to 200). */
 export function shownWidth(canvas: HTMLCanvasElement): number {
   const w = parseFloat(getComputedStyle(canvas).width);
-  return (Number.isFinite(w) ? w : 0) * (globalThis.devicePixelRatio || 1);
+  const zoom = (canvas as { currentCSSZoom?: number }).currentCSSZoom ?? 1;
+  return (Number.isFinite(w) ? w : 0) * (Number.isFinite(zoom) && zoom > 0 ? zoom : 1) * (globalThis.devicePixelRatio || 1);
 }
 
 /**
@@ -85,11 +90,9 @@ export function watchShownWidth(canvas: HTMLCanvasElement, host: HTMLElement, ch
     pending = null;
     if (w !== null) settle(w);
   });
-  const observer = new ResizeObserver((entries) => {
-    const e = entries[entries.length - 1];
-    // Exact device pixels where the browser gives them (zoom and DPR changes included).
-    const device = e.devicePixelContentBoxSize?.[0]?.inlineSize;
-    const width = device ?? e.contentRect.width * (globalThis.devicePixelRatio || 1);
+  const observer = new ResizeObserver(() => {
+    // Observed in device pixels, so a change of zoom or of the pixel ratio is heard too.
+    const width = shownWidth(canvas);
     if (width === last) return;
     last = width;
     clearTimeout(timer);
