@@ -2,6 +2,7 @@
 // never above its photo's), keeps the place on the page a photo-sized canvas would take,
 // and follows its size when the page resizes it, the animation carrying on.
 import { expect, test, type Page } from '@playwright/test';
+import { PNG } from 'pngjs';
 import { morphFixture, rotatedJpeg } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
@@ -332,4 +333,45 @@ test('a widget in a zoomed container (CSS zoom) draws at the pixels it takes on 
   await page.waitForTimeout(1500);
   expect(await page.evaluate(() => (window as unknown as { widths: Record<string, number[]> }).widths)).toEqual({ in: [300], out: [200] });
   expect((await page.locator('#in').boundingBox())!.width).toBe(300);
+});
+
+test('a widget whose photo the page changes keeps showing the last one until the new one is decoded: never blank', async ({ page }) => {
+  // A photo that takes a while to decode (noise does not compress: 1024², 4 MB).
+  const big = new PNG({ width: 1024, height: 1024 });
+  let seed = 9;
+  for (let i = 0; i < big.data.length; i++) big.data[i] = i % 4 === 3 ? 255 : (seed = (seed * 1103515245 + 12345) & 0x7fffffff) >> 23;
+  const bytes = PNG.sync.write(big);
+  await page.route(`${BUILD}/noise.png`, (route) => route.fulfill({ contentType: 'image/png', body: bytes }));
+  await open(page, `<face-warp id="w" ${SAMPLE} style="width:300px" autoplay loop></face-warp>`);
+  // Each animation frame: whether the canvas shows nothing (every sampled pixel transparent).
+  await page.evaluate(() => {
+    const w = window as unknown as { blank: number; painted: number; stop: boolean };
+    Object.assign(w, { blank: 0, painted: 0, stop: false });
+    const tick = () => {
+      const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+      const g = c.getContext('2d')!;
+      let any = false;
+      for (const [fx, fy] of [[0.25, 0.25], [0.5, 0.5], [0.75, 0.75], [0.5, 0.2], [0.2, 0.8]]) any ||= g.getImageData(Math.floor(fx * c.width), Math.floor(fy * c.height), 1, 1).data[3] > 0;
+      w.painted++;
+      if (!any) w.blank++;
+      if (!w.stop) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+    document.getElementById('w')!.setAttribute('src', '/noise.png');
+  });
+  // The new photo on the canvas (noise: neighbouring pixels far apart).
+  await expect.poll(() => page.evaluate(() => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, 20, 1).data;
+    let jumps = 0;
+    for (let i = 4; i < d.length; i += 4) if (Math.abs(d[i] - d[i - 4]) > 60) jumps++;
+    return jumps;
+  }), { timeout: 10_000 }).toBeGreaterThan(5);
+  const seen = await page.evaluate(() => {
+    const w = window as unknown as { blank: number; painted: number; stop: boolean };
+    w.stop = true;
+    return { blank: w.blank, painted: w.painted };
+  });
+  expect(seen.painted).toBeGreaterThan(1);
+  expect(seen.blank).toBe(0);
 });

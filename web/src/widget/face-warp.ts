@@ -271,7 +271,10 @@ export class FaceWarpElement extends FaceWarpProps {
       const filter = filterAttr(this.getAttribute('filter'));
       // Decoded once, at the size the widget shows at, where the file says its size; the
       // widget takes its place on the page before that.
-      const planned = fetchPhoto(srcUrl).then(async (file) => ({ file, ...await decodeToFit(file, this.canvas, (shape) => { if (this.showing(token)) this.reserve(shape); }, eng.client) }));
+      // (A widget that shows a photo already keeps it until the new one's poster is ready:
+      // the place taken early would be blank meanwhile.)
+      const replacing = this.summary !== null;
+      const planned = fetchPhoto(srcUrl).then(async (file) => ({ file, ...await decodeToFit(file, this.canvas, (shape) => { if (this.showing(token) && !replacing) this.reserve(shape); }, eng.client) }));
       // The photo as the poster as soon as it is decoded, while the engine and the recipe
       // get ready for the first frame.
       planned.then(({ photo, natural }) => { if (this.showing(token)) this.poster(photo, natural); }, () => {});
