@@ -228,8 +228,21 @@ test('a morph shown small: both photos drawn at its size, the last frame the sec
   await page.route(`${BUILD}/m/b.png`, (route) => route.fulfill({ contentType: 'image/png', body: b }));
   await page.route(`${BUILD}/m/a.png`, (route) => route.fulfill({ contentType: 'image/png', body: a }));
   await page.route(`${BUILD}/m/morph.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: recipe('b.png') }));
+  // Every photo decoding the widget asks its worker for, and at what size.
+  await page.addInitScript(() => {
+    const w = window as unknown as { decodes: number[] };
+    w.decodes = [];
+    const post = Worker.prototype.postMessage;
+    Worker.prototype.postMessage = function (this: Worker, m: unknown, t?: unknown) {
+      const d = m as { type?: string; workingSize?: number } | null;
+      if (d?.type === 'decode') w.decodes.push(d.workingSize ?? -1);
+      return (post as (m: unknown, t?: unknown) => void).call(this, m, t);
+    } as typeof Worker.prototype.postMessage;
+  });
   await open(page, `<face-warp id="w" src="/m/a.png" recipe="/m/morph.recipe.json" style="width:128px"></face-warp>`);
   expect((await sizes(page)).w.frames).toEqual([128, 128]);
+  // Each photo decoded once, at the widget's size (photo B was decoded whole first, then again).
+  expect(await page.evaluate(() => (window as unknown as { decodes: number[] }).decodes)).toEqual([128, 128]);
   await page.evaluate(() => { (document.getElementById('w') as unknown as { currentFrame: number }).currentFrame = 4; });
   await page.waitForTimeout(500);
   // The last frame against each photo scaled to 128 by the browser.

@@ -8,7 +8,7 @@ import { codeOf, messageOf } from '../errors.ts';
 import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { filterAttr, methodAttr, safeImageUrl } from './attributes.ts';
-import { decodePhoto, decodeToFit, fetchPhoto, readRecipe, secondPhotoUrl, WidgetPhotos } from './fetch.ts';
+import { decodeToFit, fetchPhoto, readRecipe, secondPhotoUrl, WidgetPhotos } from './fetch.ts';
 import { PointDrag } from './drag.ts';
 import { currentEngine, engine, frameShare, register, WidgetSession, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
@@ -282,13 +282,13 @@ export class FaceWarpElement extends FaceWarpProps {
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
       const file2 = url2 ? await fetchPhoto(url2) : null;
-      const full2 = file2 ? await decodePhoto(file2, eng.client) : null;
       if (token !== this.loadToken) return;
-      this.files = new WidgetPhotos(file, natural, file2, full2 && { width: full2.width, height: full2.height });
       // Decoded again where that missed the size it shows at (a file that did not say its
       // size, or one its EXIF orientation turned); a second photo at the first's share.
       const fit = frameSize(natural, shownWidth(this.canvas), first);
-      const [photo, photo2] = fit ? await this.files.at(fit.width, eng.client) : [first, first.width < natural.width ? await this.files.secondAt(first.width, eng.client) : full2];
+      const { files, photos: [photo, photo2] } = await WidgetPhotos.open(file, natural, first, file2, fit?.width ?? first.width, eng.client);
+      if (token !== this.loadToken) return;
+      this.files = files;
       const r = await this.link.send({ text, photo, photo2, method, filter });
       if (token !== this.loadToken) return;
       this.begin(r);

@@ -194,6 +194,34 @@ export class WidgetPhotos {
     private readonly natural2: { width: number; height: number } | null,
   ) {}
 
+  /**
+   * The photos of a widget, `photo` decoded `first` (its size at most `natural`), and each at
+   * `width` (the first decoding where it is that wide). A morph's second photo is decoded
+   * once, at the same share of its own size, that size read from its header (decoded whole
+   * first only where the header does not say; again the right way round where its EXIF
+   * orientation turned it). (It was decoded whole, then again at its share: twice for every
+   * morph shown smaller than its photos.)
+   */
+  static async open(photo: PhotoFile, natural: Size, first: ImageData, photo2: PhotoFile | null, width: number, decode?: Decoder): Promise<{ files: WidgetPhotos; photos: [ImageData, ImageData | null] }> {
+    const one = first.width === width ? first : decodeWidth(photo, natural, width, decode);
+    let natural2: Size | null = null;
+    let second: ImageData | null = null;
+    if (photo2) {
+      const share = (n2: Size) => Math.max(1, Math.round((n2.width * width) / natural.width));
+      const shape = await headerShape(photo2);
+      if (shape) {
+        second = await decodeWidth(photo2, shape, share(shape), decode);
+        natural2 = naturalOf(shape, second);
+        if (natural2 !== shape) second = await decodeWidth(photo2, natural2, share(natural2), decode);
+      } else {
+        const whole = await decodePhoto(photo2, decode);
+        natural2 = { width: whole.width, height: whole.height };
+        second = share(natural2) === whole.width ? whole : await decodeWidth(photo2, natural2, share(natural2), decode);
+      }
+    }
+    return { files: new WidgetPhotos(photo, natural, photo2, natural2), photos: [await one, second] };
+  }
+
   /** Both decoded `width` wide (the second photo at the same share of its own size). */
   at(width: number, decode?: Decoder): Promise<[ImageData, ImageData | null]> {
     return Promise.all([decodeWidth(this.photo, this.natural, width, decode), this.secondAt(width, decode)]);
