@@ -80,9 +80,9 @@ export class PointDrag {
     canvas.tabIndex = this.host.interactive() ? 0 : -1;
     if (!pose) return;
     // Dots no larger than the face can take: 10 px from 360 px wide, 5 px at 180 and below
-    // (at 200 px, 10 px dots covered the whole face).
-    const shown = canvas.getBoundingClientRect().width;
-    handles.style.setProperty('--handle-size', `${Math.round(Math.min(10, Math.max(5, shown / 36)))}px`);
+    // (at 200 px, 10 px dots covered the whole face). Not measured during a drag (each move
+    // would lay the page out again).
+    if (!this.dragging) handles.style.setProperty('--handle-size', `${Math.round(Math.min(10, Math.max(5, canvas.getBoundingClientRect().width / 36)))}px`);
     while (handles.children.length > moving.length) handles.lastElementChild!.remove();
     while (handles.children.length < moving.length) {
       const dot = document.createElement('span');

@@ -203,23 +203,20 @@ export class WidgetPhotos {
    * morph shown smaller than its photos.)
    */
   static async open(photo: PhotoFile, natural: Size, first: ImageData, photo2: PhotoFile | null, width: number, decode?: Decoder): Promise<{ files: WidgetPhotos; photos: [ImageData, ImageData | null] }> {
-    const one = first.width === width ? first : decodeWidth(photo, natural, width, decode);
-    let natural2: Size | null = null;
-    let second: ImageData | null = null;
-    if (photo2) {
-      const share = (n2: Size) => Math.max(1, Math.round((n2.width * width) / natural.width));
-      const shape = await headerShape(photo2);
+    const share = (n2: Size) => Math.max(1, Math.round((n2.width * width) / natural.width));
+    const secondFit = async (file: PhotoFile): Promise<{ photo: ImageData; natural: Size }> => {
+      const shape = await headerShape(file);
       if (shape) {
-        second = await decodeWidth(photo2, shape, share(shape), decode);
-        natural2 = naturalOf(shape, second);
-        if (natural2 !== shape) second = await decodeWidth(photo2, natural2, share(natural2), decode);
-      } else {
-        const whole = await decodePhoto(photo2, decode);
-        natural2 = { width: whole.width, height: whole.height };
-        second = share(natural2) === whole.width ? whole : await decodeWidth(photo2, natural2, share(natural2), decode);
+        const photo = await decodeWidth(file, shape, share(shape), decode);
+        const n2 = naturalOf(shape, photo);
+        return { photo: n2 === shape ? photo : await decodeWidth(file, n2, share(n2), decode), natural: n2 };
       }
-    }
-    return { files: new WidgetPhotos(photo, natural, photo2, natural2), photos: [await one, second] };
+      const whole = await decodePhoto(file, decode);
+      const n2 = { width: whole.width, height: whole.height };
+      return { photo: share(n2) === whole.width ? whole : await decodeWidth(file, n2, share(n2), decode), natural: n2 };
+    };
+    const [one, two] = await Promise.all([first.width === width ? first : decodeWidth(photo, natural, width, decode), photo2 ? secondFit(photo2) : null]);
+    return { files: new WidgetPhotos(photo, natural, photo2, two?.natural ?? null), photos: [one, two?.photo ?? null] };
   }
 
   /** Both decoded `width` wide (the second photo at the same share of its own size). */
