@@ -746,7 +746,12 @@ async function poolBench() {
         await p.evaluate((on) => window.__facewarp.exportInPool(on), pooled);
         const paths = [];
         // (A download the browser cancels, one of a sprite export's many, is not received.)
-        const on = (d) => paths.push(d.path().catch(() => null));
+        // (And why, when the browser says: a run that received none is reported with it.)
+        const failures = [];
+        const on = (d) => paths.push(d.path().catch(async () => {
+          failures.push(String(await d.failure().catch(() => 'no reason given')));
+          return null;
+        }));
         p.on('download', on);
         const t0 = Date.now();
         const first = p.waitForEvent('download', { timeout: 600_000 });
@@ -763,7 +768,7 @@ async function poolBench() {
         let bytes = 0;
         const got = (await Promise.all(paths)).filter((f) => f !== null);
         for (const f of got) bytes += statSync(f).size;
-        return { ms, bytes, files: got.length };
+        return { ms, bytes, files: got.length, failures };
       };
       const workers = (await p.evaluate(() => window.__facewarp.poolWasmBytes())).length;
       for (const [key, button] of [['export300', 'Download GIF'], ['frames300', 'Download PNG frames'], ['sprite300', 'Download sprite sheet']]) {
@@ -779,7 +784,7 @@ async function poolBench() {
           poolMs: Math.min(...pooled.map((x) => x.ms)),
           sameSize: one.concat(pooled).every((x) => x.bytes === one[0].bytes),
           bytes: one[0].bytes,
-          runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms), files: one.concat(pooled).map((x) => x.files), bytes: one.concat(pooled).map((x) => x.bytes) },
+          runs: { one: one.map((x) => x.ms), pool: pooled.map((x) => x.ms), files: one.concat(pooled).map((x) => x.files), bytes: one.concat(pooled).map((x) => x.bytes), failed: one.concat(pooled).flatMap((x) => x.failures) },
         };
       }
       // (The WebM button shows where this browser encodes VP9.)
@@ -925,13 +930,13 @@ console.log(`  face detection (tiny detector + 68 landmarks, tfjs wasm), 512² a
     for (const r of p.rows) console.log(`    ${r.recipe}, ${r.method}: one ${r.one.ms.toFixed(1)} (${r.one.engineMs.toFixed(1)}), pool ${r.pool.ms.toFixed(1)} (${r.pool.engineMs.toFixed(1)}): ${(r.pool.ms / r.one.ms).toFixed(2)} × (${r.pool.banded ?? '?'} of 30 frames in bands; medians of five rounds alternated, per round ${(r.rounds ?? []).map((x) => (x.pool / x.one).toFixed(2)).join(' / ')})`);
     console.log(`    wasm memory per worker: ${p.wasmMB.map((m) => m.toFixed(1)).join(' / ')} MB (each holds the photo and its own engine)`);
     const e = p.export300;
-    if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; the fastest of three each, alternated: one ${e.runs.one.join(' / ')}, pool ${e.runs.pool.join(' / ')} ms; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB)`);
+    if (e) console.log(`  300-frame GIF export at 1024² (the sample's recipe): one worker ${(e.oneMs / 1000).toFixed(2)} s, ${e.workers} workers side by side ${(e.poolMs / 1000).toFixed(2)} s: ${(e.poolMs / e.oneMs).toFixed(2)} × (target ≤ 0.6; the fastest of three each, alternated: one ${e.runs.one.join(' / ')}, pool ${e.runs.pool.join(' / ')} ms; ${e.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(e.bytes / 2 ** 20).toFixed(1)} MB${e.runs.failed?.length ? `; downloads the browser failed: ${e.runs.failed.join(', ')}` : ''})`);
     const f = p.frames300;
-    if (f) console.log(`  the same 300 frames as a zip of PNGs: one worker ${(f.oneMs / 1000).toFixed(2)} s, ${f.workers} workers side by side ${(f.poolMs / 1000).toFixed(2)} s: ${(f.poolMs / f.oneMs).toFixed(2)} × (${f.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(f.bytes / 2 ** 20).toFixed(1)} MB)`);
+    if (f) console.log(`  the same 300 frames as a zip of PNGs: one worker ${(f.oneMs / 1000).toFixed(2)} s, ${f.workers} workers side by side ${(f.poolMs / 1000).toFixed(2)} s: ${(f.poolMs / f.oneMs).toFixed(2)} × (${f.sameSize ? 'every file the same size' : 'FILES DIFFER'}, ${(f.bytes / 2 ** 20).toFixed(1)} MB${f.runs.failed?.length ? `; downloads the browser failed: ${f.runs.failed.join(', ')}` : ''})`);
     const sp = p.sprite300;
     // (Headless Chromium hands the bench only some of a run's many downloads: the bytes
     // compared are those received.)
-    if (sp) console.log(`  the same 300 frames as sprite sheets (19 of 4096², 16 frames each): one worker ${(sp.oneMs / 1000).toFixed(2)} s, ${sp.workers} workers side by side ${(sp.poolMs / 1000).toFixed(2)} s: ${(sp.poolMs / sp.oneMs).toFixed(2)} × (${sp.runs.files.join(' / ')} files received per run, ${sp.sameSize ? 'the same bytes each' : 'bytes differ'})`);
+    if (sp) console.log(`  the same 300 frames as sprite sheets (19 of 4096², 16 frames each): one worker ${(sp.oneMs / 1000).toFixed(2)} s, ${sp.workers} workers side by side ${(sp.poolMs / 1000).toFixed(2)} s: ${(sp.poolMs / sp.oneMs).toFixed(2)} × (${sp.runs.files.join(' / ')} files received per run, one worker's three then the pool's, ${sp.sameSize ? 'the same bytes each' : 'bytes differ'}${sp.runs.failed?.length ? `; downloads the browser failed: ${sp.runs.failed.join(', ')}` : ''})`);
     const v = p.video300;
     if (v && e) console.log(`  the same frames as a WebM (VP9; one worker, one encoder): ${(v.ms / 1000).toFixed(2)} s, ${(v.ms / e.oneMs).toFixed(2)} × the one-worker GIF (${(v.bytes / 2 ** 20).toFixed(1)} MB)`);
   }
