@@ -777,7 +777,11 @@ async function poolBench() {
         // Three of each, in the order one, pool, pool, one, one, pool (so a drift of the
         // machine's over the minute weighs on both sides alike), the fastest of each: two of
         // each read 1343 and 2147 ms for the same one-worker GIF in one run.
-        for (const pooledRun of [false, true, true, false, false, true]) (pooledRun ? pooled : one).push(await exportMs(button, pooledRun));
+        for (const pooledRun of [false, true, true, false, false, true]) {
+          const r = await exportMs(button, pooledRun);
+          if (process.env.BENCH_PROGRESS) process.stderr.write(`${button} ${pooledRun ? 'pool' : 'one'} ${r.ms} ms, ${r.files} files ${r.failures.join(' ')}\n`);
+          (pooledRun ? pooled : one).push(r);
+        }
         results.pool[key] = {
           workers,
           oneMs: Math.min(...one.map((x) => x.ms)),
@@ -868,7 +872,12 @@ if (want('browser')) await browserBench();
 if (want('camera')) await cameraBench();
 if (want('pool')) await poolBench();
 if (only) {
-  console.log(JSON.stringify(results, null, 1));
+  // A part's figures as JSON: into the file `--json` names, else printed.
+  if (jsonOut) {
+    mkdirSync(dirname(resolvePath(jsonOut)), { recursive: true });
+    writeFileSync(jsonOut, JSON.stringify(results, null, 2));
+    console.log(`wrote ${jsonOut}`);
+  } else console.log(JSON.stringify(results, null, 1));
   process.exit(0);
 }
 
