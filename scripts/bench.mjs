@@ -754,16 +754,19 @@ async function poolBench() {
         }));
         p.on('download', on);
         const t0 = Date.now();
-        const first = p.waitForEvent('download', { timeout: 600_000 });
+        // The export started (its progress shown), then ended (hidden again): its time.
         await p.getByRole('button', { name: button }).click();
-        await first;
-        await p.waitForFunction(() => document.getElementById('gif-progress').hidden, null, { timeout: 600_000 });
+        await p.waitForFunction(() => !document.getElementById('gif-progress').hidden || document.getElementById('status').textContent.startsWith('Saved'), null, { timeout: 60_000 });
+        await p.waitForFunction(() => document.getElementById('gif-progress').hidden, null, { timeout: 300_000 });
         const ms = Date.now() - t0;
-        // Every file's download event (they come a little after the export ends).
-        for (let n = -1; n !== paths.length;) {
+        // Every file's download event (they come a little after the export ends); a run
+        // whose download never comes is reported with what the app said, and the bench goes on.
+        for (let n = -1, waited = 0; n !== paths.length || (paths.length === 0 && waited < 10);) {
           n = paths.length;
+          waited++;
           await new Promise((r) => setTimeout(r, 1000));
         }
+        if (paths.length === 0) failures.push(`no download came (the app said: ${await p.locator('#status').textContent()})`);
         p.off('download', on);
         let bytes = 0;
         const got = (await Promise.all(paths)).filter((f) => f !== null);
