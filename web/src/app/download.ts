@@ -7,7 +7,11 @@ export function download(name: string, type: string, bytes: ArrayBuffer | Blob):
   document.body.appendChild(a);
   a.click();
   a.remove();
-  setTimeout(() => URL.revokeObjectURL(a.href), 5000);
+  // The URL stays a minute: the browser reads it when the download starts, later than the
+  // click on a busy machine with a big file (a 268 MB zip of frames), and a URL revoked
+  // before that fails the download without a word. (The export panel keeps the last files
+  // for Share anyway, so the memory is held either way.)
+  setTimeout(() => URL.revokeObjectURL(a.href), 60_000);
 }
 
 /** A file name's base, without its extension ("astronaut" for "astronaut.png"). */
