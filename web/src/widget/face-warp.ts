@@ -283,8 +283,8 @@ export class FaceWarpElement extends FaceWarpProps {
       const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
       const file2 = url2 ? await fetchPhoto(url2) : null;
       if (token !== this.loadToken) return;
-      // Decoded again where that missed the size it shows at (a file that did not say its
-      // size, or one its EXIF orientation turned); a second photo at the first's share.
+      // Decoded again where the widget's size changed meanwhile (`decodeToFit` fits it to
+      // the size it showed at then); a second photo at the first's share.
       const fit = frameSize(natural, shownWidth(this.canvas), first);
       const { files, photos: [photo, photo2] } = await WidgetPhotos.open(file, natural, first, file2, fit?.width ?? first.width, eng.client);
       if (token !== this.loadToken) return;

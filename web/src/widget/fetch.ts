@@ -172,9 +172,28 @@ export async function headerShape(file: PhotoFile): Promise<{ width: number; hei
 export async function decodeToFit(file: PhotoFile, canvas: HTMLCanvasElement, reserve: (shape: Size) => void, decode?: Decoder): Promise<{ photo: ImageData; natural: Size }> {
   const shape = await headerShape(file);
   if (shape) reserve(shape);
-  const fit = shape && frameSize(shape, shownWidth(canvas));
-  const photo = await (fit ? decodeWidth(file, shape, fit.width, decode) : decodePhoto(file, decode));
-  return { photo, natural: naturalOf(shape, photo) };
+  return decodeSized(file, shape, (natural) => frameSize(natural, shownWidth(canvas))?.width ?? natural.width, decode);
+}
+
+/** `file` decoded `widthFor(its size)` wide, its size as decoded at most (`shape`, from its
+ * header; null where the header does not say: then decoded whole first), and that size.
+ * Decoded again the right way round where its EXIF orientation turned it. */
+async function decodeSized(file: PhotoFile, shape: Size | null, widthFor: (natural: Size) => number, decode?: Decoder): Promise<{ photo: ImageData; natural: Size }> {
+  if (!shape) {
+    const whole = await decodePhoto(file, decode);
+    const natural = { width: whole.width, height: whole.height };
+    const width = widthFor(natural);
+    return { photo: width === whole.width ? whole : await decodeWidth(file, natural, width, decode), natural };
+  }
+  const photo = await decodeWidth(file, shape, widthFor(shape), decode);
+  const natural = naturalOf(shape, photo);
+  return { photo: natural === shape ? photo : await decodeWidth(file, natural, widthFor(natural), decode), natural };
+}
+
+/** The width of a second photo of size `n2` at the share of its own size that `width` is of
+ * the first photo's (`natural`). */
+function shareOf(n2: Size, width: number, natural: Size): number {
+  return Math.max(1, Math.round((n2.width * width) / natural.width));
 }
 
 /** `file`, a photo of `shape` (as decoded at most), decoded `width` wide. */
@@ -203,18 +222,7 @@ export class WidgetPhotos {
    * morph shown smaller than its photos.)
    */
   static async open(photo: PhotoFile, natural: Size, first: ImageData, photo2: PhotoFile | null, width: number, decode?: Decoder): Promise<{ files: WidgetPhotos; photos: [ImageData, ImageData | null] }> {
-    const share = (n2: Size) => Math.max(1, Math.round((n2.width * width) / natural.width));
-    const secondFit = async (file: PhotoFile): Promise<{ photo: ImageData; natural: Size }> => {
-      const shape = await headerShape(file);
-      if (shape) {
-        const photo = await decodeWidth(file, shape, share(shape), decode);
-        const n2 = naturalOf(shape, photo);
-        return { photo: n2 === shape ? photo : await decodeWidth(file, n2, share(n2), decode), natural: n2 };
-      }
-      const whole = await decodePhoto(file, decode);
-      const n2 = { width: whole.width, height: whole.height };
-      return { photo: share(n2) === whole.width ? whole : await decodeWidth(file, n2, share(n2), decode), natural: n2 };
-    };
+    const secondFit = async (file: PhotoFile) => decodeSized(file, await headerShape(file), (n2) => shareOf(n2, width, natural), decode);
     const [one, two] = await Promise.all([first.width === width ? first : decodeWidth(photo, natural, width, decode), photo2 ? secondFit(photo2) : null]);
     return { files: new WidgetPhotos(photo, natural, photo2, two?.natural ?? null), photos: [one, two?.photo ?? null] };
   }
@@ -224,12 +232,11 @@ export class WidgetPhotos {
     return Promise.all([decodeWidth(this.photo, this.natural, width, decode), this.secondAt(width, decode)]);
   }
 
-  /** The second photo (none: null) at the share of its own size that `width` is of the
-   * first photo's. */
-  async secondAt(width: number, decode?: Decoder): Promise<ImageData | null> {
+  /** The second photo (none: null) at its share (`shareOf`) of `width`. */
+  private async secondAt(width: number, decode?: Decoder): Promise<ImageData | null> {
     const n2 = this.natural2;
     if (!this.photo2 || !n2) return null;
-    return decodeWidth(this.photo2, n2, Math.max(1, Math.round((n2.width * width) / this.natural.width)), decode);
+    return decodeWidth(this.photo2, n2, shareOf(n2, width, this.natural), decode);
   }
 }
 
