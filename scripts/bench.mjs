@@ -756,7 +756,8 @@ async function poolBench() {
         const t0 = Date.now();
         // The export started (its progress shown), then ended (hidden again): its time.
         await p.getByRole('button', { name: button }).click();
-        await p.waitForFunction(() => !document.getElementById('gif-progress').hidden || document.getElementById('status').textContent.startsWith('Saved'), null, { timeout: 60_000 });
+        // (An export that ends before the first look has shown and hidden it already.)
+        await p.waitForFunction(() => !document.getElementById('gif-progress').hidden, null, { timeout: 5_000 }).catch(() => {});
         await p.waitForFunction(() => document.getElementById('gif-progress').hidden, null, { timeout: 300_000 });
         const ms = Date.now() - t0;
         // Every file's download event (they come a little after the export ends); a run
