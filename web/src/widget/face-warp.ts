@@ -1,18 +1,19 @@
 // <face-warp>: a live facial-expression animation for other people's pages.
 // All widgets on a page share one wasm module (for recipes) and one render worker (a
 // session each). Every attribute is untrusted; failures become `error` events and a
-// visible message, never an uncaught exception or a blank box. The engine, fetching,
-// comparing, dragging a point (`drag.ts`), the frames' size (`size.ts`), styles and
-// attribute parsing are files of their own.
+// visible message, never an uncaught exception or a blank box; a widget not yet given its
+// recipe or photo waits (`inputs.ts`). The engine, fetching, comparing, dragging a point
+// (`drag.ts`), the frames' size (`size.ts`), styles and attribute parsing are files of their own.
 import { codeOf, messageOf } from '../errors.ts';
 import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
-import { filterAttr, methodAttr, safeImageUrl } from './attributes.ts';
-import { decodeToFit, fetchPhoto, readRecipe, secondPhotoUrl, WidgetPhotos } from './fetch.ts';
+import { filterAttr, methodAttr } from './attributes.ts';
+import { decodeToFit, fetchPhoto, WidgetPhotos } from './fetch.ts';
+import { inputsOf, secondPhotoUrl, watchInline, whenParsed } from './inputs.ts';
 import { PointDrag } from './drag.ts';
 import { currentEngine, engine, frameShare, register, WidgetSession, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
-import { styles } from './style.ts';
+import { shadowParts } from './style.ts';
 import { FaceWarpProps } from './props.ts';
 import { frameSize, keepLayout, shownWidth, watchShownWidth, type Size } from './size.ts';
 
@@ -24,13 +25,9 @@ export class FaceWarpElement extends FaceWarpProps {
 
   static observedAttributes = ['alt', 'src', 'src2', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
 
-  private root: ShadowRoot;
-  private canvas: HTMLCanvasElement;
+  /** Its shadow root's parts (style.ts). */
+  private readonly ui = shadowParts(this.attachShadow({ mode: 'open' }));
   private moving: number[] = [];
-  private message: HTMLElement;
-  private controlsEl: HTMLElement;
-  private playBtn: HTMLButtonElement;
-  private scrubber: HTMLInputElement;
   private summary: RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
@@ -49,29 +46,22 @@ export class FaceWarpElement extends FaceWarpProps {
   /** The points a visitor may drag (interactive widgets). */
   private drag: PointDrag;
   private observer: IntersectionObserver | null = null;
-  /** Stops watching the canvas's size on the screen (while the widget is on a page). */
-  private unwatchSize: (() => void) | null = null;
+  /** While on a page: stop watching its size and its inline recipe; stop waiting (inputs.ts). */
+  private unwatch: Array<() => void> = [];
+  private unwait: () => void = () => {};
 
   constructor() {
     super();
-    this.root = this.attachShadow({ mode: 'open' });
-    this.root.adoptedStyleSheets = [styles()];
-    this.root.innerHTML = `<div part="frame"><canvas part="canvas" role="img"></canvas><div part="handles" hidden></div><div part="controls" hidden><button part="play-button" type="button">Play</button><input part="scrubber" type="range" min="0" max="0" value="0" aria-label="Frame"></div></div><div part="message" role="alert" hidden></div>`;
-    this.canvas = this.root.querySelector('canvas')!;
-    this.message = this.root.querySelector('[part=message]')!;
-    this.controlsEl = this.root.querySelector('[part=controls]')!;
-    this.playBtn = this.root.querySelector('[part=play-button]')!;
-    this.scrubber = this.root.querySelector('[part=scrubber]')!;
     this.player = new Player(
       (img, k) => {
         this.shown = img;
         this.posed = false;
-        if (!this.comparing()) this.canvas.getContext('2d')!.putImageData(img, 0, 0);
-        this.scrubber.value = String(k);
+        if (!this.comparing()) this.ui.canvas.getContext('2d')!.putImageData(img, 0, 0);
+        this.ui.scrubber.value = String(k);
         this.emit('frame', { frame: k });
       },
       (playing) => {
-        this.playBtn.textContent = playing ? 'Pause' : 'Play';
+        this.ui.playBtn.textContent = playing ? 'Pause' : 'Play';
         // (Not while the frames change size: the animation carries on.)
         if (!this.refitting) this.emit(playing ? 'play' : 'pause', {});
       },
@@ -85,19 +75,19 @@ export class FaceWarpElement extends FaceWarpProps {
       // Each widget caches within its share of the page's budget (engine.ts).
       frameShare,
     );
-    this.playBtn.addEventListener('click', () => (this.player.playing ? this.pause() : this.play()));
-    this.scrubber.addEventListener('input', () => {
+    this.ui.playBtn.addEventListener('click', () => (this.player.playing ? this.pause() : this.play()));
+    this.ui.scrubber.addEventListener('input', () => {
       this.userPaused = true;
-      void this.player.seek(Number(this.scrubber.value));
+      void this.player.seek(Number(this.ui.scrubber.value));
     });
     this.addEventListener('pointerenter', () => { if (this.playOn === 'hover') this.play(); });
     this.addEventListener('pointerleave', () => { if (this.playOn === 'hover' && !this.drag.active) this.pause(); });
-    this.canvas.addEventListener('click', () => {
+    this.ui.canvas.addEventListener('click', () => {
       if (this.playOn === 'click' && !this.interactive) this.player.playing ? this.pause() : this.play();
     });
     this.drag = new PointDrag({
-      canvas: this.canvas,
-      handles: this.root.querySelector('[part=handles]')!,
+      canvas: this.ui.canvas,
+      handles: this.ui.handles,
       interactive: () => this.interactive,
       pose: () => this.pose,
       moving: () => this.moving,
@@ -105,7 +95,7 @@ export class FaceWarpElement extends FaceWarpProps {
       canDraw: () => currentEngine() !== null,
       draw: (positions) => this.drawPose(positions),
     });
-    this.comparing = holdToCompare(this, this.canvas, () => this.link.content?.photo ?? null, () => this.shown, () => this.drag.active);
+    this.comparing = holdToCompare(this, this.ui.canvas, () => this.link.content?.photo ?? null, () => this.shown, () => this.drag.active);
   }
 
   // ------------------------------------------------------------ properties (the attributes' in props.ts)
@@ -148,7 +138,7 @@ export class FaceWarpElement extends FaceWarpProps {
       else if ((this.wantPlaying || this.playOn === 'visible') && !this.userPaused && this.summary) this.play();
     });
     this.observer.observe(this);
-    this.unwatchSize ??= watchShownWidth(this.canvas, this, (w) => { this.drag.layout(); void this.refit(w); }, () => this.drag.active || this.comparing());
+    if (!this.unwatch.length) this.unwatch = [watchShownWidth(this.ui.canvas, this, (w) => { this.drag.layout(); void this.refit(w); }, () => this.drag.active || this.comparing()), watchInline(this, () => this.queueLoad())];
     register(this, true);
     this.queueLoad();
   }
@@ -158,8 +148,8 @@ export class FaceWarpElement extends FaceWarpProps {
     this.player.pause();
     this.observer?.disconnect();
     this.observer = null;
-    this.unwatchSize?.();
-    this.unwatchSize = null;
+    for (const stop of [...this.unwatch, this.unwait]) stop();
+    this.unwatch = [];
     void currentEngine()?.client.close(this.link.id).catch(() => {});
     this.loadToken++;
   }
@@ -167,9 +157,9 @@ export class FaceWarpElement extends FaceWarpProps {
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
     if (old === value) return;
     if (name === 'alt') this.label();
-    else if (name === 'controls') this.controlsEl.hidden = !this.showControls();
+    else if (name === 'controls') this.ui.controls.hidden = !this.showControls();
     else if (name === 'interactive' || name === 'play-on' || name === 'autoplay') {
-      this.controlsEl.hidden = !this.showControls();
+      this.ui.controls.hidden = !this.showControls();
       this.drag.layout();
     }
     else this.queueLoad();
@@ -197,25 +187,25 @@ export class FaceWarpElement extends FaceWarpProps {
   /** The canvas `size` pixels in the place on the page of a photo of `natural` size
    * (decoded at most): before the photo is decoded, its own size. */
   private reserve(natural: Size, size = natural): void {
-    this.canvas.width = size.width;
-    this.canvas.height = size.height;
-    keepLayout(this.canvas, natural);
+    this.ui.canvas.width = size.width;
+    this.ui.canvas.height = size.height;
+    keepLayout(this.ui.canvas, natural);
     this.style.aspectRatio = `${natural.width} / ${natural.height}`;
   }
 
   /** `photo` shown, the widget in the place of a photo of `natural` size. */
   private poster(photo: ImageData, natural: Size): void {
     this.reserve(natural, photo);
-    this.canvas.getContext('2d')!.putImageData(photo, 0, 0);
-    this.message.hidden = true;
-    this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = false;
+    this.ui.canvas.getContext('2d')!.putImageData(photo, 0, 0);
+    this.ui.message.hidden = true;
+    this.ui.frame.hidden = false;
   }
 
   /** The accessible name: `alt`, else the recipe's name, else what it is. */
   private label(): void {
     const alt = this.getAttribute('alt');
     const name = this.summary?.name;
-    this.canvas.setAttribute('aria-label', alt !== null ? alt : name ? `Animation: ${name}` : 'Facial expression animation');
+    this.ui.canvas.setAttribute('aria-label', alt !== null ? alt : name ? `Animation: ${name}` : 'Facial expression animation');
   }
 
   private emit(type: string, detail: Record<string, unknown>): void {
@@ -229,9 +219,9 @@ export class FaceWarpElement extends FaceWarpProps {
     const message = messageOf(e);
     this.failedLoad = this.loadToken;
     this.player.pause();
-    this.message.textContent = `This animation could not be shown: ${message}`;
-    this.message.hidden = false;
-    this.root.querySelector<HTMLElement>('[part=frame]')!.hidden = true;
+    this.ui.message.textContent = `This animation could not be shown: ${message}`;
+    this.ui.message.hidden = false;
+    this.ui.frame.hidden = true;
     this.emit('error', { code, message });
   }
 
@@ -264,9 +254,19 @@ export class FaceWarpElement extends FaceWarpProps {
   private async load(): Promise<void> {
     const token = ++this.loadToken;
     this.player.pause();
+    this.unwait();
     try {
       const eng = engine(this.getAttribute('wasm-url'));
-      const srcUrl = safeImageUrl(this.getAttribute('src'), document.baseURI);
+      // Without a recipe or a photo it waits, with no message (nothing is wrong), and looks
+      // again once the page is parsed (an inline recipe that came in parts is whole then).
+      const given = await inputsOf(this, this.recipeValue);
+      if (token !== this.loadToken) return;
+      if (!given) {
+        this.ui.message.hidden = true;
+        this.unwait = whenParsed(() => this.queueLoad());
+        return;
+      }
+      const { recipe: recipeText, photo: srcUrl, fromProperty } = given;
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
       // Decoded once, at the size the widget shows at, where the file says its size; the
@@ -274,18 +274,18 @@ export class FaceWarpElement extends FaceWarpProps {
       // (A widget that shows a photo already keeps it until the new one's poster is ready:
       // the place taken early would be blank meanwhile.)
       const replacing = this.summary !== null;
-      const planned = fetchPhoto(srcUrl).then(async (file) => ({ file, ...await decodeToFit(file, this.canvas, (shape) => { if (this.showing(token) && !replacing) this.reserve(shape); }, eng.client) }));
+      const planned = fetchPhoto(srcUrl).then(async (file) => ({ file, ...await decodeToFit(file, this.ui.canvas, (shape) => { if (this.showing(token) && !replacing) this.reserve(shape); }, eng.client) }));
       // The photo as the poster as soon as it is decoded, while the engine and the recipe
       // get ready for the first frame.
       planned.then(({ photo, natural }) => { if (this.showing(token)) this.poster(photo, natural); }, () => {});
-      const [text, { file, photo: first, natural }] = await Promise.all([readRecipe(this, this.recipeValue), planned, eng.client.whenReady()]);
+      const [text, { file, photo: first, natural }] = await Promise.all([recipeText, planned, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
-      const url2 = secondPhotoUrl(this, text, this.recipeValue !== undefined && this.recipeValue !== null);
+      const url2 = secondPhotoUrl(this, text, fromProperty);
       const file2 = url2 ? await fetchPhoto(url2) : null;
       if (token !== this.loadToken) return;
       // Decoded again where the widget's size changed meanwhile (`decodeToFit` fits it to
       // the size it showed at then); a second photo at the first's share.
-      const fit = frameSize(natural, shownWidth(this.canvas), first);
+      const fit = frameSize(natural, shownWidth(this.ui.canvas), first);
       const { files, photos: [photo, photo2] } = await WidgetPhotos.open(file, natural, first, file2, fit?.width ?? first.width, eng.client);
       if (token !== this.loadToken) return;
       this.files = files;
@@ -295,7 +295,7 @@ export class FaceWarpElement extends FaceWarpProps {
       this.label();
       await this.player.seek(0);
       // (Resized while it loaded: the size it has now.)
-      void this.refit(shownWidth(this.canvas));
+      void this.refit(shownWidth(this.ui.canvas));
       this.emit('ready', { frames: r.frameCount, width: photo.width, height: photo.height });
       if ((this.playOn === 'load' || (this.playOn === 'visible' && this.visible) || this.wantPlaying) && !this.userPaused) this.play();
     } catch (e) {
@@ -309,11 +309,11 @@ export class FaceWarpElement extends FaceWarpProps {
     this.summary = r;
     const shown = this.link.content!.photo;
     const { width, height } = shown;
-    if (this.canvas.width !== width || this.canvas.height !== height) {
+    if (this.ui.canvas.width !== width || this.ui.canvas.height !== height) {
       // Sizing the canvas clears it: the photo at the new size until the frame comes.
-      this.canvas.width = width;
-      this.canvas.height = height;
-      this.canvas.getContext('2d')!.putImageData(shown, 0, 0);
+      this.ui.canvas.width = width;
+      this.ui.canvas.height = height;
+      this.ui.canvas.getContext('2d')!.putImageData(shown, 0, 0);
     }
     this.pose = r.pose;
     this.drag.reset();
@@ -333,8 +333,8 @@ export class FaceWarpElement extends FaceWarpProps {
         return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
       },
     });
-    this.scrubber.max = String(r.frameCount - 1);
-    this.controlsEl.hidden = !this.showControls();
+    this.ui.scrubber.max = String(r.frameCount - 1);
+    this.ui.controls.hidden = !this.showControls();
   }
 
   /**
@@ -357,7 +357,7 @@ export class FaceWarpElement extends FaceWarpProps {
       const frame = this.player.frame;
       // A pose the visitor dragged to, on the screen now: drawn again at the new size.
       const dragged = this.posed ? this.drag.dragged : null;
-      const was = { pose: this.pose!, width: this.canvas.width, height: this.canvas.height };
+      const was = { pose: this.pose!, width: this.ui.canvas.width, height: this.ui.canvas.height };
       this.player.pause();
       const r = await this.link.send({ ...content, photo: photos[0], photo2: photos[1] });
       if (token !== this.loadToken) return;
@@ -373,7 +373,7 @@ export class FaceWarpElement extends FaceWarpProps {
       this.refitting = false;
     }
     // The size it has now (it may have changed again meanwhile).
-    if (token === this.loadToken) void this.refit(shownWidth(this.canvas));
+    if (token === this.loadToken) void this.refit(shownWidth(this.ui.canvas));
   }
 
   /** Whether the frames are changing size now (`refit`). */
@@ -386,7 +386,7 @@ export class FaceWarpElement extends FaceWarpProps {
       if (!f) return;
       this.shown = new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
       this.posed = true;
-      this.canvas.getContext('2d')!.putImageData(this.shown, 0, 0);
+      this.ui.canvas.getContext('2d')!.putImageData(this.shown, 0, 0);
       this.emit('frame', { frame: -1, interactive: true });
     }, (err) => {
       if (codeOf(err) !== 'ENGINE_RESTARTED') this.fail(err);

@@ -1,25 +1,22 @@
-// Reading what a widget shows: the recipe (property, inline script or URL, bounded by the
-// size limit while it is read) and the photo (recognised and decoded as the app does).
-// Every failure is a FacewarpError with a code.
-import { MAX_RECIPE_BYTES } from '../core/limits.ts';
+// Reading a widget's photos (recognised and decoded as the app does, kept to decode again at
+// another size), and fetching what it shows (`fetchWatched`: the recipe's file too, in
+// inputs.ts). Every failure is a FacewarpError with a code.
 import { codeOf, FacewarpError } from '../errors.ts';
 import { fittedSize, loadPhoto, readHead, readSize, sniff } from '../photo/decode.ts';
-import { decodeText } from '../text.js';
-import { safeImageUrl, safeRecipeUrl } from './attributes.ts';
 import { frameSize, naturalOf, shownWidth, type Size } from './size.ts';
 
 /** Photos are decoded to at most this long side (a widget is seldom bigger on screen);
  * frames are drawn at the widget's size on the screen when that is smaller (`size.ts`). */
 const MAX_SIDE = 1024;
 
-const short = (u: string) => (u.length > 80 ? `${u.slice(0, 77)}…` : u);
+export const short = (u: string) => (u.length > 80 ? `${u.slice(0, 77)}…` : u);
 
 /**
  * `fetch`, telling a refusal by the host page's Content-Security-Policy apart from other
  * failures: the browser reports the violation (and its directive) as an event, which is
  * turned into a CSP_BLOCKED error naming the directive to allow.
  */
-async function fetchWatched(url: string, what: 'photo' | 'recipe'): Promise<Response> {
+export async function fetchWatched(url: string, what: 'photo' | 'recipe'): Promise<Response> {
   const seen: SecurityPolicyViolationEvent[] = [];
   const onViolation = (e: SecurityPolicyViolationEvent) => seen.push(e);
   document.addEventListener('securitypolicyviolation', onViolation);
@@ -38,53 +35,6 @@ async function fetchWatched(url: string, what: 'photo' | 'recipe'): Promise<Resp
   } finally {
     document.removeEventListener('securitypolicyviolation', onViolation);
   }
-}
-
-/** The recipe's text: the `.recipe` property, an inline `<script type="application/json">`,
- * or the `recipe` attribute's URL (read up to the size limit). */
-export async function readRecipe(host: Element, v: unknown): Promise<string> {
-  if (v !== undefined && v !== null) {
-    let text: string | undefined;
-    try {
-      text = typeof v === 'string' ? v : JSON.stringify(v);
-    } catch (e) {
-      throw new FacewarpError('BAD_RECIPE', `the recipe property cannot be written as JSON (${e instanceof TypeError && /circular/i.test(e.message) ? 'it refers to itself' : 'its toJSON failed'}): give an object of plain values, or JSON text`);
-    }
-    if (typeof text !== 'string') throw new FacewarpError('BAD_RECIPE', `the recipe property is a ${typeof v}, not a recipe object or JSON text`);
-    if (text.length > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-    return text;
-  }
-  const inline = host.querySelector('script[type="application/json"]');
-  if (inline?.textContent?.trim()) return inline.textContent;
-  const attr = host.getAttribute('recipe');
-  if (!attr) throw new FacewarpError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
-  const url = safeRecipeUrl(attr, document.baseURI);
-  let res: Response;
-  try {
-    res = await fetchWatched(url, 'recipe');
-  } catch (e) {
-    if (codeOf(e)) throw e;
-    throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} could not be fetched (offline, blocked, or not allowed by CORS)`);
-  }
-  if (!res.ok) throw new FacewarpError('RECIPE_LOAD_FAILED', `the recipe ${url} answered HTTP ${res.status}`);
-  const len = Number(res.headers.get('content-length') ?? 0);
-  if (len > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-  // Without a length (chunked, compressed), count while reading and stop at the limit.
-  const reader = res.body?.getReader();
-  if (!reader) return decodeText(new Uint8Array(await res.arrayBuffer()), `the recipe ${short(url)}`);
-  const parts: Uint8Array[] = [];
-  let size = 0;
-  for (;;) {
-    const { done, value } = await reader.read();
-    if (done) break;
-    size += value.length;
-    if (size > MAX_RECIPE_BYTES) {
-      await reader.cancel();
-      throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-    }
-    parts.push(value);
-  }
-  return decodeText(new Uint8Array(await new Blob(parts as BlobPart[]).arrayBuffer()), `the recipe ${short(url)}`);
 }
 
 /** Decodes a photo file off the host page's thread: the widgets' worker (`RenderClient`). */
@@ -238,28 +188,4 @@ export class WidgetPhotos {
     if (!this.photo2 || !n2) return null;
     return decodeWidth(this.photo2, n2, shareOf(n2, width, this.natural), decode);
   }
-}
-
-/**
- * A morph recipe's second photo: the `src2` attribute, else the recipe's `morph.image.src`
- * (relative to the recipe's file when the recipe came from the `recipe` attribute, else to
- * the page). Null for a recipe that does not morph. The JSON is only peeked at here; the
- * worker validates the recipe.
- */
-export function secondPhotoUrl(host: Element, text: string, fromProperty: boolean): string | null {
-  let src: unknown;
-  try {
-    const morph = (JSON.parse(text) as { morph?: { image?: { src?: unknown } } } | null)?.morph;
-    if (!morph) return null;
-    src = morph.image?.src;
-  } catch {
-    return null;
-  }
-  const attr = host.getAttribute('src2');
-  if (attr) return safeImageUrl(attr, document.baseURI);
-  if (typeof src !== 'string' || !src.trim()) throw new FacewarpError('NO_SECOND_PHOTO', 'the recipe morphs into a second photo and names none: set the src2 attribute, or morph.image.src in the recipe');
-  const inline = host.querySelector('script[type="application/json"]')?.textContent?.trim();
-  const recipeAttr = host.getAttribute('recipe');
-  const base = !fromProperty && !inline && recipeAttr ? safeRecipeUrl(recipeAttr, document.baseURI) : document.baseURI;
-  return safeImageUrl(src, base);
 }

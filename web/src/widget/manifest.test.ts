@@ -20,7 +20,7 @@ describe('the custom-elements manifest', () => {
   });
 
   it('lists every part, CSS custom property and event', () => {
-    const parts = [...new Set([...source.matchAll(/part="([\w-]+)"/g), ...style.matchAll(/\[part=([\w-]+)\]/g)].map((m) => m[1]))];
+    const parts = [...new Set([...(source + style).matchAll(/part="([\w-]+)"/g), ...style.matchAll(/\[part=([\w-]+)\]/g)].map((m) => m[1]))];
     expect(el.cssParts.map((p: { name: string }) => p.name).sort()).toEqual(parts.sort());
     const props = [...new Set([...style.matchAll(/var\((--face-warp-[\w-]+)/g)].map((m) => m[1]))];
     expect(el.cssProperties.map((p: { name: string }) => p.name).sort()).toEqual(props.sort());

@@ -1,4 +1,4 @@
-// The widget's look, inside its shadow root (a constructed stylesheet: no <style> element,
+// The widget's look: its shadow root's parts (`shadowParts`), and their styles (a constructed stylesheet: no <style> element,
 // so a strict style-src policy is no obstacle). Hosts style it through its parts, and the
 // controls' colours through custom properties: --face-warp-button-bg, --face-warp-button-fg,
 // --face-warp-controls-shade, --face-warp-accent (the scrubber and the dragged point).
@@ -31,4 +31,13 @@ export function styles(): CSSStyleSheet {
     sheet.replaceSync(css);
   }
   return sheet;
+}
+
+/** `root` given the widget's parts and styles: the frame (the canvas, the handles, the
+ * controls) and the message; returns them. */
+export function shadowParts(root: ShadowRoot) {
+  root.adoptedStyleSheets = [styles()];
+  root.innerHTML = `<div part="frame"><canvas part="canvas" role="img"></canvas><div part="handles" hidden></div><div part="controls" hidden><button part="play-button" type="button">Play</button><input part="scrubber" type="range" min="0" max="0" value="0" aria-label="Frame"></div></div><div part="message" role="alert" hidden></div>`;
+  const part = <T extends HTMLElement>(name: string) => root.querySelector<T>(`[part=${name}]`)!;
+  return { frame: part('frame'), canvas: part<HTMLCanvasElement>('canvas'), handles: part('handles'), controls: part('controls'), playBtn: part<HTMLButtonElement>('play-button'), scrubber: part<HTMLInputElement>('scrubber'), message: part('message') };
 }

@@ -31,7 +31,7 @@ export declare class FaceWarpElement extends HTMLElement {
    * play-button, scrubber, handles, handle, message, and the custom properties
    * --face-warp-button-bg, --face-warp-button-fg, --face-warp-controls-shade,
    * --face-warp-accent. */
-  /** The photo (attribute `src`): http(s):, blob: or data:image/… URLs. */
+  /** The photo (attribute `src`): http(s):, blob: or data:image/… URLs; else the recipe's image.src. */
   src: string;
   /** A morph recipe's second photo (attribute `src2`); else the recipe's morph.image.src. */
   src2: string;
