@@ -162,12 +162,14 @@ async function writeFrames(core, parsed, img, img2, values) {
   const { t, kind } = values;
   let recipe = parsed;
   const stated = `${recipe.width}×${recipe.height}`;
-  const shapes = (recipe.width / recipe.height) / (img.width / img.height);
-  if (Math.abs(shapes - 1) > 0.01 && !values.stretch) {
-    throw new CliError(
-      'ASPECT_MISMATCH',
-      `the recipe is for a ${stated} photo and the photo is ${img.width}×${img.height}: their shapes differ by ${(Math.abs(shapes - 1) * 100).toFixed(1)} %, so scaling would stretch the face. Give the photo the recipe was made for (turned upright: its EXIF orientation is applied), or --stretch to scale across and down separately`,
-    );
+  // The core's rule (`Recipe.checkShape`): a photo of another shape, unless --stretch.
+  if (!values.stretch) {
+    try {
+      recipe.checkShape(img.width, img.height);
+    } catch (e) {
+      if (e?.code !== 'ASPECT_MISMATCH') throw e;
+      throw new CliError('ASPECT_MISMATCH', `${e.message}. Give the photo the recipe was made for (turned upright: its EXIF orientation is applied), or --stretch to scale across and down separately`);
+    }
   }
   if (img.width !== recipe.width || img.height !== recipe.height) recipe = recipe.scaledTo(img.width, img.height);
   let source;

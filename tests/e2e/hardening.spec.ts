@@ -185,6 +185,35 @@ test('importing: a recipe valid in the CLI is valid here to the last digit; one 
   await expect(page.locator('#anchor-count')).toHaveText('0');
 });
 
+test('importing a recipe made for a photo of another shape: imported stretched, said so with its code, and undone in one press', async ({ page }) => {
+  const { readFileSync } = await import('node:fs');
+  const { PNG } = await import('pngjs');
+  const sample = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  await openApp(page, { fresh: true, autoFind: false });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  const wide = new PNG({ width: 300, height: 200 });
+  wide.data.fill(150);
+  await page.getByLabel('Upload photo').setInputFiles({ name: 'wide.png', mimeType: 'image/png', buffer: PNG.sync.write(wide) });
+  await expect(page.locator('#notice')).toContainText('Loaded "wide.png" (300×200)');
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'square.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(sample)) });
+  const notice = page.locator('#notice');
+  await expect(notice).toContainText('Imported "square.recipe.json": 37 anchors');
+  await expect(notice).toContainText('the recipe is for a 512×512 photo and this photo is 300×200: their shapes differ by 33.3 %');
+  await expect(notice).toContainText('(ASPECT_MISMATCH)');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  await notice.getByRole('button', { name: 'Undo the import' }).click();
+  await expect(page.locator('#anchor-count')).toHaveText('0');
+  await expect(notice).toBeHidden();
+  // A recipe for the same shape, at another size: imported without a word about it.
+  const at = (p: number[]) => [(p[0] * 600) / 512, (p[1] * 400) / 512];
+  const same = { ...sample, image: { width: 600, height: 400 }, anchors: sample.anchors.map((a: { x: number; y: number }) => { const [x, y] = at([a.x, a.y]); return { x, y }; }), keyframes: sample.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)) };
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'same.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(same)) });
+  await expect(notice).toContainText('Imported "same.recipe.json": 37 anchors');
+  await expect(notice).not.toContainText('ASPECT_MISMATCH');
+  await expect(page.getByRole('alert')).toBeHidden();
+});
+
 test('a new working size applies to the photo in hand (anchors scaled, undoable), or says it is for the next one', async ({ page }) => {
   await openApp(page, { fresh: true, autoFind: false });
   await page.getByRole('button', { name: 'Pause' }).click();

@@ -154,7 +154,11 @@ test('what is missing is waited for, without a word; what is given and wrong is 
   await expect.poll(() => events(page), { timeout: 10_000 }).toEqual(expect.arrayContaining(['evil:error:BAD_SRC', 'named:error:BAD_SRC']));
   await page.waitForTimeout(1500);
   expect((await events(page)).sort()).toEqual(['evil:error:BAD_SRC', 'named:error:BAD_SRC']);
-  for (const id of ['nothing', 'photo', 'recipe']) await expect(page.locator(`#${id}`).locator('[part=message]')).toBeHidden();
+  for (const id of ['nothing', 'photo', 'recipe']) {
+    await expect(page.locator(`#${id}`).locator('[part=message]')).toBeHidden();
+    // Nothing shown: no empty box in the page.
+    expect((await page.locator(`#${id}`).boundingBox())?.height).toBe(0);
+  }
   await expect(page.locator('#evil').locator('[part=message]')).toContainText('javascript: scheme is not allowed');
   // Given what it waited for, each plays.
   await page.evaluate(() => {
@@ -164,4 +168,21 @@ test('what is missing is waited for, without a word; what is given and wrong is 
     document.getElementById('recipe')!.setAttribute('src', '/samples/astronaut.png');
   });
   await expect.poll(async () => [await frames(page, 'nothing'), await frames(page, 'photo'), await frames(page, 'recipe')], { timeout: 30_000 }).toEqual([39, 39, 39]);
+});
+
+test('a photo of another shape than its recipe’s is an error with its code (the anchors would not sit on the face); the same shape at any size plays', async ({ page }) => {
+  const { PNG } = await import('pngjs');
+  const wide = new PNG({ width: 300, height: 200 });
+  for (let i = 0; i < wide.data.length; i += 4) wide.data.set([(i / 4) % 300, 120, 200 - ((i / 4 / 300) | 0), 255], i);
+  await page.route(`${BUILD}/samples/wide.png`, (route) => route.fulfill({ contentType: 'image/png', body: PNG.sync.write(wide) }));
+  // The sample's recipe made for a 600×400 photo: the same shape as the 300×200 one.
+  const sample = await (await fetch(`${BUILD}/samples/astronaut.recipe.json`)).json();
+  const at = (p: number[]) => [(p[0] * 600) / 512, (p[1] * 400) / 512];
+  const same = { ...sample, image: { width: 600, height: 400 }, anchors: sample.anchors.map((a: { x: number; y: number }) => { const [x, y] = at([a.x, a.y]); return { x, y }; }), keyframes: sample.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)) };
+  await page.route(`${BUILD}/samples/wide.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: JSON.stringify(same) }));
+  await open(page, '/inputs-shape.html', `<face-warp id="square" src="/samples/wide.png" recipe="/samples/astronaut.recipe.json" style="width:150px"></face-warp>
+<face-warp id="same" src="/samples/wide.png" recipe="/samples/wide.recipe.json" style="width:45px"></face-warp>`);
+  await expect.poll(() => events(page), { timeout: 30_000 }).toEqual(expect.arrayContaining(['square:error:ASPECT_MISMATCH', 'same:ready']));
+  await expect(page.locator('#square').locator('[part=message]')).toContainText('the recipe is for a 512×512 photo and this photo is');
+  expect(await frames(page, 'same')).toBeGreaterThan(1);
 });

@@ -82,7 +82,7 @@ describe('the CLI reads photos as the app does', () => {
     const out = join(tmp, 'never.png');
     const r = cli('render', join(tmp, 'r.json'), '--image', join(tmp, 'raw6.jpg'), '--out', out);
     expect(r.status).toBe(1);
-    expect(r.stderr).toMatch(/200×120 photo and the photo is 120×200.*--stretch.*\[ASPECT_MISMATCH\]/);
+    expect(r.stderr).toMatch(/200×120 photo and this photo is 120×200.*--stretch.*\[ASPECT_MISMATCH\]/);
     expect(() => readFileSync(out)).toThrow();
     expect(cli('render', join(tmp, 'r.json'), '--image', join(tmp, 'raw6.jpg'), '--stretch', '--out', out).status).toBe(0);
     // 0.5 % off is the same shape (rounding when a photo was resized).

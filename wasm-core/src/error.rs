@@ -27,6 +27,9 @@ pub enum CoreError {
     UnknownMethod(String),
     /// A recipe that is not valid JSON or fails validation; `field` is a JSON path.
     BadRecipe { field: String, message: String },
+    /// A photo of another shape than the one its recipe was made for
+    /// (`scale::check_same_shape`): which photo, the sizes, by how much the shapes differ (%).
+    AspectMismatch { what: &'static str, recipe: (u32, u32), photo: (u32, u32), percent: f64 },
 }
 
 impl CoreError {
@@ -44,6 +47,7 @@ impl CoreError {
             CoreError::SingularSystem(_) => "SINGULAR_SYSTEM",
             CoreError::UnknownMethod(_) => "UNKNOWN_METHOD",
             CoreError::BadRecipe { .. } => "BAD_RECIPE",
+            CoreError::AspectMismatch { .. } => "ASPECT_MISMATCH",
         }
     }
 
@@ -88,6 +92,10 @@ impl fmt::Display for CoreError {
                 "unknown method \"{m}\" (expected piecewise, rbf, rbf-paper, perspective, bilinear or polynomial)"
             ),
             CoreError::BadRecipe { field, message } => write!(f, "recipe field `{field}`: {message}"),
+            CoreError::AspectMismatch { what, recipe: (rw, rh), photo: (w, h), percent } => write!(
+                f,
+                "the recipe is for a {rw}×{rh} {what} and this {what} is {w}×{h}: their shapes differ by {percent:.1} %, so scaling the recipe would stretch it and its anchors would not sit on the face"
+            ),
         }
     }
 }

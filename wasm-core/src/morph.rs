@@ -162,6 +162,9 @@ impl Morph {
     pub fn new(recipe: &Recipe, a: RgbaImage, b: RgbaImage) -> Result<Morph> {
         let spec = recipe.morph.as_ref().ok_or_else(|| CoreError::BadParameter("this recipe has no `morph` section (no second photo)".into()))?;
         let a_src = recipe.sources();
+        // B's anchors were placed on a photo of the size the recipe gives: one of another
+        // shape is another photo, or stretched.
+        crate::scale::check_same_shape((spec.width, spec.height), (b.width, b.height), "second photo")?;
         let sb = Scale::between((spec.width, spec.height), (b.width, b.height));
         let b_pts: Vec<DVec2> = spec.anchors.iter().map(|p| sb.point(*p)).collect();
         let to_a = alignment(spec, (b.width, b.height), &b_pts, (recipe.width, recipe.height), &a_src)?;
@@ -345,5 +348,11 @@ mod tests {
         assert!(e.to_string().contains("morph.align") && e.to_string().contains("100×48"), "{e}");
         let r = recipe(r#","morph":{"image":{"width":100,"height":48},"anchors":[[22,16],[42,14],[32,37]],"align":"face"}"#);
         assert!(Morph::new(&r, photo(64, 48, 0), photo(100, 48, 0)).is_ok());
+        // B's anchors are in pixels of a 100×48 photo: the same photo at half size is fine,
+        // one of another shape is not the photo they were placed on.
+        assert!(Morph::new(&r, photo(64, 48, 0), photo(50, 24, 0)).is_ok());
+        let e = Morph::new(&r, photo(64, 48, 0), photo(64, 48, 0)).err().unwrap();
+        assert_eq!(e.code(), "ASPECT_MISMATCH");
+        assert!(e.to_string().contains("100×48 second photo and this second photo is 64×48"), "{e}");
     }
 }

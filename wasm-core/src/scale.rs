@@ -17,6 +17,19 @@ pub struct Scale {
     sy: f64,
 }
 
+/// Whether a `to`-sized photo is of the shape of a `from`-sized one, so scaling between them
+/// keeps a face's points on the face: their width-to-height ratios within 1 %, beyond what
+/// rounding either size to whole pixels moves them (half a pixel a side: a photo resized to a
+/// small size). Else the CoreError saying so, `what` naming the photo ("photo", "second photo").
+pub fn check_same_shape(from: (u32, u32), to: (u32, u32), what: &'static str) -> Result<()> {
+    let [rw, rh, w, h] = [from.0, from.1, to.0, to.1].map(|v| v.max(1) as f64);
+    let off = ((rw / rh) / (w / h) - 1.0).abs();
+    if off > 0.01 + 0.5 / rw + 0.5 / rh + 0.5 / w + 0.5 / h {
+        return Err(CoreError::AspectMismatch { what, recipe: from, photo: to, percent: off * 100.0 });
+    }
+    Ok(())
+}
+
 impl Scale {
     pub fn between(from: (u32, u32), to: (u32, u32)) -> Scale {
         Scale { sx: to.0 as f64 / from.0 as f64, sy: to.1 as f64 / from.1 as f64 }

@@ -312,6 +312,8 @@ fn every_error_code_is_reachable() {
     w.set_anchors(&too_many_rbf, &[]).unwrap();
     assert_eq!(w.render(&too_many_rbf).unwrap_err().code(), "TOO_MANY_ANCHORS");
     assert_eq!(Recipe::parse("{").unwrap_err().code(), "BAD_RECIPE");
+    let r = Recipe::parse(r#"{"format":"facewarp-recipe","version":1,"image":{"width":64,"height":64},"anchors":[],"keyframes":[{}]}"#).unwrap();
+    assert_eq!(code(r.check_shape(96, 64)), "ASPECT_MISMATCH");
 }
 
 #[test]

@@ -6,7 +6,7 @@
 /** Codes the core throws (wasm-core/src/error.rs). */
 export type CoreErrorCode =
   | 'BAD_IMAGE' | 'ANCHOR_NOT_FINITE' | 'ANCHOR_OUT_OF_BOUNDS' | 'ANCHORS_TOO_CLOSE' | 'TOO_MANY_ANCHORS'
-  | 'TOO_FEW_ANCHORS' | 'ANCHOR_COUNT_MISMATCH' | 'BAD_PARAMETER' | 'SINGULAR_SYSTEM' | 'UNKNOWN_METHOD' | 'BAD_RECIPE';
+  | 'TOO_FEW_ANCHORS' | 'ANCHOR_COUNT_MISMATCH' | 'BAD_PARAMETER' | 'SINGULAR_SYSTEM' | 'UNKNOWN_METHOD' | 'BAD_RECIPE' | 'ASPECT_MISMATCH';
 
 /** Codes of the front end: the engine and its worker, photos, the widget, the app. */
 export type ErrorCode =

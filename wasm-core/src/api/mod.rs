@@ -210,6 +210,13 @@ impl Recipe {
         self.inner.to_json()
     }
 
+    /// Throws `ASPECT_MISMATCH` when a `width`×`height` photo is of another shape than the
+    /// one the recipe was made for (`Recipe::check_shape`).
+    #[wasm_bindgen(js_name = checkShape)]
+    pub fn check_shape(&self, width: u32, height: u32) -> Result<(), JsValue> {
+        self.inner.check_shape(width, height).map_err(js_error)
+    }
+
     /// The same recipe in pixels of a resized photo.
     #[wasm_bindgen(js_name = scaledTo)]
     pub fn scaled_to(&self, width: u32, height: u32) -> Recipe {

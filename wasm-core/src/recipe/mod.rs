@@ -315,6 +315,13 @@ impl Recipe {
     /// smaller photo brings closer than the engine allows are nudged apart, by at most
     /// `nudge::MAX_NUDGE` (see `positions_at`), so a project drawn on a large photo also
     /// draws at a small export size.
+    /// Whether a `width`×`height` photo is of the shape this recipe was made for, so that
+    /// [`scaled_to`](Self::scaled_to) puts its anchors where they were, on the same face
+    /// (`scale::check_same_shape`). `AspectMismatch` otherwise.
+    pub fn check_shape(&self, width: u32, height: u32) -> Result<()> {
+        crate::scale::check_same_shape((self.width, self.height), (width, height), "photo")
+    }
+
     pub fn scaled_to(&self, width: u32, height: u32) -> Recipe {
         let scale = Scale::between((self.width, self.height), (width, height));
         let mut r = self.clone();

@@ -58,6 +58,26 @@ fn scaling_keeps_relative_positions() {
 }
 
 #[test]
+fn a_photo_of_another_shape_is_not_the_recipe_s() {
+    let at = |w: u32, h: u32| {
+        let mut r = Recipe::parse(MINIMAL).unwrap();
+        (r.width, r.height) = (w, h);
+        r
+    };
+    // The same shape, resized (rounded to whole pixels however small), or within 1 %.
+    for ((rw, rh), (w, h)) in [((512, 512), (1024, 1024)), ((1666, 1136), (1024, 698)), ((1666, 1136), (40, 27)), ((1024, 698), (1666, 1136)), ((1000, 800), (1005, 800)), ((512, 512), (1, 1))] {
+        assert_eq!(at(rw, rh).check_shape(w, h), Ok(()), "{rw}×{rh} on {w}×{h}");
+    }
+    // Another shape: a square recipe on a group photo, a landscape one on its portrait, 2 %.
+    for ((rw, rh), (w, h), pct) in [((512, 512), (1666, 1136), "31.8"), ((200, 120), (120, 200), "177.8"), ((1000, 800), (1020, 800), "2.0")] {
+        let e = at(rw, rh).check_shape(w, h).unwrap_err();
+        assert_eq!(e.code(), "ASPECT_MISMATCH");
+        let m = e.to_string();
+        assert!(m.contains(&format!("{rw}×{rh} photo and this photo is {w}×{h}")) && m.contains(&format!("differ by {pct} %")), "{m}");
+    }
+}
+
+#[test]
 fn a_byte_order_mark_is_not_part_of_the_json() {
     assert_eq!(Recipe::parse(&format!("\u{feff}{MINIMAL}")).unwrap(), Recipe::parse(MINIMAL).unwrap());
 }

@@ -257,12 +257,12 @@ export class FaceWarpElement extends FaceWarpProps {
     this.unwait();
     try {
       const eng = engine(this.getAttribute('wasm-url'));
-      // Without a recipe or a photo it waits, with no message (nothing is wrong), and looks
-      // again once the page is parsed (an inline recipe that came in parts is whole then).
+      // Without a recipe or a photo it waits, showing nothing (no message: nothing is wrong),
+      // and looks again once the page is parsed (an inline recipe that came in parts is whole).
       const given = await inputsOf(this, this.recipeValue);
       if (token !== this.loadToken) return;
       if (!given) {
-        this.ui.message.hidden = true;
+        this.ui.message.hidden = this.ui.frame.hidden = true;
         this.unwait = whenParsed(() => this.queueLoad());
         return;
       }

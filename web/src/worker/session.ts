@@ -242,6 +242,13 @@ export const sessionHandlers: Handlers = {
     if (!s.full || !s.photo) throw new FacewarpError('NO_PHOTO', 'no photo loaded');
     // Parse in the worker (a widget's page needs no wasm of its own), scaled to the photo.
     let r = Recipe.parse(req.recipe);
+    // A photo of another shape than the recipe's: its anchors would not sit on the face.
+    try {
+      r.checkShape(s.photo.width, s.photo.height);
+    } catch (e) {
+      r.free();
+      throw e;
+    }
     const moving = movingOf(r);
     if (r.width !== s.photo.width || r.height !== s.photo.height) {
       const scaled = r.scaledTo(s.photo.width, s.photo.height);

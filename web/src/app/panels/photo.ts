@@ -113,7 +113,18 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
     try {
       if (f.size > MAX_RECIPE_BYTES) throw new FacewarpError('FILE_TOO_LARGE', `the file is ${(f.size / 1e6).toFixed(1)} MB; recipes are at most 10 MB`);
       const text = decodeText(new Uint8Array(await f.arrayBuffer()), `"${f.name}"`);
-      Recipe.parse(text).free();
+      // A recipe for a photo of another shape (the core's rule): imported, stretched to this
+      // photo, and said so, with a way back.
+      const parsed = Recipe.parse(text);
+      let otherShape: string | null = null;
+      try {
+        parsed.checkShape(editor.photo.width, editor.photo.height);
+      } catch (e) {
+        if (codeOf(e) !== 'ASPECT_MISMATCH') throw e;
+        otherShape = messageOf(e);
+      } finally {
+        parsed.free();
+      }
       // The document is the file as written (not the core's rounded re-serialisation), so a
       // recipe valid in the CLI is valid here: same numbers, same checks.
       let d = JSON.parse(text) as RecipeDoc;
@@ -133,7 +144,9 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
       if (second) d = setMorph(d, undefined);
       if (!editor.commit(d)) return;
       editor.select([]);
-      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.${second ? ` It morphs into "${second}", which is not open here: use Morph into another photo… to add it (the anchors are then placed on it again).` : ''}`);
+      const morphs = second ? ` It morphs into "${second}", which is not open here: use Morph into another photo… to add it (the anchors are then placed on it again).` : '';
+      const stretched = otherShape ? ` But ${otherShape} (ASPECT_MISMATCH): it was stretched to fit; open the photo it was made for, or place the anchors again (Find face).` : '';
+      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.${stretched}${morphs}`, otherShape ? [{ label: 'Undo the import', run: () => { editor.undo(); messages.notice(null); } }] : []);
     } catch (e) {
       messages.error(e, `Could not import "${f.name}": `);
     }
