@@ -94,7 +94,7 @@ impl fmt::Display for CoreError {
             CoreError::BadRecipe { field, message } => write!(f, "recipe field `{field}`: {message}"),
             CoreError::AspectMismatch { what, recipe: (rw, rh), photo: (w, h), percent } => write!(
                 f,
-                "the recipe is for a {rw}×{rh} {what} and this {what} is {w}×{h}: their shapes differ by {percent:.1} %, so scaling the recipe would stretch it and its anchors would not sit on the face"
+                "the recipe is for a {rw}×{rh} {what} and this {what} is {w}×{h}: their shapes differ by {percent:.1} %, so its anchors would not sit on the face"
             ),
         }
     }

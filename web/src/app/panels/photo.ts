@@ -145,8 +145,8 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
       if (!editor.commit(d)) return;
       editor.select([]);
       const morphs = second ? ` It morphs into "${second}", which is not open here: use Morph into another photo… to add it (the anchors are then placed on it again).` : '';
-      const stretched = otherShape ? ` But ${otherShape} (ASPECT_MISMATCH): it was stretched to fit; open the photo it was made for, or place the anchors again (Find face).` : '';
-      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes.${stretched}${morphs}`, otherShape ? [{ label: 'Undo the import', run: () => { editor.undo(); messages.notice(null); } }] : []);
+      const stretched = otherShape ? `, stretched to this photo: ${otherShape} (ASPECT_MISMATCH). Open the photo it was made for, or place the anchors again (Find face)` : '';
+      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes${stretched}.${morphs}`, otherShape ? [{ label: 'Undo the import', run: () => { editor.undo(); messages.notice(null); } }] : []);
     } catch (e) {
       messages.error(e, `Could not import "${f.name}": `);
     }
