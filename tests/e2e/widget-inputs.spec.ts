@@ -90,14 +90,17 @@ test.describe('a page still being parsed when the element is defined', () => {
       const path = (req.url ?? '/').split('?')[0];
       if (path === '/streamed.html' || path === '/streamed-bad.html') {
         // The widget's script is async (run as soon as it comes, the page not yet parsed);
-        // the second widget's inline recipe comes 1.5 s after its opening tag.
+        // the second widget's inline recipe comes in two parts, 1.5 s apart, after its tag.
         const json = path === '/streamed.html' ? recipe : recipe.slice(0, -20);
         res.writeHead(200, { 'content-type': 'text/html' });
         res.write(`<!doctype html><meta charset="utf-8"><script type="module" async src="/widget/face-warp.js"></script><face-warp id="first" src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json" style="width:200px"></face-warp>${' '.repeat(4096)}`);
         await new Promise((r) => setTimeout(r, 1500));
         res.write(`<face-warp id="streamed" src="/samples/astronaut.png" style="width:200px"><script type="application/json">${json.slice(0, 900)}`);
         await new Promise((r) => setTimeout(r, 1500));
-        res.end(`${json.slice(900)}</script></face-warp>`);
+        res.write(json.slice(900));
+        // White space after the whole recipe, a moment later: no second load.
+        await new Promise((r) => setTimeout(r, 700));
+        res.end('\n    </script></face-warp>');
         return;
       }
       // Everything else from the build.
@@ -114,7 +117,8 @@ test.describe('a page still being parsed when the element is defined', () => {
     await recordEvents(page);
     await page.goto(`${origin}/streamed.html`);
     await expect.poll(() => frames(page, 'streamed'), { timeout: 30_000 }).toBe(39);
-    // It was on the page, the element defined, before its recipe came.
+    await page.waitForTimeout(1500);
+    // It was on the page, the element defined, before its recipe came; it loaded once.
     expect(await frames(page, 'first')).toBe(39);
     expect((await events(page)).sort()).toEqual(['first:ready', 'streamed:ready']);
     // Its first frame is the first widget's: the same photo and recipe.

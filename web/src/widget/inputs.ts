@@ -91,8 +91,8 @@ function recipeBase(host: Element, fromProperty: boolean): string {
   return !fromProperty && !inlineRecipe(host) && attr?.trim() ? safeRecipeUrl(attr, document.baseURI) : document.baseURI;
 }
 
-/** The recipe's `image.src` (`morph`: its `morph.image.src`), peeked at: the worker validates
- * the recipe. Undefined where the recipe does not say; null where it is not JSON. */
+/** Whether the recipe morphs, and its `image.src` (`morph`: its `morph.image.src`), peeked
+ * at: the worker validates the recipe. Null where it is not JSON. */
 function pathIn(text: string, morph: boolean): { morphs: boolean; src: unknown } | null {
   try {
     const doc = JSON.parse(text) as { image?: { src?: unknown }; morph?: { image?: { src?: unknown } } } | null;
@@ -119,6 +119,9 @@ export async function inputsOf(host: Element, value: unknown): Promise<{ recipe:
   const src = photoUrl(host, null, fromProperty);
   if (!recipeGiven(host, value)) return null;
   const recipe = readRecipe(host, value);
+  // (Its failure is the caller's to say, when it reads it: not an unhandled rejection if
+  // something else failed first.)
+  recipe.catch(() => {});
   const photo = src ?? photoUrl(host, await recipe, fromProperty);
   return photo === null ? null : { recipe, photo, fromProperty };
 }
@@ -138,14 +141,21 @@ export function secondPhotoUrl(host: Element, text: string, fromProperty: boolea
 }
 
 /**
- * Calls `changed` when the inline recipe of `host` may have come or changed: a child added,
- * removed or rewritten (by the page's script, or by the parser as it goes). Returns the
- * function that stops watching.
+ * Calls `changed` when the inline recipe of `host` has come or changed: a child added,
+ * removed or rewritten (by the page's script, or by the parser as it goes), what it reads
+ * as now other than before (white space the parser adds after a whole recipe is no change).
+ * Returns the function that stops watching.
  */
 export function watchInline(host: Element, changed: () => void): () => void {
   const touches = (n: Node | null): boolean => !!n && (n instanceof Element ? n.matches(INLINE) || !!n.querySelector(INLINE) : touches(n.parentNode === host ? null : n.parentNode));
+  const now = () => inlineRecipe(host)?.trim() ?? null;
+  let last = now();
   const observer = new MutationObserver((records) => {
-    if (records.some((r) => touches(r.target === host ? null : r.target) || [...r.addedNodes, ...r.removedNodes].some(touches))) changed();
+    if (!records.some((r) => touches(r.target === host ? null : r.target) || [...r.addedNodes, ...r.removedNodes].some(touches))) return;
+    const text = now();
+    if (text === last) return;
+    last = text;
+    changed();
   });
   observer.observe(host, { childList: true, subtree: true, characterData: true });
   return () => observer.disconnect();
