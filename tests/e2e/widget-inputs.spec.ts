@@ -151,18 +151,21 @@ test('what is missing is waited for, without a word; what is given and wrong is 
     delete doc.image.src;
     await route.fulfill({ contentType: 'application/json', body: JSON.stringify(doc) });
   });
+  await page.route(`${BUILD}/samples/no-such-photo.png`, (route) => route.fulfill({ status: 404, contentType: 'text/plain', body: 'not found' }));
   await open(page, '/inputs-missing.html', `<face-warp id="nothing"></face-warp><face-warp id="photo" src="/samples/astronaut.png"></face-warp>
 <face-warp id="recipe" recipe="/samples/no-photo-named.recipe.json"></face-warp>
-<face-warp id="evil" src="javascript:alert(1)"></face-warp>
+<face-warp id="evil" src="javascript:alert(1)"></face-warp><face-warp id="gone" src="/samples/no-such-photo.png"></face-warp>
 <face-warp id="named"><script type="application/json">${badPhoto}</script></face-warp>`);
-  await expect.poll(() => events(page), { timeout: 10_000 }).toEqual(expect.arrayContaining(['evil:error:BAD_SRC', 'named:error:BAD_SRC']));
+  const wrong = ['evil:error:BAD_SRC', 'gone:error:IMAGE_LOAD_FAILED', 'named:error:BAD_SRC'];
+  await expect.poll(() => events(page), { timeout: 10_000 }).toEqual(expect.arrayContaining(wrong));
   await page.waitForTimeout(1500);
-  expect((await events(page)).sort()).toEqual(['evil:error:BAD_SRC', 'named:error:BAD_SRC']);
-  for (const id of ['nothing', 'photo', 'recipe']) {
-    await expect(page.locator(`#${id}`).locator('[part=message]')).toBeHidden();
-    // Nothing shown: no empty box in the page.
-    expect((await page.locator(`#${id}`).boundingBox())?.height).toBe(0);
-  }
+  expect((await events(page)).sort()).toEqual(wrong);
+  for (const id of ['nothing', 'photo', 'recipe']) await expect(page.locator(`#${id}`).locator('[part=message]')).toBeHidden();
+  // Nothing shown, no empty box in the page; a photo without its recipe shows as the poster.
+  for (const id of ['nothing', 'recipe']) expect((await page.locator(`#${id}`).boundingBox())?.height).toBe(0);
+  const poster = await shows(page, 'photo');
+  expect(poster.size).toEqual([512, 512]);
+  expect(poster.opaque).toBe(512 * 512);
   await expect(page.locator('#evil').locator('[part=message]')).toContainText('javascript: scheme is not allowed');
   // Given what it waited for, each plays.
   await page.evaluate(() => {

@@ -9,19 +9,17 @@ import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { filterAttr, methodAttr } from './attributes.ts';
 import { decodeToFit, fetchPhoto, WidgetPhotos } from './fetch.ts';
-import { inputsOf, secondPhotoUrl, watchInline, whenParsed } from './inputs.ts';
+import { inputsOf, photoUrl, secondPhotoUrl, watchInline, whenParsed } from './inputs.ts';
 import { PointDrag } from './drag.ts';
 import { currentEngine, engine, frameShare, register, WidgetSession, withEngine } from './engine.ts';
 import { holdToCompare } from './compare.ts';
 import { shadowParts } from './style.ts';
 import { FaceWarpProps } from './props.ts';
-import { frameSize, keepLayout, shownWidth, watchShownWidth, type Size } from './size.ts';
+import { frameSize, shownWidth, takePlace, watchShownWidth, type Size } from './size.ts';
 
 export class FaceWarpElement extends FaceWarpProps {
   /** Tests only: the page's render worker closes itself without a word. */
-  static injectWorkerClose(): void {
-    currentEngine()?.client.injectClose();
-  }
+  static injectWorkerClose(): void { currentEngine()?.client.injectClose(); }
 
   static observedAttributes = ['alt', 'src', 'src2', 'recipe', 'method', 'filter', 'autoplay', 'loop', 'controls', 'play-on', 'interactive', 'wasm-url'];
 
@@ -184,18 +182,9 @@ export class FaceWarpElement extends FaceWarpProps {
     return token === this.loadToken && this.failedLoad !== token;
   }
 
-  /** The canvas `size` pixels in the place on the page of a photo of `natural` size
-   * (decoded at most): before the photo is decoded, its own size. */
-  private reserve(natural: Size, size = natural): void {
-    this.ui.canvas.width = size.width;
-    this.ui.canvas.height = size.height;
-    keepLayout(this.ui.canvas, natural);
-    this.style.aspectRatio = `${natural.width} / ${natural.height}`;
-  }
-
   /** `photo` shown, the widget in the place of a photo of `natural` size. */
   private poster(photo: ImageData, natural: Size): void {
-    this.reserve(natural, photo);
+    takePlace(this.ui.canvas, this, natural, photo);
     this.ui.canvas.getContext('2d')!.putImageData(photo, 0, 0);
     this.ui.message.hidden = true;
     this.ui.frame.hidden = false;
@@ -257,27 +246,23 @@ export class FaceWarpElement extends FaceWarpProps {
     this.unwait();
     try {
       const eng = engine(this.getAttribute('wasm-url'));
-      // Without a recipe or a photo it waits, showing nothing (no message: nothing is wrong),
-      // and looks again once the page is parsed (an inline recipe that came in parts is whole).
+      // Without a recipe or a photo it waits, showing at most its photo (no message: nothing is
+      // wrong), and looks again once the page is parsed (an inline recipe in parts is whole).
       const given = await inputsOf(this, this.recipeValue);
       if (token !== this.loadToken) return;
       if (!given) {
         this.ui.message.hidden = this.ui.frame.hidden = true;
         this.unwait = whenParsed(() => this.queueLoad());
+        // A photo given without its recipe shows meanwhile, as the poster.
+        const src = photoUrl(this, null, false);
+        if (src) await this.planPoster(src, token, eng);
         return;
       }
       const { recipe: recipeText, photo: srcUrl, fromProperty } = given;
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
-      // Decoded once, at the size the widget shows at, where the file says its size; the
-      // widget takes its place on the page before that.
-      // (A widget that shows a photo already keeps it until the new one's poster is ready:
-      // the place taken early would be blank meanwhile.)
-      const replacing = this.summary !== null;
-      const planned = fetchPhoto(srcUrl).then(async (file) => ({ file, ...await decodeToFit(file, this.ui.canvas, (shape) => { if (this.showing(token) && !replacing) this.reserve(shape); }, eng.client) }));
-      // The photo as the poster as soon as it is decoded, while the engine and the recipe
-      // get ready for the first frame.
-      planned.then(({ photo, natural }) => { if (this.showing(token)) this.poster(photo, natural); }, () => {});
+      // The poster while the engine and the recipe get ready for the first frame.
+      const planned = this.planPoster(srcUrl, token, eng);
       const [text, { file, photo: first, natural }] = await Promise.all([recipeText, planned, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
       const url2 = secondPhotoUrl(this, text, fromProperty);
@@ -301,6 +286,15 @@ export class FaceWarpElement extends FaceWarpProps {
     } catch (e) {
       if (token === this.loadToken) this.fail(e);
     }
+  }
+
+  /** The photo at `url` decoded once, at the widget's size (its place taken first, from the
+   * file's header; not by a widget showing a photo: blank meanwhile), the poster for `token`. */
+  private planPoster(url: string, token: number, eng: ReturnType<typeof engine>) {
+    const replacing = this.summary !== null;
+    const planned = fetchPhoto(url).then(async (file) => ({ file, ...await decodeToFit(file, this.ui.canvas, (shape) => { if (this.showing(token) && !replacing) takePlace(this.ui.canvas, this, shape); }, eng.client) }));
+    planned.then(({ photo, natural }) => { if (this.showing(token)) this.poster(photo, natural); }, () => {});
+    return planned;
   }
 
   /** The session's frames from now on (a new recipe, or the same at a new size). The canvas

@@ -70,6 +70,15 @@ export function keepLayout(canvas: HTMLCanvasElement, photo: Size): void {
   canvas.style.width = `${photo.width}px`;
 }
 
+/** `canvas` made `size` pixels, in the place on the page of a photo of `natural` size (decoded
+ * at most; before the photo is decoded, its own size), its `host` of the photo's shape. */
+export function takePlace(canvas: HTMLCanvasElement, host: HTMLElement, natural: Size, size: Size = natural): void {
+  canvas.width = size.width;
+  canvas.height = size.height;
+  keepLayout(canvas, natural);
+  host.style.aspectRatio = `${natural.width} / ${natural.height}`;
+}
+
 /**
  * Calls `changed(width)` (device pixels) when the canvas's width on the screen settles on a
  * new value (after `settleMs` without change: a window being dragged wider asks once). While
