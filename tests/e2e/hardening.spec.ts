@@ -205,6 +205,18 @@ test('importing a recipe made for a photo of another shape: imported stretched, 
   await notice.getByRole('button', { name: 'Undo the import' }).click();
   await expect(page.locator('#anchor-count')).toHaveText('0');
   await expect(notice).toBeHidden();
+  // After another edit the button undoes nothing it should not.
+  await page.getByLabel('Import recipe').setInputFiles({ name: 'square.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(sample)) });
+  await expect(notice).toContainText('(ASPECT_MISMATCH)');
+  await page.locator('#fps').fill('10');
+  await page.locator('#fps').press('Enter');
+  await notice.getByRole('button', { name: 'Undo the import' }).click();
+  await expect(notice).toContainText('Not undone: the recipe has changed since the import');
+  await expect(page.locator('#anchor-count')).toHaveText('37');
+  await expect(page.locator('#fps')).toHaveValue('10');
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await expect(page.locator('#anchor-count')).toHaveText('0');
   // A recipe for the same shape, at another size: imported without a word about it.
   const at = (p: number[]) => [(p[0] * 600) / 512, (p[1] * 400) / 512];
   const same = { ...sample, image: { width: 600, height: 400 }, anchors: sample.anchors.map((a: { x: number; y: number }) => { const [x, y] = at([a.x, a.y]); return { x, y }; }), keyframes: sample.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)) };

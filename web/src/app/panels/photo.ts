@@ -146,7 +146,14 @@ export function photoPanel(app: AppContext, autosave: Autosave, openSample: () =
       editor.select([]);
       const morphs = second ? ` It morphs into "${second}", which is not open here: use Morph into another photo… to add it (the anchors are then placed on it again).` : '';
       const stretched = otherShape ? `, stretched to this photo: ${otherShape} (ASPECT_MISMATCH). Open the photo it was made for, or place the anchors again (Find face)` : '';
-      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes${stretched}.${morphs}`, otherShape ? [{ label: 'Undo the import', run: () => { editor.undo(); messages.notice(null); } }] : []);
+      // Undone only while it is the last step (after another edit, Undo would undo that).
+      const imported = editor.project;
+      const undoImport = () => {
+        if (editor.project !== imported) return messages.notice('Not undone: the recipe has changed since the import. Undo steps back one change at a time.');
+        editor.undo();
+        messages.notice(null);
+      };
+      messages.notice(`Imported "${f.name}": ${d.anchors.length} anchors, ${d.keyframes.length} keyframes${stretched}.${morphs}`, otherShape ? [{ label: 'Undo the import', run: undoImport }] : []);
     } catch (e) {
       messages.error(e, `Could not import "${f.name}": `);
     }
