@@ -2,7 +2,7 @@
 // without a word (the app and the widget notice, start another and carry on), recipes
 // the widget cannot read, photos the host page's CSP blocks.
 import { expect, test, type Page } from '@playwright/test';
-import { changedCount, grey, importSample, openApp, waitShown } from './helpers.ts';
+import { changedCount, grey, importSample, openApp, sampleRecipeFor, waitShown } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const devPage = (name: string) => `http://127.0.0.1:5173/@fs${new URL(`./pages/${name}`, import.meta.url).pathname}`;
@@ -218,8 +218,7 @@ test('importing a recipe made for a photo of another shape: imported stretched, 
   await page.keyboard.press('Control+z');
   await expect(page.locator('#anchor-count')).toHaveText('0');
   // A recipe for the same shape, at another size: imported without a word about it.
-  const at = (p: number[]) => [(p[0] * 600) / 512, (p[1] * 400) / 512];
-  const same = { ...sample, image: { width: 600, height: 400 }, anchors: sample.anchors.map((a: { x: number; y: number }) => { const [x, y] = at([a.x, a.y]); return { x, y }; }), keyframes: sample.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)) };
+  const same = sampleRecipeFor(600, 400);
   await page.getByLabel('Import recipe').setInputFiles({ name: 'same.recipe.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(same)) });
   await expect(notice).toContainText('Imported "same.recipe.json": 37 anchors');
   await expect(notice).not.toContainText('ASPECT_MISMATCH');

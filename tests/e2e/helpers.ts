@@ -31,6 +31,19 @@ export async function importSample(page: Page): Promise<void> {
   await expect(page.locator('#notice')).toContainText('Imported "astronaut.recipe.json"');
 }
 
+/** The sample's recipe (512×512) made for a `width`×`height` photo: every point scaled
+ * across and down apart (for a photo of another shape, where the sample's own is refused). */
+export function sampleRecipeFor(width: number, height: number): Record<string, unknown> {
+  const doc = JSON.parse(readFileSync(new URL('../../public/samples/astronaut.recipe.json', import.meta.url), 'utf8'));
+  const at = ([x, y]: number[]) => [(x * width) / doc.image.width, (y * height) / doc.image.height];
+  return {
+    ...doc,
+    image: { width, height },
+    anchors: doc.anchors.map((a: { x: number; y: number }) => { const [x, y] = at([a.x, a.y]); return { ...a, x, y }; }),
+    keyframes: doc.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)),
+  };
+}
+
 /** Wait until the preview shows `what` ("pose", or a frame index) for the current document version. */
 export async function waitShown(page: Page, what: string | number): Promise<void> {
   await expect.poll(async () => page.evaluate((w) => {

@@ -6,6 +6,7 @@
 import { createServer, type Server } from 'node:http';
 import type { AddressInfo } from 'node:net';
 import { expect, test, type Page } from '@playwright/test';
+import { sampleRecipeFor } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const SCRIPT = '<script type="module" src="/widget/face-warp.js"></script>';
@@ -183,9 +184,7 @@ test('a photo of another shape than its recipe’s is an error with its code (th
   for (let i = 0; i < wide.data.length; i += 4) wide.data.set([(i / 4) % 300, 120, 200 - ((i / 4 / 300) | 0), 255], i);
   await page.route(`${BUILD}/samples/wide.png`, (route) => route.fulfill({ contentType: 'image/png', body: PNG.sync.write(wide) }));
   // The sample's recipe made for a 600×400 photo: the same shape as the 300×200 one.
-  const sample = await (await fetch(`${BUILD}/samples/astronaut.recipe.json`)).json();
-  const at = (p: number[]) => [(p[0] * 600) / 512, (p[1] * 400) / 512];
-  const same = { ...sample, image: { width: 600, height: 400 }, anchors: sample.anchors.map((a: { x: number; y: number }) => { const [x, y] = at([a.x, a.y]); return { x, y }; }), keyframes: sample.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)) };
+  const same = sampleRecipeFor(600, 400);
   await page.route(`${BUILD}/samples/wide.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: JSON.stringify(same) }));
   await open(page, '/inputs-shape.html', `<face-warp id="square" src="/samples/wide.png" recipe="/samples/astronaut.recipe.json" style="width:150px"></face-warp>
 <face-warp id="same" src="/samples/wide.png" recipe="/samples/wide.recipe.json" style="width:45px"></face-warp>`);

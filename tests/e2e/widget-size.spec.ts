@@ -3,7 +3,7 @@
 // and follows its size when the page resizes it, the animation carrying on.
 import { expect, test, type Page } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { morphFixture, rotatedJpeg } from './helpers.ts';
+import { morphFixture, rotatedJpeg, sampleRecipeFor } from './helpers.ts';
 
 const BUILD = 'http://127.0.0.1:4174';
 const SAMPLE = 'src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json"';
@@ -302,10 +302,7 @@ test('a phone photo turned by its EXIF orientation, shown small: upright, its sh
   // 300×200 as stored, 200×300 upright (orientation 6), the red quarter top-right once turned.
   await page.route(`${BUILD}/turned.jpg`, (route) => route.fulfill({ contentType: 'image/jpeg', body: rotatedJpeg(6) }));
   // The sample's recipe made for a photo of that shape, upright (another shape is an error).
-  const doc = await (await fetch(`${BUILD}/samples/astronaut.recipe.json`)).json();
-  const at = ([x, y]: number[]) => [(x * 200) / 512, (y * 300) / 512];
-  const upright = { ...doc, image: { width: 200, height: 300 }, anchors: doc.anchors.map((a: { x: number; y: number }) => ({ x: at([a.x, a.y])[0], y: at([a.x, a.y])[1] })), keyframes: doc.keyframes.map((k: { positions?: number[][] }) => (k.positions ? { ...k, positions: k.positions.map(at) } : k)) };
-  await page.route(`${BUILD}/turned.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: JSON.stringify(upright) }));
+  await page.route(`${BUILD}/turned.recipe.json`, (route) => route.fulfill({ contentType: 'application/json', body: JSON.stringify(sampleRecipeFor(200, 300)) }));
   await open(page, `<face-warp id="w" src="/turned.jpg" recipe="/turned.recipe.json" style="width:100px"></face-warp>`);
   const s = await sizes(page);
   expect(s.w.box).toEqual([100, 150]);
