@@ -1,7 +1,8 @@
-//! The recipe (about 500 lines, on purpose: `from_value` reads and checks every section of
+//! The recipe (about 470 lines, on purpose: `from_value` reads and checks every section of
 //! the format and `to_value` writes it back, beside each other so the reader and the writer
 //! cannot drift apart, with `configure`, the one recipe → warper mapping, sigma by face
-//! region included; reading one field is `fields.rs`, the tests are `tests.rs`): a versioned JSON document describing one animation (photo size, anchors,
+//! region included; reading one field is `fields.rs`, the recipe at another photo size
+//! `resize.rs`, the tests are `tests.rs`): a versioned JSON document describing one animation (photo size, anchors,
 //! keyframes, method, timing, and a second photo to morph into). The app, the CLI and the widget all read and write it
 //! through this module; its JSON Schema is `public/schema/recipe.v1.json`, and the tests
 //! check that the two agree.
@@ -13,7 +14,6 @@
 use crate::anchors::{self, Pinning, MAX_ANCHORS};
 use crate::error::{CoreError, Result};
 use crate::nudge;
-use crate::scale::Scale;
 use crate::timeline::{frame_times, Easing, Keyframe, LoopMode, Timeline};
 use crate::method::Method;
 use crate::morph::{Align, MorphSpec};
@@ -23,6 +23,7 @@ use glam::DVec2;
 use serde_json::{json, Value};
 
 mod fields;
+mod resize;
 use fields::{bad, easing, easing_value, integer, join, number, object, point, string};
 
 pub const FORMAT: &str = "facewarp-recipe";
@@ -309,43 +310,6 @@ impl Recipe {
 
     pub fn frame_times(&self) -> Vec<f64> {
         frame_times(self.frame_count())
-    }
-
-    /// The same recipe in pixels of a `width`×`height` version of the photo. Anchors a
-    /// smaller photo brings closer than the engine allows are nudged apart, by at most
-    /// `nudge::MAX_NUDGE` (see `positions_at`), so a project drawn on a large photo also
-    /// draws at a small export size.
-    /// Whether a `width`×`height` photo is of the shape this recipe was made for, so that
-    /// [`scaled_to`](Self::scaled_to) puts its anchors where they were, on the same face
-    /// (`scale::check_same_shape`). `AspectMismatch` otherwise.
-    pub fn check_shape(&self, width: u32, height: u32) -> Result<()> {
-        crate::scale::check_same_shape((self.width, self.height), (width, height), "photo")
-    }
-
-    pub fn scaled_to(&self, width: u32, height: u32) -> Recipe {
-        let scale = Scale::between((self.width, self.height), (width, height));
-        let mut r = self.clone();
-        r.width = width;
-        r.height = height;
-        r.scaled_by = self.scaled_by * scale.largest_factor();
-        r.sigma = self.sigma.map(|v| scale.length(v));
-        for a in &mut r.anchors {
-            a.pos = scale.point(a.pos);
-            a.sigma = a.sigma.map(|v| scale.length(v));
-        }
-        let mut sources = r.sources();
-        nudge::keep_apart(&mut sources, &[], r.scaled_by, width, height);
-        for (a, p) in r.anchors.iter_mut().zip(&sources) {
-            a.pos = *p;
-        }
-        let pins = anchors::pins(width, height, r.pinning, &sources);
-        for k in &mut r.timeline.keyframes {
-            for p in &mut k.positions {
-                *p = scale.point(*p);
-            }
-            nudge::keep_apart(&mut k.positions, &pins, r.scaled_by, width, height);
-        }
-        r
     }
 
     /// The anchors' destinations at normalised time `t` ∈ [0, 1] (the timeline's, with any
