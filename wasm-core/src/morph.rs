@@ -97,8 +97,7 @@ pub fn fit_similarity(from: &[DVec2], to: &[DVec2]) -> Option<DAffine2> {
 fn alignment(spec: &MorphSpec, b_size: (u32, u32), b_pts: &[DVec2], a_size: (u32, u32), a_pts: &[DVec2]) -> Result<DAffine2> {
     match spec.align {
         Align::Scale => {
-            let (ra, rb) = (a_size.0 as f64 / a_size.1 as f64, b_size.0 as f64 / b_size.1 as f64);
-            if (ra / rb - 1.0).abs() > MAX_ASPECT_CHANGE {
+            if crate::scale::shape_change(a_size, b_size) > MAX_ASPECT_CHANGE {
                 return Err(bad(
                     "morph.align",
                     format!(

@@ -17,13 +17,19 @@ pub struct Scale {
     sy: f64,
 }
 
+/// How far apart the shapes (width-to-height ratios) of two sizes are, as a fraction.
+pub fn shape_change(a: (u32, u32), b: (u32, u32)) -> f64 {
+    let [aw, ah, bw, bh] = [a.0, a.1, b.0, b.1].map(|v| v.max(1) as f64);
+    ((aw / ah) / (bw / bh) - 1.0).abs()
+}
+
 /// Whether a `to`-sized photo is of the shape of a `from`-sized one, so scaling between them
 /// keeps a face's points on the face: their width-to-height ratios within 1 %, beyond what
 /// rounding either size to whole pixels moves them (half a pixel a side: a photo resized to a
 /// small size). Else the CoreError saying so, `what` naming the photo ("photo", "second photo").
 pub fn check_same_shape(from: (u32, u32), to: (u32, u32), what: &'static str) -> Result<()> {
     let [rw, rh, w, h] = [from.0, from.1, to.0, to.1].map(|v| v.max(1) as f64);
-    let off = ((rw / rh) / (w / h) - 1.0).abs();
+    let off = shape_change(from, to);
     if off > 0.01 + 0.5 / rw + 0.5 / rh + 0.5 / w + 0.5 / h {
         return Err(CoreError::AspectMismatch { what, recipe: from, photo: to, percent: off * 100.0 });
     }
