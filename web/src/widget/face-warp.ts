@@ -254,18 +254,18 @@ export class FaceWarpElement extends FaceWarpProps {
         this.ui.message.hidden = this.ui.frame.hidden = true;
         this.unwait = whenParsed(() => this.queueLoad());
         // A photo given without its recipe shows meanwhile, as the poster.
-        const src = photoUrl(this, null, false);
+        const src = photoUrl(this);
         if (src) await this.planPoster(src, token, eng);
         return;
       }
-      const { recipe: recipeText, photo: srcUrl, fromProperty } = given;
+      const { recipe: recipeText, photo: srcUrl, base } = given;
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
       // The poster while the engine and the recipe get ready for the first frame.
       const planned = this.planPoster(srcUrl, token, eng);
       const [text, { file, photo: first, natural }] = await Promise.all([recipeText, planned, eng.client.whenReady()]);
       if (token !== this.loadToken) return;
-      const url2 = secondPhotoUrl(this, text, fromProperty);
+      const url2 = secondPhotoUrl(this, text, base);
       const file2 = url2 ? await fetchPhoto(url2) : null;
       if (token !== this.loadToken) return;
       // Decoded again where the widget's size changed meanwhile (`decodeToFit` fits it to

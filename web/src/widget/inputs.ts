@@ -32,30 +32,40 @@ export function inlineRecipe(host: Element): string | null {
   return text;
 }
 
-/** Whether `host` has a recipe to read (`value`: its `.recipe` property). */
-export function recipeGiven(host: Element, value: unknown): boolean {
-  return (value !== undefined && value !== null) || inlineRecipe(host) !== null || !!host.getAttribute('recipe')?.trim();
+/** Where a widget's recipe comes from: its text (being read), and where the recipe's own
+ * paths resolve (its file's URL when it came from the `recipe` attribute, else the page). */
+interface RecipeSource {
+  text: Promise<string>;
+  base: string;
 }
 
-/** The recipe's text: the `.recipe` property, an inline `<script type="application/json">`,
- * or the `recipe` attribute's URL (read up to the size limit). */
-export async function readRecipe(host: Element, v: unknown): Promise<string> {
-  if (v !== undefined && v !== null) {
-    let text: string | undefined;
-    try {
-      text = typeof v === 'string' ? v : JSON.stringify(v);
-    } catch (e) {
-      throw new FacewarpError('BAD_RECIPE', `the recipe property cannot be written as JSON (${e instanceof TypeError && /circular/i.test(e.message) ? 'it refers to itself' : 'its toJSON failed'}): give an object of plain values, or JSON text`);
-    }
-    if (typeof text !== 'string') throw new FacewarpError('BAD_RECIPE', `the recipe property is a ${typeof v}, not a recipe object or JSON text`);
-    if (text.length > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
-    return text;
-  }
+/** `host`'s recipe: the `.recipe` property (`value`), else the inline one, else the `recipe`
+ * attribute's URL; null when it has none (yet). Each looked at once. */
+function recipeSource(host: Element, value: unknown): RecipeSource | null {
+  if (value !== undefined && value !== null) return { text: propertyText(value), base: document.baseURI };
   const inline = inlineRecipe(host);
-  if (inline !== null) return inline;
+  if (inline !== null) return { text: Promise.resolve(inline), base: document.baseURI };
   const attr = host.getAttribute('recipe');
-  if (!attr) throw new FacewarpError('BAD_RECIPE', 'no recipe: set the recipe attribute, a child <script type="application/json">, or the recipe property');
+  if (!attr?.trim()) return null;
   const url = safeRecipeUrl(attr, document.baseURI);
+  return { text: fetchRecipe(url), base: url };
+}
+
+/** The `.recipe` property's value as JSON text. */
+async function propertyText(v: unknown): Promise<string> {
+  let text: string | undefined;
+  try {
+    text = typeof v === 'string' ? v : JSON.stringify(v);
+  } catch (e) {
+    throw new FacewarpError('BAD_RECIPE', `the recipe property cannot be written as JSON (${e instanceof TypeError && /circular/i.test(e.message) ? 'it refers to itself' : 'its toJSON failed'}): give an object of plain values, or JSON text`);
+  }
+  if (typeof text !== 'string') throw new FacewarpError('BAD_RECIPE', `the recipe property is a ${typeof v}, not a recipe object or JSON text`);
+  if (text.length > MAX_RECIPE_BYTES) throw new FacewarpError('BAD_RECIPE', 'the recipe is larger than 10 MB');
+  return text;
+}
+
+/** The recipe file at `url`, read up to the size limit. */
+async function fetchRecipe(url: string): Promise<string> {
   let res: Response;
   try {
     res = await fetchWatched(url, 'recipe');
@@ -84,13 +94,6 @@ export async function readRecipe(host: Element, v: unknown): Promise<string> {
   return decodeText(new Uint8Array(await new Blob(parts as BlobPart[]).arrayBuffer()), `the recipe ${short(url)}`);
 }
 
-/** Where the recipe's own paths resolve: its file's URL when it came from the `recipe`
- * attribute, else the page. */
-function recipeBase(host: Element, fromProperty: boolean): string {
-  const attr = host.getAttribute('recipe');
-  return !fromProperty && !inlineRecipe(host) && attr?.trim() ? safeRecipeUrl(attr, document.baseURI) : document.baseURI;
-}
-
 /** Whether the recipe morphs, and its `image.src` (`morph`: its `morph.image.src`), peeked
  * at: the worker validates the recipe. Null where it is not JSON. */
 function pathIn(text: string, morph: boolean): { morphs: boolean; src: unknown } | null {
@@ -103,41 +106,40 @@ function pathIn(text: string, morph: boolean): { morphs: boolean; src: unknown }
 }
 
 /** The photo's URL: the `src` attribute, else the recipe's `image.src` (`text`, the recipe
- * read; `fromProperty`: it is the `.recipe` property's). Null: neither says (waiting). */
-export function photoUrl(host: Element, text: string | null, fromProperty: boolean): string | null {
+ * read, its paths relative to `base`). Null: neither says (waiting). */
+export function photoUrl(host: Element, text: string | null = null, base = document.baseURI): string | null {
   const attr = host.getAttribute('src');
   if (attr?.trim()) return safeImageUrl(attr, document.baseURI);
   const src = text === null ? undefined : pathIn(text, false)?.src;
-  return typeof src === 'string' && src.trim() ? safeImageUrl(src, recipeBase(host, fromProperty)) : null;
+  return typeof src === 'string' && src.trim() ? safeImageUrl(src, base) : null;
 }
 
-/** What `host` is given now: its recipe (being read) and its photo's URL, or null while
- * either is missing (waiting). A `src` given is checked at once; the photo's request need not
- * wait for the recipe then. */
-export async function inputsOf(host: Element, value: unknown): Promise<{ recipe: Promise<string>; photo: string; fromProperty: boolean } | null> {
-  const fromProperty = value !== undefined && value !== null;
-  const src = photoUrl(host, null, fromProperty);
-  if (!recipeGiven(host, value)) return null;
-  const recipe = readRecipe(host, value);
+/** What `host` is given now (`value`: its `.recipe` property): its recipe (being read, its
+ * paths relative to `base`) and its photo's URL, or null while either is missing (waiting).
+ * A `src` given is checked at once; the photo's request need not wait for the recipe then. */
+export async function inputsOf(host: Element, value: unknown): Promise<{ recipe: Promise<string>; photo: string; base: string } | null> {
+  const src = photoUrl(host);
+  const source = recipeSource(host, value);
+  if (!source) return null;
   // (Its failure is the caller's to say, when it reads it: not an unhandled rejection if
   // something else failed first.)
-  recipe.catch(() => {});
-  const photo = src ?? photoUrl(host, await recipe, fromProperty);
-  return photo === null ? null : { recipe, photo, fromProperty };
+  source.text.catch(() => {});
+  const photo = src ?? photoUrl(host, await source.text, source.base);
+  return photo === null ? null : { recipe: source.text, photo, base: source.base };
 }
 
 /**
- * A morph recipe's second photo: the `src2` attribute, else the recipe's `morph.image.src`.
- * Null for a recipe that does not morph.
+ * A morph recipe's second photo: the `src2` attribute, else the recipe's `morph.image.src`
+ * (relative to `base`, as `inputsOf` gave it). Null for a recipe that does not morph.
  */
-export function secondPhotoUrl(host: Element, text: string, fromProperty: boolean): string | null {
+export function secondPhotoUrl(host: Element, text: string, base: string): string | null {
   const found = pathIn(text, true);
   if (!found?.morphs) return null;
   const attr = host.getAttribute('src2');
   if (attr) return safeImageUrl(attr, document.baseURI);
   const { src } = found;
   if (typeof src !== 'string' || !src.trim()) throw new FacewarpError('NO_SECOND_PHOTO', 'the recipe morphs into a second photo and names none: set the src2 attribute, or morph.image.src in the recipe');
-  return safeImageUrl(src, recipeBase(host, fromProperty));
+  return safeImageUrl(src, base);
 }
 
 /**
