@@ -8,7 +8,7 @@ import { codeOf, messageOf } from '../errors.ts';
 import { Player } from '../render/player.ts';
 import type { RecipeSummary } from '../worker/protocol.ts';
 import { filterAttr, methodAttr } from './attributes.ts';
-import { decodeToFit, fetchPhoto, WidgetPhotos } from './fetch.ts';
+import { decodeToFit, fetchPhoto, WidgetPhotos, type FittedPhoto } from './fetch.ts';
 import { inputsOf, photoUrl, secondPhotoUrl, watchInline, whenParsed } from './inputs.ts';
 import { PointDrag } from './drag.ts';
 import { currentEngine, engine, frameShare, register, WidgetSession, withEngine } from './engine.ts';
@@ -246,18 +246,9 @@ export class FaceWarpElement extends FaceWarpProps {
     this.unwait();
     try {
       const eng = engine(this.getAttribute('wasm-url'));
-      // Without a recipe or a photo it waits, showing at most its photo (no message: nothing is
-      // wrong), and looks again once the page is parsed (an inline recipe in parts is whole).
       const given = await inputsOf(this, this.recipeValue);
       if (token !== this.loadToken) return;
-      if (!given) {
-        this.ui.message.hidden = this.ui.frame.hidden = true;
-        this.unwait = whenParsed(() => this.queueLoad());
-        // A photo given without its recipe shows meanwhile, as the poster.
-        const src = photoUrl(this);
-        if (src) await this.planPoster(src, token, eng);
-        return;
-      }
+      if (!given) return await this.wait(token, eng);
       const { recipe: recipeText, photo: srcUrl, base } = given;
       const method = methodAttr(this.getAttribute('method'));
       const filter = filterAttr(this.getAttribute('filter'));
@@ -290,11 +281,27 @@ export class FaceWarpElement extends FaceWarpProps {
 
   /** The photo at `url` decoded once, at the widget's size (its place taken first, from the
    * file's header; not by a widget showing a photo: blank meanwhile), the poster for `token`. */
-  private planPoster(url: string, token: number, eng: ReturnType<typeof engine>) {
+  private planPoster(url: string, token: number, eng: ReturnType<typeof engine>): Promise<FittedPhoto> {
     const replacing = this.summary !== null;
-    const planned = fetchPhoto(url).then(async (file) => ({ file, ...await decodeToFit(file, this.ui.canvas, (shape) => { if (this.showing(token) && !replacing) takePlace(this.ui.canvas, this, shape); }, eng.client) }));
+    const kept = this.waited?.url === url ? this.waited.planned : null;
+    this.waited = null;
+    const planned = kept ?? fetchPhoto(url).then(async (file) => ({ file, ...await decodeToFit(file, this.ui.canvas, (shape) => { if (this.showing(token) && !replacing) takePlace(this.ui.canvas, this, shape); }, eng.client) }));
     planned.then(({ photo, natural }) => { if (this.showing(token)) this.poster(photo, natural); }, () => {});
     return planned;
+  }
+  /** The photo shown while the widget waited for its recipe, taken up by the next load. */
+  private waited: { url: string; planned: Promise<FittedPhoto> } | null = null;
+
+  /** Without a recipe or a photo it waits (inputs.ts): no message (nothing is wrong), a look
+   * again once the page is parsed (an inline recipe in parts is whole then), and a photo given
+   * without its recipe shown as the poster, its fetch kept for the next load (not if it fails). */
+  private async wait(token: number, eng: ReturnType<typeof engine>): Promise<void> {
+    this.ui.message.hidden = this.ui.frame.hidden = true;
+    this.unwait = whenParsed(() => this.queueLoad());
+    const src = photoUrl(this);
+    if (!src) return;
+    const waited = (this.waited = { url: src, planned: this.planPoster(src, token, eng) });
+    await waited.planned.catch((e) => { if (this.waited === waited) this.waited = null; throw e; });
   }
 
   /** The session's frames from now on (a new recipe, or the same at a new size). The canvas
@@ -320,8 +327,7 @@ export class FaceWarpElement extends FaceWarpProps {
       order: r.order,
       once: this.loop ? false : r.loopMode === 'once',
       render: async (k) => {
-        // Whichever worker is the page's now (a new one after a restart).
-        // After this widget's session has reached the worker (again, after a restart).
+        // Whichever worker is the page's now, once this widget's session has reached it.
         await this.link.sent.catch(() => {});
         const f = await withEngine(this.getAttribute('wasm-url'), (c) => c.render({ t: r.times[k] ?? 0 }, false, session));
         return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);

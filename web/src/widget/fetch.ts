@@ -42,6 +42,9 @@ export interface Decoder {
   decode(file: Blob, name: string, maxSide: number): Promise<ImageData>;
 }
 
+/** A photo's file as fetched, decoded at the widget's size (`decodeToFit`), and its size. */
+export type FittedPhoto = { file: PhotoFile; photo: ImageData; natural: Size };
+
 /** A photo's file as fetched, kept while its widget is on the page: decoded again at
  * another size when the widget's size on the screen changes (`size.ts`). */
 export interface PhotoFile {
