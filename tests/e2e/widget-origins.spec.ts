@@ -45,7 +45,22 @@ test.beforeAll(async () => {
   CDN = (await listen(cdn)) + cdnPath;
   const origin = new URL(CDN).origin;
   site = createServer((req, res) => {
-    const q = new URL(req.url!, 'http://x').searchParams;
+    const url = new URL(req.url!, 'http://x');
+    const q = url.searchParams;
+    // A page framing a sandboxed iframe without allow-same-origin (an opaque origin, as
+    // site builders' embed blocks and previews give), and the page inside it: the widget of
+    // the build `?build=` names (face-warp.js or face-warp.single.js) from the CDN.
+    if (url.pathname.endsWith('/sandboxed.html')) {
+      res.writeHead(200, { 'content-type': 'text/html' });
+      res.end(`<!doctype html><meta charset="utf-8"><title>an embed block</title><iframe sandbox="allow-scripts" src="frame.html?build=${q.get('build')}" width="400" height="400"></iframe>`);
+      return;
+    }
+    if (url.pathname.endsWith('/frame.html')) {
+      res.writeHead(200, { 'content-type': 'text/html' });
+      res.end(`<!doctype html><meta charset="utf-8"><script type="module" src="${CDN}${q.get('build')}"></script>
+<face-warp id="w" src="${CDN}astronaut.png" recipe="${CDN}astronaut.recipe.json" autoplay loop></face-warp>`);
+      return;
+    }
     const csp = CSPS[q.get('csp') ?? 'blob'].replaceAll('CDN', origin);
     const wasm = q.get('wasm') ? ` wasm-url="${q.get('wasm')!.replace('CDN/', CDN)}"` : '';
     res.writeHead(200, { 'content-type': 'text/html', 'content-security-policy': csp });
@@ -116,3 +131,28 @@ test('the .wasm sent as a web page by a misconfigured host still loads: its byte
   await expect.poll(() => page.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
   await expect(page.locator('#w').locator('[part=message]')).toBeHidden();
 });
+
+// In a frame whose origin is opaque, a module worker cannot start from a blob: URL (nor
+// from the CDN's URL): the widget starts a classic one that imports the worker's module.
+// Both builds had failed there with WORKER_FAILED and drawn nothing.
+for (const build of ['face-warp.js', 'face-warp.single.js']) {
+  test(`in a sandboxed iframe without allow-same-origin (an opaque origin), the widget (${build}) from a CDN plays`, async ({ page }) => {
+    const problems: string[] = [];
+    page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
+    page.on('pageerror', (e) => problems.push(e.message));
+    await page.goto(`${SITE}sandboxed.html?build=${build}`);
+    const frame = page.frameLocator('iframe');
+    const inner = page.frames().find((f) => f !== page.mainFrame())!;
+    expect(await inner.evaluate(() => self.origin)).toBe('null');
+    await expect.poll(() => inner.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
+    const pixels = () => inner.evaluate(() => {
+      const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+      return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 64 === 0));
+    });
+    const a = await pixels();
+    expect(a.some((v) => v > 0 && v < 255)).toBe(true);
+    await expect.poll(async () => (await pixels()).some((v, i) => v !== a[i]), { timeout: 10_000 }).toBe(true);
+    await expect(frame.locator('#w').locator('[part=message]')).toBeHidden();
+    expect(problems).toEqual([]);
+  });
+}
