@@ -125,11 +125,16 @@ test('an interactive widget shown small: its points sit on the face and a drag m
   await open(page, `<face-warp id="w" ${SAMPLE} style="width:200px" interactive></face-warp>`);
   expect((await sizes(page)).w.frames).toEqual([200, 200]);
   const box = (await page.locator('#w').boundingBox())!;
-  // The lower lip centre: its point where the expression puts it, (220, 158) of 512.
+  // The chin: its point where the expression puts it, (220, 182) of 512.
   const at = (x: number, y: number) => [box.x + ((x + 0.5) / 512) * box.width, box.y + ((y + 0.5) / 512) * box.height];
-  await page.mouse.move(at(220, 158)[0], at(220, 158)[1]);
+  await page.mouse.move(at(220, 182)[0], at(220, 182)[1]);
   const dots = await page.evaluate(() => [...document.getElementById('w')!.shadowRoot!.querySelector('[part=handles]')!.children].map((d) => [parseFloat((d as HTMLElement).style.left), parseFloat((d as HTMLElement).style.top)]));
-  expect(dots.some(([x, y]) => Math.abs(x - (220.5 / 512) * 100) < 0.5 && Math.abs(y - (158.5 / 512) * 100) < 0.5)).toBe(true);
+  expect(dots.some(([x, y]) => Math.abs(x - (220.5 / 512) * 100) < 0.5 && Math.abs(y - (182.5 / 512) * 100) < 0.5)).toBe(true);
+  // Shown this small, only the points with room for their dots are offered: no dot on
+  // another (6 px dots: centres 12 px apart or more), so the face shows between them.
+  const css = dots.map(([l, t]) => [(l / 100) * box.width, (t / 100) * box.height]);
+  for (const a of css) for (const b of css) if (a !== b) expect(Math.hypot(a[0] - b[0], a[1] - b[1])).toBeGreaterThanOrEqual(12 - 0.5);
+  expect(dots.length).toBeGreaterThanOrEqual(4);
   const grey = () => page.evaluate(() => {
     const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
     const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
@@ -143,19 +148,19 @@ test('an interactive widget shown small: its points sit on the face and a drag m
     await page.mouse.up();
     await page.waitForTimeout(500);
   };
-  // A first drag shows the dragged pose (the expression, the lip a little lower); a second
-  // moves the lip on: what it changes is the mouth's, nothing else.
-  await drag(158, 6);
+  // A first drag shows the dragged pose (the expression, the chin a little lower); a second
+  // moves the chin on: what it changes is the chin's, nothing else.
+  await drag(182, 6);
   const before = await grey();
-  await drag(164, 12);
+  await drag(188, 12);
   const after = await grey();
-  // What changed is around the mouth (within 40 px of 512 of the lip), not far from it.
+  // What changed is around the chin (within 40 px of 512 of it), not far from it.
   let near = 0;
   let far = 0;
   for (let i = 0; i < after.length; i++) {
     if (Math.abs(after[i] - before[i]) < 30) continue;
     const [x, y] = [((i % 200) + 0.5) * (512 / 200), (Math.floor(i / 200) + 0.5) * (512 / 200)];
-    if (Math.hypot(x - 220, y - 168) < 40) near++;
+    if (Math.hypot(x - 220, y - 192) < 40) near++;
     else far++;
   }
   expect(near).toBeGreaterThan(10);
@@ -184,9 +189,9 @@ test('a pose a visitor dragged to stays on the screen when the page then resizes
   // dots hid the whole face), back to 10 px at 400.
   const dot = () => page.evaluate(() => getComputedStyle(document.getElementById('w')!.shadowRoot!.querySelector('[part=handle]')!).width);
   expect(await dot()).toBe('6px');
-  // The lower lip dragged down by 40 px of 512.
+  // The chin dragged down by 40 px of 512.
   const box = (await page.locator('#w').boundingBox())!;
-  const [x, y] = [box.x + (220.5 / 512) * box.width, box.y + (158.5 / 512) * box.height];
+  const [x, y] = [box.x + (220.5 / 512) * box.width, box.y + (182.5 / 512) * box.height];
   await page.mouse.move(x, y);
   await page.mouse.down();
   await page.mouse.move(x, y + (40 / 512) * box.height, { steps: 8 });
@@ -199,14 +204,14 @@ test('a pose a visitor dragged to stays on the screen when the page then resizes
   await page.waitForTimeout(500);
   const after = (await canvas(400))!;
   expect(await dot()).toBe('10px');
-  // Around the mouth (within 30 px of 512 of the lip's new place), the 400 px frame is the
+  // Around the chin (within 30 px of 512 of its new place), the 400 px frame is the
   // dragged pose's, not the recipe's frame the widget showed before the drag.
   const near = (a: number[], b: number[]) => {
     let s = 0;
     let n = 0;
     for (let i = 0; i < a.length; i++) {
       const [px, py] = [((i % 100) + 0.5) * 5.12, (Math.floor(i / 100) + 0.5) * 5.12];
-      if (Math.hypot(px - 220, py - 180) > 30) continue;
+      if (Math.hypot(px - 220, py - 204) > 30) continue;
       s += Math.abs(a[i] - b[i]);
       n++;
     }
@@ -214,13 +219,13 @@ test('a pose a visitor dragged to stays on the screen when the page then resizes
   };
   expect(near(dragged, recipeFrame)).toBeGreaterThan(20);
   expect(near(after, dragged)).toBeLessThan(near(after, recipeFrame) / 3);
-  // Its points where the visitor left them, in % of the frame.
+  // Its points where the visitor left them, in % of the frame: the dragged chin's among
+  // them (at 400 px there is room for more dots than at 200; each shown at 200 still is).
   const nowDots = await dots();
-  expect(nowDots.length).toBe(draggedDots.length);
-  nowDots.forEach(([l, t], i) => {
-    expect(Math.abs(l - draggedDots[i][0])).toBeLessThan(0.3);
-    expect(Math.abs(t - draggedDots[i][1])).toBeLessThan(0.3);
-  });
+  expect(nowDots.length).toBeGreaterThanOrEqual(draggedDots.length);
+  const chin = draggedDots.find(([l, t]) => Math.abs(l - (220.5 / 512) * 100) < 0.5 && Math.abs(t - (222.5 / 512) * 100) < 0.5);
+  expect(chin).toBeDefined();
+  for (const [l, t] of draggedDots) expect(nowDots.some(([l2, t2]) => Math.abs(l - l2) < 0.3 && Math.abs(t - t2) < 0.3)).toBe(true);
 });
 
 test('a morph shown small: both photos drawn at its size, the last frame the second photo', async ({ page }) => {

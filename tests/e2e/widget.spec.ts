@@ -213,9 +213,22 @@ test('an interactive widget shows the points a visitor can drag when hovered (no
   await page.locator('#hover').hover();
   await expect.poll(async () => (await shown()).opacity).toBe(1);
   const { dots } = await shown();
-  // The sample moves 21 of its 37 anchors; the lower lip centre (220, 158 of 512) is one.
-  expect(dots.length).toBe(21);
-  expect(dots.some(([x, y]) => Math.abs(x - (220.5 / 512) * 100) < 0.5 && Math.abs(y - (158.5 / 512) * 100) < 0.5)).toBe(true);
+  // The sample moves 21 of its 37 anchors: each dot sits on one of them as the recipe's
+  // last pose puts it, no dot covers another (at 420 px wide, 10 px dots and their rims:
+  // centres 16 px apart or more), and every moving anchor has a dot on it or beside it.
+  const recipe = JSON.parse(await page.locator('#hover script[type="application/json"]').textContent() ?? '');
+  const pose: Array<[number, number]> = recipe.keyframes[1].positions;
+  const moving = pose.map((p, i) => i).filter((i) => Math.hypot(pose[i][0] - recipe.anchors[i].x, pose[i][1] - recipe.anchors[i].y) >= 0.25);
+  expect(moving.length).toBe(21);
+  const width = await page.locator('#hover').evaluate((w) => w.getBoundingClientRect().width);
+  const px = ([l, t]: number[]) => [(l / 100) * width, (t / 100) * width];
+  const at = (i: number) => [((pose[i][0] + 0.5) / 512) * width, ((pose[i][1] + 0.5) / 512) * width];
+  for (const d of dots) expect(moving.some((i) => Math.hypot(at(i)[0] - px(d)[0], at(i)[1] - px(d)[1]) < 0.5)).toBe(true);
+  for (const a of dots) for (const b of dots) if (a !== b) expect(Math.hypot(px(a)[0] - px(b)[0], px(a)[1] - px(b)[1])).toBeGreaterThanOrEqual(16 - 0.5);
+  for (const i of moving) expect(dots.some((d) => Math.hypot(at(i)[0] - px(d)[0], at(i)[1] - px(d)[1]) < 16)).toBe(true);
+  // The mouth's corners and the lower lip's centre are among them at this size.
+  for (const i of [14, 18, 20]) expect(dots.some((d) => Math.hypot(at(i)[0] - px(d)[0], at(i)[1] - px(d)[1]) < 0.5)).toBe(true);
+  expect(dots.length).toBeLessThan(21);
   // The auto-playing widget is not interactive: no points.
   expect(await page.evaluate(() => document.getElementById('auto')!.shadowRoot!.querySelector<HTMLElement>('[part=handles]')!.hidden)).toBe(true);
 });

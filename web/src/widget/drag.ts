@@ -12,6 +12,8 @@ export interface DragHost {
   pose(): Float64Array | null;
   /** The anchors that move in the animation: the only ones a visitor may drag. */
   moving(): readonly number[];
+  /** How far each of `moving()` travels at most (recipe pixels). */
+  travel(): readonly number[];
   /** A drag began: stop playing. */
   pause(): void;
   /** Whether a dragged pose can be drawn now (the page's engine has started). */
@@ -20,7 +22,29 @@ export interface DragHost {
   draw(positions: Float64Array): void;
 }
 
+/**
+ * The points to show, and to offer to drag, on a frame shown at `scale` screen px per frame
+ * px: of `moving`, those that travel furthest first (`travel`, parallel to it), each kept
+ * if its centre lies at least `gap` screen px from every point kept before it, so no dot
+ * covers another (at 200 px wide, the sample's 19 dots had covered its whole face; a dot
+ * under another could not be grabbed). All of them where the face is shown large enough.
+ * Positions: `pose` (frame px). Returned in `moving`'s order.
+ */
+export function spacedPoints(pose: ArrayLike<number>, moving: readonly number[], travel: readonly number[], scale: number, gap: number): number[] {
+  const first = moving.map((i, n) => ({ i, far: travel[n] ?? 0 })).sort((a, b) => b.far - a.far || a.i - b.i);
+  const kept: number[] = [];
+  const at = (i: number) => [pose[2 * i] * scale, pose[2 * i + 1] * scale];
+  for (const { i } of first) {
+    const [x, y] = at(i);
+    if (kept.every((j) => Math.hypot(at(j)[0] - x, at(j)[1] - y) >= gap)) kept.push(i);
+  }
+  return moving.filter((i) => kept.includes(i));
+}
+
 export class PointDrag {
+  /** The points shown and offered (`spacedPoints`), for the recipe's pose at the size last
+   * laid out: the same through a drag and after it. */
+  private shown: number[] = [];
   /** The pose as the visitor left it (null: the recipe's). */
   private dragPose: Float64Array | null = null;
   private dragging: { id: number; startX: number; startY: number; origin: [number, number] } | null = null;
@@ -41,6 +65,7 @@ export class PointDrag {
   /** A new recipe: its own pose from now on. */
   reset(): void {
     this.dragPose = null;
+    this.shown = [];
   }
 
   /** The pose as the visitor left it (null: not dragged since the recipe came). */
@@ -74,15 +99,21 @@ export class PointDrag {
   /** Dots where the draggable points are (in % of the frame, so they follow its size). */
   layout(): void {
     const { canvas, handles } = this.host;
-    const pose = this.dragPose ?? this.host.pose();
-    const moving = this.host.moving();
+    const recipePose = this.host.pose();
+    const pose = this.dragPose ?? recipePose;
     handles.hidden = !this.host.interactive() || !pose;
     canvas.tabIndex = this.host.interactive() ? 0 : -1;
-    if (!pose) return;
-    // Dots no larger than the face can take: 10 px from 360 px wide, 5 px at 180 and below
-    // (at 200 px, 10 px dots covered the whole face). Not measured during a drag (each move
-    // would lay the page out again).
-    if (!this.dragging) handles.style.setProperty('--handle-size', `${Math.round(Math.min(10, Math.max(5, canvas.getBoundingClientRect().width / 36)))}px`);
+    if (!pose || !recipePose) return;
+    // Dots no larger than the face can take: 10 px from 360 px wide, 5 px at 180 and below,
+    // and no two overlapping (a dot is its size, 1.5 px of border each side and 1 px of
+    // halo). Not measured during a drag (each move would lay the page out again).
+    if (!this.dragging) {
+      const shownWidth = canvas.getBoundingClientRect().width;
+      const size = Math.round(Math.min(10, Math.max(5, shownWidth / 36)));
+      handles.style.setProperty('--handle-size', `${size}px`);
+      this.shown = spacedPoints(recipePose, this.host.moving(), this.host.travel(), shownWidth / Math.max(1, canvas.width), size + 6);
+    }
+    const moving = this.shown;
     while (handles.children.length > moving.length) handles.lastElementChild!.remove();
     while (handles.children.length < moving.length) {
       const dot = document.createElement('span');
@@ -105,8 +136,9 @@ export class PointDrag {
     const pose = this.dragPose ?? recipePose;
     let best = -1;
     let bestD = (24 * canvas.width) / Math.max(1, canvas.getBoundingClientRect().width);
-    // Only the points that move in the animation can be dragged: those the dots show.
-    for (const i of this.host.moving()) {
+    // Only the points the dots show can be dragged (those that move in the animation, as
+    // many as the size shown has room for).
+    for (const i of this.shown) {
       const d = Math.hypot(pose[2 * i] - x, pose[2 * i + 1] - y);
       if (d < bestD) {
         bestD = d;

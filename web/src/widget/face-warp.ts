@@ -25,7 +25,6 @@ export class FaceWarpElement extends FaceWarpProps {
 
   /** Its shadow root's parts (style.ts). */
   private readonly ui = shadowParts(this.attachShadow({ mode: 'open' }));
-  private moving: number[] = [];
   private summary: RecipeSummary | null = null;
   private recipeValue: unknown = undefined;
   private player: Player;
@@ -88,7 +87,8 @@ export class FaceWarpElement extends FaceWarpProps {
       handles: this.ui.handles,
       interactive: () => this.interactive,
       pose: () => this.pose,
-      moving: () => this.moving,
+      moving: () => this.summary?.moving ?? [],
+      travel: () => this.summary?.travel ?? [],
       pause: () => this.player.pause(),
       canDraw: () => currentEngine() !== null,
       draw: (positions) => this.drawPose(positions),
@@ -318,7 +318,6 @@ export class FaceWarpElement extends FaceWarpProps {
     }
     this.pose = r.pose;
     this.drag.reset();
-    this.moving = r.moving;
     this.drag.layout();
     const session = this.link.id;
     this.player.setSource({

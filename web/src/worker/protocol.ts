@@ -60,6 +60,9 @@ export interface RecipeSummary {
   pose: Float64Array;
   /** The anchors that move in the animation (those a visitor may drag). */
   moving: number[];
+  /** How far each of `moving` travels at most in the animation (recipe pixels): which of
+   * them a widget shown too small for all its points offers first. */
+  travel: number[];
 }
 
 export interface MeshInfo {

@@ -116,22 +116,27 @@ function meshOf(w: Warper): MeshInfo {
 
 /** The anchors that move in recipe `r`: any keyframe takes them a quarter pixel or more from
  * their source, in the recipe's own pixels (read before it is scaled to a photo, so a widget
- * shown small offers the same points to drag as one shown large). */
-function movingOf(r: Recipe): number[] {
+ * shown small offers the same points to drag as one shown large), with how far each goes
+ * at most. */
+function movingOf(r: Recipe): Pick<RecipeSummary, 'moving' | 'travel'> {
   const src = r.sources();
-  const moving = new Set<number>();
+  const far = new Map<number, number>();
   for (let k = 0; k < r.keyframeCount; k++) {
     const p = r.keyframePositions(k) ?? src;
-    for (let i = 0; i < src.length / 2; i++) if (Math.hypot(p[2 * i] - src[2 * i], p[2 * i + 1] - src[2 * i + 1]) >= 0.25) moving.add(i);
+    for (let i = 0; i < src.length / 2; i++) {
+      const d = Math.hypot(p[2 * i] - src[2 * i], p[2 * i + 1] - src[2 * i + 1]);
+      if (d >= 0.25) far.set(i, Math.max(d, far.get(i) ?? 0));
+    }
   }
-  return [...moving].sort((a, b) => a - b);
+  const moving = [...far.keys()].sort((a, b) => a - b);
+  return { moving, travel: moving.map((i) => far.get(i)!) };
 }
 
 function summaryOf(r: Recipe, moving = movingOf(r)): RecipeSummary {
   return {
     width: r.width, height: r.height, name: r.name ?? null, frameCount: r.frameCount, fps: r.fps,
     loopMode: r.loopMode as RecipeSummary['loopMode'], order: Array.from(r.playbackOrder()),
-    times: Array.from(r.frameTimes()), pose: r.positionsAt(1), moving,
+    times: Array.from(r.frameTimes()), pose: r.positionsAt(1), ...moving,
   };
 }
 
