@@ -167,6 +167,64 @@ test('an interactive widget shown small: its points sit on the face and a drag m
   expect(far).toBe(0);
 });
 
+test('an interactive widget from the keyboard: Tab reaches its points by name, the arrows move one and the face with it, Escape puts it back', async ({ page }) => {
+  await page.setViewportSize({ width: 800, height: 600 });
+  await open(page, `<button id="before">before</button><face-warp id="w" ${SAMPLE} style="width:400px" interactive></face-warp>`);
+  const frame = () => page.evaluate(() => {
+    const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
+    const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    return Array.from({ length: d.length / 4 }, (_, i) => d[4 * i] + d[4 * i + 1] + d[4 * i + 2]);
+  });
+  const focused = () => page.evaluate(() => {
+    const a = document.getElementById('w')!.shadowRoot!.activeElement as HTMLElement | null;
+    return a?.getAttribute('part') === 'handle' ? { label: a.getAttribute('aria-label')!, left: parseFloat(a.style.left), top: parseFloat(a.style.top) } : null;
+  });
+  await page.locator('#before').focus();
+  // Tab: the canvas, then the points, each named by its recipe label.
+  const names: string[] = [];
+  for (let k = 0; k < 12 && !names.some((n) => n.startsWith('chin')); k++) {
+    await page.keyboard.press('Tab');
+    const f = await focused();
+    if (f) names.push(f.label);
+  }
+  expect(names.length).toBeGreaterThan(1);
+  expect(names.every((n) => /: the arrow keys move it/.test(n))).toBe(true);
+  expect(names.some((n) => n.startsWith('mouth left corner'))).toBe(true);
+  // The dots show while one has the focus.
+  await expect.poll(() => page.evaluate(() => Number(getComputedStyle(document.getElementById('w')!.shadowRoot!.querySelector('[part=handles]')!).opacity))).toBe(1);
+  const chin = (await focused())!;
+  expect(chin.label.startsWith('chin')).toBe(true);
+  // Let the animation reach its last pose and stop there (the pose the points start from).
+  await page.evaluate(() => { const w = document.getElementById('w') as unknown as { pause(): void; currentFrame: number; frameCount: number }; w.pause(); w.currentFrame = w.frameCount - 1; });
+  await page.waitForTimeout(400);
+  const still = await frame();
+  // Shift+ArrowDown three times: 30 screen px at 400 px wide, 38 px of the 512 photo.
+  for (let k = 0; k < 3; k++) await page.keyboard.press('Shift+ArrowDown');
+  await page.waitForTimeout(500);
+  const moved = (await focused())!;
+  expect(moved.left).toBeCloseTo(chin.left, 3);
+  expect(moved.top - chin.top).toBeCloseTo((30 / 400) * 100, 1);
+  const after = await frame();
+  let near = 0;
+  let far = 0;
+  // (The frames' side, in device pixels, square as the photo is.)
+  const side = Math.sqrt(after.length);
+  for (let i = 0; i < after.length; i++) {
+    if (Math.abs(after[i] - still[i]) < 30) continue;
+    const [x, y] = [((i % side) + 0.5) * (512 / side), (Math.floor(i / side) + 0.5) * (512 / side)];
+    if (Math.hypot(x - 220, y - 200) < 60) near++;
+    else far++;
+  }
+  expect(near).toBeGreaterThan(100);
+  expect(far).toBe(0);
+  // Escape: the chin where the recipe has it, the frame the recipe's again.
+  await page.keyboard.press('Escape');
+  await page.waitForTimeout(500);
+  expect((await focused())!.top).toBeCloseTo(chin.top, 3);
+  const back = await frame();
+  expect(back.filter((v, i) => Math.abs(v - still[i]) >= 30).length).toBe(0);
+});
+
 test('a pose a visitor dragged to stays on the screen when the page then resizes the widget: drawn again at the new size', async ({ page }) => {
   await page.setViewportSize({ width: 800, height: 600 });
   await open(page, `<face-warp id="w" ${SAMPLE} style="width:200px" interactive></face-warp>`);

@@ -267,6 +267,10 @@ impl Recipe {
     pub fn sources(&self) -> Vec<f64> {
         flatten(&self.inner.sources())
     }
+    /// Each anchor's label, "" where the recipe gives none (what a widget names its points by).
+    pub fn labels(&self) -> Vec<String> {
+        self.inner.anchors.iter().map(|a| a.label.clone().unwrap_or_default()).collect()
+    }
     /// Per-anchor sigma, NaN where the recipe gives none.
     pub fn sigmas(&self) -> Vec<f64> {
         self.inner.sigmas().iter().map(|s| s.unwrap_or(f64::NAN)).collect()

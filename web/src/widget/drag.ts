@@ -14,6 +14,8 @@ export interface DragHost {
   moving(): readonly number[];
   /** How far each of `moving()` travels at most (recipe pixels). */
   travel(): readonly number[];
+  /** Anchor `i`'s label from the recipe ("" or undefined where it has none). */
+  label(i: number): string | undefined;
   /** A drag began: stop playing. */
   pause(): void;
   /** Whether a dragged pose can be drawn now (the page's engine has started). */
@@ -55,6 +57,7 @@ export class PointDrag {
     c.addEventListener('pointermove', (e) => this.move(e));
     c.addEventListener('pointerup', () => this.end());
     c.addEventListener('pointercancel', () => this.end());
+    host.handles.addEventListener('keydown', (e) => this.key(e));
   }
 
   /** Whether a point is being dragged now. */
@@ -116,16 +119,49 @@ export class PointDrag {
     const moving = this.shown;
     while (handles.children.length > moving.length) handles.lastElementChild!.remove();
     while (handles.children.length < moving.length) {
-      const dot = document.createElement('span');
+      // A button, so the keyboard reaches each point (`key`); the pointer's drag is the
+      // canvas's (the dots let it through).
+      const dot = document.createElement('button');
+      dot.type = 'button';
       dot.setAttribute('part', 'handle');
       handles.append(dot);
     }
     moving.forEach((i, n) => {
       const dot = handles.children[n] as HTMLElement;
+      if (dot.dataset.point !== String(i)) {
+        dot.dataset.point = String(i);
+        dot.setAttribute('aria-label', `${this.host.label(i) || `point ${i + 1}`}: the arrow keys move it (with Shift, further); Escape puts it back`);
+      }
       dot.style.left = `${((pose[2 * i] + 0.5) / canvas.width) * 100}%`;
       dot.style.top = `${((pose[2 * i + 1] + 0.5) / canvas.height) * 100}%`;
       dot.classList.toggle('active', this.dragging?.id === i);
     });
+  }
+
+  /** A key on a focused dot: the arrows move its point a screen pixel (Shift: ten), drawn
+   * as a drag's moves are; Escape puts it back where the recipe has it. */
+  private key(e: KeyboardEvent): void {
+    const dot = (e.target as HTMLElement).closest<HTMLElement>('[part=handle]');
+    const recipePose = this.host.pose();
+    const step = ({ ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] } as Record<string, [number, number]>)[e.key];
+    if (!dot || !recipePose || !this.host.interactive() || !this.host.canDraw() || (!step && e.key !== 'Escape')) return;
+    const i = Number(dot.dataset.point);
+    const pose = this.dragPose ?? new Float64Array(recipePose);
+    const { canvas } = this.host;
+    if (step) {
+      const px = ((e.shiftKey ? 10 : 1) * canvas.width) / Math.max(1, canvas.getBoundingClientRect().width);
+      pose[2 * i] = Math.min(canvas.width - 1, Math.max(0, pose[2 * i] + step[0] * px));
+      pose[2 * i + 1] = Math.min(canvas.height - 1, Math.max(0, pose[2 * i + 1] + step[1] * px));
+    } else if (pose[2 * i] === recipePose[2 * i] && pose[2 * i + 1] === recipePose[2 * i + 1]) {
+      return;
+    } else {
+      pose.set(recipePose.subarray(2 * i, 2 * i + 2), 2 * i);
+    }
+    e.preventDefault();
+    this.host.pause();
+    this.dragPose = pose;
+    this.layout();
+    this.host.draw(new Float64Array(pose));
   }
 
   private start(e: PointerEvent): void {

@@ -89,6 +89,7 @@ export class FaceWarpElement extends FaceWarpProps {
       pose: () => this.pose,
       moving: () => this.summary?.moving ?? [],
       travel: () => this.summary?.travel ?? [],
+      label: (i) => this.summary?.labels[i],
       pause: () => this.player.pause(),
       canDraw: () => currentEngine() !== null,
       draw: (positions) => this.drawPose(positions),

@@ -63,6 +63,8 @@ export interface RecipeSummary {
   /** How far each of `moving` travels at most in the animation (recipe pixels): which of
    * them a widget shown too small for all its points offers first. */
   travel: number[];
+  /** Every anchor's label ("" where it has none): what a widget names its points by. */
+  labels: string[];
 }
 
 export interface MeshInfo {

@@ -136,7 +136,7 @@ function summaryOf(r: Recipe, moving = movingOf(r)): RecipeSummary {
   return {
     width: r.width, height: r.height, name: r.name ?? null, frameCount: r.frameCount, fps: r.fps,
     loopMode: r.loopMode as RecipeSummary['loopMode'], order: Array.from(r.playbackOrder()),
-    times: Array.from(r.frameTimes()), pose: r.positionsAt(1), ...moving,
+    times: Array.from(r.frameTimes()), pose: r.positionsAt(1), ...moving, labels: r.labels(),
   };
 }
 
