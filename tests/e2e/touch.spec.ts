@@ -1,6 +1,7 @@
 // A finger on a phone-sized screen: dragging an anchor in the editor moves it with the
 // finger (the page does not scroll instead), Undo brings it back; an interactive widget
-// follows a finger too; two fingers pinch the view larger. Touches go through Chromium's
+// follows a finger too, and a finger swiping over a widget elsewhere scrolls the page; two
+// fingers pinch the view larger. Touches go through Chromium's
 // own touch input (CDP), as a touchscreen sends them, not synthetic pointer events.
 import { expect, test, type BrowserContext, type Page } from '@playwright/test';
 import { openApp } from './helpers.ts';
@@ -66,6 +67,33 @@ test('an interactive widget follows a finger, and the host page does not scroll'
   await fingerDrag(context, page, box.x + (220.5 / 512) * box.width, box.y + (158.5 / 512) * box.height, 0, 20, 6);
   await expect.poll(async () => (await pixels()).some((v, i) => v !== shown[i]), { timeout: 10_000 }).toBe(true);
   expect(await page.evaluate(() => scrollY)).toBe(scrolled);
+});
+
+test('a finger swiping over a widget scrolls the page: a playing widget, and an interactive one away from its points (which it shows without a hover)', async ({ page, context }) => {
+  // An article on a phone with two full-width widgets in it (a widget had taken every
+  // touch: swiping over its photo did not scroll the page).
+  await page.route('http://127.0.0.1:4174/article.html', (route) => route.fulfill({
+    contentType: 'text/html',
+    body: `<!doctype html><meta charset="utf-8"><meta name="viewport" content="width=device-width"><body style="margin:0">
+<script type="module" src="/widget/face-warp.js"></script><p style="height:300px">An article.</p>
+<face-warp id="plain" src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json" autoplay loop></face-warp><p style="height:300px">More.</p>
+<face-warp id="inter" src="/samples/astronaut.png" recipe="/samples/astronaut.recipe.json" interactive></face-warp><p style="height:2000px">The end.</p>`,
+  }));
+  await page.goto('http://127.0.0.1:4174/article.html');
+  await expect.poll(() => page.evaluate(() => [...document.querySelectorAll('face-warp')].every((w) => (w as unknown as { frameCount: number }).frameCount > 1)), { timeout: 30_000 }).toBe(true);
+  // No hover on a touch screen: the interactive widget shows its points without one.
+  const handles = (id: string) => page.evaluate((id) => { const h = document.getElementById(id)!.shadowRoot!.querySelector<HTMLElement>('[part=handles]')!; return h.hidden ? 'hidden' : getComputedStyle(h).opacity; }, id);
+  await expect.poll(() => handles('inter')).toBe('1');
+  expect(await handles('plain')).toBe('hidden');
+  for (const id of ['plain', 'inter']) {
+    await page.evaluate((id) => document.getElementById(id)!.scrollIntoView({ block: 'center' }), id);
+    await page.waitForTimeout(200);
+    const box = (await page.locator(`#${id}`).boundingBox())!;
+    const scrolled = await page.evaluate(() => scrollY);
+    // Up over the suit, well away from the face's points.
+    await fingerDrag(context, page, box.x + box.width * 0.3, box.y + box.height * 0.85, 0, -200, 20);
+    await expect.poll(() => page.evaluate(() => scrollY), { message: id }).toBeGreaterThan(scrolled + 100);
+  }
 });
 
 test('two fingers pinch the photo larger, anchors and all, and move no anchor', async ({ page, context }) => {

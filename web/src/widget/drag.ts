@@ -57,6 +57,10 @@ export class PointDrag {
     c.addEventListener('pointermove', (e) => this.move(e));
     c.addEventListener('pointerup', () => this.end());
     c.addEventListener('pointercancel', () => this.end());
+    // The dots take a press too (each with a finger-sized rim): a touch drags a point only
+    // there, and scrolls the page anywhere else on the photo (`touch-action`, style.ts).
+    // Once pressed, the canvas holds the pointer, so its moves and release come there.
+    host.handles.addEventListener('pointerdown', (e) => this.start(e));
     host.handles.addEventListener('keydown', (e) => this.key(e));
   }
 
@@ -167,6 +171,8 @@ export class PointDrag {
   private start(e: PointerEvent): void {
     const recipePose = this.host.pose();
     if (!this.host.interactive() || !recipePose) return;
+    // A finger on the photo away from the dots is the page's: it scrolls.
+    if (e.pointerType === 'touch' && !(e.target as Element).closest?.('[part=handle]')) return;
     const { canvas } = this.host;
     const [x, y] = this.toImage(e);
     const pose = this.dragPose ?? recipePose;

@@ -10,7 +10,7 @@ export const css = `
 :host { display: inline-block; position: relative; max-width: 100%; line-height: 0; contain: content; }
 :host([hidden]) { display: none; }
 [part=frame] { position: relative; width: 100%; }
-canvas { display: block; width: 100%; min-width: 100%; max-width: 100%; height: auto; border-radius: inherit; touch-action: none; }
+canvas { display: block; width: 100%; min-width: 100%; max-width: 100%; height: auto; border-radius: inherit; touch-action: pan-x pan-y pinch-zoom; user-select: none; -webkit-user-select: none; -webkit-touch-callout: none; }
 :host([interactive]) canvas { cursor: grab; }
 [part=message] { line-height: 1.35; font: 13px/1.35 system-ui, sans-serif; color: #7f1d1d; background: #fee2e2; border: 1px solid #fca5a5; padding: 0.6em 0.8em; border-radius: 6px; min-width: 12em; }
 [part=controls] { position: absolute; left: 0; right: 0; bottom: 0; display: flex; gap: 6px; align-items: center; padding: 6px; background: linear-gradient(transparent, var(--face-warp-controls-shade, rgb(0 0 0 / 0.45))); line-height: 1; }
@@ -18,9 +18,11 @@ canvas { display: block; width: 100%; min-width: 100%; max-width: 100%; height: 
 [part=scrubber] { flex: 1; min-width: 0; accent-color: var(--face-warp-accent, auto); }
 [part=handles] { position: absolute; inset: 0; pointer-events: none; opacity: 0; transition: opacity 0.15s; }
 :host([interactive]:hover) [part=handles], :host([interactive]:focus-within) [part=handles], [part=handles].dragging { opacity: 1; }
+/* No hover on a touch screen: an interactive widget shows where a finger may drag. */
+@media (hover: none) { :host([interactive]) [part=handles] { opacity: 1; } }
 [part=handle] { position: absolute; width: var(--handle-size, 10px); height: var(--handle-size, 10px); margin: calc(var(--handle-size, 10px) / -2 - 1.5px) 0 0 calc(var(--handle-size, 10px) / -2 - 1.5px); border-radius: 50%; background: rgb(250 204 21 / 0.9); border: 1.5px solid #111; box-shadow: 0 0 0 1px rgb(255 255 255 / 0.6); }
 [part=handle].active { background: var(--face-warp-accent, #f97316); }
-[part=handle] { padding: 0; font: inherit; } [part=handle]:focus-visible { outline: 2px solid var(--face-warp-accent, #2563eb); outline-offset: 2px; }
+[part=handle] { padding: 0; font: inherit; pointer-events: auto; touch-action: none; } [part=handle]::before { content: ''; position: absolute; inset: -9px; border-radius: 50%; } [part=handle]:focus-visible { outline: 2px solid var(--face-warp-accent, #2563eb); outline-offset: 2px; }
 [hidden] { display: none !important; }
 `;
 
