@@ -302,6 +302,43 @@ test('a face that fills the frame, its chin and hair cut by the edges, is found 
   expect(said.some((t) => t.includes('with a margin around the photo'))).toBe(true);
 });
 
+test('a face the photo’s edge cuts through (its top through the eyes, its side through the nose): its anchors sit on it, and the expressions apply', async ({ page }) => {
+  // The sample cropped two ways. Before, the first crop's every expression failed (“landmark
+  // 36 is missing”: the face was measured by its eyes only) and the second one's anchors all
+  // landed on its one eye (the detector's box there was not a face; the landmark net's fit
+  // collapsed into a quarter of it).
+  const lm: [number, number][] = JSON.parse(readFileSync(fixture('astronaut-landmarks.json'), 'utf8'));
+  const iod = Math.hypot(lm[42][0] - lm[39][0], lm[42][1] - lm[39][1]) * 1.6;
+  const src = PNG.sync.read(readFileSync(fixture('astronaut.png')));
+  const cropOf = (x0: number, y0: number, w: number, h: number) => {
+    const crop = new PNG({ width: w, height: h });
+    for (let y = 0; y < h; y++) src.data.copy(crop.data, y * w * 4, ((y + y0) * 512 + x0) * 4, ((y + y0) * 512 + x0 + w) * 4);
+    return PNG.sync.write(crop);
+  };
+  for (const [name, x0, y0] of [['through-the-eyes.png', 130, 100], ['through-the-nose.png', 222, 40]] as const) {
+    await openApp(page, { fresh: true });
+    await page.getByRole('button', { name: 'Pause' }).click();
+    await page.getByLabel('Upload photo').setInputFiles({ name, mimeType: 'image/png', buffer: cropOf(x0, y0, 290, 290) });
+    await expect(page.locator('#notice')).toContainText('on landmarks', { timeout: 60_000 });
+    const r = await exportRecipe(page);
+    const placed = byLandmark(r, 0);
+    // Most of the face is still there, and each anchor on a landmark sits where Find face
+    // puts that landmark on the whole photo (a fifth of the eye distance or less).
+    expect(placed.size, name).toBeGreaterThan(20);
+    for (const [k, [x, y]] of placed) expect(Math.hypot(x + x0 - lm[k][0], y + y0 - lm[k][1]) / iod, `${name}: landmark ${k}`).toBeLessThan(0.2);
+    // Happy applies: no error, the chip's thumbnail is this face, the mouth corners rise.
+    const chip = page.locator('.chip[data-expression="happy"]');
+    await expect.poll(() => chip.locator('canvas').evaluate((c: HTMLCanvasElement) => Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data).some((v, i) => i % 4 === 0 && v > 0)), { timeout: 15_000 }).toBe(true);
+    await chip.click();
+    await expect(page.getByRole('button', { name: 'Keyframe 2: happy' })).toBeVisible();
+    await expect(page.getByRole('alert')).toBeHidden();
+    const happy = byLandmark(await exportRecipe(page), 1);
+    const corners = [48, 54].filter((k) => placed.has(k));
+    expect(corners.length, name).toBeGreaterThan(0);
+    for (const k of corners) expect(happy.get(k)![1], `${name}: corner ${k}`).toBeLessThan(placed.get(k)![1] - 1);
+  }
+});
+
 test('after Replace, names follow the expressions: no stale "surprised smile" pose or project name', async ({ page }) => {
   await openApp(page, { fresh: true });
   await page.getByRole('button', { name: 'Pause' }).click();

@@ -79,6 +79,21 @@ function iou(a: DetectedFace['box'], b: DetectedFace['box']): number {
   return i / (a.width * a.height + b.width * b.height - i);
 }
 
+/**
+ * Whether `face`'s 68 landmarks look like a face's fit: they spread over at least half its
+ * box each way. Where the detector boxed something that is not a whole face, the landmark
+ * net's fit collapses: on a photo cut through the middle of a face, a 40 px box on the eye
+ * got its 68 points within a quarter of it, and Find face put every anchor on the eye
+ * (faces found in the fixtures spread over 0.66–0.89 of their boxes).
+ */
+export function plausible(face: DetectedFace): boolean {
+  const span = (k: 0 | 1) => {
+    const v = face.landmarks.map((p) => p[k]);
+    return Math.max(...v) - Math.min(...v);
+  };
+  return span(0) >= 0.5 * face.box.width && span(1) >= 0.5 * face.box.height;
+}
+
 /** Keep the best of overlapping detections (the same face seen from two tiles). */
 function suppress(faces: DetectedFace[]): DetectedFace[] {
   const out: DetectedFace[] = [];
@@ -96,7 +111,7 @@ const STEP = 384;
  * in overlapping tiles, enlarged, so faces of 30–120 px in a group photo are found too.
  */
 /** A way the photo is looked at again when nothing is found at first. */
-export type Retry = 'margin' | 'left' | 'right';
+export type Retry = 'margin' | 'mirror' | 'left' | 'right';
 
 export async function detectFaces(image: Pixels, base: string, onProgress?: (done: number, total: number) => void, onRetry?: (r: Retry) => void): Promise<DetectedFace[]> {
   const faceapi = await loadDetector(base);
@@ -109,7 +124,7 @@ export async function detectFaces(image: Pixels, base: string, onProgress?: (don
     rgb[j + 2] = image.data[i + 2];
   }
   const found = await search(faceapi, rgb, w, h, onProgress);
-  if (found.length) return found;
+  if (found.length) return found.some((f) => crosses(f, w, h)) ? lookAgainInside(faceapi, rgb, w, h, found) : found;
   // A face that fills the frame (its chin or hair cut by the edges) is not seen by the
   // detector: with a margin around it, it is.
   onRetry?.('margin');
@@ -117,6 +132,12 @@ export async function detectFaces(image: Pixels, base: string, onProgress?: (don
   const padded = pad(rgb, w, h, m);
   const inMargin = await search(faceapi, padded, w + 2 * m, h + 2 * m);
   if (inMargin.length) return inMargin.map((f) => moved(f, (x, y) => [x - m, y - m]));
+  // A face the photo's edge cuts through (a selfie cut at the nose): the photo mirrored
+  // past its edges gives the detector a whole face, and the landmark net a face to fit
+  // (the landmarks that land outside the photo are left out when anchors are placed).
+  onRetry?.('mirror');
+  const mirrored = await search(faceapi, pad(rgb, w, h, m, 'mirror'), w + 2 * m, h + 2 * m);
+  if (mirrored.length) return mirrored.map((f) => moved(f, (x, y) => [x - m, y - m]));
   // A photo lying on its side (a phone's, without its orientation): a quarter turn each way.
   for (const turn of ['left', 'right'] as const) {
     onRetry?.(turn);
@@ -128,10 +149,40 @@ export async function detectFaces(image: Pixels, base: string, onProgress?: (don
   return [];
 }
 
-/** `rgb` with a border of `m` px in the photo's mean colour. */
-function pad(rgb: Uint8Array, w: number, h: number, m: number): Uint8Array {
+/** Whether `face`'s box reaches past the edges of a `w`×`h` photo. */
+const crosses = (face: DetectedFace, w: number, h: number) => face.box.x < 0 || face.box.y < 0 || face.box.x + face.box.width > w || face.box.y + face.box.height > h;
+
+/**
+ * `found` with each face whose box crosses the photo's edge found again in the photo with a
+ * margin around it, so that its box lies inside. The landmark net reads the part of a box
+ * inside the photo as if it were the whole box: on a selfie cut through the eyes, every
+ * landmark came out a third of the face too high (its eyes above the photo, where the margin
+ * puts them 2 px from where they are).
+ */
+async function lookAgainInside(faceapi: FaceApi, rgb: Uint8Array, w: number, h: number, found: DetectedFace[]): Promise<DetectedFace[]> {
+  const over = found.filter((f) => crosses(f, w, h)).map((f) => Math.max(-f.box.x, -f.box.y, f.box.x + f.box.width - w, f.box.y + f.box.height - h) + 0.25 * Math.max(f.box.width, f.box.height));
+  const m = Math.ceil(Math.max(...over));
+  const again = (await search(faceapi, pad(rgb, w, h, m), w + 2 * m, h + 2 * m)).map((f) => moved(f, (x, y) => [x - m, y - m]));
+  return found.map((f) => (crosses(f, w, h) ? again.filter((g) => iou(f.box, g.box) > 0.3).sort((a, b) => iou(f.box, b.box) - iou(f.box, a.box))[0] ?? f : f));
+}
+
+/** `rgb` with a border of `m` px: in the photo's mean colour, or the photo mirrored at its
+ * edges (`m` no more than its sides). */
+function pad(rgb: Uint8Array, w: number, h: number, m: number, fill: 'mean' | 'mirror' = 'mean'): Uint8Array {
   const W = w + 2 * m;
   const out = new Uint8Array(W * (h + 2 * m) * 3);
+  if (fill === 'mirror') {
+    // Reflected about the edge pixels' outer sides: -1 → 0, w → w − 1 (clamped inside).
+    const reflect = (v: number, n: number) => Math.min(n - 1, Math.max(0, v < 0 ? -v - 1 : v >= n ? 2 * n - v - 1 : v));
+    for (let y = 0; y < h + 2 * m; y++) {
+      const sy = reflect(y - m, h);
+      for (let x = 0; x < W; x++) {
+        const a = (sy * w + reflect(x - m, w)) * 3;
+        out.set(rgb.subarray(a, a + 3), (y * W + x) * 3);
+      }
+    }
+    return out;
+  }
   const mean = [0, 1, 2].map((c) => {
     let s = 0;
     for (let i = c; i < rgb.length; i += 3 * 97) s += rgb[i];
@@ -181,7 +232,7 @@ async function search(faceapi: FaceApi, rgb: Uint8Array, width: number, height: 
   try {
     onProgress?.(0, 1);
     const whole = await faceapi.detectAllFaces(all as unknown as Input, new faceapi.TinyFaceDetectorOptions({ inputSize: 416, scoreThreshold: 0.35 })).withFaceLandmarks();
-    let faces = whole.map((f) => fromDetection(f));
+    let faces = whole.map((f) => fromDetection(f)).filter(plausible);
     const big = faces.some((f) => f.box.width > 0.15 * Math.min(image.width, image.height));
     if (!big && Math.max(image.width, image.height) > TILE * 1.2) {
       const xs: number[] = [];
@@ -205,7 +256,8 @@ async function search(faceapi: FaceApi, rgb: Uint8Array, width: number, height: 
           // A face filling most of a tile would have been found in the whole photo: in a
           // tile, such boxes are texture (captions, clothing), not faces.
           const huge = b.width > 0.5 * TILE || b.height > 0.5 * TILE;
-          if (!cut && !huge) faces.push(fromDetection(f, x, y));
+          const face = fromDetection(f, x, y);
+          if (!cut && !huge && plausible(face)) faces.push(face);
         }
       }
       faces = suppress(faces);

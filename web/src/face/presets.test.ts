@@ -46,10 +46,35 @@ describe('face frame', () => {
     }
   });
 
-  it('says which landmark is missing', () => {
-    const m = lmMap(LM);
-    m.delete(40);
-    expect(() => faceFrame(m)).toThrow(/landmark 40/);
+  it('measures a face the photo cuts through its eyes from the landmarks it holds: the mean face fitted to them', () => {
+    const CURIE: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/solvay-curie-landmarks.json', import.meta.url), 'utf8'));
+    for (const face of [LM, CURIE, transform(LM, 20, 0.5, [30, -40])]) {
+      const whole = faceFrame(lmMap(face));
+      const [cx, cy] = whole.origin;
+      // Cut at the top through the eyes (a close selfie), at the side through the nose
+      // bridge (a face at the photo's edge), and the eyes' one point missing.
+      const cuts: Array<(p: Pair, i: number) => boolean> = [
+        (p) => (p[0] - cx) * whole.v[0] + (p[1] - cy) * whole.v[1] > 0.02 * whole.iod,
+        (p) => (p[0] - cx) * whole.u[0] + (p[1] - cy) * whole.u[1] > -0.05 * whole.iod,
+        (_, i) => i !== 40,
+      ];
+      for (const keep of cuts) {
+        const m = new Map([...lmMap(face)].filter(([i, p]) => keep(p, i)));
+        expect([...m.keys()].filter((i) => i >= 36 && i < 48).length).toBeLessThan(12);
+        const f = faceFrame(m);
+        expect(Math.hypot(f.origin[0] - cx, f.origin[1] - cy) / whole.iod).toBeLessThan(0.15);
+        expect(Math.abs(f.iod / whole.iod - 1)).toBeLessThan(0.12);
+        expect(Math.abs(Math.atan2(f.u[1], f.u[0]) - Math.atan2(whole.u[1], whole.u[0])) * (180 / Math.PI)).toBeLessThan(6);
+      }
+    }
+  });
+
+  it('says so when too little of the face is in the photo to measure it', () => {
+    // The inner lips alone (8 landmarks in a strip of the mouth), one eye, five points.
+    for (const keep of [(i: number) => i >= 60, (i: number) => i >= 42 && i < 48, (i: number) => i < 5]) {
+      const m = new Map([...lmMap(LM)].filter(([i]) => keep(i)));
+      expect(() => faceFrame(m)).toThrow(new RegExp(`too little of the face is in the photo to measure it \\(${m.size} of its 68 landmarks\\)`));
+    }
   });
 });
 

@@ -4,6 +4,7 @@
 
 import facs from './facs.json' with { type: 'json' };
 import type { AnchorDoc, Pair } from '../editor/document.ts';
+import { fitFrame, MIN_FIT } from './mean-shape.ts';
 
 type Move = [number, number];
 interface UnitTable {
@@ -66,19 +67,18 @@ export interface FaceFrame {
 
 export const mean = (pts: Pair[]): Pair => [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
 
-/** The frame from landmark positions (index → position); needs the twelve eye points 36–47. */
+/** The frame from landmark positions (index → position): from the twelve eye points 36–47,
+ * or where the photo does not hold them all (a face cut by its edge: their anchors were
+ * not placed), from the mean face fitted to the landmarks it does hold (`fitFrame`). */
 export function faceFrame(lm: Map<number, Pair>): FaceFrame {
-  const eye = (from: number) => {
-    const pts: Pair[] = [];
-    for (let i = from; i < from + 6; i++) {
-      const p = lm.get(i);
-      if (!p) throw new Error(`expressions need the eye anchors that Find face places (landmark ${i} is missing)`);
-      pts.push(p);
-    }
-    return mean(pts);
-  };
-  const r = eye(36);
-  const l = eye(42);
+  const eyes = Array.from({ length: 12 }, (_, k) => lm.get(36 + k));
+  if (eyes.some((p) => !p)) {
+    const fitted = fitFrame(lm);
+    if (!fitted) throw new Error(`too little of the face is in the photo to measure it (${lm.size} of its 68 landmarks): expressions need its eyes, or at least ${MIN_FIT} landmarks spread over the rest of the face`);
+    return fitted;
+  }
+  const r = mean(eyes.slice(0, 6) as Pair[]);
+  const l = mean(eyes.slice(6) as Pair[]);
   const iod = Math.hypot(l[0] - r[0], l[1] - r[1]);
   if (!(iod > 1)) throw new Error('the eye anchors are on top of each other: the face cannot be measured');
   const u: Pair = [(l[0] - r[0]) / iod, (l[1] - r[1]) / iod];

@@ -110,7 +110,7 @@ export function facePanel(app: AppContext): { update(): void } {
       job = findFaces(editor.photo, (done, total) => {
         modelLoaded = true;
         say(total > 1 ? `Finding the face: looking for small faces, part ${done} of ${total}…` : 'Finding the face…');
-      }, (retry) => say(retry === 'margin' ? 'No face yet: looking again with a margin around the photo…' : `Looking again with the photo turned a quarter ${retry === 'left' ? 'left' : 'right'}…`));
+      }, (retry) => say(retry === 'margin' ? 'No face yet: looking again with a margin around the photo…' : retry === 'mirror' ? 'Looking again for a face the photo’s edge cuts through…' : `Looking again with the photo turned a quarter ${retry === 'left' ? 'left' : 'right'}…`));
       const found = await job.done;
       if (mine !== searches) return;
       stats.detectMs = performance.now() - t0;
