@@ -28,7 +28,7 @@ export interface DragHost {
  * The points to show, and to offer to drag, on a frame shown at `scale` screen px per frame
  * px: of `moving`, those that travel furthest first (`travel`, parallel to it), each kept
  * if its centre lies at least `gap` screen px from every point kept before it, so no dot
- * covers another (at 200 px wide, the sample's 19 dots had covered its whole face; a dot
+ * covers another (at 200 px wide, the sample's 21 dots had covered its whole face; a dot
  * under another could not be grabbed). All of them where the face is shown large enough.
  * Positions: `pose` (frame px). Returned in `moving`'s order.
  */
@@ -123,8 +123,8 @@ export class PointDrag {
     const moving = this.shown;
     while (handles.children.length > moving.length) handles.lastElementChild!.remove();
     while (handles.children.length < moving.length) {
-      // A button, so the keyboard reaches each point (`key`); the pointer's drag is the
-      // canvas's (the dots let it through).
+      // A button, so the keyboard reaches each point (`key`); a press on it starts a drag
+      // as one on the canvas near it does (`start`).
       const dot = document.createElement('button');
       dot.type = 'button';
       dot.setAttribute('part', 'handle');
