@@ -221,6 +221,37 @@ test('video, PNG frames and a sprite sheet', async ({ page }) => {
   }
 });
 
+test('a photo whose export size has an odd side gives both videos all the same: its last row or column left out', async ({ page }) => {
+  // The sample stretched to 1000×751 and 751×1000: at 512 px they are 512×385 and 385×512
+  // (H.264 takes even sides only: “cannot encode MP4 (H.264) video at 511×384” before).
+  await openApp(page, { fresh: true });
+  await page.getByRole('button', { name: 'Pause' }).click();
+  for (const [w, h, want] of [[1000, 751, [512, 384]], [751, 1000, [384, 512]]] as const) {
+    const img = new PNG({ width: w, height: h });
+    for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+      const from = (Math.floor((y * 512) / h) * 512 + Math.floor((x * 512) / w)) * 4;
+      photo.data.copy(img.data, (y * w + x) * 4, from, from + 4);
+    }
+    await page.getByLabel('Upload photo').setInputFiles({ name: 'stretched.png', mimeType: 'image/png', buffer: PNG.sync.write(img) });
+    await expect(page.locator('#status')).toContainText(`${w}×${h}`, { timeout: 30_000 });
+    await page.getByLabel('Export size').selectOption('512');
+    for (const [label, mime] of [['Download MP4', 'video/mp4'], ['Download WebM', 'video/webm']] as const) {
+      const vd = page.waitForEvent('download', { timeout: 60_000 });
+      await page.getByRole('button', { name: label }).click();
+      const bytes = readFileSync((await (await vd).path())!);
+      const size = await page.evaluate(async ([b64, type]) => {
+        const v = document.createElement('video');
+        v.muted = true;
+        v.src = URL.createObjectURL(new Blob([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], { type }));
+        await new Promise((r, j) => { v.onloadeddata = r; v.onerror = () => j(new Error('video did not load')); });
+        return [v.videoWidth, v.videoHeight];
+      }, [bytes.toString('base64'), mime]);
+      expect(size, `${w}×${h} ${label}`).toEqual(want);
+      await expect(page.getByRole('alert')).toBeHidden();
+    }
+  }
+});
+
 test('where the device can share files, the exported GIF or MP4 is offered to its share sheet', async ({ page }) => {
   // A phone's share sheet, stood in for: canShare says yes to files, share records them.
   await page.addInitScript(() => {

@@ -28,3 +28,9 @@ export async function pngOf(rgba: Uint8Array, w: number, h: number): Promise<Uin
   c.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(rgba), w, h), 0, 0);
   return new Uint8Array(await (await c.convertToBlob({ type: 'image/png' })).arrayBuffer());
 }
+
+/** A video frame's even part: H.264 and VP9 encoders take even sides only (H.264 in
+ * Chromium refused 511×384), so a frame of an odd side loses its last column or row. */
+export function evenPart(width: number, height: number): { width: number; height: number } {
+  return { width: width - (width % 2), height: height - (height % 2) };
+}

@@ -9,6 +9,7 @@ import { frameSource } from '../source.js';
 import type { ExportJob, ExportResult } from '../protocol.ts';
 import { exportOrder, partRange, partsAllowed, spritePartRange } from './layout.js';
 import type { ExportImage, Frame, Sink, SinkInput } from './sink.ts';
+import { evenPart } from './pixels.ts';
 
 /** The last export size of each photo (the same pixels again, so its GIF palette is known). */
 const resized = new WeakMap<SessionPhoto, { size: number; image: ExportImage }>();
@@ -56,11 +57,8 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
   if (part && (!partsAllowed(job.kind) || !(Number.isInteger(part.index) && Number.isInteger(part.of) && part.of >= 1 && part.index >= 0 && part.index < part.of))) {
     throw new FacewarpError('BAD_PARAMETER', `a ${job.kind} export cannot be made in parts (part ${part.index} of ${part.of})`);
   }
-  let img = await photoAt(photo, job.size);
-  if ((job.kind === 'webm' || job.kind === 'mp4') && (img.width % 2 || img.height % 2)) {
-    // VP9 and H.264 in WebCodecs want even sides.
-    img = await photoAt(photo, job.size - 1);
-  }
+  // (A video of odd sides loses its last column or row: video.ts `evenPart`.)
+  const img = await photoAt(photo, job.size);
   let recipe = Recipe.parse(job.recipe);
   if (recipe.width !== img.width || recipe.height !== img.height) {
     const scaled = recipe.scaledTo(img.width, img.height);
@@ -113,7 +111,8 @@ export async function exportAnimation(job: ExportJob, photo: SessionPhoto | null
       }
     }
     const files = await sink.finish();
-    return { files, width: img.width, height: img.height, frames: to - from };
+    const shown = job.kind === 'mp4' || job.kind === 'webm' ? evenPart(img.width, img.height) : img;
+    return { files, width: shown.width, height: shown.height, frames: to - from };
   } finally {
     sink?.close();
     source.free();

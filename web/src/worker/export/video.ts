@@ -8,7 +8,7 @@
 // its index at the start (fast start: it plays while it downloads).
 import { FacewarpError } from '../../errors.ts';
 import { PositionedFile } from './parts.ts';
-import { onWhite, opaque } from './pixels.ts';
+import { evenPart, onWhite, opaque } from './pixels.ts';
 import type { Sink, SinkInput } from './sink.ts';
 
 export type Container = 'mp4' | 'webm';
@@ -17,14 +17,24 @@ const CODEC = { mp4: 'avc', webm: 'vp9' } as const;
 const TYPE = { mp4: 'video/mp4', webm: 'video/webm' } as const;
 const NAME = { mp4: 'MP4 (H.264)', webm: 'WebM (VP9)' } as const;
 
+/** `rgba` (`w` wide) cut to its first `width` columns and `height` rows. */
+function cropped(rgba: Uint8Array, w: number, width: number, height: number): Uint8Array {
+  if (width === w && rgba.length === 4 * width * height) return rgba;
+  const out = new Uint8Array(4 * width * height);
+  for (let y = 0; y < height; y++) out.set(rgba.subarray(4 * y * w, 4 * (y * w + width)), 4 * y * width);
+  return out;
+}
+
 export async function videoSink(input: SinkInput, container: Container): Promise<Sink> {
   const img = input.image;
   const clear = opaque(img.rgba);
   if (typeof VideoEncoder === 'undefined') throw new FacewarpError('VIDEO_UNSUPPORTED', 'this browser cannot encode video (no WebCodecs)');
+  const { width, height } = evenPart(img.width, img.height);
+  if (width < 2 || height < 2) throw new FacewarpError('VIDEO_UNSUPPORTED', `a video needs a frame of 2×2 pixels or more; this one is ${img.width}×${img.height}`);
   const mb = await import('mediabunny');
   const codec = CODEC[container];
-  const settings = { width: img.width, height: img.height, quality: mb.QUALITY_HIGH, frameRate: input.fps };
-  if (!(await mb.canEncodeVideo(codec, settings))) throw new FacewarpError('VIDEO_UNSUPPORTED', `this browser cannot encode ${NAME[container]} video at ${img.width}×${img.height}`);
+  const settings = { width, height, quality: mb.QUALITY_HIGH, frameRate: input.fps };
+  if (!(await mb.canEncodeVideo(codec, settings))) throw new FacewarpError('VIDEO_UNSUPPORTED', `this browser cannot encode ${NAME[container]} video at ${width}×${height}`);
   const file = new PositionedFile();
   const target = new mb.StreamTarget(new WritableStream({ write: (chunk) => file.write(chunk.data, chunk.position) }));
   const output = new mb.Output({
@@ -40,8 +50,9 @@ export async function videoSink(input: SinkInput, container: Container): Promise
   return {
     add: async (f, index) => {
       if (failure) throw failure;
-      const sample = new mb.VideoSample(clear ? f.rgba() : onWhite(f.rgba()), {
-        format: 'RGBA', codedWidth: img.width, codedHeight: img.height, timestamp: index / input.fps, duration: 1 / input.fps,
+      const rgba = cropped(f.rgba(), img.width, width, height);
+      const sample = new mb.VideoSample(clear ? rgba : onWhite(rgba), {
+        format: 'RGBA', codedWidth: width, codedHeight: height, timestamp: index / input.fps, duration: 1 / input.fps,
       });
       try {
         await source.add(sample);
