@@ -105,13 +105,16 @@ function suppress(faces: DetectedFace[]): DetectedFace[] {
 const TILE = 512;
 const STEP = 384;
 
+/** A way the photo is looked at again when nothing is found at first. */
+export type Retry = 'margin' | 'mirror' | 'left' | 'right';
+
 /**
  * Every face found in `image`, largest first. The whole photo is searched first; when that
  * finds nothing, or only small faces, in a photo wider than one tile, it is searched again
- * in overlapping tiles, enlarged, so faces of 30–120 px in a group photo are found too.
+ * in overlapping tiles, enlarged, so faces of 30–120 px in a group photo are found too. A
+ * face whose box crosses the photo's edge is found again inside a margin; with none found,
+ * the photo is looked at again (`Retry`): with a margin, mirrored past its edges, turned.
  */
-/** A way the photo is looked at again when nothing is found at first. */
-export type Retry = 'margin' | 'mirror' | 'left' | 'right';
 
 export async function detectFaces(image: Pixels, base: string, onProgress?: (done: number, total: number) => void, onRetry?: (r: Retry) => void): Promise<DetectedFace[]> {
   const faceapi = await loadDetector(base);
@@ -167,7 +170,7 @@ async function lookAgainInside(faceapi: FaceApi, rgb: Uint8Array, w: number, h: 
 }
 
 /** `rgb` with a border of `m` px: in the photo's mean colour, or the photo mirrored at its
- * edges (`m` no more than its sides). */
+ * edges (past one photo's width or height, its edge pixels repeat). */
 function pad(rgb: Uint8Array, w: number, h: number, m: number, fill: 'mean' | 'mirror' = 'mean'): Uint8Array {
   const W = w + 2 * m;
   const out = new Uint8Array(W * (h + 2 * m) * 3);
