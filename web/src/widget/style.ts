@@ -20,9 +20,11 @@ canvas { display: block; width: 100%; min-width: 100%; max-width: 100%; height: 
 :host([interactive]:hover) [part=handles], :host([interactive]:focus-within) [part=handles], [part=handles].dragging { opacity: 1; }
 /* No hover on a touch screen: an interactive widget shows where a finger may drag. */
 @media (hover: none) { :host([interactive]) [part=handles] { opacity: 1; } }
-[part=handle] { position: absolute; width: var(--handle-size, 10px); height: var(--handle-size, 10px); margin: calc(var(--handle-size, 10px) / -2 - 1.5px) 0 0 calc(var(--handle-size, 10px) / -2 - 1.5px); border-radius: 50%; background: rgb(250 204 21 / 0.9); border: 1.5px solid #111; box-shadow: 0 0 0 1px rgb(255 255 255 / 0.6); }
+/* A dot is a button (the keyboard's way to a point) taking the presses near it: a finger-sized rim around it. */
+[part=handle] { position: absolute; width: var(--handle-size, 10px); height: var(--handle-size, 10px); margin: calc(var(--handle-size, 10px) / -2 - 1.5px) 0 0 calc(var(--handle-size, 10px) / -2 - 1.5px); padding: 0; font: inherit; border-radius: 50%; background: rgb(250 204 21 / 0.9); border: 1.5px solid #111; box-shadow: 0 0 0 1px rgb(255 255 255 / 0.6); pointer-events: auto; touch-action: none; }
+[part=handle]::before { content: ''; position: absolute; inset: -9px; border-radius: 50%; }
+[part=handle]:focus-visible { outline: 2px solid var(--face-warp-accent, #2563eb); outline-offset: 2px; }
 [part=handle].active { background: var(--face-warp-accent, #f97316); }
-[part=handle] { padding: 0; font: inherit; pointer-events: auto; touch-action: none; } [part=handle]::before { content: ''; position: absolute; inset: -9px; border-radius: 50%; } [part=handle]:focus-visible { outline: 2px solid var(--face-warp-accent, #2563eb); outline-offset: 2px; }
 [hidden] { display: none !important; }
 `;
 

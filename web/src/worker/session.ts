@@ -115,9 +115,9 @@ function meshOf(w: Warper): MeshInfo {
 }
 
 /** The anchors that move in recipe `r`: any keyframe takes them a quarter pixel or more from
- * their source, in the recipe's own pixels (read before it is scaled to a photo, so a widget
- * shown small offers the same points to drag as one shown large), with how far each goes
- * at most. */
+ * their source, in the recipe's own pixels (read before it is scaled to a photo, so the same
+ * anchors count as moving whatever size a widget is shown at), with how far each goes at
+ * most (which a widget shown small offers first). */
 function movingOf(r: Recipe): Pick<RecipeSummary, 'moving' | 'travel'> {
   const src = r.sources();
   const far = new Map<number, number>();
