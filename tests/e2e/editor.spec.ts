@@ -187,6 +187,32 @@ async function showPoseAfterMethod(page: Page) {
   await showPose(page);
 }
 
+test('Tab through the whole app: no control it reaches is left under the download bar stuck to the window’s bottom (phone and desktop)', async ({ page }) => {
+  for (const [width, height] of [[390, 844], [1400, 900]]) {
+    await page.setViewportSize({ width, height });
+    await openApp(page, { fresh: true });
+    await page.getByRole('button', { name: 'Pause' }).click();
+    await page.evaluate(() => window.scrollTo(0, 0));
+    const under: string[] = [];
+    let reached = 0;
+    for (let k = 0; k < 160; k++) {
+      await page.keyboard.press('Tab');
+      const r = await page.evaluate(() => {
+        const a = document.activeElement as HTMLElement | null;
+        const bar = document.querySelector('.action-bar')!;
+        if (!a || a === document.body || bar.contains(a)) return null;
+        const [box, b] = [a.getBoundingClientRect(), bar.getBoundingClientRect()];
+        return { name: a.id || a.getAttribute('aria-label') || a.textContent!.trim().slice(0, 30), covered: box.bottom > b.top && box.top < b.bottom };
+      });
+      if (!r) continue;
+      reached++;
+      if (r.covered) under.push(r.name);
+    }
+    expect(reached, `${width} px`).toBeGreaterThan(100);
+    expect(under, `${width} px`).toEqual([]);
+  }
+});
+
 test('an uploaded photo is used at working size, as a new project; a corrupt file changes nothing', async ({ page }) => {
   await page.getByLabel('Find faces in new photos').uncheck();
   await page.getByLabel('Upload photo').setInputFiles(fixture('solvay1927.png'));

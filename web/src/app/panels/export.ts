@@ -43,6 +43,14 @@ export function exportPanel(app: AppContext): { update(): void } {
     });
   });
 
+  // The download bar sticks to the bottom of the window: the page keeps what has the
+  // keyboard's focus above it (scroll-padding, app.css), as tall as the bar is now (it wraps
+  // on a phone, and a tip may join it). A control scrolled to by Tab had sat under it.
+  const bar = app.doc.querySelector<HTMLElement>('.action-bar');
+  if (bar && typeof ResizeObserver === 'function') {
+    new ResizeObserver(() => app.doc.documentElement.style.setProperty('--action-bar-height', `${bar.offsetHeight}px`)).observe(bar);
+  }
+
   function longSide(): number {
     const long = Math.max(editor.photo.width, editor.photo.height);
     const want = Number(gifSize.value);
