@@ -1,5 +1,7 @@
 // "Find face" and the expression presets, as a person uses them, on the real photos.
-// Every request the page makes is logged and must stay on the page's own origin.
+// Every request the page makes is logged and must stay on the page's own origin. (Past 400
+// lines: one test per kind of photo a person brings to Find face, sharing this file's
+// helpers.)
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { GifReader } from 'omggif';

@@ -1,6 +1,8 @@
 // A <face-warp> draws its frames at the size it shows at on the screen (in device pixels,
 // never above its photo's), keeps the place on the page a photo-sized canvas would take,
-// and follows its size when the page resizes it, the animation carrying on.
+// and follows its size when the page resizes it, the animation carrying on; an
+// interactive one's points are laid out for the size it shows at. (Past 400 lines: one
+// test per size-related thing a host page or a visitor sees, sharing this file's page.)
 import { expect, test, type Page } from '@playwright/test';
 import { PNG } from 'pngjs';
 import { morphFixture, rotatedJpeg, sampleRecipeFor } from './helpers.ts';
