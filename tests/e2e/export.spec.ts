@@ -164,8 +164,14 @@ test('video, PNG frames and a sprite sheet', async ({ page }) => {
       v.muted = true;
       v.src = URL.createObjectURL(new Blob([data], { type: mime }));
       await new Promise((r, j) => { v.onloadeddata = r; v.onerror = () => j(new Error('video did not load')); });
-      // The first frame as the player shows it (decoded and presented, not just loaded).
-      await new Promise<void>((r) => { v.requestVideoFrameCallback(() => r()); v.currentTime = 0.001; });
+      // The first frame as the player shows it (decoded and presented, not just loaded):
+      // presented anew, or sought to (a frame already on show is not presented again, and
+      // waiting on that alone once hung the test).
+      await new Promise<void>((r) => {
+        v.requestVideoFrameCallback(() => r());
+        v.addEventListener('seeked', () => requestAnimationFrame(() => r()), { once: true });
+        v.currentTime = 0.001;
+      });
       const c = document.createElement('canvas');
       [c.width, c.height] = [v.videoWidth, v.videoHeight];
       const g = c.getContext('2d')!;
@@ -173,7 +179,11 @@ test('video, PNG frames and a sprite sheet', async ({ page }) => {
       const px = g.getImageData(0, 0, c.width, c.height).data;
       const first: number[] = [];
       for (let i = 0; i < px.length; i += 4 * 97) first.push(px[i], px[i + 1], px[i + 2]);
-      if (!Number.isFinite(v.duration)) { v.currentTime = 1e6; await new Promise((r) => (v.ontimeupdate = r)); }
+      if (!Number.isFinite(v.duration)) {
+        // A file whose header has no duration: found by seeking to its end.
+        v.currentTime = 1e6;
+        for (let k = 0; k < 100 && !Number.isFinite(v.duration); k++) await new Promise((r) => setTimeout(r, 50));
+      }
       return { w: v.videoWidth, h: v.videoHeight, duration: v.duration, first };
     }, [bytes.toString('base64'), type] as const);
   }
