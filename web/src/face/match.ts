@@ -7,7 +7,8 @@
 // scaled by what it sees. Pure functions on pixels, unit-tested in match.test.ts.
 import type { Pair } from '../editor/document.ts';
 import { faceFrame } from './presets.ts';
-import { MODEL_SEES, STABLE, applyAffine, expressionDeltas, fitSimilarity, type Affine } from './retarget.ts';
+import { MODEL_SEES, STABLE, expressionDeltas } from './retarget.ts';
+import { applyAffine, fitSimilarity, type Affine } from './similarity.ts';
 
 export interface Rgba {
   width: number;
@@ -246,7 +247,7 @@ export function matchPhoto(a: Rgba, lmA: Pair[], centres: Pair[], b: Rgba, lmB: 
   const radius = Math.max(5, Math.round(0.12 * iod));
   const search = Math.max(4, Math.round(0.25 * iod));
   // b's face laid onto a's by the stable points, and back.
-  const bToA = fitSimilarity(lmB, lmA);
+  const bToA = fitSimilarity(lmB, lmA, STABLE);
   const aToB = invert(bToA);
   const found: boolean[] = [];
   const locate = (c: Pair, guess: Pair): Pair | null => {

@@ -5,6 +5,7 @@
 // point averaged with its mirror's). It measures a face whose eyes the photo does not hold
 // whole (a selfie cut through the brows, a face at the photo's side): `fitFrame`.
 import type { Pair } from '../editor/document.ts';
+import { applyAffine, fitSimilarity } from './similarity.ts';
 
 /** x, y of each landmark in turn. */
 const MEAN: readonly number[] = [
@@ -26,34 +27,23 @@ const MEAN: readonly number[] = [
 export const MIN_FIT = 8;
 
 /** The frame in which `MEAN` best fits the landmarks given (index → position, pixels): the
- * least-squares similarity (scale, turn, shift; no mirroring) from the mean face to them.
- * Null with fewer than `MIN_FIT` landmarks, or when they lie in too small a part of the
- * face to measure it (the fit would turn and scale it on a few millimetres of lip). */
+ * least-squares similarity (scale, turn, shift; no mirroring) from the mean face to them
+ * (`fitSimilarity`), which carries the mean face's frame into the photo. Null with fewer
+ * than `MIN_FIT` landmarks, or when they lie in too small a part of the face to measure it
+ * (the fit would turn and scale it on a few millimetres of lip). */
 export function fitFrame(lm: ReadonlyMap<number, Pair>): { origin: Pair; u: Pair; v: Pair; iod: number } | null {
-  const pts = [...lm].filter(([i]) => Number.isInteger(i) && i >= 0 && i < 68);
-  if (pts.length < MIN_FIT) return null;
-  const centre = (f: (i: number, p: Pair) => number) => pts.reduce((s, [i, p]) => s + f(i, p), 0) / pts.length;
-  const [mx, my] = [centre((i) => MEAN[2 * i]), centre((i) => MEAN[2 * i + 1])];
-  const [px, py] = [centre((_, p) => p[0]), centre((_, p) => p[1])];
-  // Umeyama in the plane: over the centred points, a = Σ m·p and b = Σ m×p; the turn is
-  // atan2(b, a) and the scale √(a² + b²) / Σ|m|².
-  let a = 0;
-  let b = 0;
-  let mm = 0;
-  for (const [i, p] of pts) {
-    const [ux, uy, qx, qy] = [MEAN[2 * i] - mx, MEAN[2 * i + 1] - my, p[0] - px, p[1] - py];
-    a += ux * qx + uy * qy;
-    b += ux * qy - uy * qx;
-    mm += ux * ux + uy * uy;
-  }
+  const use = [...lm.keys()].filter((i) => Number.isInteger(i) && i >= 0 && i < 68);
+  if (use.length < MIN_FIT) return null;
+  const mean = Array.from({ length: 68 }, (_, i): Pair => [MEAN[2 * i], MEAN[2 * i + 1]]);
   // Points within 0.3 of an eye distance of their middle on average (the inner lips alone,
   // one eye): too small a part of the face to measure it.
-  const r = Math.hypot(a, b);
-  if (!(mm > 0.09 * pts.length) || !(r > 0)) return null;
-  const s = r / mm;
-  const u: Pair = [a / r, b / r];
-  const v: Pair = [-u[1], u[0]];
-  // The mean face's origin (0, 0) carried into the photo.
-  const origin: Pair = [px - s * (mx * u[0] + my * v[0]), py - s * (mx * u[1] + my * v[1])];
-  return { origin, u, v, iod: s };
+  const [mx, my] = [use.reduce((s, i) => s + mean[i][0], 0) / use.length, use.reduce((s, i) => s + mean[i][1], 0) / use.length];
+  if (!(use.reduce((s, i) => s + (mean[i][0] - mx) ** 2 + (mean[i][1] - my) ** 2, 0) > 0.09 * use.length)) return null;
+  const photo = Array.from({ length: 68 }, (_, i): Pair => lm.get(i) ?? [0, 0]);
+  const m = fitSimilarity(mean, photo, use);
+  // The mean face's unit steps along its u and v, and its origin, in the photo.
+  const iod = Math.hypot(m[0], m[3]);
+  if (!(iod > 0)) return null;
+  const u: Pair = [m[0] / iod, m[3] / iod];
+  return { origin: applyAffine(m, [0, 0]), u, v: [-u[1], u[0]], iod };
 }

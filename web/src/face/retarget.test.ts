@@ -6,7 +6,8 @@ import { landmarksToAnchors } from './anchors.ts';
 import { OneEuro, SMOOTHING } from './one-euro.ts';
 import { performanceDoc, simplifyTrack, type TrackPose } from './performance.ts';
 import { faceFrame, fromFace, toFace } from './presets.ts';
-import { MODEL_SEES, STABLE, applyAffine, expressionDeltas, fitSimilarity, meanLandmarks, retargetPose } from './retarget.ts';
+import { MODEL_SEES, STABLE, expressionDeltas, meanLandmarks, retargetPose } from './retarget.ts';
+import { applyAffine, fitSimilarity } from './similarity.ts';
 
 const LM: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/astronaut-landmarks.json', import.meta.url), 'utf8'));
 const CURIE: Pair[] = JSON.parse(readFileSync(new URL('../../../tests/fixtures/solvay-curie-landmarks.json', import.meta.url), 'utf8'));
@@ -154,7 +155,7 @@ describe('match a photo', () => {
 
   it('fits the stable points by a similarity (Procrustes), exactly when they match one', () => {
     const moved = transform(LM, 33, 0.7, [12, -4]);
-    const m = fitSimilarity(LM, moved);
+    const m = fitSimilarity(LM, moved, STABLE);
     for (const i of STABLE) {
       const p = applyAffine(m, LM[i]);
       expect(p[0]).toBeCloseTo(moved[i][0], 9);
