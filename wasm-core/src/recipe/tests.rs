@@ -2,6 +2,7 @@
 //! scaling and `configure`; `MINIMAL` is where other modules' tests start too.
 
 use super::*;
+use crate::warp::Warper;
 
 /// A small valid recipe the tests of other modules start from too.
 pub(crate) const MINIMAL: &str = r#"{"format":"facewarp-recipe","version":1,"image":{"width":100,"height":80},
