@@ -5,7 +5,7 @@
 // forbids that.
 import { createServer, type Server } from 'node:http';
 import type { AddressInfo } from 'node:net';
-import { expect, test } from '@playwright/test';
+import { expect, test, type Frame, type Page } from '@playwright/test';
 
 const BUILD = 'http://127.0.0.1:4174';
 const TYPES: Record<string, string> = { js: 'text/javascript', wasm: 'application/wasm', png: 'image/png', json: 'application/json' };
@@ -77,14 +77,11 @@ test.afterAll(() => {
   cdn?.close();
 });
 
-test('loaded from a CDN on another origin, the widget plays: its worker starts through a blob: URL and its files come from the CDN', async ({ page }) => {
-  const problems: string[] = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
-  page.on('pageerror', (e) => problems.push(e.message));
-  asked.length = 0;
-  await page.goto(`${SITE}index.html?csp=blob`);
-  await expect.poll(() => page.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
-  const frame = () => page.evaluate(() => {
+/** The widget `#w` in `where` (the page, or a frame of it) has its frames, draws a canvas
+ * that is not blank, and moves. */
+async function expectPlaying(where: Page | Frame): Promise<void> {
+  await expect.poll(() => where.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
+  const frame = () => where.evaluate(() => {
     const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
     return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 64 === 0));
   });
@@ -92,6 +89,15 @@ test('loaded from a CDN on another origin, the widget plays: its worker starts t
   // Not a blank canvas, and it moves.
   expect(a.some((v) => v > 0 && v < 255)).toBe(true);
   await expect.poll(async () => (await frame()).some((v, i) => v !== a[i]), { timeout: 10_000 }).toBe(true);
+}
+
+test('loaded from a CDN on another origin, the widget plays: its worker starts through a blob: URL and its files come from the CDN', async ({ page }) => {
+  const problems: string[] = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
+  page.on('pageerror', (e) => problems.push(e.message));
+  asked.length = 0;
+  await page.goto(`${SITE}index.html?csp=blob`);
+  await expectPlaying(page);
   expect(asked).toEqual(expect.arrayContaining(['face-warp.js', 'face-warp.worker.js', 'facewarp_core_bg.wasm', 'astronaut.png', 'astronaut.recipe.json']));
   await expect(page.locator('#w').locator('[part=message]')).toBeHidden();
   expect(problems).toEqual([]);
@@ -144,14 +150,7 @@ for (const build of ['face-warp.js', 'face-warp.single.js']) {
     const frame = page.frameLocator('iframe');
     const inner = page.frames().find((f) => f !== page.mainFrame())!;
     expect(await inner.evaluate(() => self.origin)).toBe('null');
-    await expect.poll(() => inner.evaluate(() => (document.getElementById('w') as unknown as { frameCount: number }).frameCount), { timeout: 30_000 }).toBeGreaterThan(1);
-    const pixels = () => inner.evaluate(() => {
-      const c = document.getElementById('w')!.shadowRoot!.querySelector('canvas')!;
-      return Array.from(c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data.filter((_, i) => i % 64 === 0));
-    });
-    const a = await pixels();
-    expect(a.some((v) => v > 0 && v < 255)).toBe(true);
-    await expect.poll(async () => (await pixels()).some((v, i) => v !== a[i]), { timeout: 10_000 }).toBe(true);
+    await expectPlaying(inner);
     await expect(frame.locator('#w').locator('[part=message]')).toBeHidden();
     expect(problems).toEqual([]);
   });
