@@ -16,7 +16,8 @@ export const opaqueOrigin = (): boolean => self.origin === 'null';
  * this page's: a module worker importing it, or where this page's origin is opaque, a
  * classic one `import()`ing it. */
 export function blobWorker(href: string): Worker {
-  const line = opaqueOrigin()
+  const classic = opaqueOrigin();
+  const line = classic
     ? [
         'const early = [], keep = (e) => early.push(e);',
         "addEventListener('message', keep);",
@@ -30,5 +31,5 @@ export function blobWorker(href: string): Worker {
   // (A line of text, one per worker started: not revoked, as the worker fetches it after
   // the constructor returns.)
   const url = URL.createObjectURL(new Blob([line], { type: 'text/javascript' }));
-  return new Worker(url, { type: opaqueOrigin() ? 'classic' : 'module' });
+  return new Worker(url, { type: classic ? 'classic' : 'module' });
 }
